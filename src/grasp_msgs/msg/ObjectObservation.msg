@@ -1,0 +1,28 @@
+# What the hand camera sees of the object on the table: from pixels only.
+uint8 STATUS_OK = 0
+uint8 STATUS_NO_OBJECT = 1          # nothing but table in the image
+uint8 STATUS_CUT_BY_BORDER = 2      # the silhouette touches the image border
+uint8 STATUS_BAD_IMAGE = 3          # empty, black, wrong encoding or size
+
+std_msgs/Header header              # stamp of the image; frame_id of the metric fields (table)
+uint8 status
+string status_message
+string camera_frame_id
+geometry_msgs/Pose camera_pose      # camera pose in header.frame_id at the image's stamp
+
+# In pixels (u right, v down)
+float64 centroid_u_px
+float64 centroid_v_px
+float64 axis_angle_px               # rad, least-inertia axis in the image, in (-pi/2, pi/2]
+float64 area_px
+int32[4] bbox_px                    # u_min, v_min, width, height
+geometry_msgs/Point[] contour_px    # polygon vertices from contour tracking (x=u, y=v)
+
+# In metres, in the table frame
+geometry_msgs/Point centroid        # centre of area
+float64 axis_angle                  # rad, yaw of the least-inertia axis, in (-pi/2, pi/2]
+float64 area                        # m^2
+float64 major_length                # m, extent along the least-inertia axis
+float64 minor_length                # m, extent across it
+geometry_msgs/Point[] contour       # polygon vertices (z = table height)
+MedialAxisTree tree
