@@ -1,0 +1,13 @@
+# The default cell: what `./cell up` and `./cell learn` start.
+namespace: ""
+use_sim_time: true
+nodes:
+  - name: sim
+    package: grasp_sim
+    executable: sim_node
+    parameters: [package://grasp_sim/config/sim.yaml]
+    use_sim_time: false          # the simulator is the clock
+  - name: cell_monitor
+    package: grasp_bringup
+    executable: cell_monitor
+    parameters: [cell_monitor.yaml]

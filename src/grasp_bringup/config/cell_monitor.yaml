@@ -1,0 +1,4 @@
+/**:
+  ros__parameters:
+    expected_nodes: [sim, cell_monitor]
+    period: 1.0            # s of wall time between reports

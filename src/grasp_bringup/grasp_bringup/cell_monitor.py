@@ -1,0 +1,89 @@
+"""cell_monitor: reports which nodes of the cell are alive and whether sim time runs.
+
+Publishes grasp_msgs/CellStatus on ``cell/status`` (latched) every ``period`` seconds of
+wall time (a stopped /clock must not stop the report), and asks the simulator's
+``sim/list_objects`` for the catalog it offers.
+"""
+
+import rclpy
+from rclpy.clock import Clock, ClockType
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile
+from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+from rosgraph_msgs.msg import Clock as ClockMsg
+
+from grasp_msgs.msg import CellStatus
+from grasp_msgs.srv import ListObjects
+
+
+class CellMonitor(Node):
+
+    def __init__(self):
+        super().__init__('cell_monitor')
+        self.declare_parameter('expected_nodes', ['sim'], ParameterDescriptor(
+            description='names of the nodes the cell should have'))
+        self.declare_parameter('period', 1.0, ParameterDescriptor(
+            description='s of wall time between reports'))
+        self.add_on_set_parameters_callback(self._check_parameters)
+        self._last_clock = None
+        self._clock_at_last_report = None
+        self._catalog = []
+        self._pending = None
+        self.create_subscription(ClockMsg, '/clock', self._on_clock, 10)
+        self._publisher = self.create_publisher(
+            CellStatus, 'cell/status',
+            QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL))
+        self._list_objects = self.create_client(ListObjects, 'sim/list_objects')
+        period = self.get_parameter('period').value
+        self._timer = self.create_timer(period, self._report,
+                                        clock=Clock(clock_type=ClockType.STEADY_TIME))
+
+    def _check_parameters(self, params):
+        for param in params:
+            if param.name == 'period' and not (param.value > 0.0):
+                return SetParametersResult(successful=False, reason='period must be > 0 s')
+        return SetParametersResult(successful=True)
+
+    def _on_clock(self, msg):
+        self._last_clock = msg.clock.sec + msg.clock.nanosec * 1e-9
+
+    def _on_catalog(self, future):
+        self._pending = None
+        response = future.result()
+        if response is not None:
+            self._catalog = list(response.catalog)
+
+    def _report(self):
+        if not self._catalog and self._pending is None and self._list_objects.service_is_ready():
+            self._pending = self._list_objects.call_async(ListObjects.Request())
+            self._pending.add_done_callback(self._on_catalog)
+        names = sorted(
+            (ns.rstrip('/') + '/' + name) for name, ns in self.get_node_names_and_namespaces())
+        expected = self.get_parameter('expected_nodes').value
+        alive = {n.rsplit('/', 1)[-1] for n in names}
+        msg = CellStatus()
+        msg.header.stamp = self.get_clock().now().to_msg()
+        msg.nodes = names
+        msg.missing = [n for n in expected if n not in alive]
+        msg.clock_running = (self._last_clock is not None
+                             and self._last_clock != self._clock_at_last_report)
+        self._clock_at_last_report = self._last_clock
+        msg.catalog = self._catalog
+        self._publisher.publish(msg)
+
+
+def main(args=None):
+    rclpy.init(args=args)
+    node = CellMonitor()
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()

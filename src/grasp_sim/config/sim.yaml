@@ -1,0 +1,27 @@
+# Parameters of grasp_sim sim_node. SI units, radians.
+/**:
+  ros__parameters:
+    seed: 0
+    time_step: 0.0020833333333333333   # s (480 Hz)
+    real_time_factor: 0.0              # 0: as fast as possible
+    table_frame: table
+    ft_rate: 240.0                     # Hz of sim time
+    joint_state_rate: 100.0
+    gripper:
+      max_force: 70.0                  # N per finger
+      speed: 0.1                       # m/s of gap
+    ft:
+      noise_force: 0.005               # N (std)
+      noise_torque: 0.0002             # N m (std)
+      bias_force: [0.0, 0.0, 0.0]
+      bias_torque: [0.0, 0.0, 0.0]
+    hand_camera:
+      width: 320
+      height: 240
+      vertical_fov: 0.785398           # rad
+      noise_std: 2.0
+      rate: 5.0                        # Hz of sim time
+      xyz: [0.07, 0.0, -0.105]         # optical frame in the tool frame (m)
+      rpy: [0.0, 0.0, 0.0]
+    side_camera:
+      rate: 2.0

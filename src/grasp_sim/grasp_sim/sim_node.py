@@ -1,0 +1,411 @@
+"""sim_node: the pybullet cell behind the interfaces of real ROS 2 drivers.
+
+Publishes /clock, joint_states, force_torque_sensor_broadcaster/wrench,
+hand_camera/{image_raw,camera_info,depth/image_raw}, side_camera/...; follows
+arm_controller/joint_trajectory; serves the gripper_controller/gripper_cmd action and the
+sim-only services sim/{spawn,remove,reset}_object, sim/get_object_state (ground truth,
+for tests and evaluation) and sim/list_objects. Physics runs in the main thread; ROS
+callbacks run in an executor thread and touch the simulator only under a lock.
+"""
+
+import collections
+import math
+import os
+import threading
+import time
+
+import numpy as np
+import rclpy
+from ament_index_python.packages import get_package_share_directory
+from builtin_interfaces.msg import Time
+from geometry_msgs.msg import WrenchStamped
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.action import ActionServer, CancelResponse, GoalResponse
+from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import CameraInfo, Image, JointState
+from trajectory_msgs.msg import JointTrajectory
+
+from grasp_msgs.action import GripperCommand
+from grasp_msgs.srv import GetObjectState, ListObjects, RemoveObject, ResetObject, SpawnObject
+from grasp_sim import cell_sim
+from grasp_sim.cell_sim import CameraConfig, CellSim, SimConfig, SimError
+
+
+def to_time(t):
+    sec = int(math.floor(t))
+    return Time(sec=sec, nanosec=int(round((t - sec) * 1e9)) % 1000000000)
+
+
+def from_time(msg):
+    return msg.sec + msg.nanosec * 1e-9
+
+
+def fill_pose(pose, position, rotation):
+    pose.position.x, pose.position.y, pose.position.z = (float(v) for v in position)
+    q = cell_sim.quaternion_from_matrix(rotation)
+    pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w = (
+        float(v) for v in q)
+
+
+class SimLock:
+    """A lock the physics loop hands over to waiting callbacks after each step."""
+
+    def __init__(self):
+        self._lock = threading.Lock()
+        self._waiters = collections.deque()
+
+    def __enter__(self):
+        self._waiters.append(None)
+        self._lock.acquire()
+        self._waiters.pop()
+        return self
+
+    def __exit__(self, *exc):
+        self._lock.release()
+        return False
+
+    def yield_to_waiters(self):
+        while self._waiters:
+            time.sleep(0.0001)
+
+
+class GripperGoal:
+    """A gripper goal in progress, decided in the physics loop."""
+
+    def __init__(self, target, max_effort, start_time, timeout):
+        self.target = target
+        self.max_effort = max_effort
+        self.start_time = start_time
+        self.deadline = start_time + timeout
+        self.still_since = None
+        self.done = threading.Event()
+        self.result = None
+        self.canceled = False
+
+
+class SimNode(Node):
+
+    def __init__(self):
+        super().__init__('sim')
+        self.config = self._read_config()
+        self.real_time_factor = self._param('real_time_factor', 0.0,
+                                            'sim s per wall s; 0: as fast as possible')
+        self.table_frame = self._param('table_frame', 'table', 'frame of the table (= world)')
+        self.ft_frame = self._param('ft_frame', 'ft_sensor', 'frame of the wrist F/T sensor')
+        self.ft_rate = self._param('ft_rate', 240.0, 'Hz (sim time) of the wrench topic')
+        self.joint_state_rate = self._param('joint_state_rate', 100.0, 'Hz (sim time)')
+        self.publish_depth = self._param('publish_depth', True, 'publish depth images too')
+        self.gripper_timeout = self._param('gripper_timeout', 5.0, 's (sim) a gripper goal may take')
+        self.lock = SimLock()
+        self.sim = CellSim(self.config)
+        self.get_logger().info(
+            f'cell simulated: {len(self.sim.catalog)} catalog objects, step '
+            f'{self.config.time_step * 1000:.2f} ms, seed {self.config.seed}')
+        self._gripper_goal = None
+        self._callbacks = ReentrantCallbackGroup()
+        sensor_qos = QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE)
+        self.clock_pub = self.create_publisher(Clock, '/clock', 10)
+        self.joint_pub = self.create_publisher(JointState, 'joint_states', 10)
+        self.wrench_pub = self.create_publisher(WrenchStamped, 'force_torque_sensor_broadcaster/wrench', 50)
+        self.cameras = {}
+        for name, camera, frame in (('hand_camera', self.config.hand_camera, 'hand_camera_optical_frame'),
+                                    ('side_camera', self.config.side_camera, 'side_camera_optical_frame')):
+            self.cameras[name] = dict(
+                config=camera, frame=frame, next=0.0,
+                image=self.create_publisher(Image, f'{name}/image_raw', sensor_qos),
+                info=self.create_publisher(CameraInfo, f'{name}/camera_info', sensor_qos),
+                depth=self.create_publisher(Image, f'{name}/depth/image_raw', sensor_qos))
+        self.create_subscription(JointTrajectory, 'arm_controller/joint_trajectory',
+                                 self._on_trajectory, 10, callback_group=self._callbacks)
+        self.gripper_server = ActionServer(
+            self, GripperCommand, 'gripper_controller/gripper_cmd', self._gripper_execute,
+            goal_callback=self._gripper_goal_callback, cancel_callback=lambda _g: CancelResponse.ACCEPT,
+            callback_group=self._callbacks)
+        for srv, name, handler in ((SpawnObject, 'sim/spawn_object', self._spawn),
+                                   (RemoveObject, 'sim/remove_object', self._remove),
+                                   (ResetObject, 'sim/reset_object', self._reset),
+                                   (GetObjectState, 'sim/get_object_state', self._object_state),
+                                   (ListObjects, 'sim/list_objects', self._list)):
+            self.create_service(srv, name, handler, callback_group=self._callbacks)
+
+    # ------------------------------------------------------------- parameters
+    def _param(self, name, default, description):
+        return self.declare_parameter(name, default, ParameterDescriptor(description=description)).value
+
+    def _read_config(self):
+        d = SimConfig()
+        share = get_package_share_directory('grasp_sim')
+        import pybullet_data
+        c = SimConfig(
+            seed=self._param('seed', 0, 'seed of every random draw (poses, sensor noise)'),
+            time_step=self._param('time_step', d.time_step, 's of sim time per physics step'),
+            solver_iterations=self._param('solver_iterations', d.solver_iterations, 'contact solver iterations'),
+            arm_urdf=self._param('arm_urdf', '', "the arm's URDF; empty: pybullet_data's Franka Panda") or d.arm_urdf,
+            gripper_max_force=self._param('gripper.max_force', d.gripper_max_force, 'N per finger'),
+            gripper_speed=self._param('gripper.speed', d.gripper_speed, 'm/s of finger gap'),
+            finger_friction=self._param('gripper.finger_friction', d.finger_friction, 'Coulomb coefficient'),
+            ft_noise_force=self._param('ft.noise_force', d.ft_noise_force, 'N, std of the force noise'),
+            ft_noise_torque=self._param('ft.noise_torque', d.ft_noise_torque, 'N m, std of the torque noise'),
+            ft_bias_force=tuple(self._param('ft.bias_force', list(d.ft_bias_force), 'N')),
+            ft_bias_torque=tuple(self._param('ft.bias_torque', list(d.ft_bias_torque), 'N m')),
+            catalog_file=self._param('catalog_file', '', 'object catalog; empty: the package one')
+            or os.path.join(share, 'objects', 'catalog.yaml'),
+            object_dirs=tuple(self._param('object_dirs', [pybullet_data.getDataPath(), os.path.join(share, 'objects')],
+                                          'directories URDF objects may be loaded from')),
+            spawn_x=tuple(self._param('spawn_x', list(d.spawn_x), 'm, range of random x')),
+            spawn_y=tuple(self._param('spawn_y', list(d.spawn_y), 'm, range of random y')),
+            hand_camera_xyz=tuple(self._param('hand_camera.xyz', list(d.hand_camera_xyz), 'm, optical frame in the tool frame')),
+            hand_camera_rpy=tuple(self._param('hand_camera.rpy', list(d.hand_camera_rpy), 'rad')),
+            side_camera_eye=tuple(self._param('side_camera.eye', list(d.side_camera_eye), 'm')),
+            side_camera_target=tuple(self._param('side_camera.target', list(d.side_camera_target), 'm')),
+        )
+        for name, camera in (('hand_camera', c.hand_camera), ('side_camera', c.side_camera)):
+            defaults = CameraConfig() if name == 'hand_camera' else d.side_camera
+            camera.width = self._param(f'{name}.width', defaults.width, 'px')
+            camera.height = self._param(f'{name}.height', defaults.height, 'px')
+            camera.vertical_fov = self._param(f'{name}.vertical_fov', defaults.vertical_fov, 'rad')
+            camera.noise_std = self._param(f'{name}.noise_std', defaults.noise_std, 'grey levels')
+            camera.rate = self._param(f'{name}.rate', defaults.rate, 'Hz of sim time; 0: off')
+        return c
+
+    # ------------------------------------------------------------ the loop
+    def run(self):
+        """Step the physics and publish, until shutdown."""
+        c = self.config
+        next_joint = next_ft = 0.0
+        wall_start, sim_start = time.monotonic(), self.sim.time
+        while rclpy.ok():
+            with self.lock:
+                self.sim.step()
+                now = self.sim.time
+                self._check_gripper(now)
+                stamp = to_time(now)
+                self.clock_pub.publish(Clock(clock=stamp))
+                if now + 1e-9 >= next_ft:
+                    next_ft = now + 1.0 / self.ft_rate
+                    self._publish_wrench(stamp)
+                if now + 1e-9 >= next_joint:
+                    next_joint = now + 1.0 / self.joint_state_rate
+                    self._publish_joints(stamp)
+                for name, cam in self.cameras.items():
+                    if cam['config'].rate > 0 and now + 1e-9 >= cam['next']:
+                        cam['next'] = now + 1.0 / cam['config'].rate
+                        self._publish_camera(name, cam, stamp)
+            self.lock.yield_to_waiters()
+            if self.real_time_factor > 0:
+                ahead = (self.sim.time - sim_start) / self.real_time_factor - (time.monotonic() - wall_start)
+                if ahead > 0:
+                    time.sleep(ahead)
+
+    def _publish_wrench(self, stamp):
+        force, torque = self.sim.wrench()
+        msg = WrenchStamped()
+        msg.header.stamp, msg.header.frame_id = stamp, self.ft_frame
+        msg.wrench.force.x, msg.wrench.force.y, msg.wrench.force.z = (float(v) for v in force)
+        msg.wrench.torque.x, msg.wrench.torque.y, msg.wrench.torque.z = (float(v) for v in torque)
+        self.wrench_pub.publish(msg)
+
+    def _publish_joints(self, stamp):
+        names, positions, velocities, efforts = self.sim.joint_state()
+        msg = JointState(name=names, position=[float(v) for v in positions],
+                         velocity=[float(v) for v in velocities], effort=[float(v) for v in efforts])
+        msg.header.stamp = stamp
+        self.joint_pub.publish(msg)
+
+    def _publish_camera(self, name, cam, stamp):
+        image = self.sim.render_hand_camera() if name == 'hand_camera' else self.sim.render_side_camera()
+        config = cam['config']
+        fx, fy, cx, cy = config.intrinsics()
+        info = CameraInfo(width=config.width, height=config.height, distortion_model='plumb_bob',
+                          d=[0.0] * 5, k=[fx, 0.0, cx, 0.0, fy, cy, 0.0, 0.0, 1.0],
+                          r=[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+                          p=[fx, 0.0, cx, 0.0, 0.0, fy, cy, 0.0, 0.0, 0.0, 1.0, 0.0])
+        info.header.stamp, info.header.frame_id = stamp, cam['frame']
+        rgb = Image(height=config.height, width=config.width, encoding='rgb8', is_bigendian=0,
+                    step=config.width * 3, data=image.rgb.tobytes())
+        rgb.header = info.header
+        cam['image'].publish(rgb)
+        cam['info'].publish(info)
+        if self.publish_depth:
+            depth = Image(height=config.height, width=config.width, encoding='32FC1', is_bigendian=0,
+                          step=config.width * 4, data=image.depth.astype('<f4').tobytes())
+            depth.header = info.header
+            cam['depth'].publish(depth)
+
+    # ------------------------------------------------------------ the arm
+    def _on_trajectory(self, msg):
+        if not msg.points:
+            with self.lock:          # an empty trajectory stops the arm where it is
+                self.sim.follow(self.config.arm_joints, [0.0], [self.sim.arm_positions()])
+            return
+        try:
+            times = [from_time(p.time_from_start) for p in msg.points]
+            positions = [list(p.positions) for p in msg.points]
+            velocities = [list(p.velocities) for p in msg.points]
+            has_velocities = all(len(v) == len(msg.joint_names) for v in velocities)
+            start = from_time(msg.header.stamp)
+            with self.lock:
+                self.sim.follow(list(msg.joint_names), times, positions,
+                                velocities if has_velocities else None,
+                                start_time=start if start > 0 else None)
+        except (SimError, ValueError) as error:
+            self.get_logger().error(f'trajectory rejected: {error}')
+
+    # ------------------------------------------------------------ the gripper
+    def _gripper_goal_callback(self, goal):
+        command = goal.command
+        if not (math.isfinite(command.position) and math.isfinite(command.max_effort)):
+            self.get_logger().error('gripper goal rejected: NaN or infinite values')
+            return GoalResponse.REJECT
+        return GoalResponse.ACCEPT
+
+    def _gripper_execute(self, goal_handle):
+        command = goal_handle.request.command
+        with self.lock:
+            if self._gripper_goal is not None:
+                self._gripper_goal.canceled = True
+                self._gripper_goal.done.set()
+            target = self.sim.command_gripper(command.position, command.max_effort)
+            goal = GripperGoal(target, command.max_effort, self.sim.time, self.gripper_timeout)
+            self._gripper_goal = goal
+        feedback = GripperCommand.Feedback()
+        while not goal.done.wait(0.02):
+            if goal_handle.is_cancel_requested:
+                with self.lock:
+                    gap = self.sim.gripper_state()[0]
+                    self.sim.command_gripper(gap, command.max_effort)   # hold where it is
+                    self._gripper_goal = None
+                goal_handle.canceled()
+                return self._gripper_result(gap, 0.0, False, False)
+            with self.lock:
+                gap, _, effort = self.sim.gripper_state()
+            feedback.position, feedback.effort = float(gap), float(effort)
+            goal_handle.publish_feedback(feedback)
+            if not rclpy.ok():
+                break
+        result = goal.result or self._gripper_result(0.0, 0.0, False, False)
+        if goal.canceled:
+            goal_handle.abort()
+        elif result.reached_goal or result.stalled:
+            goal_handle.succeed()
+        else:
+            goal_handle.abort()
+        return result
+
+    @staticmethod
+    def _gripper_result(position, effort, stalled, reached):
+        return GripperCommand.Result(position=float(position), effort=float(effort),
+                                     stalled=bool(stalled), reached_goal=bool(reached))
+
+    def _check_gripper(self, now):
+        goal = self._gripper_goal
+        if goal is None:
+            return
+        gap, speed, effort = self.sim.gripper_state()
+        reached = abs(gap - goal.target) < 0.0005
+        moving = abs(speed) > 0.002
+        if not moving:
+            goal.still_since = now if goal.still_since is None else goal.still_since
+        else:
+            goal.still_since = None
+        still = goal.still_since is not None and now - goal.still_since > 0.05
+        limit = self.sim.gripper_force_limit
+        stalled = still and not reached and effort > 0.8 * limit
+        if reached or stalled or (still and now - goal.start_time > 0.5) or now > goal.deadline:
+            goal.result = self._gripper_result(gap, effort, stalled, reached)
+            self._gripper_goal = None
+            goal.done.set()
+
+    # ------------------------------------------------------------ services
+    def _spawn(self, request, response):
+        pose = None if request.random_pose else (request.pose.x, request.pose.y, request.pose.yaw)
+        try:
+            with self.lock:
+                response.object_id = self.sim.spawn(request.name, pose)
+            response.success, response.message = True, f'spawned {request.name}'
+        except SimError as error:
+            response.success, response.message = False, str(error)
+            self.get_logger().warning(f'spawn_object: {error}')
+        return response
+
+    def _remove(self, request, response):
+        try:
+            with self.lock:
+                self.sim.remove(request.object_id)
+            response.success, response.message = True, f'removed {request.object_id}'
+        except SimError as error:
+            response.success, response.message = False, str(error)
+        return response
+
+    def _reset(self, request, response):
+        pose = None if request.random_pose else (request.pose.x, request.pose.y, request.pose.yaw)
+        try:
+            with self.lock:
+                x, y, yaw = self.sim.place(request.object_id, pose)
+            response.pose.header.frame_id = self.table_frame
+            response.pose.x, response.pose.y, response.pose.yaw = x, y, yaw
+            response.success, response.message = True, f'reset {request.object_id}'
+        except SimError as error:
+            response.success, response.message = False, str(error)
+        return response
+
+    def _object_state(self, request, response):
+        try:
+            with self.lock:
+                state = self.sim.object_state(request.object_id)
+                stamp = to_time(self.sim.time)
+        except SimError as error:
+            response.success, response.message = False, str(error)
+            return response
+        response.success, response.name = True, state['name']
+        response.pose.header.stamp, response.pose.header.frame_id = stamp, self.table_frame
+        p, q = state['position'], state['orientation']
+        response.pose.pose.position.x, response.pose.pose.position.y, response.pose.pose.position.z = (float(v) for v in p)
+        o = response.pose.pose.orientation
+        o.x, o.y, o.z, o.w = (float(v) for v in q)
+        com = state['center_of_mass']
+        response.center_of_mass.x, response.center_of_mass.y, response.center_of_mass.z = (float(v) for v in com)
+        lin, ang = state['linear_velocity'], state['angular_velocity']
+        response.twist.linear.x, response.twist.linear.y, response.twist.linear.z = (float(v) for v in lin)
+        response.twist.angular.x, response.twist.angular.y, response.twist.angular.z = (float(v) for v in ang)
+        response.mass = float(state['mass'])
+        response.touching_table, response.touching_gripper = state['touching_table'], state['touching_gripper']
+        return response
+
+    def _list(self, request, response):
+        with self.lock:
+            response.catalog = sorted(self.sim.catalog)
+            response.object_ids = list(self.sim.objects)
+            response.object_names = [o.name for o in self.sim.objects.values()]
+        return response
+
+
+def main(args=None):
+    rclpy.init(args=args)
+    try:
+        node = SimNode()
+    except (SimError, ValueError) as error:
+        rclpy.logging.get_logger('sim').fatal(str(error))
+        rclpy.try_shutdown()
+        raise SystemExit(1)
+    executor = MultiThreadedExecutor(num_threads=4)
+    executor.add_node(node)
+    spinner = threading.Thread(target=executor.spin, daemon=True)
+    spinner.start()
+    try:
+        node.run()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        executor.shutdown(timeout_sec=1.0)
+        node.sim.close()
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()

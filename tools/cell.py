@@ -1,0 +1,108 @@
+"""The Python half of ./cell: learn, test, up and run, inside the built environment.
+
+./cell (bash) makes sure the venv and ros_ws are set up and sourced, then runs this.
+"""
+
+import argparse
+import os
+import signal
+import subprocess
+import sys
+
+from grasp_bringup import cell_description, isolation, runner
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DEFAULT_CELL = 'package://grasp_bringup/config/cell.yaml'
+
+
+def fail(message, code=2):
+    print(f'cell: {message}', file=sys.stderr)
+    sys.exit(code)
+
+
+def resolve_cell_file(path):
+    if path.startswith('package://'):
+        from ament_index_python.packages import get_package_share_directory
+        package, _, relative = path[len('package://'):].partition('/')
+        return os.path.join(get_package_share_directory(package), relative)
+    return path
+
+
+def run_cell(path):
+    """Bring a cell up until Ctrl-C/SIGTERM or until one of its nodes dies."""
+    try:
+        description = cell_description.load(resolve_cell_file(path))
+        cell = runner.Cell(description)
+        cell.commands()
+    except (cell_description.CellDescriptionError, runner.RunnerError) as error:
+        fail(str(error))
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda s, _f: cell.request_stop(f'stopped by {signal.Signals(s).name}'))
+    names = ', '.join(n.name for n in description.nodes)
+    print(f'cell: starting {len(description.nodes)} nodes: {names}', file=sys.stderr)
+    code, message = cell.run()
+    print(f'cell: {message}', file=sys.stderr)
+    return code
+
+
+def cmd_up(args):
+    if args.isolated:
+        isolation.isolate_or_continue([sys.executable, *sys.orig_argv[1:]])
+    return run_cell(args.cell)
+
+
+def cmd_run(args):
+    if args.isolated:
+        isolation.isolate_or_continue([sys.executable, *sys.orig_argv[1:]])
+    try:
+        exe = runner.find_executable(args.package, args.executable)
+    except runner.RunnerError as error:
+        fail(str(error))
+    os.execv(exe, [exe, *args.args])
+
+
+def cmd_test(args):
+    isolation.isolate_or_continue([sys.executable, *sys.orig_argv[1:]])
+    with isolation.DomainLease() as lease:
+        env = dict(os.environ)
+        if 'ROS_DOMAIN_ID' not in os.environ:
+            env['ROS_DOMAIN_ID'] = str(lease.domain_id)
+        print(f"cell: testing on ROS_DOMAIN_ID={env['ROS_DOMAIN_ID']}, interfaces "
+              f"{isolation.interfaces()}", file=sys.stderr)
+        paths = sorted(os.path.join('src', p, 'test') for p in os.listdir(os.path.join(ROOT, 'src'))
+                       if os.path.isdir(os.path.join(ROOT, 'src', p, 'test')))
+        paths.append('tests')
+        command = [sys.executable, '-m', 'pytest', '-p', 'no:cacheprovider',
+                   '--import-mode=importlib', *paths, *args.pytest_args]
+        return subprocess.run(command, cwd=ROOT, env=env).returncode
+
+
+def cmd_learn(args):
+    isolation.isolate_or_continue([sys.executable, *sys.orig_argv[1:]])
+    from grasp_bringup import learn_job
+    return learn_job.main(args.args)
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(prog='./cell')
+    sub = parser.add_subparsers(dest='command', required=True)
+    up = sub.add_parser('up', help='bring a cell up from its YAML description')
+    up.add_argument('cell', nargs='?', default=DEFAULT_CELL)
+    up.add_argument('--isolated', action='store_true',
+                    help='run in a private network namespace (unreachable by other nodes)')
+    run = sub.add_parser('run', help="start one node, as 'ros2 run' does")
+    run.add_argument('--isolated', action='store_true')
+    run.add_argument('package')
+    run.add_argument('executable')
+    run.add_argument('args', nargs=argparse.REMAINDER)
+    test = sub.add_parser('test', help='run every test')
+    test.add_argument('pytest_args', nargs=argparse.REMAINDER)
+    learn = sub.add_parser('learn', help="the cell's main job")
+    learn.add_argument('args', nargs=argparse.REMAINDER)
+    args = parser.parse_args(argv)
+    handler = {'up': cmd_up, 'run': cmd_run, 'test': cmd_test, 'learn': cmd_learn}
+    return handler[args.command](args)
+
+
+if __name__ == '__main__':
+    sys.exit(main(sys.argv[1:]))
