@@ -84,24 +84,25 @@ def cmd_learn(args):
 
 
 def main(argv):
-    parser = argparse.ArgumentParser(prog='./cell')
-    sub = parser.add_subparsers(dest='command', required=True)
-    up = sub.add_parser('up', help='bring a cell up from its YAML description')
-    up.add_argument('cell', nargs='?', default=DEFAULT_CELL)
-    up.add_argument('--isolated', action='store_true',
-                    help='run in a private network namespace (unreachable by other nodes)')
-    run = sub.add_parser('run', help="start one node, as 'ros2 run' does")
-    run.add_argument('--isolated', action='store_true')
-    run.add_argument('package')
-    run.add_argument('executable')
-    run.add_argument('args', nargs=argparse.REMAINDER)
-    test = sub.add_parser('test', help='run every test')
-    test.add_argument('pytest_args', nargs=argparse.REMAINDER)
-    learn = sub.add_parser('learn', help="the cell's main job")
-    learn.add_argument('args', nargs=argparse.REMAINDER)
-    args = parser.parse_args(argv)
-    handler = {'up': cmd_up, 'run': cmd_run, 'test': cmd_test, 'learn': cmd_learn}
-    return handler[args.command](args)
+    command, rest = (argv[0], argv[1:]) if argv else ('help', [])
+    if command == 'test':
+        return cmd_test(argparse.Namespace(pytest_args=rest))
+    if command == 'learn':
+        return cmd_learn(argparse.Namespace(args=rest))
+    if command == 'up':
+        parser = argparse.ArgumentParser(prog='./cell up')
+        parser.add_argument('cell', nargs='?', default=DEFAULT_CELL)
+        parser.add_argument('--isolated', action='store_true',
+                            help='run in a private network namespace (unreachable by other nodes)')
+        return cmd_up(parser.parse_args(rest))
+    if command == 'run':
+        isolated = bool(rest) and rest[0] == '--isolated'
+        rest = rest[1:] if isolated else rest
+        if len(rest) < 2:
+            fail('usage: ./cell run [--isolated] PKG EXE [ARGS...]')
+        return cmd_run(argparse.Namespace(isolated=isolated, package=rest[0],
+                                          executable=rest[1], args=rest[2:]))
+    fail(f"unknown command '{command}'")
 
 
 if __name__ == '__main__':

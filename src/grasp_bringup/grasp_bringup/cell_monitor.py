@@ -38,6 +38,9 @@ class CellMonitor(Node):
         period = self.get_parameter('period').value
         self._timer = self.create_timer(period, self._report,
                                         clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self._last_missing = None
+        self.get_logger().info(
+            f"watching for nodes {', '.join(self.get_parameter('expected_nodes').value)}")
 
     def _check_parameters(self, params):
         for param in params:
@@ -71,6 +74,12 @@ class CellMonitor(Node):
         self._clock_at_last_report = self._last_clock
         msg.catalog = self._catalog
         self._publisher.publish(msg)
+        if msg.missing != self._last_missing:
+            self._last_missing = list(msg.missing)
+            if msg.missing:
+                self.get_logger().info(f"waiting for {', '.join(msg.missing)}")
+            else:
+                self.get_logger().info('every expected node is up')
 
 
 def main(args=None):

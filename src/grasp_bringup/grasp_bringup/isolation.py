@@ -22,11 +22,12 @@ ISOLATED_ENV = 'CELL_NETNS'
 
 
 def interfaces():
-    """Names of the network interfaces of the current namespace."""
-    try:
-        return sorted(os.listdir('/sys/class/net'))
-    except OSError:
-        return sorted(name for _, name in socket.if_nameindex())
+    """Names of the network interfaces of the current namespace.
+
+    Asked of the kernel (if_nameindex), not read from /sys/class/net, which shows the
+    namespace /sys was mounted in.
+    """
+    return sorted(name for _, name in socket.if_nameindex())
 
 
 def only_loopback():

@@ -1,0 +1,69 @@
+"""Helpers of the cross-package tests: spinning, service calls, cell commands and files."""
+
+import os
+import subprocess
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+CELL = os.path.join(ROOT, 'cell')
+
+
+def spin_until(node, predicate, timeout):
+    """Spin ``node`` until ``predicate()`` is true or ``timeout`` s of wall time passed."""
+    import rclpy
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if predicate():
+            return True
+        rclpy.spin_once(node, timeout_sec=0.05)
+    return predicate()
+
+
+def call_service(node, client, request, timeout=20.0):
+    """Call a service by spinning the node once at a time (no growing wait cost)."""
+    assert client.wait_for_service(timeout_sec=timeout), f'{client.srv_name} not available'
+    future = client.call_async(request)
+    assert spin_until(node, future.done, timeout), f'{client.srv_name} did not answer'
+    return future.result()
+
+
+def run_cell_command(*args, timeout=120):
+    """Run ``./cell ARGS`` and return the CompletedProcess (text, both streams)."""
+    return subprocess.run([CELL, *args], capture_output=True, text=True, timeout=timeout,
+                          stdin=subprocess.DEVNULL)
+
+
+def write_cell(tmp_path, nodes, namespace=''):
+    """Write a cell description whose parameter files are the installed defaults."""
+    import yaml
+    path = tmp_path / 'cell.yaml'
+    path.write_text(yaml.safe_dump({'namespace': namespace, 'nodes': nodes}))
+    return str(path)
+
+
+SIM_NODE = {'name': 'sim', 'package': 'grasp_sim', 'executable': 'sim_node',
+            'parameters': ['package://grasp_sim/config/sim.yaml'], 'use_sim_time': False}
+MONITOR_NODE = {'name': 'cell_monitor', 'package': 'grasp_bringup', 'executable': 'cell_monitor',
+                'parameters': ['package://grasp_bringup/config/cell_monitor.yaml']}
+
+
+def descendants(pid):
+    """PIDs of every descendant of ``pid`` (from /proc), with their command lines."""
+    children = {}
+    for entry in os.listdir('/proc'):
+        if not entry.isdigit():
+            continue
+        try:
+            with open(f'/proc/{entry}/stat') as stat:
+                ppid = int(stat.read().rsplit(')', 1)[1].split()[1])
+            with open(f'/proc/{entry}/cmdline', 'rb') as cmdline:
+                command = cmdline.read().replace(b'\0', b' ').decode(errors='replace')
+        except OSError:
+            continue
+        children.setdefault(ppid, []).append((int(entry), command))
+    result, todo = [], [pid]
+    while todo:
+        for child, command in children.get(todo.pop(), []):
+            result.append((child, command))
+            todo.append(child)
+    return result

@@ -1,0 +1,117 @@
+"""The foundation: nodes started by the runner talk to each other; the runner stops a
+cell whose node dies; bad input gets a one-line error; tests run isolated."""
+
+import os
+import signal
+import subprocess
+import threading
+
+import pytest
+from rclpy.qos import DurabilityPolicy, QoSProfile
+
+from cell_testing import (CELL, MONITOR_NODE, SIM_NODE, call_service, descendants,
+                          run_cell_command, spin_until, write_cell)
+from grasp_bringup import cell_description, isolation, runner
+from grasp_msgs.msg import CellStatus
+from grasp_msgs.srv import ListObjects, SpawnObject
+
+LATCHED = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+def status_listener(node):
+    latest = {}
+    node.create_subscription(CellStatus, 'cell/status', lambda m: latest.update(msg=m), LATCHED)
+    return latest
+
+
+def cell_ready(latest):
+    msg = latest.get('msg')
+    return msg is not None and msg.clock_running and bool(msg.catalog) and not msg.missing
+
+
+def test_tests_run_isolated():
+    assert os.environ.get('ROS_AUTOMATIC_DISCOVERY_RANGE') == 'LOCALHOST'
+    assert os.environ.get('ROS_DOMAIN_ID', '').isdigit()
+    if isolation.unshare_allowed() or os.environ.get(isolation.ISOLATED_ENV) == '1':
+        assert isolation.interfaces() == ['lo']
+
+
+def test_topic_and_service_cross_between_two_runner_processes(ros_node, tmp_path):
+    description = cell_description.load(write_cell(tmp_path, [SIM_NODE, MONITOR_NODE]))
+    cell = runner.Cell(description)
+    outcome = {}
+    thread = threading.Thread(target=lambda: outcome.update(result=cell.run()), daemon=True)
+    thread.start()
+    try:
+        latest = status_listener(ros_node)
+        # /clock (topic) goes sim -> cell_monitor, sim/list_objects (grasp_msgs service)
+        # cell_monitor -> sim; the monitor's status shows both arrived.
+        assert spin_until(ros_node, lambda: cell_ready(latest), 60.0), latest.get('msg')
+        status = latest['msg']
+        assert 'ledge_3' in status.catalog and 'ledge_bolt' in status.catalog
+        assert {'/sim', '/cell_monitor'} <= set(status.nodes)
+        spawn = ros_node.create_client(SpawnObject, 'sim/spawn_object')
+        request = SpawnObject.Request(name='ledge_3', random_pose=True)
+        response = call_service(ros_node, spawn, request)
+        assert response.success, response.message
+        listing = call_service(ros_node, ros_node.create_client(ListObjects, 'sim/list_objects'),
+                               ListObjects.Request())
+        assert response.object_id in listing.object_ids
+    finally:
+        cell.request_stop('test over')
+        thread.join(30.0)
+    assert outcome['result'] == (0, 'test over')
+    assert all(code is not None for code in cell.exit_codes().values())
+
+
+def test_up_stops_the_cell_and_names_the_node_that_died(ros_node, tmp_path):
+    path = write_cell(tmp_path, [SIM_NODE, MONITOR_NODE])
+    up = subprocess.Popen([CELL, 'up', path], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                          text=True, stdin=subprocess.DEVNULL)
+    try:
+        latest = status_listener(ros_node)
+        assert spin_until(ros_node, lambda: cell_ready(latest), 60.0), latest.get('msg')
+        sims = [pid for pid, command in descendants(up.pid) if 'sim_node' in command]
+        assert sims, descendants(up.pid)
+        os.kill(sims[0], signal.SIGKILL)
+        out, err = up.communicate(timeout=60)
+    finally:
+        if up.poll() is None:
+            up.kill()
+    assert up.returncode == 1
+    assert "node 'sim' exited with code -9; stopped the others" in err
+    assert '[cell_monitor]' in out          # logs are prefixed with the node name
+    assert not [pid for pid, command in descendants(up.pid)]
+
+
+@pytest.mark.parametrize('args, message', [
+    (['run', 'no_such_package', 'x'], "cell: package 'no_such_package' not found"),
+    (['run', 'grasp_sim', 'no_such_exe'], "cell: no executable 'no_such_exe' in package 'grasp_sim'"),
+])
+def test_run_rejects_unknown_package_or_executable(args, message):
+    result = run_cell_command(*args)
+    assert result.returncode != 0
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(message), result.stderr
+
+
+@pytest.mark.parametrize('text, message', [
+    ('nodes: [', 'is not valid YAML at line'),
+    ('nodes: []', "'nodes' must be a non-empty list"),
+    ('nodes:\n  - {name: sim, package: grasp_sim}', "'executable' must be a non-empty string"),
+    ('nodes:\n  - {name: sim, package: no_pkg, executable: x}', "package 'no_pkg' not found"),
+    ('nodes:\n  - {name: "bad name", package: grasp_sim, executable: sim_node}', 'not a valid ROS name'),
+])
+def test_up_rejects_a_malformed_cell(tmp_path, text, message):
+    path = tmp_path / 'bad.yaml'
+    path.write_text(text)
+    result = run_cell_command('up', str(path))
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0], result.stderr
+
+
+def test_up_rejects_a_missing_cell_file(tmp_path):
+    result = run_cell_command('up', str(tmp_path / 'nothing.yaml'))
+    assert result.returncode == 2
+    assert result.stderr.strip().endswith('No such file or directory')
