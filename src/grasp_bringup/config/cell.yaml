@@ -11,3 +11,7 @@ nodes:
     package: grasp_bringup
     executable: cell_monitor
     parameters: [cell_monitor.yaml]
+  - name: grasp_executor
+    package: grasp_sim
+    executable: grasp_executor
+    parameters: [package://grasp_sim/config/grasp_executor.yaml]

@@ -1,4 +1,4 @@
 /**:
   ros__parameters:
-    expected_nodes: [sim, cell_monitor]
+    expected_nodes: [sim, cell_monitor, grasp_executor]
     period: 1.0            # s of wall time between reports

@@ -133,8 +133,11 @@ class CellSim:
         self._client = pb.connect(pb.DIRECT)
         self._pb = dict(physicsClientId=self._client)
         pb.resetSimulation(**self._pb)
+        # Pyramid (not cone) friction: with cone friction, pybullet's joint reaction forces
+        # miss up to half of a torque that friction transmits about a contact normal, and
+        # the wrist sensor would under-read the hold torque of an off-centre grasp.
         pb.setPhysicsEngineParameter(fixedTimeStep=c.time_step, numSolverIterations=c.solver_iterations,
-                                     deterministicOverlappingPairs=1, **self._pb)
+                                     deterministicOverlappingPairs=1, enableConeFriction=0, **self._pb)
         pb.setGravity(0, 0, -c.gravity, **self._pb)
         self.time = 0.0
         self._steps = 0

@@ -1,0 +1,334 @@
+"""grasp_executor: performs a commanded grasp trial on any arm that offers the
+interfaces of joint_trajectory_controller, a GripperCommand action and joint_states.
+
+It knows the robot only from its URDF (kinematics with ikpy, grasp_sim.arm_kinematics)
+and never reads simulator state, so the same node drives a real arm.
+
+Actions: ``execute_grasp`` (grasp_msgs/ExecuteGrasp), ``move_hand_camera``
+(grasp_msgs/MoveHandCamera). Publishes ``grasp_executor/phase`` (TrialPhase, stamped at
+each phase start) and ``hand_camera/pose`` (PoseStamped of the camera for the stamp of
+every hand-camera image, from forward kinematics of the joint state at that time).
+"""
+
+import bisect
+import collections
+import math
+import os
+import threading
+import time
+
+import numpy as np
+import pybullet_data
+import rclpy
+from geometry_msgs.msg import PoseStamped
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.action import ActionClient, ActionServer, CancelResponse, GoalResponse
+from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.duration import Duration
+from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.node import Node
+from sensor_msgs.msg import CameraInfo, JointState
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+from grasp_msgs.action import ExecuteGrasp, GripperCommand, MoveHandCamera
+from grasp_msgs.msg import TrialPhase
+from grasp_sim import grasp_plan
+from grasp_sim.arm_kinematics import ArmKinematics, KinematicsError
+from grasp_sim.cell_sim import quaternion_from_matrix
+from grasp_sim.trajectory import minimum_jerk
+
+
+class Abort(Exception):
+    """Ends a trial early; carries the ExecuteGrasp result code."""
+
+    def __init__(self, code, message):
+        super().__init__(message)
+        self.code = code
+
+
+def stamp_seconds(stamp):
+    return stamp.sec + stamp.nanosec * 1e-9
+
+
+class GraspExecutor(Node):
+
+    def __init__(self):
+        super().__init__('grasp_executor')
+        p = self._param
+        urdf = p('robot_description_file', '', "the arm's URDF; empty: pybullet_data's Franka Panda")
+        urdf = urdf or os.path.join(pybullet_data.getDataPath(), 'franka_panda', 'panda.urdf')
+        self.kinematics = ArmKinematics(urdf, p('base_link', 'panda_link0', 'arm base (= table frame)'),
+                                        p('tip_link', 'panda_grasptarget', 'tool frame between the pads'))
+        self.table_frame = p('table_frame', 'table', 'frame of grasp goals')
+        self.max_speed = p('max_joint_speed', 1.0, 'rad/s, peak joint speed of planned motions')
+        self.min_motion_time = p('min_motion_time', 0.5, 's')
+        self.tolerance = p('goal_tolerance', 0.01, 'rad, joint error at which a motion is done')
+        self.settle_time = p('settle_time', 0.2, 's of sim time to wait after a motion')
+        self.timeout_margin = p('motion_timeout_margin', 2.0, 's beyond the planned duration')
+        self.gripper_timeout = p('gripper_timeout', 5.0, 's for a gripper goal')
+        self.wall_timeout = p('wall_timeout', 120.0, 's of wall time a wait may take (stalled clock)')
+        self.open_position = p('gripper.open_position', 0.08, 'm, finger gap when open')
+        self.open_effort = p('gripper.open_effort', 20.0, 'N')
+        self.points = p('trajectory_points', 10, 'points per planned motion')
+        self.mount = grasp_plan.CameraMount(tuple(p('hand_camera.xyz', [0.07, 0.0, -0.105], 'm')),
+                                            tuple(p('hand_camera.rpy', [0.0, 0.0, 0.0], 'rad')))
+        self._joint_lock = threading.Lock()
+        self._joint_history = collections.deque(maxlen=300)
+        self._busy = threading.Lock()
+        callbacks = ReentrantCallbackGroup()
+        self.create_subscription(JointState, 'joint_states', self._on_joints, 20, callback_group=callbacks)
+        self.create_subscription(CameraInfo, 'hand_camera/camera_info', self._on_camera_info, 5,
+                                 callback_group=callbacks)
+        self.trajectory_pub = self.create_publisher(JointTrajectory, 'arm_controller/joint_trajectory', 10)
+        self.phase_pub = self.create_publisher(TrialPhase, 'grasp_executor/phase', 20)
+        self.camera_pose_pub = self.create_publisher(PoseStamped, 'hand_camera/pose', 10)
+        self.gripper = ActionClient(self, GripperCommand, 'gripper_controller/gripper_cmd',
+                                    callback_group=callbacks)
+        for action, name, execute in ((ExecuteGrasp, 'execute_grasp', self._execute_grasp),
+                                      (MoveHandCamera, 'move_hand_camera', self._move_hand_camera)):
+            ActionServer(self, action, name, execute, callback_group=callbacks,
+                         goal_callback=self._accept_if_idle,
+                         cancel_callback=lambda _g: CancelResponse.ACCEPT)
+
+    def _param(self, name, default, description):
+        return self.declare_parameter(name, default, ParameterDescriptor(description=description)).value
+
+    # ---------------------------------------------------------------- state
+    def _on_joints(self, msg):
+        index = {n: i for i, n in enumerate(msg.name)}
+        if not all(n in index for n in self.kinematics.joint_names):
+            return
+        q = np.array([msg.position[index[n]] for n in self.kinematics.joint_names])
+        if not np.all(np.isfinite(q)):
+            self.get_logger().warning('joint_states with NaN rejected')
+            return
+        with self._joint_lock:
+            self._joint_history.append((stamp_seconds(msg.header.stamp), q))
+
+    def joints(self):
+        with self._joint_lock:
+            return self._joint_history[-1][1].copy() if self._joint_history else None
+
+    def _joints_at(self, t):
+        with self._joint_lock:
+            history = list(self._joint_history)
+        if not history:
+            return None
+        times = [h[0] for h in history]
+        k = bisect.bisect_left(times, t)
+        candidates = [history[i] for i in (k - 1, k) if 0 <= i < len(history)]
+        return min(candidates, key=lambda h: abs(h[0] - t))[1]
+
+    def _on_camera_info(self, msg):
+        q = self._joints_at(stamp_seconds(msg.header.stamp))
+        if q is None:
+            return
+        position, rotation = self.mount.camera_pose(*self.kinematics.forward(q))
+        pose = PoseStamped()
+        pose.header.stamp, pose.header.frame_id = msg.header.stamp, self.table_frame
+        pose.pose.position.x, pose.pose.position.y, pose.pose.position.z = (float(v) for v in position)
+        o = pose.pose.orientation
+        o.x, o.y, o.z, o.w = (float(v) for v in quaternion_from_matrix(rotation))
+        self.camera_pose_pub.publish(pose)
+
+    def now(self):
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    # ---------------------------------------------------------------- waiting
+    def _wait(self, done, sim_timeout, goal_handle, what):
+        """Wait until ``done()`` (sim-time timeout); raise Abort on timeout or cancel."""
+        deadline = self.now() + sim_timeout
+        wall_deadline = time.monotonic() + self.wall_timeout
+        while not done():
+            if goal_handle.is_cancel_requested:
+                raise Abort(ExecuteGrasp.Result.CANCELED, f'canceled during {what}')
+            if self.now() > deadline or time.monotonic() > wall_deadline:
+                raise Abort(None, f'{what} timed out')
+            time.sleep(0.002)
+
+    def _sleep(self, duration, goal_handle, what):
+        end = self.now() + duration
+        self._wait(lambda: self.now() >= end, duration + 1.0, goal_handle, what)
+
+    def move_joints(self, goal_q, goal_handle, what):
+        start = self.joints()
+        duration = grasp_plan.motion_duration(start, goal_q, self.max_speed, self.min_motion_time)
+        times, positions, velocities = minimum_jerk(start, goal_q, duration, self.points)
+        msg = JointTrajectory(joint_names=list(self.kinematics.joint_names))
+        for t, q, v in zip(times, positions, velocities):
+            msg.points.append(JointTrajectoryPoint(
+                positions=[float(x) for x in q], velocities=[float(x) for x in v],
+                time_from_start=Duration(seconds=float(t)).to_msg()))
+        self.trajectory_pub.publish(msg)
+        sent = self.now()
+
+        def arrived():
+            q = self.joints()
+            return self.now() >= sent + duration and np.max(np.abs(q - goal_q)) < self.tolerance
+        try:
+            self._wait(arrived, duration + self.timeout_margin, goal_handle, what)
+        except Abort as abort:
+            self.trajectory_pub.publish(JointTrajectory(joint_names=list(self.kinematics.joint_names)))
+            raise Abort(abort.code or ExecuteGrasp.Result.TRAJECTORY_TIMEOUT, str(abort)) from None
+        self._sleep(self.settle_time, goal_handle, what)
+
+    def command_gripper(self, position, effort, goal_handle, what):
+        if not self.gripper.wait_for_server(timeout_sec=2.0):
+            raise Abort(ExecuteGrasp.Result.GRIPPER_TIMEOUT, 'gripper action server not available')
+        goal = GripperCommand.Goal()
+        goal.command.position, goal.command.max_effort = float(position), float(effort)
+        sent = self.gripper.send_goal_async(goal)
+        try:
+            self._wait(sent.done, self.gripper_timeout, goal_handle, f'{what} (gripper goal)')
+            handle = sent.result()
+            if not handle.accepted:
+                raise Abort(ExecuteGrasp.Result.GRIPPER_TIMEOUT, 'gripper rejected the goal')
+            result = handle.get_result_async()
+            self._wait(result.done, self.gripper_timeout, goal_handle, f'{what} (gripper)')
+        except Abort as abort:
+            raise Abort(abort.code or ExecuteGrasp.Result.GRIPPER_TIMEOUT, str(abort)) from None
+        return result.result().result
+
+    # ---------------------------------------------------------------- actions
+    def _accept_if_idle(self, _goal):
+        if self._busy.locked():
+            self.get_logger().warning('goal rejected: a motion is already running')
+            return GoalResponse.REJECT
+        return GoalResponse.ACCEPT
+
+    def _phase(self, trial_id, phase, goal_handle, feedback_type, stamps):
+        msg = TrialPhase(trial_id=trial_id, phase=phase)
+        msg.header.stamp = self.get_clock().now().to_msg()
+        msg.header.frame_id = self.table_frame
+        self.phase_pub.publish(msg)
+        stamps[phase] = msg.header.stamp
+        feedback = feedback_type()
+        feedback.phase = phase
+        goal_handle.publish_feedback(feedback)
+
+    @staticmethod
+    def _check_goal(goal):
+        values = [goal.grasp.x, goal.grasp.y, goal.grasp.yaw, goal.approach_height, goal.grasp_height,
+                  goal.opening, goal.gripper_force, goal.lift_height, goal.hold_time]
+        if not all(math.isfinite(v) for v in values):
+            return 'goal has NaN or infinite values'
+        if goal.grasp.header.frame_id not in ('', 'table'):
+            return f"grasp frame '{goal.grasp.header.frame_id}' is not the table frame"
+        if not 0.0 <= goal.grasp_height < goal.approach_height:
+            return 'need 0 <= grasp_height < approach_height'
+        if goal.lift_height <= goal.grasp_height or goal.hold_time < 0 or goal.gripper_force < 0:
+            return 'need lift_height > grasp_height, hold_time >= 0, gripper_force >= 0'
+        return ''
+
+    def _execute_grasp(self, goal_handle):
+        goal = goal_handle.request
+        result = ExecuteGrasp.Result()
+        stamps = {}
+        P = TrialPhase
+        with self._busy:
+            try:
+                problem = self._check_goal(goal)
+                if problem:
+                    raise Abort(ExecuteGrasp.Result.INVALID_GOAL, problem)
+                if self.joints() is None:
+                    raise Abort(ExecuteGrasp.Result.TRAJECTORY_TIMEOUT, 'no joint_states received')
+                try:
+                    _, above, at, lifted = grasp_plan.plan_grasp(
+                        self.kinematics, goal.grasp.x, goal.grasp.y, goal.grasp.yaw,
+                        goal.approach_height, goal.grasp_height, goal.lift_height, self.joints())
+                except KinematicsError as error:
+                    raise Abort(ExecuteGrasp.Result.UNREACHABLE, str(error)) from None
+                opening = goal.opening if goal.opening > 0 else self.open_position
+                phase = lambda ph: self._phase(goal.trial_id, ph, goal_handle, ExecuteGrasp.Feedback, stamps)
+                phase(P.MOVE_ABOVE)
+                self.command_gripper(opening, self.open_effort, goal_handle, 'opening')
+                self.move_joints(above, goal_handle, 'move above')
+                phase(P.DESCEND)
+                self.move_joints(at, goal_handle, 'descend')
+                phase(P.CLOSE)
+                closed = self.command_gripper(0.0, goal.gripper_force, goal_handle, 'close')
+                result.stalled, result.closed_position = closed.stalled, closed.position
+                phase(P.LIFT)
+                self.move_joints(lifted, goal_handle, 'lift')
+                phase(P.HOLD)
+                self._sleep(goal.hold_time, goal_handle, 'hold')
+                phase(P.LOWER)
+                self.move_joints(at, goal_handle, 'lower')
+                phase(P.OPEN)
+                self.command_gripper(opening, self.open_effort, goal_handle, 'open')
+                phase(P.RETREAT)
+                self.move_joints(above, goal_handle, 'retreat')
+                phase(P.DONE)
+                result.result_code, result.message = ExecuteGrasp.Result.SUCCEEDED, 'every phase ran'
+                goal_handle.succeed()
+            except Abort as abort:
+                code = ExecuteGrasp.Result.TRAJECTORY_TIMEOUT if abort.code is None else abort.code
+                result.result_code, result.message = code, str(abort)
+                self._phase(goal.trial_id, P.ABORTED, goal_handle, ExecuteGrasp.Feedback, stamps)
+                self.get_logger().warning(f'execute_grasp {goal.trial_id!r}: {abort}')
+                if abort.code == ExecuteGrasp.Result.CANCELED:
+                    goal_handle.canceled()
+                else:
+                    goal_handle.abort()
+        zero = rclpy.time.Time().to_msg()
+        result.phase_stamps = [stamps.get(k, zero) for k in range(P.ABORTED + 1)]
+        return result
+
+    def _move_hand_camera(self, goal_handle):
+        goal = goal_handle.request
+        result = MoveHandCamera.Result()
+        with self._busy:
+            try:
+                values = [goal.view.x, goal.view.y, goal.view.yaw, goal.height]
+                if not all(math.isfinite(v) for v in values) or goal.height <= 0:
+                    raise Abort(ExecuteGrasp.Result.INVALID_GOAL, 'view needs finite values and height > 0')
+                if self.joints() is None:
+                    raise Abort(ExecuteGrasp.Result.TRAJECTORY_TIMEOUT, 'no joint_states received')
+                candidates = []
+                for yaw in (goal.view.yaw, goal.view.yaw + math.pi):
+                    try:
+                        position, rotation = self.mount.tool_pose_for_view(goal.view.x, goal.view.y,
+                                                                           goal.height, yaw)
+                        candidates.append(self.kinematics.inverse(position, rotation, self.joints()))
+                    except KinematicsError as error:
+                        last = error
+                    if candidates:
+                        break
+                if not candidates:
+                    raise Abort(ExecuteGrasp.Result.UNREACHABLE, str(last))
+                self.move_joints(candidates[0], goal_handle, 'move camera')
+                position, rotation = self.mount.camera_pose(*self.kinematics.forward(self.joints()))
+                result.camera_pose.header.stamp = self.get_clock().now().to_msg()
+                result.camera_pose.header.frame_id = self.table_frame
+                p = result.camera_pose.pose
+                p.position.x, p.position.y, p.position.z = (float(v) for v in position)
+                p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w = (
+                    float(v) for v in quaternion_from_matrix(rotation))
+                result.success, result.message = True, 'camera in place'
+                goal_handle.succeed()
+            except Abort as abort:
+                result.success, result.message = False, str(abort)
+                if abort.code == ExecuteGrasp.Result.CANCELED:
+                    goal_handle.canceled()
+                else:
+                    goal_handle.abort()
+        return result
+
+
+def main(args=None):
+    rclpy.init(args=args)
+    node = GraspExecutor()
+    executor = MultiThreadedExecutor(num_threads=4)
+    executor.add_node(node)
+    try:
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        executor.shutdown(timeout_sec=1.0)
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()

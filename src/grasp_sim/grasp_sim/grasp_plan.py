@@ -1,0 +1,108 @@
+"""Where the tool must be for each phase of a grasp trial, and the joint motions to get
+there. No rclpy; the arm is known only through :class:`ArmKinematics`.
+
+Frames: the table frame is the arm's base frame. The tool frame sits between the finger
+pads: z along the approach (pointing into the table when grasping), y the closing
+direction of the fingers.
+"""
+
+import dataclasses
+import math
+
+import numpy as np
+
+from grasp_sim.arm_kinematics import KinematicsError
+
+
+def tool_rotation(yaw):
+    """Tool pointing down with the fingers closing along ``yaw`` (rad) in the table plane."""
+    closing = np.array([math.cos(yaw), math.sin(yaw), 0.0])
+    approach = np.array([0.0, 0.0, -1.0])
+    return np.column_stack([np.cross(closing, approach), closing, approach])
+
+
+def rpy_matrix(rpy):
+    roll, pitch, yaw = rpy
+    rx = np.array([[1, 0, 0], [0, math.cos(roll), -math.sin(roll)], [0, math.sin(roll), math.cos(roll)]])
+    ry = np.array([[math.cos(pitch), 0, math.sin(pitch)], [0, 1, 0], [-math.sin(pitch), 0, math.cos(pitch)]])
+    rz = np.array([[math.cos(yaw), -math.sin(yaw), 0], [math.sin(yaw), math.cos(yaw), 0], [0, 0, 1]])
+    return rz @ ry @ rx
+
+
+@dataclasses.dataclass
+class CameraMount:
+    """The hand camera's optical frame in the tool frame."""
+
+    xyz: tuple = (0.07, 0.0, -0.105)
+    rpy: tuple = (0.0, 0.0, 0.0)
+
+    def camera_pose(self, tool_position, tool_rot):
+        return (np.asarray(tool_position) + tool_rot @ np.asarray(self.xyz),
+                tool_rot @ rpy_matrix(self.rpy))
+
+    def tool_pose_for_view(self, x, y, height, yaw):
+        """Tool pose that puts the camera at ``(x, y, height)`` looking straight down,
+        the image x axis along ``yaw``."""
+        # optical frame: z down, x along yaw, y = z cross x
+        x_axis = np.array([math.cos(yaw), math.sin(yaw), 0.0])
+        z_axis = np.array([0.0, 0.0, -1.0])
+        camera_rot = np.column_stack([x_axis, np.cross(z_axis, x_axis), z_axis])
+        tool_rot = camera_rot @ rpy_matrix(self.rpy).T
+        tool_position = np.array([x, y, height]) - tool_rot @ np.asarray(self.xyz)
+        return tool_position, tool_rot
+
+
+def wrap_half_turn(angle):
+    """Wrap to (-pi/2, pi/2]: a parallel gripper at yaw and yaw + pi is the same grasp."""
+    angle = math.fmod(angle, math.pi)
+    if angle <= -math.pi / 2:
+        angle += math.pi
+    elif angle > math.pi / 2:
+        angle -= math.pi
+    return angle
+
+
+def solve_poses(kinematics, poses, seed):
+    """IK through a chain of tool poses, each seeded by the solution before."""
+    solutions = []
+    for position, rotation in poses:
+        q = kinematics.inverse(position, rotation, seed)
+        solutions.append(q)
+        seed = q
+    return solutions
+
+
+def plan_grasp(kinematics, x, y, yaw, approach_height, grasp_height, lift_height, seed):
+    """Joint positions above the grasp, at it, and lifted, for the better of the two
+    equivalent yaws (yaw and yaw + pi): the reachable one nearest the seed.
+
+    The lift goes back to the pose above when ``lift_height == approach_height``, so
+    that the wrist sensor compares the held object against a reading at the very same
+    arm configuration.
+    """
+    best, errors = None, []
+    for candidate in (wrap_half_turn(yaw), wrap_half_turn(yaw) + math.pi):
+        rotation = tool_rotation(candidate)
+        try:
+            above, at = solve_poses(kinematics, [([x, y, approach_height], rotation),
+                                                 ([x, y, grasp_height], rotation)], seed)
+            if abs(lift_height - approach_height) < 1e-9:
+                lifted = above
+            else:
+                lifted = kinematics.inverse([x, y, lift_height], rotation, at)
+        except KinematicsError as error:
+            errors.append(str(error))
+            continue
+        cost = float(np.max(np.abs(above - np.asarray(seed))))
+        if best is None or cost < best[0]:
+            best = (cost, candidate, above, at, lifted)
+    if best is None:
+        raise KinematicsError(f'grasp at ({x:.3f}, {y:.3f}) unreachable: {errors[0]}')
+    return best[1:]
+
+
+def motion_duration(start, goal, max_speed, min_time):
+    """Duration of a minimum-jerk motion whose peak joint speed stays under ``max_speed``
+    (the peak of a minimum-jerk profile is 1.875 times the mean)."""
+    distance = float(np.max(np.abs(np.asarray(goal) - np.asarray(start))))
+    return max(min_time, 1.875 * distance / max_speed)
