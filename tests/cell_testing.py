@@ -44,7 +44,9 @@ def write_cell(tmp_path, nodes, namespace=''):
 SIM_NODE = {'name': 'sim', 'package': 'grasp_sim', 'executable': 'sim_node',
             'parameters': ['package://grasp_sim/config/sim.yaml'], 'use_sim_time': False}
 MONITOR_NODE = {'name': 'cell_monitor', 'package': 'grasp_bringup', 'executable': 'cell_monitor',
-                'parameters': ['package://grasp_bringup/config/cell_monitor.yaml']}
+                'parameters': [os.path.join(ROOT, 'tests', 'data', 'cell_monitor_sim_only.yaml')]}
+EXECUTOR_NODE = {'name': 'grasp_executor', 'package': 'grasp_sim', 'executable': 'grasp_executor',
+                 'parameters': ['package://grasp_sim/config/grasp_executor.yaml']}
 
 
 def descendants(pid):

@@ -69,9 +69,10 @@ def cmd_test(args):
             env['ROS_DOMAIN_ID'] = str(lease.domain_id)
         print(f"cell: testing on ROS_DOMAIN_ID={env['ROS_DOMAIN_ID']}, interfaces "
               f"{isolation.interfaces()}", file=sys.stderr)
-        paths = sorted(os.path.join('src', p, 'test') for p in os.listdir(os.path.join(ROOT, 'src'))
-                       if os.path.isdir(os.path.join(ROOT, 'src', p, 'test')))
-        paths.append('tests')
+        chosen = [a for a in args.pytest_args if os.path.exists(os.path.join(ROOT, a.split('::')[0]))]
+        paths = [] if chosen else sorted(
+            os.path.join('src', p, 'test') for p in os.listdir(os.path.join(ROOT, 'src'))
+            if os.path.isdir(os.path.join(ROOT, 'src', p, 'test'))) + ['tests']
         command = [sys.executable, '-m', 'pytest', '-p', 'no:cacheprovider',
                    '--import-mode=importlib', *paths, *args.pytest_args]
         return subprocess.run(command, cwd=ROOT, env=env).returncode

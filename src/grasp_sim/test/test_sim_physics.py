@@ -1,0 +1,166 @@
+"""The simulated cell's physics, driven directly (no DDS): grasps succeed or fail for
+the papers' reasons, the wrist sensor measures them, and a seed fixes everything.
+Ground truth is used here to check the sensors; the learning loop never sees it."""
+
+import math
+import os
+
+import numpy as np
+import pybullet as pb
+import pytest
+
+from grasp_sim.arm_kinematics import ArmKinematics, KinematicsError
+from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig, SimError
+from grasp_sim.plain_trial import PlainTrial
+
+CATALOG = os.path.join(os.path.dirname(__file__), '..', 'objects', 'catalog.yaml')
+ACROSS_X = math.pi / 2      # fingers close along y: across a part lying along x
+
+
+@pytest.fixture(scope='module')
+def kinematics():
+    return ArmKinematics(PANDA_URDF, 'panda_link0', 'panda_grasptarget')
+
+
+def make_sim(**overrides):
+    return CellSim(SimConfig(catalog_file=CATALOG, **overrides))
+
+
+def trial(kinematics, name, dx=0.0, dy=0.0, yaw=ACROSS_X, seed=0, **grasp):
+    sim = make_sim(seed=seed)
+    object_id = sim.spawn(name, (0.5, 0.0, 0.0))
+    record = PlainTrial(sim, kinematics, object_id).run(0.5 + dx, dy, yaw, **grasp)
+    truth = sim.object_state(object_id)
+    sim.close()
+    return record, truth
+
+
+def lift_step(record):
+    """Force and torque change, sensor frame: held (end of hold) minus free (above)."""
+    s = record.phase_start
+    free_f, free_t = record.mean_wrench(s['descend'] - 0.15, s['descend'])
+    held_f, held_t = record.mean_wrench(s['hold'] + 0.3, s['lower'])
+    return held_f - free_f, held_t - free_t
+
+
+def test_grasp_at_the_centre_of_mass_lifts_a_ledge_and_the_force_steps_by_its_weight(kinematics):
+    record, _ = trial(kinematics, 'ledge_3')
+    held = record.held_state
+    assert held['position'][2] > 0.05 and not held['touching_table'] and held['touching_gripper']
+    force, _ = lift_step(record)
+    weight = held['mass'] * 9.81
+    assert force[2] == pytest.approx(weight, rel=0.10)     # z: the approach axis
+    assert abs(force[0]) < 0.1 * weight and abs(force[1]) < 0.1 * weight
+
+
+def gravity_torque_about_grasp_line(held, grasp_x):
+    return held['mass'] * 9.81 * abs(held['center_of_mass'][0] - grasp_x)
+
+
+def test_hold_torque_at_the_centre_of_area_matches_the_offset_of_the_centre_of_mass(kinematics):
+    at_area, _ = trial(kinematics, 'ledge_bolt')
+    _, torque = lift_step(at_area)
+    expected = gravity_torque_about_grasp_line(at_area.held_state, 0.5)
+    assert expected > 0.004                                   # N m: the offset is real
+    assert abs(torque[1]) == pytest.approx(expected, rel=0.20)   # y: the gripper normal
+    com_x = at_area.held_state['center_of_mass'][0]
+    at_mass, _ = trial(kinematics, 'ledge_bolt', dx=com_x - 0.5)
+    _, torque_at_mass = lift_step(at_mass)
+    assert abs(torque_at_mass[1]) < 0.2 * expected
+    assert not at_mass.held_state['touching_table']
+
+
+def test_far_off_the_centre_of_mass_the_object_pivots_in_the_fingers(kinematics):
+    record, _ = trial(kinematics, 'ledge_bolt', dx=-0.06, gripper_force=5.0)
+    held = record.held_state
+    pitch = pb.getEulerFromQuaternion(held['orientation'])[1]
+    assert abs(pitch) > 0.3                       # rad: it swung about the grasp line
+    assert held['touching_gripper']
+
+
+def test_a_grasp_line_that_misses_the_object_closes_on_nothing(kinematics):
+    record, truth = trial(kinematics, 'ledge_3', dy=0.08)
+    assert record.closed_gap < 0.005
+    assert record.held_state['touching_table'] and record.held_state['position'][2] < 0.005
+    force, _ = lift_step(record)
+    assert abs(force[2]) < 0.01                   # N: nothing was lifted
+    assert np.linalg.norm(truth['position'][:2] - [0.5, 0.0]) < 0.002
+
+
+def test_an_object_wider_than_the_opening_is_not_lifted(kinematics):
+    record, _ = trial(kinematics, 'ledge_7', yaw=0.0)     # closing along its 175 mm
+    assert record.held_state['position'][2] < 0.02
+    force, _ = lift_step(record)
+    assert abs(force[2]) < 0.05
+
+
+def test_same_seed_same_commands_same_trajectories(kinematics):
+    runs = [trial(kinematics, 'ledge_bolt', dx=0.01, seed=7, hold_time=0.3)[0] for _ in range(2)]
+    assert np.array_equal(runs[0].joints, runs[1].joints)
+    assert np.array_equal(runs[0].object_position, runs[1].object_position)
+    assert np.array_equal(runs[0].force, runs[1].force)
+
+
+def test_wrench_noise_and_bias_are_as_configured():
+    sim = make_sim(ft_noise_force=0.01, ft_bias_force=(1.0, 0.0, 0.0), ft_bias_torque=(0.0, 0.0, 0.05))
+    samples = []
+    for _ in range(960):
+        sim.step()
+        samples.append(np.concatenate(sim.wrench()))
+    samples = np.array(samples[480:])
+    sim.close()
+    hand_weight = 9.81 * 1.01                     # kg: Panda hand and fingers
+    assert samples[:, 0].mean() == pytest.approx(1.0, abs=0.005)
+    assert samples[:, 2].mean() == pytest.approx(hand_weight, rel=0.01)
+    assert samples[:, 5].mean() == pytest.approx(0.05, abs=0.001)
+    assert samples[:, 1].std() == pytest.approx(0.01, rel=0.15)
+
+
+def test_hand_camera_intrinsics_match_the_rendering(kinematics):
+    sim = make_sim(hand_camera=__import__('grasp_sim.cell_sim', fromlist=['CameraConfig']).CameraConfig(noise_std=0))
+    object_id = sim.spawn('cube', (0.5, 0.02, 0.0))
+    trial = PlainTrial(sim, kinematics)
+    from grasp_sim.grasp_plan import CameraMount
+    position, rotation = CameraMount(sim.config.hand_camera_xyz, sim.config.hand_camera_rpy) \
+        .tool_pose_for_view(0.5, 0.0, 0.40, 0.0)
+    trial._move(kinematics.inverse(position, rotation, sim.arm_positions()))
+    image = sim.render_hand_camera()
+    top = sim.object_state(object_id)['position'] + [0, 0, 0.025]
+    camera = sim.config.hand_camera
+    fx, fy, cx, cy = camera.intrinsics()
+    local = image.camera_rotation.T @ (top - image.camera_position)
+    u, v = cx + fx * local[0] / local[2], cy + fy * local[1] / local[2]
+    table = np.array(sim.config.table_rgba[:3]) * 255
+    mask = np.linalg.norm(image.rgb.astype(float) - table, axis=2) > 60
+    rows, cols = np.nonzero(mask)
+    sim.close()
+    assert abs(cols.mean() - u) < 1.5 and abs(rows.mean() - v) < 1.5      # px
+    assert image.depth[int(round(v)), int(round(u))] == pytest.approx(local[2], abs=0.003)
+
+
+def test_bad_objects_get_clear_errors_and_the_sim_goes_on(tmp_path):
+    sim = make_sim(object_dirs=(str(tmp_path),))
+    broken = tmp_path / 'broken.urdf'
+    broken.write_text('<robot name="x"><link name="a"><visual><geometry><mesh filename="none.obj"/>'
+                      '</geometry></visual>')
+    outside = os.path.join(os.path.dirname(PANDA_URDF), 'panda.urdf')
+    for name, message in (('no_such_part', 'unknown object'),
+                          (outside, 'outside the allowed object directories'),
+                          (str(tmp_path / 'missing.urdf'), 'not found'),
+                          (str(broken), 'could not load')):
+        with pytest.raises(SimError, match=message):
+            sim.spawn(name)
+    with pytest.raises(SimError, match="no object with id 'x_1'"):
+        sim.remove('x_1')
+    with pytest.raises(SimError, match='NaN'):
+        sim.place(sim.spawn('cube'), (math.nan, 0.0, 0.0))
+    before = sim.time
+    sim.step()
+    assert sim.time > before
+    sim.close()
+
+
+def test_unreachable_grasps_are_reported(kinematics):
+    from grasp_sim.grasp_plan import plan_grasp
+    with pytest.raises(KinematicsError, match='unreachable'):
+        plan_grasp(kinematics, 1.5, 0.0, 0.0, 0.10, 0.012, 0.10, np.zeros(7))

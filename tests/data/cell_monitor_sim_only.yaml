@@ -1,0 +1,4 @@
+/**:
+  ros__parameters:
+    expected_nodes: [sim, cell_monitor]
+    period: 0.5

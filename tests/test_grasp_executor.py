@@ -1,0 +1,191 @@
+"""The simulator node and the grasp executor through their ROS interfaces: a commanded
+grasp lifts a ledge and the wrench shows its weight; bad goals, unreachable poses and
+cancel abort with a reason; camera poses come with every image; bad requests are
+rejected while the nodes keep running."""
+
+import math
+import threading
+
+import numpy as np
+import pytest
+from geometry_msgs.msg import PoseStamped, WrenchStamped
+from rclpy.action import ActionClient
+from sensor_msgs.msg import CameraInfo, JointState
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+from cell_testing import EXECUTOR_NODE, SIM_NODE, call_service, spin_until, write_cell
+from grasp_bringup import cell_description, runner
+from grasp_msgs.action import ExecuteGrasp, GripperCommand, MoveHandCamera
+from grasp_msgs.msg import GraspPose2D, TrialPhase
+from grasp_msgs.srv import GetObjectState, ListObjects, RemoveObject, SpawnObject
+
+
+@pytest.fixture(scope='module')
+def cell(tmp_path_factory, ros_node):
+    path = write_cell(tmp_path_factory.mktemp('cell'), [SIM_NODE, EXECUTOR_NODE])
+    cell = runner.Cell(cell_description.load(path))
+    thread = threading.Thread(target=cell.run, daemon=True)
+    thread.start()
+    yield cell
+    cell.request_stop('tests over')
+    thread.join(30.0)
+
+
+def stamp(t):
+    return t.sec + t.nanosec * 1e-9
+
+
+def spawn(node, name, x=0.5, y=0.0, yaw=0.0):
+    client = node.create_client(SpawnObject, 'sim/spawn_object')
+    response = call_service(node, client, SpawnObject.Request(name=name, pose=GraspPose2D(x=x, y=y, yaw=yaw)))
+    assert response.success, response.message
+    return response.object_id
+
+
+def remove(node, object_id):
+    client = node.create_client(RemoveObject, 'sim/remove_object')
+    assert call_service(node, client, RemoveObject.Request(object_id=object_id)).success
+
+
+def grasp_goal(x=0.5, y=0.0, yaw=math.pi / 2, **fields):
+    goal = ExecuteGrasp.Goal(trial_id='test', approach_height=0.10, grasp_height=0.012,
+                             gripper_force=20.0, lift_height=0.10, hold_time=1.0)
+    goal.grasp.header.frame_id, goal.grasp.x, goal.grasp.y, goal.grasp.yaw = 'table', x, y, yaw
+    for key, value in fields.items():
+        setattr(goal, key, value)
+    return goal
+
+
+def run_goal(node, client, goal, on_feedback=None, timeout=180.0):
+    assert client.wait_for_server(timeout_sec=60.0)
+    sent = client.send_goal_async(goal, feedback_callback=on_feedback)
+    assert spin_until(node, sent.done, 30.0)
+    handle = sent.result()
+    assert handle.accepted
+    result = handle.get_result_async()
+    assert spin_until(node, result.done, timeout)
+    return handle, result.result()
+
+
+def test_a_commanded_grasp_lifts_the_ledge_and_the_wrench_steps_by_its_weight(cell, ros_node):
+    object_id = spawn(ros_node, 'ledge_3')
+    phases, wrenches, held = {}, [], {}
+    state = ros_node.create_client(GetObjectState, 'sim/get_object_state')
+
+    def on_phase(msg):
+        phases[msg.phase] = stamp(msg.header.stamp)
+        if msg.phase == TrialPhase.HOLD:
+            future = state.call_async(GetObjectState.Request(object_id=object_id))
+            future.add_done_callback(lambda f: held.update(state=f.result()))
+    subs = [ros_node.create_subscription(TrialPhase, 'grasp_executor/phase', on_phase, 20),
+            ros_node.create_subscription(
+                WrenchStamped, 'force_torque_sensor_broadcaster/wrench',
+                lambda m: wrenches.append((stamp(m.header.stamp), m.wrench.force.z)), 500)]
+    client = ActionClient(ros_node, ExecuteGrasp, 'execute_grasp')
+    _, response = run_goal(ros_node, client, grasp_goal())
+    assert spin_until(ros_node, lambda: 'state' in held, 10.0)
+    for sub in subs:
+        ros_node.destroy_subscription(sub)
+    result = response.result
+    assert result.result_code == ExecuteGrasp.Result.SUCCEEDED, result.message
+    assert result.stalled and 0.015 < result.closed_position < 0.03
+    assert sorted(phases) == list(range(TrialPhase.MOVE_ABOVE, TrialPhase.DONE + 1))
+    assert stamp(result.phase_stamps[TrialPhase.LIFT]) == pytest.approx(phases[TrialPhase.LIFT])
+    lifted = held['state']
+    assert lifted.pose.pose.position.z > 0.05 and not lifted.touching_table
+    w = np.array(wrenches)
+    free = w[(w[:, 0] > phases[TrialPhase.DESCEND] - 0.15) & (w[:, 0] < phases[TrialPhase.DESCEND]), 1]
+    hold = w[(w[:, 0] > phases[TrialPhase.HOLD] + 0.3) & (w[:, 0] < phases[TrialPhase.LOWER]), 1]
+    assert len(free) > 10 and len(hold) > 100          # >= 100 Hz of sim time
+    assert hold.mean() - free.mean() == pytest.approx(lifted.mass * 9.81, rel=0.10)
+    remove(ros_node, object_id)
+
+
+@pytest.mark.parametrize('fields, code', [
+    ({'x': math.nan}, ExecuteGrasp.Result.INVALID_GOAL),
+    ({'grasp_height': 0.2}, ExecuteGrasp.Result.INVALID_GOAL),
+    ({'x': 1.5}, ExecuteGrasp.Result.UNREACHABLE),
+])
+def test_bad_and_unreachable_goals_abort_with_a_reason(cell, ros_node, fields, code):
+    position = {k: fields.pop(k) for k in ('x', 'y') if k in fields}
+    client = ActionClient(ros_node, ExecuteGrasp, 'execute_grasp')
+    _, response = run_goal(ros_node, client, grasp_goal(**position, **fields))
+    assert response.result.result_code == code
+    assert response.result.message
+
+
+def test_cancel_stops_a_trial(cell, ros_node):
+    client = ActionClient(ros_node, ExecuteGrasp, 'execute_grasp')
+    canceled = {}
+
+    def on_feedback(feedback):
+        if feedback.feedback.phase == TrialPhase.DESCEND and 'sent' not in canceled:
+            canceled['sent'] = True
+            canceled['future'] = handle_box['handle'].cancel_goal_async()
+    assert client.wait_for_server(timeout_sec=60.0)
+    handle_box = {}
+    sent = client.send_goal_async(grasp_goal(y=0.1), feedback_callback=on_feedback)
+    assert spin_until(ros_node, sent.done, 30.0)
+    handle_box['handle'] = sent.result()
+    result = handle_box['handle'].get_result_async()
+    assert spin_until(ros_node, result.done, 120.0)
+    assert canceled.get('sent')
+    assert result.result().result.result_code == ExecuteGrasp.Result.CANCELED
+
+
+def test_the_camera_pose_comes_with_every_hand_camera_image(cell, ros_node):
+    client = ActionClient(ros_node, MoveHandCamera, 'move_hand_camera')
+    goal = MoveHandCamera.Goal(height=0.40)
+    goal.view.x, goal.view.y, goal.view.yaw = 0.5, 0.0, 0.3
+    _, response = run_goal(ros_node, client, goal)
+    assert response.result.success, response.result.message
+    p = response.result.camera_pose.pose.position
+    assert (p.x, p.y, p.z) == pytest.approx((0.5, 0.0, 0.40), abs=0.003)
+    infos, poses = [], {}
+    subs = [ros_node.create_subscription(CameraInfo, 'hand_camera/camera_info',
+                                         lambda m: infos.append(stamp(m.header.stamp)), 5),
+            ros_node.create_subscription(PoseStamped, 'hand_camera/pose',
+                                         lambda m: poses.update({stamp(m.header.stamp): m}), 5)]
+    assert spin_until(ros_node, lambda: len([t for t in infos if t in poses]) >= 3, 30.0)
+    matched = poses[[t for t in infos if t in poses][-1]]
+    assert matched.header.frame_id == 'table'
+    assert matched.pose.position.z == pytest.approx(0.40, abs=0.003)
+    for sub in subs:
+        ros_node.destroy_subscription(sub)
+
+
+def test_the_gripper_action_reports_reaching_its_goal(cell, ros_node):
+    client = ActionClient(ros_node, GripperCommand, 'gripper_controller/gripper_cmd')
+    for position in (0.02, 0.08):
+        goal = GripperCommand.Goal()
+        goal.command.position, goal.command.max_effort = position, 10.0
+        _, response = run_goal(ros_node, client, goal)
+        assert response.result.reached_goal and not response.result.stalled
+        assert response.result.position == pytest.approx(position, abs=0.001)
+
+
+def test_bad_requests_are_rejected_and_the_nodes_keep_running(cell, ros_node):
+    client = ros_node.create_client(SpawnObject, 'sim/spawn_object')
+    response = call_service(ros_node, client, SpawnObject.Request(name='no_such_part'))
+    assert not response.success and 'unknown object' in response.message
+    response = call_service(ros_node, client, SpawnObject.Request(name='/etc/passwd.urdf'))
+    assert not response.success and 'outside the allowed object directories' in response.message
+    remover = ros_node.create_client(RemoveObject, 'sim/remove_object')
+    assert not call_service(ros_node, remover, RemoveObject.Request(object_id='nothing')).success
+    joints = {}
+    ros_node.create_subscription(JointState, 'joint_states', lambda m: joints.update(q=list(m.position)), 5)
+    assert spin_until(ros_node, lambda: 'q' in joints, 10.0)
+    before = joints['q'][:7]
+    bad = JointTrajectory(joint_names=[f'panda_joint{i}' for i in range(1, 8)])
+    bad.points.append(JointTrajectoryPoint(positions=[math.nan] * 7))
+    bad.points[0].time_from_start.sec = 1
+    publisher = ros_node.create_publisher(JointTrajectory, 'arm_controller/joint_trajectory', 10)
+    publisher.publish(bad)
+    joints.clear()
+    spin_until(ros_node, lambda: False, 1.0)
+    assert spin_until(ros_node, lambda: 'q' in joints, 10.0)
+    assert np.allclose(joints['q'][:7], before, atol=1e-3)
+    listing = call_service(ros_node, ros_node.create_client(ListObjects, 'sim/list_objects'),
+                           ListObjects.Request())
+    assert 'ledge_3' in listing.catalog
+    assert all(code is None for code in cell.exit_codes().values())
