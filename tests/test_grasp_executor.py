@@ -80,7 +80,7 @@ def test_a_commanded_grasp_lifts_the_ledge_and_the_wrench_steps_by_its_weight(ce
     subs = [ros_node.create_subscription(TrialPhase, 'grasp_executor/phase', on_phase, 20),
             ros_node.create_subscription(
                 WrenchStamped, 'force_torque_sensor_broadcaster/wrench',
-                lambda m: wrenches.append((stamp(m.header.stamp), m.wrench.force.z)), 500)]
+                lambda m: wrenches.append((stamp(m.header.stamp), m.wrench.force.z)), 10000)]
     client = ActionClient(ros_node, ExecuteGrasp, 'execute_grasp')
     _, response = run_goal(ros_node, client, grasp_goal())
     assert spin_until(ros_node, lambda: 'state' in held, 10.0)
