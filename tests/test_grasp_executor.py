@@ -11,6 +11,7 @@ import pytest
 from geometry_msgs.msg import PoseStamped, WrenchStamped
 from rclpy.action import ActionClient
 from sensor_msgs.msg import CameraInfo, JointState
+from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from cell_testing import EXECUTOR_NODE, SIM_NODE, call_service, spin_until, write_cell
@@ -146,6 +147,9 @@ def test_the_camera_pose_comes_with_every_hand_camera_image(cell, ros_node):
                                          lambda m: infos.append(stamp(m.header.stamp)), 5),
             ros_node.create_subscription(PoseStamped, 'hand_camera/pose',
                                          lambda m: poses.update({stamp(m.header.stamp): m}), 5)]
+    trigger = ros_node.create_client(Trigger, 'hand_camera/trigger')
+    for _ in range(3):
+        assert call_service(ros_node, trigger, Trigger.Request()).success
     assert spin_until(ros_node, lambda: len([t for t in infos if t in poses]) >= 3, 30.0)
     matched = poses[[t for t in infos if t in poses][-1]]
     assert matched.header.frame_id == 'table'

@@ -20,8 +20,8 @@
       height: 240
       vertical_fov: 0.785398           # rad
       noise_std: 2.0
-      rate: 5.0                        # Hz of sim time
+      rate: 0.0                        # Hz of sim time; 0: only on hand_camera/trigger
       xyz: [0.07, 0.0, -0.105]         # optical frame in the tool frame (m)
       rpy: [0.0, 0.0, 0.0]
     side_camera:
-      rate: 2.0
+      rate: 0.0                        # 0: only on side_camera/trigger

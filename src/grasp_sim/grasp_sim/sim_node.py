@@ -27,6 +27,7 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, Image, JointState
+from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory
 
 from grasp_msgs.action import GripperCommand
@@ -115,10 +116,13 @@ class SimNode(Node):
         for name, camera, frame in (('hand_camera', self.config.hand_camera, 'hand_camera_optical_frame'),
                                     ('side_camera', self.config.side_camera, 'side_camera_optical_frame')):
             self.cameras[name] = dict(
-                config=camera, frame=frame, next=0.0,
+                config=camera, frame=frame, next=0.0, triggers=collections.deque(),
                 image=self.create_publisher(Image, f'{name}/image_raw', sensor_qos),
                 info=self.create_publisher(CameraInfo, f'{name}/camera_info', sensor_qos),
                 depth=self.create_publisher(Image, f'{name}/depth/image_raw', sensor_qos))
+            self.create_service(Trigger, f'{name}/trigger',
+                                lambda request, response, n=name: self._trigger(n, response),
+                                callback_group=self._callbacks)
         self.create_subscription(JointTrajectory, 'arm_controller/joint_trajectory',
                                  self._on_trajectory, 10, callback_group=self._callbacks)
         self.gripper_server = ActionServer(
@@ -192,9 +196,13 @@ class SimNode(Node):
                     next_joint = now + 1.0 / self.joint_state_rate
                     self._publish_joints(stamp)
                 for name, cam in self.cameras.items():
-                    if cam['config'].rate > 0 and now + 1e-9 >= cam['next']:
-                        cam['next'] = now + 1.0 / cam['config'].rate
+                    streaming = cam['config'].rate > 0 and now + 1e-9 >= cam['next']
+                    if streaming or cam['triggers']:
+                        if streaming:
+                            cam['next'] = now + 1.0 / cam['config'].rate
                         self._publish_camera(name, cam, stamp)
+                        while cam['triggers']:
+                            cam['triggers'].popleft().set()
             self.lock.yield_to_waiters()
             if self.real_time_factor > 0:
                 ahead = (self.sim.time - sim_start) / self.real_time_factor - (time.monotonic() - wall_start)
@@ -235,6 +243,14 @@ class SimNode(Node):
                           step=config.width * 4, data=image.depth.astype('<f4').tobytes())
             depth.header = info.header
             cam['depth'].publish(depth)
+
+    def _trigger(self, name, response):
+        """Software trigger: one image at the next physics step (as trigger-mode cameras do)."""
+        done = threading.Event()
+        self.cameras[name]['triggers'].append(done)
+        response.success = done.wait(10.0)
+        response.message = 'image published' if response.success else 'timed out'
+        return response
 
     # ------------------------------------------------------------ the arm
     def _on_trajectory(self, msg):

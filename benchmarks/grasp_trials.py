@@ -1,0 +1,128 @@
+"""Trials per second: full grasp trials through the ROS graph vs the same motions in one
+plain pybullet process.  Run: ./cell bench grasp_trials [--trials N]
+
+A trial: view the object from the hand camera (one image), grasp, lift, hold, put it
+down, view it again (one image) -- what a learner's trial needs.
+"""
+
+import argparse
+import math
+import os
+import sys
+import threading
+import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'tests'))
+
+import rclpy  # noqa: E402
+from rclpy.action import ActionClient  # noqa: E402
+from sensor_msgs.msg import Image  # noqa: E402
+from std_srvs.srv import Trigger  # noqa: E402
+
+from cell_testing import EXECUTOR_NODE, SIM_NODE, call_service, spin_until  # noqa: E402
+from grasp_bringup import cell_description, runner  # noqa: E402
+from grasp_msgs.action import ExecuteGrasp, MoveHandCamera  # noqa: E402
+from grasp_msgs.msg import GraspPose2D  # noqa: E402
+from grasp_msgs.srv import ResetObject, SpawnObject  # noqa: E402
+from grasp_sim.arm_kinematics import ArmKinematics  # noqa: E402
+from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig  # noqa: E402
+from grasp_sim.grasp_plan import CameraMount  # noqa: E402
+from grasp_sim.plain_trial import PlainTrial  # noqa: E402
+from ament_index_python.packages import get_package_share_directory  # noqa: E402
+
+CATALOG = os.path.join(get_package_share_directory('grasp_sim'), 'objects', 'catalog.yaml')
+POSE = (0.5, 0.0, 0.0)
+
+
+def action(node, client, goal):
+    sent = client.send_goal_async(goal)
+    spin_until(node, sent.done, 60.0)
+    result = sent.result().get_result_async()
+    spin_until(node, result.done, 300.0)
+    return result.result().result
+
+
+def ros_trials(count):
+    import tempfile
+    import yaml
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, 'cell.yaml')
+        with open(path, 'w') as out:
+            yaml.safe_dump({'nodes': [SIM_NODE, EXECUTOR_NODE]}, out)
+        cell = runner.Cell(cell_description.load(path), output=open(os.devnull, 'wb'))
+        thread = threading.Thread(target=cell.run, daemon=True)
+        thread.start()
+        rclpy.init()
+        node = rclpy.create_node('bench_grasp_trials')
+        images = []
+        node.create_subscription(Image, 'hand_camera/image_raw', lambda m: images.append(m.header.stamp), 5)
+        spawn = node.create_client(SpawnObject, 'sim/spawn_object')
+        reset = node.create_client(ResetObject, 'sim/reset_object')
+        object_id = call_service(node, spawn, SpawnObject.Request(
+            name='ledge_3', pose=GraspPose2D(x=POSE[0], y=POSE[1], yaw=POSE[2]))).object_id
+        trigger = node.create_client(Trigger, 'hand_camera/trigger')
+        camera = ActionClient(node, MoveHandCamera, 'move_hand_camera')
+        grasp = ActionClient(node, ExecuteGrasp, 'execute_grasp')
+        camera.wait_for_server(timeout_sec=60)
+        grasp.wait_for_server(timeout_sec=60)
+        view = MoveHandCamera.Goal(height=0.40)
+        view.view.x, view.view.y = POSE[0], POSE[1]
+        goal = ExecuteGrasp.Goal(trial_id='bench', approach_height=0.10, grasp_height=0.012,
+                                 gripper_force=20.0, lift_height=0.10, hold_time=1.0)
+        goal.grasp.x, goal.grasp.y, goal.grasp.yaw = POSE[0], POSE[1], math.pi / 2
+        action(node, camera, view)            # warm-up: first motion from home
+        start = time.monotonic()
+        for _ in range(count):
+            call_service(node, reset, ResetObject.Request(object_id=object_id, pose=GraspPose2D(
+                x=POSE[0], y=POSE[1], yaw=POSE[2])))
+            for step in (view, goal, view):
+                result = action(node, camera if step is view else grasp, step)
+                if step is view:
+                    seen = len(images)
+                    call_service(node, trigger, Trigger.Request())
+                    spin_until(node, lambda: len(images) > seen, 10.0)
+        elapsed = time.monotonic() - start
+        node.destroy_node()
+        rclpy.try_shutdown()
+        cell.request_stop()
+        thread.join(30)
+        return count / elapsed, result
+
+
+def plain_trials(count):
+    sim = CellSim(SimConfig(catalog_file=CATALOG))
+    kinematics = ArmKinematics(PANDA_URDF, 'panda_link0', 'panda_grasptarget')
+    object_id = sim.spawn('ledge_3', POSE)
+    driver = PlainTrial(sim, kinematics, object_id)
+    mount = CameraMount(sim.config.hand_camera_xyz, sim.config.hand_camera_rpy)
+    view = kinematics.inverse(*mount.tool_pose_for_view(POSE[0], POSE[1], 0.40, 0.0), sim.arm_positions())
+    driver._move(view)
+    start = time.monotonic()
+    for _ in range(count):
+        sim.place(object_id, POSE)
+        driver._move(view)
+        sim.render_hand_camera()
+        driver.run(POSE[0], POSE[1], math.pi / 2)
+        driver._move(view)
+        sim.render_hand_camera()
+    elapsed = time.monotonic() - start
+    sim_seconds = sim.time
+    sim.close()
+    return count / elapsed, sim_seconds
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument('--trials', type=int, default=5)
+    args = parser.parse_args()
+    plain, sim_seconds = plain_trials(args.trials)
+    graph, _ = ros_trials(args.trials)
+    print(f'grasp trials (view, grasp, view) on ledge_3, {args.trials} each:')
+    print(f'  plain pybullet process : {plain:6.3f} trials/s')
+    print(f'  through the ROS graph  : {graph:6.3f} trials/s')
+    print(f'  ratio graph / plain    : {graph / plain:6.3f}')
+    print(f'  sim time per plain trial: {sim_seconds / args.trials:.1f} s')
+
+
+if __name__ == '__main__':
+    main()
