@@ -72,6 +72,7 @@ def test_a_commanded_grasp_lifts_the_ledge_and_the_wrench_steps_by_its_weight(ce
     object_id = spawn(ros_node, 'ledge_3')
     phases, wrenches, held = {}, [], {}
     state = ros_node.create_client(GetObjectState, 'sim/get_object_state')
+    assert state.wait_for_service(timeout_sec=30.0)    # a request sent before matching is lost
 
     def on_phase(msg):
         phases[msg.phase] = stamp(msg.header.stamp)
