@@ -37,9 +37,14 @@ class CameraConfig:
     rate: float = 5.0                # Hz of sim time
 
     def intrinsics(self):
-        """``(fx, fy, cx, cy)`` in pixels, matching the rendering projection."""
+        """``(fx, fy, cx, cy)`` in pixels, matching the rendering projection.
+
+        pybullet's TinyRenderer samples each pixel at its corner, not its centre, and
+        flips the rows: the principal point is (w/2, h/2 - 1), not ((w-1)/2, (h-1)/2)
+        (measured: half a pixel on each axis, which is 0.3 mm at 0.4 m).
+        """
         fy = (self.height / 2.0) / math.tan(self.vertical_fov / 2.0)
-        return fy, fy, (self.width - 1) / 2.0, (self.height - 1) / 2.0
+        return fy, fy, self.width / 2.0, self.height / 2.0 - 1.0
 
 
 @dataclasses.dataclass

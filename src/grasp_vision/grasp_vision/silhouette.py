@@ -1,0 +1,226 @@
+"""The object's silhouette from a hand-camera image, from pixels only. No rclpy.
+
+1. Score every pixel for "object, not table": its height above the table from the depth
+   image, or (no depth) its colour distance from the table colour, estimated from the
+   image border (so it holds for any object colour and lighting that leave the object
+   distinguishable from the table).
+2. Threshold (depth: a height; colour: Otsu with a floor), open against sensor noise,
+   keep the largest connected component, check it (no object, cut by the border).
+3. Resample the score onto a metric top-view grid of the table plane at the object's top
+   height (orthographic, independent of the camera's yaw), threshold it half-way between
+   table and object, fill holes: every metric quantity comes from this grid. Moments give
+   the centre of area and the least-inertia axis; an iso-contour at sub-cell precision
+   gives the contour, simplified into straight segments.
+"""
+
+import dataclasses
+import math
+
+import cv2
+import numpy as np
+from scipy import ndimage
+from skimage import measure
+
+STATUS_OK, STATUS_NO_OBJECT, STATUS_CUT_BY_BORDER, STATUS_BAD_IMAGE = 0, 1, 2, 3
+
+
+@dataclasses.dataclass
+class SilhouetteParameters:
+    method: str = 'auto'                # auto (depth if given), depth, colour
+    height_threshold: float = 0.003     # m above the table: object (depth method)
+    colour_min_contrast: float = 25.0   # grey levels: the lowest colour threshold
+    table_height: float = 0.0           # m, the table plane
+    object_height: float = 0.01         # m, top height assumed without depth
+    min_area_px: int = 80               # smaller components are noise
+    resolution: float = 0.0005          # m per cell of the metric grid
+    contour_tolerance: float = 0.001    # m, straight-segment simplification
+    open_px: int = 3                    # opening kernel against speckle noise
+
+
+@dataclasses.dataclass
+class Silhouette:
+    status: int
+    message: str
+    mask_px: np.ndarray = None          # bool (h, w) in the image
+    centroid_px: tuple = (0.0, 0.0)     # (u, v)
+    axis_angle_px: float = 0.0          # rad, image frame (u right, v down)
+    area_px: float = 0.0
+    bbox_px: tuple = (0, 0, 0, 0)       # u, v, width, height
+    contour_px: np.ndarray = None       # (n, 2) polygon in pixels
+    grid: np.ndarray = None             # bool metric top-view mask, rows along y
+    grid_origin: tuple = (0.0, 0.0)     # table (x, y) of cell [0, 0]'s centre
+    resolution: float = 0.0
+    top_height: float = 0.0             # m, plane the silhouette lies in
+    centroid: np.ndarray = None         # (x, y) centre of area, table frame
+    axis_angle: float = 0.0             # rad in (-pi/2, pi/2]
+    area: float = 0.0                   # m^2
+    major_length: float = 0.0           # m
+    minor_length: float = 0.0
+    contour: np.ndarray = None          # (n, 2) closed polygon (last != first), table frame
+
+    @property
+    def ok(self):
+        return self.status in (STATUS_OK, STATUS_CUT_BY_BORDER) and self.centroid is not None
+
+    def cell_centres(self):
+        rows, cols = np.nonzero(self.grid)
+        return np.column_stack([self.grid_origin[0] + cols * self.resolution,
+                                self.grid_origin[1] + rows * self.resolution])
+
+
+def wrap_axis(angle):
+    """An axis angle in (-pi/2, pi/2]."""
+    angle = math.fmod(angle, math.pi)
+    if angle <= -math.pi / 2:
+        angle += math.pi
+    elif angle > math.pi / 2:
+        angle -= math.pi
+    return angle
+
+
+def second_moments_axis(points, weights=None):
+    """Least-inertia axis angle of a point set (image moments)."""
+    centred = points - points.mean(axis=0)
+    mu20 = np.mean(centred[:, 0] ** 2)
+    mu02 = np.mean(centred[:, 1] ** 2)
+    mu11 = np.mean(centred[:, 0] * centred[:, 1])
+    return wrap_axis(0.5 * math.atan2(2 * mu11, mu20 - mu02))
+
+
+def check_image(rgb, camera):
+    """Why an image cannot be used, or '' if it can."""
+    if rgb is None or rgb.size == 0:
+        return 'empty image'
+    if rgb.ndim != 3 or rgb.shape[2] != 3:
+        return f'expected an RGB image, got shape {rgb.shape}'
+    if rgb.shape[:2] != (camera.height, camera.width):
+        return f'image is {rgb.shape[1]}x{rgb.shape[0]}, camera_info says {camera.width}x{camera.height}'
+    if int(rgb.max()) < 10:
+        return 'black image'
+    if not camera.valid():
+        return 'invalid camera model'
+    return ''
+
+
+def score_image(rgb, depth, camera, params):
+    """Per-pixel object score and the threshold that separates it from the table."""
+    use_depth = depth is not None and params.method in ('auto', 'depth')
+    if params.method == 'depth' and depth is None:
+        raise ValueError('method depth needs a depth image')
+    if use_depth:
+        points = camera.points_from_depth(np.where(np.isfinite(depth), depth, 0.0))
+        height = points[..., 2] - params.table_height
+        height[~np.isfinite(depth) | (depth <= 0)] = 0.0
+        return height.astype(np.float32), params.height_threshold, True
+    border = np.concatenate([rgb[0], rgb[-1], rgb[:, 0], rgb[:, -1]]).astype(np.float32)
+    table = np.median(border, axis=0)
+    score = np.linalg.norm(rgb.astype(np.float32) - table, axis=2)
+    blurred = cv2.GaussianBlur(score, (3, 3), 0)
+    otsu, _ = cv2.threshold(np.clip(blurred, 0, 255).astype(np.uint8), 0, 255,
+                            cv2.THRESH_BINARY + cv2.THRESH_OTSU)
+    return blurred, max(float(otsu), params.colour_min_contrast), False
+
+
+def extract(rgb, depth, camera, params=None):
+    """The :class:`Silhouette` of the object in an image (with status)."""
+    params = params or SilhouetteParameters()
+    problem = check_image(rgb, camera)
+    if problem:
+        return Silhouette(STATUS_BAD_IMAGE, problem)
+    if depth is not None and depth.shape != rgb.shape[:2]:
+        return Silhouette(STATUS_BAD_IMAGE, 'depth image size differs from the colour image')
+    score, threshold, from_depth = score_image(rgb, depth, camera, params)
+    mask = (score > threshold).astype(np.uint8)
+    kernel = np.ones((params.open_px, params.open_px), np.uint8)
+    mask = cv2.morphologyEx(mask, cv2.MORPH_OPEN, kernel)
+    count, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
+    if count <= 1 or stats[1:, cv2.CC_STAT_AREA].max() < params.min_area_px:
+        return Silhouette(STATUS_NO_OBJECT, 'no object in the image')
+    label = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
+    component = ndimage.binary_fill_holes(labels == label)
+    u0, v0, w, h = (int(stats[label, k]) for k in (cv2.CC_STAT_LEFT, cv2.CC_STAT_TOP,
+                                                   cv2.CC_STAT_WIDTH, cv2.CC_STAT_HEIGHT))
+    cut = u0 == 0 or v0 == 0 or u0 + w >= camera.width or v0 + h >= camera.height
+    result = Silhouette(STATUS_CUT_BY_BORDER if cut else STATUS_OK,
+                        'object cut by the image border' if cut else 'ok', mask_px=component)
+    m = cv2.moments(component.astype(np.uint8), binaryImage=True)
+    result.area_px = float(m['m00'])
+    result.centroid_px = (m['m10'] / m['m00'], m['m01'] / m['m00'])
+    result.axis_angle_px = wrap_axis(0.5 * math.atan2(2 * m['mu11'], m['mu20'] - m['mu02']))
+    result.bbox_px = (u0, v0, w, h)
+    contours, _ = cv2.findContours(component.astype(np.uint8), cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
+    outline = max(contours, key=cv2.contourArea)
+    result.contour_px = cv2.approxPolyDP(outline, 1.0, True).reshape(-1, 2).astype(float)
+
+    # the plane of the silhouette: the object's top, from depth when there is depth
+    if from_depth:
+        result.top_height = params.table_height + float(np.median(score[component]))
+    else:
+        result.top_height = params.table_height + params.object_height
+    _metric(result, score, threshold, component, camera, params, from_depth)
+    return result
+
+
+def _metric(result, score, threshold, component, camera, params, from_depth):
+    r = params.resolution
+    corners_u = np.array([result.bbox_px[0] - 2, result.bbox_px[0] + result.bbox_px[2] + 2] * 2, float)
+    corners_v = np.array([result.bbox_px[1] - 2] * 2 + [result.bbox_px[1] + result.bbox_px[3] + 2] * 2, float)
+    corners = camera.to_plane(corners_u, corners_v, result.top_height)
+    x0, y0 = corners[:, 0].min() - 0.003, corners[:, 1].min() - 0.003
+    x1, y1 = corners[:, 0].max() + 0.003, corners[:, 1].max() + 0.003
+    xs = x0 + r * np.arange(int(math.ceil((x1 - x0) / r)) + 1)
+    ys = y0 + r * np.arange(int(math.ceil((y1 - y0) / r)) + 1)
+    gx, gy = np.meshgrid(xs, ys)
+    score32 = score.astype(np.float32)
+    u, v = camera.project(np.stack([gx, gy, np.full_like(gx, result.top_height)], axis=-1))
+    map_u, map_v = u.astype(np.float32), v.astype(np.float32)
+    sampled = cv2.remap(score32, map_u, map_v, cv2.INTER_LINEAR, borderValue=0)
+    consistent = np.ones(gx.shape, bool)
+    if from_depth:
+        # Orthographic footprint from the depth map: a cell belongs to the object if at
+        # some height h above it the pixel that sees (x, y, h) sees a surface at h. Parts
+        # taller than the top plane would otherwise spill outward in perspective.
+        consistent[:] = False
+        top = float(np.percentile(score[component], 99))
+        for h in np.arange(params.height_threshold, top + 0.002, 0.002):
+            hu, hv = camera.project(np.stack([gx, gy, np.full_like(gx, params.table_height + h)], axis=-1))
+            seen = cv2.remap(score32, hu.astype(np.float32), hv.astype(np.float32), cv2.INTER_NEAREST,
+                             borderValue=0)
+            consistent |= np.abs(seen - h) < 0.0025
+    inside = cv2.dilate(component.astype(np.uint8), np.ones((3, 3), np.uint8))
+    near = cv2.remap(inside, map_u, map_v, cv2.INTER_NEAREST, borderValue=0) > 0
+    # half-way between table (0) and object: an unbiased edge
+    level = 0.5 * float(np.median(score[component]))
+    level = max(level, threshold if not from_depth else 0.5 * threshold)
+    field = np.where(near & cv2.dilate(consistent.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool),
+                     sampled, 0.0)
+    grid = ndimage.binary_fill_holes(field > level)
+    labels, n = ndimage.label(grid)
+    if n > 1:
+        sizes = ndimage.sum(grid, labels, range(1, n + 1))
+        grid = labels == 1 + int(np.argmax(sizes))
+    result.grid, result.grid_origin, result.resolution = grid, (x0, y0), r
+    points = result.cell_centres()
+    result.area = len(points) * r * r
+    result.centroid = points.mean(axis=0)
+    result.axis_angle = second_moments_axis(points)
+    axis = np.array([math.cos(result.axis_angle), math.sin(result.axis_angle)])
+    along = (points - result.centroid) @ axis
+    across = (points - result.centroid) @ np.array([-axis[1], axis[0]])
+    result.major_length = float(along.max() - along.min() + r)
+    result.minor_length = float(across.max() - across.min() + r)
+    # sub-cell outline: iso-contour of the filled field at the edge level
+    filled = np.where(grid, np.maximum(field, level * 2.0), np.minimum(field, level))
+    filled = np.pad(filled, 1)
+    contours = measure.find_contours(filled, level)
+    outline = max(contours, key=lambda c: _polygon_area(c))
+    xy = np.column_stack([x0 + (outline[:, 1] - 1) * r, y0 + (outline[:, 0] - 1) * r])
+    simplified = measure.approximate_polygon(xy, params.contour_tolerance)
+    if len(simplified) > 1 and np.allclose(simplified[0], simplified[-1]):
+        simplified = simplified[:-1]
+    result.contour = simplified
+
+
+def _polygon_area(points):
+    x, y = points[:, 0], points[:, 1]
+    return 0.5 * abs(np.dot(x, np.roll(y, 1)) - np.dot(y, np.roll(x, 1)))
