@@ -45,6 +45,8 @@ SIM_NODE = {'name': 'sim', 'package': 'grasp_sim', 'executable': 'sim_node',
             'parameters': ['package://grasp_sim/config/sim.yaml'], 'use_sim_time': False}
 MONITOR_NODE = {'name': 'cell_monitor', 'package': 'grasp_bringup', 'executable': 'cell_monitor',
                 'parameters': [os.path.join(ROOT, 'tests', 'data', 'cell_monitor_sim_only.yaml')]}
+PACED_SIM_NODE = dict(SIM_NODE, parameters=SIM_NODE['parameters'] + [
+    os.path.join(ROOT, 'tests', 'data', 'sim_paced.yaml')])
 EXECUTOR_NODE = {'name': 'grasp_executor', 'package': 'grasp_sim', 'executable': 'grasp_executor',
                  'parameters': ['package://grasp_sim/config/grasp_executor.yaml']}
 

@@ -14,7 +14,7 @@ from sensor_msgs.msg import CameraInfo, JointState
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from cell_testing import EXECUTOR_NODE, SIM_NODE, call_service, spin_until, write_cell
+from cell_testing import EXECUTOR_NODE, PACED_SIM_NODE, call_service, spin_until, write_cell
 from grasp_bringup import cell_description, runner
 from grasp_msgs.action import ExecuteGrasp, GripperCommand, MoveHandCamera
 from grasp_msgs.msg import GraspPose2D, TrialPhase
@@ -23,7 +23,7 @@ from grasp_msgs.srv import GetObjectState, ListObjects, RemoveObject, SpawnObjec
 
 @pytest.fixture(scope='module')
 def cell(tmp_path_factory, ros_node):
-    path = write_cell(tmp_path_factory.mktemp('cell'), [SIM_NODE, EXECUTOR_NODE])
+    path = write_cell(tmp_path_factory.mktemp('cell'), [PACED_SIM_NODE, EXECUTOR_NODE])
     cell = runner.Cell(cell_description.load(path))
     thread = threading.Thread(target=cell.run, daemon=True)
     thread.start()
@@ -85,7 +85,7 @@ def test_a_commanded_grasp_lifts_the_ledge_and_the_wrench_steps_by_its_weight(ce
                 lambda m: wrenches.append((stamp(m.header.stamp), m.wrench.force.z)), 10000)]
     client = ActionClient(ros_node, ExecuteGrasp, 'execute_grasp')
     _, response = run_goal(ros_node, client, grasp_goal())
-    assert spin_until(ros_node, lambda: 'state' in held, 10.0)
+    assert spin_until(ros_node, lambda: 'state' in held and TrialPhase.DONE in phases, 10.0), (held, phases, response.result)
     for sub in subs:
         ros_node.destroy_subscription(sub)
     result = response.result

@@ -16,8 +16,8 @@
       bias_force: [0.0, 0.0, 0.0]
       bias_torque: [0.0, 0.0, 0.0]
     hand_camera:
-      width: 320
-      height: 240
+      width: 640
+      height: 480
       vertical_fov: 0.785398           # rad
       noise_std: 2.0
       rate: 0.0                        # Hz of sim time; 0: only on hand_camera/trigger

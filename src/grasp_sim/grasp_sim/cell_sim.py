@@ -78,7 +78,8 @@ class SimConfig:
     spawn_y: tuple = (-0.10, 0.10)
     object_dirs: tuple = ()                         # directories URDFs may be loaded from
     catalog_file: str = ''
-    hand_camera: CameraConfig = dataclasses.field(default_factory=CameraConfig)
+    hand_camera: CameraConfig = dataclasses.field(
+        default_factory=lambda: CameraConfig(width=640, height=480))
     tool_link: str = 'panda_grasptarget'            # between the finger pads
     # hand camera optical frame (z along the view, x right, y down) in the tool frame
     hand_camera_xyz: tuple = (0.07, 0.0, -0.105)

@@ -105,6 +105,13 @@ class GraspExecutor(Node):
         with self._joint_lock:
             self._joint_history.append((stamp_seconds(msg.header.stamp), q))
 
+    def wait_for_joints(self, timeout=10.0):
+        """True once joint_states arrived (the arm driver may still be starting)."""
+        deadline = time.monotonic() + timeout
+        while self.joints() is None and time.monotonic() < deadline:
+            time.sleep(0.01)
+        return self.joints() is not None
+
     def joints(self):
         with self._joint_lock:
             return self._joint_history[-1][1].copy() if self._joint_history else None
@@ -135,10 +142,11 @@ class GraspExecutor(Node):
         return self.get_clock().now().nanoseconds * 1e-9
 
     # ---------------------------------------------------------------- waiting
-    def _wait(self, done, sim_timeout, goal_handle, what):
-        """Wait until ``done()`` (sim-time timeout); raise Abort on timeout or cancel."""
+    def _wait(self, done, sim_timeout, goal_handle, what, wall_timeout=None):
+        """Wait until ``done()``; raise Abort on timeout (sim time, and wall time for a
+        stalled clock) or cancel."""
         deadline = self.now() + sim_timeout
-        wall_deadline = time.monotonic() + self.wall_timeout
+        wall_deadline = time.monotonic() + (wall_timeout or self.wall_timeout)
         while not done():
             if goal_handle.is_cancel_requested:
                 raise Abort(ExecuteGrasp.Result.CANCELED, f'canceled during {what}')
@@ -179,7 +187,8 @@ class GraspExecutor(Node):
         goal.command.position, goal.command.max_effort = float(position), float(effort)
         sent = self.gripper.send_goal_async(goal)
         try:
-            self._wait(sent.done, self.gripper_timeout, goal_handle, f'{what} (gripper goal)')
+            # the goal handshake is communication: wall time, not the (fast) sim time
+            self._wait(sent.done, math.inf, goal_handle, f'{what} (gripper goal)', wall_timeout=10.0)
             handle = sent.result()
             if not handle.accepted:
                 raise Abort(ExecuteGrasp.Result.GRIPPER_TIMEOUT, 'gripper rejected the goal')
@@ -230,7 +239,7 @@ class GraspExecutor(Node):
                 problem = self._check_goal(goal)
                 if problem:
                     raise Abort(ExecuteGrasp.Result.INVALID_GOAL, problem)
-                if self.joints() is None:
+                if not self.wait_for_joints():
                     raise Abort(ExecuteGrasp.Result.TRAJECTORY_TIMEOUT, 'no joint_states received')
                 try:
                     _, above, at, lifted = grasp_plan.plan_grasp(
@@ -282,7 +291,7 @@ class GraspExecutor(Node):
                 values = [goal.view.x, goal.view.y, goal.view.yaw, goal.height]
                 if not all(math.isfinite(v) for v in values) or goal.height <= 0:
                     raise Abort(ExecuteGrasp.Result.INVALID_GOAL, 'view needs finite values and height > 0')
-                if self.joints() is None:
+                if not self.wait_for_joints():
                     raise Abort(ExecuteGrasp.Result.TRAJECTORY_TIMEOUT, 'no joint_states received')
                 candidates = []
                 for yaw in (goal.view.yaw, goal.view.yaw + math.pi):

@@ -111,7 +111,7 @@ class SimNode(Node):
         sensor_qos = QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE)
         self.clock_pub = self.create_publisher(Clock, '/clock', 10)
         self.joint_pub = self.create_publisher(JointState, 'joint_states', 10)
-        self.wrench_pub = self.create_publisher(WrenchStamped, 'force_torque_sensor_broadcaster/wrench', 50)
+        self.wrench_pub = self.create_publisher(WrenchStamped, 'force_torque_sensor_broadcaster/wrench', 200)
         self.cameras = {}
         for name, camera, frame in (('hand_camera', self.config.hand_camera, 'hand_camera_optical_frame'),
                                     ('side_camera', self.config.side_camera, 'side_camera_optical_frame')):
@@ -168,7 +168,7 @@ class SimNode(Node):
             side_camera_target=tuple(self._param('side_camera.target', list(d.side_camera_target), 'm')),
         )
         for name, camera in (('hand_camera', c.hand_camera), ('side_camera', c.side_camera)):
-            defaults = CameraConfig() if name == 'hand_camera' else d.side_camera
+            defaults = d.hand_camera if name == 'hand_camera' else d.side_camera
             camera.width = self._param(f'{name}.width', defaults.width, 'px')
             camera.height = self._param(f'{name}.height', defaults.height, 'px')
             camera.vertical_fov = self._param(f'{name}.vertical_fov', defaults.vertical_fov, 'rad')

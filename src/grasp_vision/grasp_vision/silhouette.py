@@ -33,7 +33,7 @@ class SilhouetteParameters:
     object_height: float = 0.01         # m, top height assumed without depth
     min_area_px: int = 80               # smaller components are noise
     resolution: float = 0.0005          # m per cell of the metric grid
-    contour_tolerance: float = 0.001    # m, straight-segment simplification
+    contour_tolerance: float = 0.0005   # m, straight-segment simplification
     open_px: int = 3                    # opening kernel against speckle noise
 
 
@@ -209,8 +209,12 @@ def _metric(result, score, threshold, component, camera, params, from_depth):
     across = (points - result.centroid) @ np.array([-axis[1], axis[0]])
     result.major_length = float(along.max() - along.min() + r)
     result.minor_length = float(across.max() - across.min() + r)
-    # sub-cell outline: iso-contour of the filled field at the edge level
+    # sub-cell outline: iso-contour of the filled field at the edge level, the field
+    # smoothed at the scale of a pixel so that the staircase of a pixel-sharp edge
+    # (depth images have no anti-aliasing) does not become a string of tiny segments
+    pixel = abs(camera.position[2] - result.top_height) / camera.fx
     filled = np.where(grid, np.maximum(field, level * 2.0), np.minimum(field, level))
+    filled = ndimage.gaussian_filter(filled, pixel / r)
     filled = np.pad(filled, 1)
     contours = measure.find_contours(filled, level)
     outline = max(contours, key=lambda c: _polygon_area(c))

@@ -1,0 +1,107 @@
+"""Features of a grasp line on a silhouette contour, for both papers. No rclpy.
+
+The grasp line passes through ``centre`` along the closing direction ``yaw``. The
+fingers start at +-max_opening/2 and close towards the centre; the contacts P1, P2 are
+the outermost crossings of the line with the contour.
+
+- Zhang & Roessler: L = |P1 P2|; Theta1, Theta2 (at P1) and Theta3, Theta4 (at P2): the
+  angles between the grasp line and the contour segments flanking the contact, i.e. the
+  chords from the contact to the contour points ``flank`` metres before and after it
+  along the contour (pi/2: the contour runs perpendicular to the line); D: distance of
+  the grasp-line centre (midpoint of P1 P2) from the centre of area.
+- Kamon, Flash & Edelman: a1, a2: angles between the grasp line and the contour normals
+  at P1, P2 (0: the line is along the normal, the ideal); d: distance from the centre of
+  mass (the centre of area: vision assumes uniform density) to the grasp line, divided
+  by the main-axis length.
+"""
+
+import dataclasses
+import math
+
+import numpy as np
+
+
+@dataclasses.dataclass
+class Features:
+    length: float = 0.0
+    theta: tuple = (0.0, 0.0, 0.0, 0.0)
+    distance: float = 0.0
+    a1: float = 0.0
+    a2: float = 0.0
+    d: float = 0.0
+    fingers_cover: bool = False
+    contact1: tuple = (0.0, 0.0)
+    contact2: tuple = (0.0, 0.0)
+
+
+def _crossings(contour, centre, direction):
+    """(t along the line, edge index, edge parameter) of every crossing of the line."""
+    normal = np.array([-direction[1], direction[0]])
+    a = contour
+    b = np.roll(contour, -1, axis=0)
+    sa, sb = (a - centre) @ normal, (b - centre) @ normal
+    result = []
+    for k in np.nonzero((sa <= 0) != (sb <= 0))[0]:
+        s = sa[k] / (sa[k] - sb[k])
+        point = a[k] + s * (b[k] - a[k])
+        result.append((float((point - centre) @ direction), int(k), float(s)))
+    return result
+
+
+def _point_along(contour, cumulative, perimeter, arc):
+    arc = arc % perimeter
+    k = int(np.searchsorted(cumulative, arc, side='right')) - 1
+    k = min(max(k, 0), len(contour) - 1)
+    a, b = contour[k], contour[(k + 1) % len(contour)]
+    span = cumulative[k + 1] - cumulative[k]
+    s = 0.0 if span == 0 else (arc - cumulative[k]) / span
+    return a + s * (b - a)
+
+
+def _acute(u, v):
+    """Acute angle between two lines with directions u and v, in [0, pi/2]."""
+    nu, nv = np.linalg.norm(u), np.linalg.norm(v)
+    if nu == 0 or nv == 0:
+        return 0.0
+    return math.acos(min(1.0, abs(float(u @ v)) / (nu * nv)))
+
+
+def compute(contour, centroid, major_length, centre, yaw, max_opening, flank=0.005):
+    """Features of the grasp line through ``centre`` at ``yaw`` on a closed polygon."""
+    contour = np.asarray(contour, dtype=float)
+    centre = np.asarray(centre, dtype=float)
+    centroid = np.asarray(centroid, dtype=float)
+    if len(contour) < 3 or not np.all(np.isfinite(contour)):
+        raise ValueError('contour needs at least 3 finite vertices')
+    if not (math.isfinite(yaw) and np.all(np.isfinite(centre)) and max_opening > 0):
+        raise ValueError('grasp needs a finite centre and yaw and a positive opening')
+    direction = np.array([math.cos(yaw), math.sin(yaw)])
+    normal_to_line = np.array([-direction[1], direction[0]])
+    crossings = _crossings(contour, centre, direction)
+    features = Features()
+    features.d = abs(float((centroid - centre) @ normal_to_line)) / max(major_length, 1e-9)
+    if not crossings:
+        return features                       # the line misses the object
+    t_max = max(crossings, key=lambda c: c[0])
+    t_min = min(crossings, key=lambda c: c[0])
+    features.fingers_cover = t_max[0] <= max_opening / 2 and t_min[0] >= -max_opening / 2
+    p1, p2 = centre + t_max[0] * direction, centre + t_min[0] * direction
+    features.contact1, features.contact2 = tuple(p1), tuple(p2)
+    features.length = float(t_max[0] - t_min[0])
+    features.distance = float(np.linalg.norm((p1 + p2) / 2 - centroid))
+    edges = np.roll(contour, -1, axis=0) - contour
+    lengths = np.linalg.norm(edges, axis=1)
+    cumulative = np.concatenate([[0.0], np.cumsum(lengths)])
+    perimeter = cumulative[-1]
+    thetas, normal_angles = [], []
+    for _, k, s in (t_max, t_min):
+        arc = cumulative[k] + s * lengths[k]
+        contact = _point_along(contour, cumulative, perimeter, arc)
+        before = _point_along(contour, cumulative, perimeter, arc - flank)
+        after = _point_along(contour, cumulative, perimeter, arc + flank)
+        thetas += [_acute(direction, before - contact), _acute(direction, after - contact)]
+        tangent = after - before
+        normal_angles.append(_acute(direction, np.array([-tangent[1], tangent[0]])))
+    features.theta = tuple(thetas)
+    features.a1, features.a2 = normal_angles
+    return features

@@ -1,0 +1,320 @@
+"""The silhouette's medial axis as a rooted ordered tree with branch lengths, and the
+ordered-tree edit distance between such trees. No rclpy.
+
+Skeleton: scikit-image's ``skeletonize`` (Zhang-Suen thinning, topology-preserving and
+one pixel wide, which makes the graph walk below simple) of the silhouette after a
+Gaussian smoothing of its outline, on the metric top-view grid so that lengths are in
+metres whatever the camera height. Spurs (end branches shorter than ``spur_ratio``
+times the local half-width at their junction, plus an absolute floor relative to the
+object size) are pruned repeatedly: noise on the outline grows short spurs whose length
+is of the order of the half-width, while real limbs are much longer.
+Tree: rooted at the middle of the skeleton's longest path (its metric centre); children
+ordered counter-clockwise by the direction of their branch, starting, at the root, from
+the child that carries the most skeleton and, below it, from the branch to the parent;
+each node stores the length of the branch leading to it.
+"""
+
+import dataclasses
+import math
+
+import numpy as np
+from scipy import ndimage
+from skimage.morphology import skeletonize
+
+_NEIGHBOURS = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)]
+
+
+@dataclasses.dataclass
+class Tree:
+    """Rooted ordered tree in preorder: parent[0] == -1."""
+
+    parent: list
+    length: list                    # m, branch leading to the node
+    position: list                  # (x, y) of the node, table frame
+
+    def __len__(self):
+        return len(self.parent)
+
+    def children(self):
+        kids = [[] for _ in self.parent]
+        for node, parent in enumerate(self.parent):
+            if parent >= 0:
+                kids[parent].append(node)
+        return kids
+
+
+class TreeError(ValueError):
+    """A tree whose parent indices or lengths are not a valid rooted ordered tree."""
+
+
+def validate(parent, length):
+    """Check a tree given as preorder parent indices and branch lengths."""
+    n = len(parent)
+    if n == 0:
+        raise TreeError('empty tree')
+    if len(length) != n:
+        raise TreeError(f'{n} parents but {len(length)} branch lengths')
+    if parent[0] != -1:
+        raise TreeError('node 0 must be the root (parent -1)')
+    for node in range(1, n):
+        if not 0 <= parent[node] < node:
+            raise TreeError(f'node {node}: parent {parent[node]} is not an earlier node '
+                            '(preorder; cycles and dangling parents are not trees)')
+    if not all(math.isfinite(v) and v >= 0 for v in length):
+        raise TreeError('branch lengths must be finite and non-negative')
+
+
+# --------------------------------------------------------------- skeleton graph
+def _skeleton_graph(skeleton):
+    """Nodes (end points, junctions) and branches (pixel paths) of a 1-px skeleton."""
+    pixels = set(zip(*np.nonzero(skeleton)))
+
+    def neighbours(p):
+        return [(p[0] + dr, p[1] + dc) for dr, dc in _NEIGHBOURS if (p[0] + dr, p[1] + dc) in pixels]
+    degree = {p: len(neighbours(p)) for p in pixels}
+    nodes = {p for p, d in degree.items() if d != 2}
+    if not nodes and pixels:                   # a closed loop: cut it anywhere
+        nodes = {min(pixels)}
+    branches, seen = [], set()
+    for start in nodes:
+        for nxt in neighbours(start):
+            if (start, nxt) in seen:
+                continue
+            path, prev, cur = [start], start, nxt
+            while True:
+                path.append(cur)
+                if cur in nodes:
+                    break
+                options = [q for q in neighbours(cur) if q != prev and q not in path[-3:-1]]
+                if not options:
+                    break
+                prev, cur = cur, options[0]
+            seen.add((start, path[1]))
+            seen.add((path[-1], path[-2]))
+            branches.append(path)
+    return nodes, branches
+
+
+def _path_length(path, resolution):
+    steps = np.diff(np.array(path, dtype=float), axis=0)
+    return float(np.sum(np.hypot(steps[:, 0], steps[:, 1]))) * resolution
+
+
+def skeleton_branches(grid, resolution, smoothing=0.001, spur_ratio=1.6, min_spur_fraction=0.08):
+    """Pruned skeleton of a top-view mask: list of pixel paths and the distance map."""
+    sigma = smoothing / resolution
+    smooth = ndimage.gaussian_filter(grid.astype(float), sigma) > 0.5
+    smooth = ndimage.binary_fill_holes(smooth)
+    distance = ndimage.distance_transform_edt(smooth) * resolution
+    skeleton = skeletonize(smooth)
+    size = math.sqrt(max(grid.sum(), 1)) * resolution
+    while True:
+        nodes, branches = _skeleton_graph(skeleton)
+        degree = {}
+        for path in branches:
+            for end in (path[0], path[-1]):
+                degree[end] = degree.get(end, 0) + 1
+        spurs = []
+        for path in branches:
+            ends = [e for e in (path[0], path[-1]) if degree.get(e, 0) == 1]
+            joints = [e for e in (path[0], path[-1]) if degree.get(e, 0) >= 3]
+            if len(ends) == 1 and joints:
+                length = _path_length(path, resolution)
+                width = distance[joints[0]]
+                if length < spur_ratio * width or length < min_spur_fraction * size:
+                    spurs.append((length, path, ends[0]))
+        if not spurs:
+            return branches, distance
+        # all spurs at once: pruning one of a pair first would merge the other into a
+        # longer branch that no longer looks like a spur
+        for _, path, end in spurs:
+            for p in (path[1:] if path[0] != end else path[:-1]):
+                skeleton[p] = False
+            skeleton[end] = False
+
+
+def _farthest(adjacency, start):
+    """Dijkstra over the branch graph: (farthest node, its distance, predecessor map)."""
+    import heapq
+    dist, previous, queue = {start: 0.0}, {start: None}, [(0.0, start)]
+    while queue:
+        d, node = heapq.heappop(queue)
+        if d > dist[node]:
+            continue
+        for path, length in adjacency.get(node, []):
+            other = path[-1]
+            if d + length < dist.get(other, math.inf):
+                dist[other], previous[other] = d + length, (node, path)
+                heapq.heappush(queue, (d + length, other))
+    far = max(dist, key=dist.get)
+    return far, dist[far], previous
+
+
+def _centre_split(branches, resolution):
+    """Split the skeleton at the middle of its longest path (the tree's metric centre,
+    a canonical root that noise moves only a little); returns (root pixel, branches)."""
+    adjacency = {}
+    for path in branches:
+        length = _path_length(path, resolution)
+        adjacency.setdefault(path[0], []).append((path, length))
+        adjacency.setdefault(path[-1], []).append((path[::-1], length))
+    a, _, _ = _farthest(adjacency, branches[0][0])
+    b, diameter, previous = _farthest(adjacency, a)
+    walk, node = [], b
+    while previous[node] is not None:
+        node, path = previous[node]
+        walk.append(path)
+    walk.reverse()                                 # paths from a to b
+    remaining = diameter / 2.0
+    for path in walk:
+        length = _path_length(path, resolution)
+        if remaining <= length:
+            steps = np.hypot(*np.diff(np.array(path, float), axis=0).T) * resolution
+            k = int(np.searchsorted(np.cumsum(steps), remaining)) + 1
+            k = min(max(k, 0), len(path) - 1)
+            key = path if path in branches else path[::-1]
+            rest = [q for q in branches if q is not key and q != key]
+            if 0 < k < len(path) - 1:
+                rest += [path[:k + 1][::-1], path[k:]]
+                return path[k], rest
+            return path[k], rest + [path]
+        remaining -= length
+    return walk[-1][-1], branches
+
+
+def contract(tree, min_length):
+    """Merge away branches shorter than ``min_length`` (junction clusters, pixel noise)
+    and pass-through nodes with a single child, keeping the children's order."""
+    kids = tree.children()
+    parent, length, position = [-1], [0.0], [tree.position[0]]
+
+    def visit(node, new_index):
+        for child in _expanded(node):
+            extra = 0.0
+            # a pass-through chain collapses into one branch
+            while len(_expanded(child)) == 1 and tree.length[child] >= min_length:
+                extra += tree.length[child]
+                child = _expanded(child)[0]
+            parent.append(new_index)
+            length.append(tree.length[child] + extra)
+            position.append(tree.position[child])
+            visit(child, len(parent) - 1)
+
+    def _expanded(node):
+        """Children, with too-short non-leaf children replaced by their own children."""
+        out = []
+        for child in kids[node]:
+            if tree.length[child] < min_length:
+                out += _expanded(child)
+            else:
+                out.append(child)
+        return out
+    visit(0, 0)
+    return Tree(parent, length, position)
+
+
+def medial_axis_tree(silhouette, smoothing=0.001, spur_ratio=1.6, min_spur_fraction=0.08,
+                     min_branch=0.002):
+    """The rooted ordered medial-axis tree of a :class:`Silhouette`."""
+    r = silhouette.resolution
+    branches, _ = skeleton_branches(silhouette.grid, r, smoothing, spur_ratio, min_spur_fraction)
+    x0, y0 = silhouette.grid_origin
+
+    def xy(p):
+        return (x0 + p[1] * r, y0 + p[0] * r)
+    if not branches:                             # a blob: a single node
+        return Tree([-1], [0.0], [tuple(silhouette.centroid)])
+    root, branches = _centre_split(branches, r)
+    adjacency = {}
+    for path in branches:
+        adjacency.setdefault(path[0], []).append(path)
+        adjacency.setdefault(path[-1], []).append(path[::-1])
+    parent, length, position = [-1], [0.0], [xy(root)]
+
+    def direction(path):
+        k = min(len(path) - 1, max(1, int(0.005 / r)))
+        (r0, c0), (r1, c1) = path[0], path[k]
+        return math.atan2((r1 - r0), (c1 - c0))
+
+    visited = {root}
+
+    def subtree_length(path, seen):
+        """Total skeleton length beyond a branch (to pick a canonical first child)."""
+        total, stack = _path_length(path, r), [(path[-1], path)]
+        seen = set(seen) | {path[0], path[-1]}
+        while stack:
+            pixel, incoming = stack.pop()
+            for p in adjacency.get(pixel, []):
+                if p != incoming[::-1] and p[-1] not in seen:
+                    seen.add(p[-1])
+                    total += _path_length(p, r)
+                    stack.append((p[-1], p))
+        return total
+
+    def visit(node_pixel, node_index, incoming):
+        out = [p for p in adjacency.get(node_pixel, [])
+               if (incoming is None or p != incoming[::-1]) and p[-1] not in visited]
+        visited.update(p[-1] for p in out)
+        if incoming is None:
+            # counter-clockwise from the child carrying the most skeleton: stable where
+            # the least-inertia axis is not (near-isotropic shapes like a T)
+            heaviest = max(out, key=lambda p: subtree_length(p, visited)) if out else None
+            reference = direction(heaviest) - 1e-9 if heaviest else 0.0
+        else:
+            reference = direction(incoming[::-1])
+        out.sort(key=lambda p: (direction(p) - reference) % (2 * math.pi))
+        for p in out:
+            parent.append(node_index)
+            length.append(_path_length(p, r))
+            position.append(xy(p[-1]))
+            visit(p[-1], len(parent) - 1, p)
+    visit(root, 0, None)
+    return contract(Tree(parent, length, position), min_branch)
+
+
+# --------------------------------------------------------------- edit distance
+def _postorder(tree):
+    kids = tree.children()
+    order, leftmost = [], {}
+
+    def walk(node):
+        for child in kids[node]:
+            walk(child)
+        order.append(node)
+        leftmost[node] = leftmost[kids[node][0]] if kids[node] else node
+    walk(0)
+    index = {node: k for k, node in enumerate(order)}
+    lml = [index[leftmost[node]] for node in order]
+    labels = [tree.length[node] for node in order]
+    keyroots = sorted({max(k for k in range(len(order)) if lml[k] == l) for l in set(lml)})
+    return labels, lml, keyroots
+
+
+def edit_distance(a, b):
+    """Zhang-Shasha ordered-tree edit distance with branch-length costs (m):
+    deleting or inserting a node costs its branch length, relabelling costs the
+    difference of the lengths."""
+    la, lmla, kra = _postorder(a)
+    lb, lmlb, krb = _postorder(b)
+    td = np.zeros((len(la), len(lb)))
+    for i in kra:
+        for j in krb:
+            ioff, joff = lmla[i] - 1, lmlb[j] - 1
+            m, n = i - ioff + 1, j - joff + 1
+            fd = np.zeros((m, n))
+            for x in range(1, m):
+                fd[x, 0] = fd[x - 1, 0] + la[x + ioff]
+            for y in range(1, n):
+                fd[0, y] = fd[0, y - 1] + lb[y + joff]
+            for x in range(1, m):
+                for y in range(1, n):
+                    xi, yj = x + ioff, y + joff
+                    if lmla[xi] == lmla[i] and lmlb[yj] == lmlb[j]:
+                        fd[x, y] = min(fd[x - 1, y] + la[xi], fd[x, y - 1] + lb[yj],
+                                       fd[x - 1, y - 1] + abs(la[xi] - lb[yj]))
+                        td[xi, yj] = fd[x, y]
+                    else:
+                        p, q = lmla[xi] - 1 - ioff, lmlb[yj] - 1 - joff
+                        fd[x, y] = min(fd[x - 1, y] + la[xi], fd[x, y - 1] + lb[yj],
+                                       fd[p, q] + td[xi, yj])
+    return float(td[-1, -1])

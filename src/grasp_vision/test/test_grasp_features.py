@@ -1,0 +1,62 @@
+"""Grasp features against hand-worked cases on a 60 x 20 mm rectangle along x."""
+
+import math
+
+import pytest
+
+from grasp_vision.grasp_features import compute
+
+RECT = [(-0.03, -0.01), (0.03, -0.01), (0.03, 0.01), (-0.03, 0.01)]
+HALF_PI = math.pi / 2
+
+
+def features(x, y, yaw, opening=0.08):
+    return compute(RECT, (0.0, 0.0), 0.06, (x, y), yaw, opening)
+
+
+def test_across_the_middle():
+    f = features(0.0, 0.0, HALF_PI)
+    assert f.length == pytest.approx(0.02)
+    assert f.theta == pytest.approx((HALF_PI,) * 4)
+    assert f.a1 == pytest.approx(0.0) and f.a2 == pytest.approx(0.0)
+    assert f.distance == pytest.approx(0.0, abs=1e-12) and f.d == pytest.approx(0.0, abs=1e-12)
+    assert f.fingers_cover
+    assert sorted([f.contact1[1], f.contact2[1]]) == pytest.approx([-0.01, 0.01])
+
+
+def test_off_centre_grasp_gives_d_and_kamon_d():
+    f = features(0.01, 0.0, HALF_PI)
+    assert f.distance == pytest.approx(0.01)
+    assert f.d == pytest.approx(0.01 / 0.06)
+
+
+def test_slanted_line_angles():
+    yaw = HALF_PI - math.radians(20)
+    f = features(0.0, 0.0, yaw)
+    assert f.length == pytest.approx(0.02 / math.cos(math.radians(20)))
+    assert f.a1 == pytest.approx(math.radians(20)) and f.a2 == pytest.approx(math.radians(20))
+    assert f.theta == pytest.approx((math.radians(70),) * 4)
+
+
+def test_near_a_corner_one_flank_turns_the_corner():
+    f = features(0.028, 0.0, HALF_PI)             # 2 mm from the end; flanks reach 5 mm
+    turned = sorted(f.theta)
+    assert turned[0] < math.radians(60) and turned[-1] == pytest.approx(HALF_PI)
+
+
+def test_opening_decides_whether_the_fingers_cover():
+    assert features(0.0, 0.0, 0.0, opening=0.08).fingers_cover
+    assert features(0.0, 0.0, 0.0, opening=0.08).length == pytest.approx(0.06)
+    assert not features(0.0, 0.0, 0.0, opening=0.05).fingers_cover
+
+
+def test_a_line_that_misses():
+    f = features(0.0, 0.05, 0.0)
+    assert f.length == 0.0 and not f.fingers_cover
+
+
+def test_bad_input_is_rejected():
+    with pytest.raises(ValueError):
+        compute(RECT[:2], (0, 0), 0.06, (0, 0), 0.0, 0.08)
+    with pytest.raises(ValueError):
+        compute(RECT, (0, 0), 0.06, (0, 0), math.nan, 0.08)
