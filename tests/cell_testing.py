@@ -71,3 +71,5 @@ def descendants(pid):
             result.append((child, command))
             todo.append(child)
     return result
+VISION_NODE = {'name': 'hand_camera_vision', 'package': 'grasp_vision', 'executable': 'hand_camera_vision',
+               'parameters': ['package://grasp_vision/config/hand_camera_vision.yaml']}

@@ -15,3 +15,7 @@ nodes:
     package: grasp_sim
     executable: grasp_executor
     parameters: [package://grasp_sim/config/grasp_executor.yaml]
+  - name: hand_camera_vision
+    package: grasp_vision
+    executable: hand_camera_vision
+    parameters: [package://grasp_vision/config/hand_camera_vision.yaml]

@@ -1,0 +1,90 @@
+"""hand_camera_vision in the graph: observations from triggered images at the camera
+pose the executor reports, grasp features on request, bad images rejected."""
+
+import math
+import threading
+
+import pytest
+from rclpy.action import ActionClient
+from sensor_msgs.msg import Image
+from std_srvs.srv import Trigger
+
+from cell_testing import (EXECUTOR_NODE, PACED_SIM_NODE, VISION_NODE, call_service, spin_until,
+                          write_cell)
+from grasp_bringup import cell_description, runner
+from grasp_msgs.action import MoveHandCamera
+from grasp_msgs.msg import GraspPose2D, ObjectObservation
+from grasp_msgs.srv import ComputeGraspFeatures, GetObjectState, SpawnObject
+
+
+@pytest.fixture(scope='module')
+def cell(tmp_path_factory, ros_node):
+    path = write_cell(tmp_path_factory.mktemp('cell'), [PACED_SIM_NODE, EXECUTOR_NODE, VISION_NODE])
+    cell = runner.Cell(cell_description.load(path))
+    thread = threading.Thread(target=cell.run, daemon=True)
+    thread.start()
+    yield cell
+    cell.request_stop('tests over')
+    thread.join(30.0)
+
+
+def observe(node, observations):
+    count = len(observations)
+    trigger = node.create_client(Trigger, 'hand_camera/trigger')
+    assert call_service(node, trigger, Trigger.Request()).success
+    assert spin_until(node, lambda: len(observations) > count, 20.0)
+    return observations[-1]
+
+
+def test_observation_and_features_of_a_ledge(cell, ros_node):
+    observations = []
+    ros_node.create_subscription(ObjectObservation, 'vision/observation', observations.append, 10)
+    spawn = ros_node.create_client(SpawnObject, 'sim/spawn_object')
+    spawned = call_service(ros_node, spawn, SpawnObject.Request(name='ledge_5', pose=GraspPose2D(
+        x=0.52, y=0.03, yaw=0.4)))
+    assert spawned.success
+    camera = ActionClient(ros_node, MoveHandCamera, 'move_hand_camera')
+    assert camera.wait_for_server(timeout_sec=60.0)
+    goal = MoveHandCamera.Goal(height=0.40)
+    goal.view.x, goal.view.y, goal.view.yaw = 0.52, 0.03, 0.4
+    sent = camera.send_goal_async(goal)
+    assert spin_until(ros_node, sent.done, 30.0)
+    result = sent.result().get_result_async()
+    assert spin_until(ros_node, result.done, 60.0) and result.result().result.success
+    obs = observe(ros_node, observations)
+    assert obs.status == ObjectObservation.STATUS_OK, obs.status_message
+    truth = call_service(ros_node, ros_node.create_client(GetObjectState, 'sim/get_object_state'),
+                         GetObjectState.Request(object_id=spawned.object_id))
+    p = truth.pose.pose.position
+    assert math.hypot(obs.centroid.x - p.x, obs.centroid.y - p.y) < 0.001
+    assert abs(obs.axis_angle - 0.4) < math.radians(1.0)
+    assert obs.header.frame_id == 'table' and len(obs.contour) >= 4
+    assert obs.tree.parent[0] == -1 and len(obs.tree.parent) == len(obs.tree.branch_length) >= 2
+    features = ros_node.create_client(ComputeGraspFeatures, 'vision/compute_grasp_features')
+    request = ComputeGraspFeatures.Request(max_opening=0.08)
+    request.grasp.x, request.grasp.y, request.grasp.yaw = obs.centroid.x, obs.centroid.y, obs.axis_angle + math.pi / 2
+    response = call_service(ros_node, features, request)
+    assert response.success and response.features.fingers_cover
+    assert response.features.length == pytest.approx(0.022, abs=0.002)
+    assert response.features.distance < 0.001
+
+
+def test_bad_images_are_rejected_and_the_node_keeps_running(cell, ros_node):
+    observations = []
+    ros_node.create_subscription(ObjectObservation, 'vision/observation', observations.append, 10)
+    publisher = ros_node.create_publisher(Image, 'hand_camera/image_raw', 5)
+    features = ros_node.create_client(ComputeGraspFeatures, 'vision/compute_grasp_features')
+    bad = Image(height=480, width=640, encoding='mono16', step=1280, data=bytes(1280 * 480))
+    bad.header.stamp.sec = 1                       # a stamp no camera_info or pose will have
+    publisher.publish(bad)
+    obs = observe(ros_node, observations)           # a real image afterwards still works
+    assert obs.status in (ObjectObservation.STATUS_OK, ObjectObservation.STATUS_NO_OBJECT,
+                          ObjectObservation.STATUS_CUT_BY_BORDER)
+    request = ComputeGraspFeatures.Request(max_opening=0.08, use_observation=True)
+    request.grasp.yaw = math.nan
+    request.observation = obs
+    response = call_service(ros_node, features, request)
+    assert not response.success and response.message
+    empty = ComputeGraspFeatures.Request(max_opening=0.08, use_observation=True)
+    assert not call_service(ros_node, features, empty).success
+    assert all(code is None for code in cell.exit_codes().values())
