@@ -1,0 +1,66 @@
+"""Sarsa(lambda) on a small problem with a known optimum, and the accumulating trail."""
+
+import math
+
+import numpy as np
+import pytest
+
+from grasp_learner.bspline import BSplineApproximator, Dimension
+from grasp_learner.sarsa import SarsaLearner, SarsaParameters, compose_rotations, wrap_rotation
+
+
+def corridor_learner(trace, seed=0):
+    # state: position 0..10 on a line; actions: step -1 or +1; goal at 10 (reward 0),
+    # every step costs -1: the optimum is always +1
+    q = BSplineApproximator([Dimension(0.0, 10.0, 10, 2), Dimension(-1.0, 1.0, 1, 2)])
+    return SarsaLearner(q, [[-1.0], [1.0]], SarsaParameters(alpha=0.3, gamma=1.0, lam=0.8,
+                                                            epsilon=0.1, trace=trace), seed=seed)
+
+
+def run_episode(learner, start=0.0, limit=200):
+    s = start
+    a, _ = learner.select([s])
+    for step in range(1, limit + 1):
+        s2 = min(max(s + a[0], 0.0), 10.0)
+        if s2 >= 10.0:
+            learner.learn([s], a, -1.0, terminal=True)
+            return step
+        a2, _ = learner.select([s2])
+        learner.learn([s], a, -1.0, [s2], a2)
+        s, a = s2, a2
+    learner.end_episode()
+    return limit
+
+
+@pytest.mark.parametrize('trace', ['replacing', 'accumulating'])
+def test_learns_the_shortest_way_down_the_corridor(trace):
+    learner = corridor_learner(trace)
+    lengths = [run_episode(learner) for _ in range(60)]
+    assert np.mean(lengths[:5]) > 15
+    for s in range(10):
+        action, _ = learner.select([float(s)], greedy=True)
+        assert action[0] == 1.0, s
+    assert learner.q_value([0.0], [1.0]) == pytest.approx(-10.0, abs=2.0)   # the true value
+
+
+def test_terminal_step_target_is_the_reward_and_traces_clear():
+    learner = corridor_learner('replacing')
+    delta = learner.learn([9.0], [1.0], -1.0, terminal=True)
+    assert delta == pytest.approx(-1.0)
+    assert not learner.traces.any()
+
+
+def test_wrap_and_compose_rotations():
+    assert wrap_rotation(math.radians(100)) == pytest.approx(math.radians(-80))
+    assert compose_rotations([math.radians(60)], [math.radians(50)])[0] == pytest.approx(math.radians(-70))
+
+
+def test_the_trail_teaches_the_composed_action():
+    q = BSplineApproximator([Dimension(0.0, 1.0, 1, 2), Dimension(-math.pi / 2, math.pi / 2, 6, 2)])
+    learner = SarsaLearner(q, np.linspace(-math.pi / 2, math.pi / 2, 13)[:, None],
+                           SarsaParameters(alpha=1.0, epsilon=0.0))
+    composed = compose_rotations([math.radians(30)], [math.radians(30)])
+    # state and composed action on knots: one basis function is 1, so alpha = 1 sets Q exactly
+    learner.learn_trail([0.0], [[math.radians(30)], [math.radians(30)]], 1.0, compose_rotations)
+    assert learner.q_value([0.0], composed) == pytest.approx(1.0, abs=1e-9)
+    assert learner.greedy([0.0])[0][0] == pytest.approx(math.radians(60))
