@@ -1,0 +1,108 @@
+"""The two learners of Zhang & Roessler as persistent Sarsa learners. No rclpy.
+
+- orientation learner: state (L, Theta1..Theta4), action a rotation phi in [-90, 90] deg;
+  one learner for every object (local criteria).
+- position learner: state (D, T), action a translation (x, y) of the grasp point; one
+  instance per object or object family, created fresh or as a copy of another.
+
+Each step is committed to the store before the call returns.
+"""
+
+import copy
+import math
+
+import numpy as np
+
+from grasp_learner.bspline import BSplineApproximator, Dimension
+from grasp_learner.sarsa import (SarsaLearner, SarsaParameters, compose_rotations,
+                                 compose_translations)
+
+ORIENTATION = 'orientation'
+POSITION = 'position'
+
+DEFAULTS = {
+    ORIENTATION: {
+        # L (m), Theta1..4 (rad, acute: [0, pi/2]), phi (rad)
+        'dimensions': [[0.0, 0.08, 4, 2]] + [[0.0, math.pi / 2, 2, 2]] * 4 + [[-math.pi / 2, math.pi / 2, 6, 2]],
+        'actions': [[a] for a in np.linspace(-math.pi / 2, math.pi / 2, 13)],
+        'sarsa': {'alpha': 0.5, 'gamma': 0.9, 'lam': 0.7, 'epsilon': 0.1, 'trace': 'replacing'},
+    },
+    POSITION: {
+        # D (m), T (N m, signed), x, y (m, in the grasp frame: along the line, across it)
+        'dimensions': [[0.0, 0.06, 3, 2], [-0.03, 0.03, 6, 2], [-0.03, 0.03, 6, 2], [-0.03, 0.03, 6, 2]],
+        'actions': [[x, 0.0] for x in np.linspace(-0.03, 0.03, 13)],
+        'sarsa': {'alpha': 0.5, 'gamma': 0.9, 'lam': 0.7, 'epsilon': 0.1, 'trace': 'replacing'},
+    },
+}
+
+
+def merged_config(kind, overrides=None):
+    config = copy.deepcopy(DEFAULTS[kind])
+    for key, value in (overrides or {}).items():
+        if key not in config:
+            raise ValueError(f"unknown learner setting '{key}'")
+        config[key] = value
+    return config
+
+
+class PersistentLearner:
+    """A Sarsa learner whose weights and traces live in the store."""
+
+    def __init__(self, store, learner_id, kind, config=None, seed=0):
+        self.store, self.learner_id, self.kind = store, learner_id, kind
+        saved = store.load_learner(learner_id)
+        if saved is not None:
+            kind_saved, config, weights, traces, self.steps = saved
+            if kind_saved != kind:
+                raise ValueError(f"learner '{learner_id}' is a {kind_saved} learner, not {kind}")
+        else:
+            config, weights, traces, self.steps = merged_config(kind, config), None, None, 0
+        self.config = config
+        dimensions = [Dimension(*d) for d in config['dimensions']]
+        q = BSplineApproximator(dimensions, weights)
+        self.sarsa = SarsaLearner(q, config['actions'], SarsaParameters(**config['sarsa']),
+                                  seed=seed + self.steps, traces=traces)
+        self.compose = compose_rotations if kind == ORIENTATION else compose_translations
+        if saved is None:
+            self.save()
+
+    @property
+    def state_size(self):
+        return len(self.config['dimensions']) - len(self.config['actions'][0])
+
+    def _check(self, state, action=None):
+        state = np.asarray(state, float)
+        if state.shape != (self.state_size,) or not np.all(np.isfinite(state)):
+            raise ValueError(f'{self.kind} state must be {self.state_size} finite numbers')
+        if action is not None:
+            action = np.asarray(action, float)
+            if action.shape != (len(self.config['actions'][0]),) or not np.all(np.isfinite(action)):
+                raise ValueError(f'{self.kind} action must be {len(self.config["actions"][0])} finite numbers')
+        return state, action
+
+    def select(self, state, greedy=False):
+        state, _ = self._check(state)
+        return self.sarsa.select(state, greedy)
+
+    def learn(self, state, action, reward, next_state=None, next_action=None, terminal=False):
+        state, action = self._check(state, action)
+        if not terminal:
+            next_state, next_action = self._check(next_state, next_action)
+        delta = self.sarsa.learn(state, action, reward, next_state, next_action, terminal)
+        self.steps += 1
+        self.save()
+        return delta
+
+    def learn_trail(self, first_state, actions, final_reward):
+        delta = self.sarsa.learn_trail(np.asarray(first_state, float), actions, final_reward, self.compose)
+        self.save()
+        return delta
+
+    def save(self):
+        self.store.save_learner(self.learner_id, self.kind, self.config, self.sarsa.q.weights,
+                                self.sarsa.traces, self.steps)
+
+    def copy_to(self, new_id):
+        self.store.save_learner(new_id, self.kind, self.config, self.sarsa.q.weights,
+                                np.zeros_like(self.sarsa.traces), 0)
+        return PersistentLearner(self.store, new_id, self.kind)

@@ -1,0 +1,115 @@
+"""orientation_learner and position_learner: Sarsa learners behind services.
+
+Services (relative names, ``<node>/...``): select_action (grasp_msgs/SelectAction),
+learn (grasp_msgs/LearnTransition) and, for position learners, create
+(grasp_msgs/CreateLearner: fresh or a copy). Every learning step is committed to the
+store (SQLite, WAL) before the response is sent; a restarted node continues from it.
+Bad requests (unknown ids, wrong sizes, NaN) get success=false and a message.
+"""
+
+import os
+
+import rclpy
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+
+from grasp_learner.learner_core import ORIENTATION, POSITION, PersistentLearner
+from grasp_learner.store import Store
+from grasp_msgs.srv import CreateLearner, LearnTransition, SelectAction
+
+
+def default_store_path():
+    return os.environ.get('CELL_STORE', os.path.join(os.getcwd(), 'var', 'cell.db'))
+
+
+class LearnerNode(Node):
+
+    def __init__(self, kind):
+        super().__init__(f'{kind}_learner')
+        self.kind = kind
+        path = self.declare_parameter('store_path', '', ParameterDescriptor(
+            description='SQLite store; empty: $CELL_STORE or ./var/cell.db')).value or default_store_path()
+        self.seed = self.declare_parameter('seed', 0, ParameterDescriptor(description='exploration seed')).value
+        self.store = Store(path)
+        self.learners = {}
+        if kind == ORIENTATION:
+            self._learner('orientation')
+        self.create_service(SelectAction, f'{self.get_name()}/select_action', self._select)
+        self.create_service(LearnTransition, f'{self.get_name()}/learn', self._learn)
+        if kind == POSITION:
+            self.create_service(CreateLearner, f'{self.get_name()}/create', self._create)
+        known = self.store.learner_ids(kind)
+        self.get_logger().info(f'store {path}: {len(known)} {kind} learners ({", ".join(known)})')
+
+    def _learner(self, learner_id, create=True):
+        if self.kind == ORIENTATION:
+            learner_id = 'orientation'
+        if learner_id not in self.learners:
+            if not create and learner_id not in self.store.learner_ids(self.kind):
+                raise KeyError(f"no {self.kind} learner '{learner_id}'")
+            self.learners[learner_id] = PersistentLearner(self.store, learner_id, self.kind, seed=self.seed)
+        return self.learners[learner_id]
+
+    def _select(self, request, response):
+        try:
+            learner = self._learner(request.learner_id, create=False)
+            action, q = learner.select(list(request.state), request.greedy)
+            response.action, response.q_value = [float(a) for a in action], float(q)
+            response.success, response.message = True, 'ok'
+        except (KeyError, ValueError) as error:
+            response.success, response.message = False, str(error)
+            self.get_logger().warning(f'select_action: {error}')
+        return response
+
+    def _learn(self, request, response):
+        try:
+            learner = self._learner(request.learner_id, create=False)
+            response.td_error = learner.learn(list(request.state), list(request.action), request.reward,
+                                              list(request.next_state) or None, list(request.next_action) or None,
+                                              request.terminal)
+            response.success, response.message = True, f'step {learner.steps} committed'
+        except (KeyError, ValueError) as error:
+            response.success, response.message = False, str(error)
+            self.get_logger().warning(f'learn: {error}')
+        return response
+
+    def _create(self, request, response):
+        try:
+            if not request.learner_id:
+                raise ValueError('learner_id is empty')
+            if request.learner_id in self.store.learner_ids(POSITION):
+                response.success, response.message = True, f"'{request.learner_id}' exists"
+                return response
+            if request.copy_from:
+                self.learners[request.learner_id] = self._learner(request.copy_from, create=False).copy_to(
+                    request.learner_id)
+                response.message = f"'{request.learner_id}' copied from '{request.copy_from}'"
+            else:
+                self._learner(request.learner_id)
+                response.message = f"'{request.learner_id}' created"
+            response.success = True
+        except (KeyError, ValueError) as error:
+            response.success, response.message = False, str(error)
+        return response
+
+
+def _main(kind, args=None):
+    rclpy.init(args=args)
+    node = LearnerNode(kind)
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.store.close()
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+def orientation_main(args=None):
+    _main(ORIENTATION, args)
+
+
+def position_main(args=None):
+    _main(POSITION, args)

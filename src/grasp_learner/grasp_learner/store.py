@@ -1,0 +1,108 @@
+"""The cell's store: learner weights and trial records in one SQLite file (WAL,
+one atomic commit per change), so that a killed learner restarts exactly where its last
+committed step left it. No rclpy.
+"""
+
+import json
+import os
+import sqlite3
+import threading
+import time
+
+import numpy as np
+
+SCHEMA = """
+CREATE TABLE IF NOT EXISTS learners (
+    learner_id TEXT PRIMARY KEY,
+    kind TEXT NOT NULL,
+    config TEXT NOT NULL,
+    weights BLOB NOT NULL,
+    traces BLOB NOT NULL,
+    steps INTEGER NOT NULL,
+    updated REAL NOT NULL
+);
+CREATE TABLE IF NOT EXISTS trials (
+    id INTEGER PRIMARY KEY AUTOINCREMENT,
+    trial_id TEXT NOT NULL,
+    object_name TEXT NOT NULL,
+    learner TEXT NOT NULL,
+    record TEXT NOT NULL,
+    created REAL NOT NULL
+);
+CREATE TABLE IF NOT EXISTS objects (
+    object_name TEXT PRIMARY KEY,
+    tree TEXT NOT NULL,
+    learner_id TEXT NOT NULL,
+    updated REAL NOT NULL
+);
+"""
+
+
+class StoreError(RuntimeError):
+    """The store file cannot be opened or holds something unexpected."""
+
+
+class Store:
+
+    def __init__(self, path):
+        directory = os.path.dirname(os.path.abspath(path))
+        os.makedirs(directory, exist_ok=True)
+        try:
+            self._db = sqlite3.connect(path, check_same_thread=False, isolation_level=None)
+            self._db.execute('PRAGMA journal_mode=WAL')
+            self._db.execute('PRAGMA synchronous=FULL')
+            self._db.executescript(SCHEMA)
+        except sqlite3.DatabaseError as error:
+            raise StoreError(f'cannot open the store {path}: {error}') from None
+        self._lock = threading.Lock()
+        self.path = path
+
+    def close(self):
+        self._db.close()
+
+    def save_learner(self, learner_id, kind, config, weights, traces, steps):
+        """Write a learner's whole state in one transaction."""
+        with self._lock:
+            self._db.execute('BEGIN IMMEDIATE')
+            try:
+                self._db.execute(
+                    'INSERT INTO learners VALUES (?, ?, ?, ?, ?, ?, ?) ON CONFLICT(learner_id) DO UPDATE SET '
+                    'kind=excluded.kind, config=excluded.config, weights=excluded.weights, '
+                    'traces=excluded.traces, steps=excluded.steps, updated=excluded.updated',
+                    (learner_id, kind, json.dumps(config), np.asarray(weights, '<f8').tobytes(),
+                     np.asarray(traces, '<f8').tobytes(), int(steps), time.time()))
+                self._db.execute('COMMIT')
+            except BaseException:
+                self._db.execute('ROLLBACK')
+                raise
+
+    def load_learner(self, learner_id):
+        """``(kind, config, weights, traces, steps)`` or None."""
+        with self._lock:
+            row = self._db.execute('SELECT kind, config, weights, traces, steps FROM learners '
+                                   'WHERE learner_id = ?', (learner_id,)).fetchone()
+        if row is None:
+            return None
+        kind, config, weights, traces, steps = row
+        return (kind, json.loads(config), np.frombuffer(weights, '<f8').copy(),
+                np.frombuffer(traces, '<f8').copy(), steps)
+
+    def learner_ids(self, kind=None):
+        with self._lock:
+            rows = self._db.execute('SELECT learner_id FROM learners' + (' WHERE kind = ?' if kind else ''),
+                                    (kind,) if kind else ()).fetchall()
+        return sorted(r[0] for r in rows)
+
+    def add_trial(self, trial_id, object_name, learner, record):
+        with self._lock:
+            self._db.execute('INSERT INTO trials (trial_id, object_name, learner, record, created) '
+                             'VALUES (?, ?, ?, ?, ?)', (trial_id, object_name, learner,
+                                                        json.dumps(record), time.time()))
+
+    def trials(self, object_name=None):
+        with self._lock:
+            rows = self._db.execute(
+                'SELECT trial_id, object_name, learner, record FROM trials' +
+                (' WHERE object_name = ?' if object_name else '') + ' ORDER BY id',
+                (object_name,) if object_name else ()).fetchall()
+        return [dict(trial_id=t, object_name=o, learner=l, **json.loads(r)) for t, o, l, r in rows]

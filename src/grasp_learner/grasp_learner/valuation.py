@@ -1,0 +1,88 @@
+"""Self-valuation of a grasp trial from the wrist F/T stream and the hand camera
+(Zhang & Roessler). No rclpy.
+
+The wrench stream is cut by the executor's phase events: the tare is the mean over the
+last ``tare_window`` seconds before the descent (the hand hangs free at the pose it will
+lift back to), the hold window runs from ``hold_skip`` seconds into the hold to the
+lowering. Forces and torques are in the sensor frame, z along the approach axis, y along
+the closing direction (the gripper normal). Differences against the tare cancel sensor
+bias; means over windows cancel noise.
+
+- lifted: the force along the approach axis stepped up by more than ``lift_threshold``;
+- slipped/dropped: during the hold it fell back by more than ``slip_fraction`` of the
+  step (compared over the first and last quarter of the window);
+- hold torque T: torque about the gripper normal while holding, minus the tare;
+- orientation penalty: -(Theta_diff + d_scale * D_diff) for a stable grip, else -P_const;
+- position penalty: -|T| / torque_scale for a stable grip, else -position_const.
+"""
+
+import dataclasses
+
+import numpy as np
+
+from grasp_vision.visual_valuation import d_diff, theta_diff
+
+MOVE_ABOVE, DESCEND, CLOSE, LIFT, HOLD, LOWER = 1, 2, 3, 4, 5, 6
+
+
+@dataclasses.dataclass
+class ValuationParameters:
+    tare_window: float = 0.15          # s
+    hold_skip: float = 0.3             # s
+    lift_threshold: float = 0.03       # N
+    slip_fraction: float = 0.5
+    d_scale: float = 100.0             # 1/m: 1 cm of displacement weighs like 1 rad
+    p_const: float = 3.0               # larger than any Theta_diff + d_scale * D_diff
+    torque_scale: float = 0.01         # N m
+    position_const: float = 3.0
+
+
+@dataclasses.dataclass
+class Valuation:
+    lifted: bool = False
+    stable: bool = False
+    slipped: bool = False
+    lift_force_step: float = 0.0
+    hold_torque: float = 0.0
+    theta_diff: float = 0.0
+    d_diff: float = 0.0
+    orientation_penalty: float = 0.0
+    position_penalty: float = 0.0
+    message: str = ''
+
+
+def valuate(times, forces, torques, phases, before=None, after=None, params=None):
+    """Value one trial. ``phases`` maps phase numbers to start times; ``before`` and
+    ``after`` are ``(centre_xy, axis_angle)`` of the object before and after, or None."""
+    p = params or ValuationParameters()
+    times, forces, torques = np.asarray(times, float), np.asarray(forces, float), np.asarray(torques, float)
+    v = Valuation()
+    if any(k not in phases for k in (DESCEND, HOLD, LOWER)):
+        v.message = 'trial did not reach the hold'
+        v.orientation_penalty, v.position_penalty = -p.p_const, -p.position_const
+        return v
+    tare = (times >= phases[DESCEND] - p.tare_window) & (times < phases[DESCEND])
+    hold = (times >= phases[HOLD] + p.hold_skip) & (times < phases[LOWER])
+    if tare.sum() < 3 or hold.sum() < 8:
+        v.message = f'too few wrench samples (tare {tare.sum()}, hold {hold.sum()})'
+        v.orientation_penalty, v.position_penalty = -p.p_const, -p.position_const
+        return v
+    free_force, free_torque = forces[tare].mean(axis=0), torques[tare].mean(axis=0)
+    held_force = forces[hold, 2] - free_force[2]
+    v.lift_force_step = float(held_force.mean())
+    v.lifted = v.lift_force_step > p.lift_threshold
+    quarter = max(2, len(held_force) // 4)
+    start, end = held_force[:quarter].mean(), held_force[-quarter:].mean()
+    v.slipped = bool(v.lifted and (start - end) > p.slip_fraction * start)
+    v.stable = v.lifted and not v.slipped
+    v.hold_torque = float(torques[hold, 1].mean() - free_torque[1])
+    if before is not None and after is not None:
+        v.theta_diff = theta_diff(before[1], after[1])
+        v.d_diff = d_diff(before[0], after[0])
+    seen = before is not None and after is not None
+    v.orientation_penalty = -(v.theta_diff + p.d_scale * v.d_diff) if v.stable and seen else -p.p_const
+    v.orientation_penalty = max(v.orientation_penalty, -p.p_const)
+    v.position_penalty = -abs(v.hold_torque) / p.torque_scale if v.stable else -p.position_const
+    v.position_penalty = max(v.position_penalty, -p.position_const)
+    v.message = 'stable' if v.stable else ('slipped' if v.slipped else 'not lifted')
+    return v

@@ -1,0 +1,50 @@
+"""The store keeps every committed step; a learner reopened from it is the same learner."""
+
+import numpy as np
+import pytest
+
+from grasp_learner.learner_core import ORIENTATION, POSITION, PersistentLearner
+from grasp_learner.store import Store, StoreError
+
+
+def test_a_reopened_learner_continues_exactly(tmp_path):
+    path = str(tmp_path / 'cell.db')
+    store = Store(path)
+    learner = PersistentLearner(store, 'orientation', ORIENTATION, seed=3)
+    state = [0.022, 1.5, 1.5, 1.5, 1.5]
+    action, _ = learner.select(state)
+    learner.learn(state, action, -0.4, state, action)
+    learner.learn(state, action, -0.1, terminal=True)
+    weights = learner.sarsa.q.weights.copy()
+    store.close()
+    again = PersistentLearner(Store(path), 'orientation', ORIENTATION, seed=3)
+    assert again.steps == 2
+    assert np.array_equal(again.sarsa.q.weights, weights)
+    assert again.select(state, greedy=True)[0] == pytest.approx(learner.select(state, greedy=True)[0])
+
+
+def test_position_learners_by_id_and_copies(tmp_path):
+    store = Store(str(tmp_path / 'cell.db'))
+    first = PersistentLearner(store, 'ledge', POSITION)
+    first.learn([0.01, 0.005], [0.01, 0.0], -0.5, terminal=True)
+    copy = first.copy_to('ledge_b')
+    assert np.array_equal(copy.sarsa.q.weights, first.sarsa.q.weights) and copy.steps == 0
+    assert store.learner_ids(POSITION) == ['ledge', 'ledge_b']
+    with pytest.raises(ValueError, match='state must be 2 finite'):
+        first.learn([np.nan, 0.0], [0.0, 0.0], -1.0, terminal=True)
+    with pytest.raises(ValueError, match='is a position learner'):
+        PersistentLearner(store, 'ledge', ORIENTATION)
+
+
+def test_trials_are_recorded(tmp_path):
+    store = Store(str(tmp_path / 'cell.db'))
+    store.add_trial('t1', 'ledge_3', 'orientation', {'penalty': -0.2})
+    assert store.trials('ledge_3') == [{'trial_id': 't1', 'object_name': 'ledge_3',
+                                        'learner': 'orientation', 'penalty': -0.2}]
+
+
+def test_a_bad_store_file_is_a_clear_error(tmp_path):
+    path = tmp_path / 'bad.db'
+    path.write_bytes(b'this is not a database' * 100)
+    with pytest.raises(StoreError, match='cannot open the store'):
+        Store(str(path))

@@ -1,0 +1,51 @@
+"""Self-valuation on synthetic wrench streams with noise and bias injected."""
+
+import numpy as np
+import pytest
+
+from grasp_learner.valuation import DESCEND, HOLD, LOWER, MOVE_ABOVE, ValuationParameters, valuate
+
+PHASES = {MOVE_ABOVE: 0.0, DESCEND: 2.0, HOLD: 5.0, LOWER: 6.0}
+
+
+def stream(weight=0.0836, torque=0.006, drop_at=None, noise=0.005, bias=(0.3, -0.2, 1.5), seed=0):
+    rng = np.random.default_rng(seed)
+    t = np.arange(0.0, 7.0, 1 / 240)
+    force = np.tile([0.0, 0.0, 9.908], (len(t), 1)) + bias
+    tq = np.tile([0.0, 0.0, 0.0], (len(t), 1)) + [0.01, 0.02, 0.0]
+    held = (t >= 4.0) & (t < 6.5)
+    if drop_at is not None:
+        held &= t < drop_at
+    force[held, 2] += weight
+    tq[held, 1] += torque
+    return t, force + rng.normal(0, noise, force.shape), tq + rng.normal(0, 0.0002, tq.shape)
+
+
+def test_stable_lift_gives_the_torque_penalty():
+    t, f, tq = stream()
+    v = valuate(t, f, tq, PHASES, ((0.5, 0.0), 0.1), ((0.502, 0.0), 0.12))
+    assert v.lifted and v.stable and not v.slipped
+    assert v.lift_force_step == pytest.approx(0.0836, rel=0.05)
+    assert v.hold_torque == pytest.approx(0.006, abs=0.0003)
+    assert v.position_penalty == pytest.approx(-0.6, abs=0.05)
+    assert v.orientation_penalty == pytest.approx(-(0.02 + 100 * 0.002), abs=1e-6)
+
+
+def test_a_drop_during_the_hold_is_a_slip_with_the_constant_penalties():
+    t, f, tq = stream(drop_at=5.6)
+    v = valuate(t, f, tq, PHASES, ((0.5, 0.0), 0.1), ((0.5, 0.0), 0.1))
+    p = ValuationParameters()
+    assert v.slipped and not v.stable
+    assert v.orientation_penalty == -p.p_const and v.position_penalty == -p.position_const
+
+
+def test_nothing_lifted():
+    t, f, tq = stream(weight=0.0, torque=0.0)
+    v = valuate(t, f, tq, PHASES)
+    assert not v.lifted and v.position_penalty == -ValuationParameters().position_const
+
+
+def test_an_aborted_trial_gets_the_constant_penalties():
+    t, f, tq = stream()
+    v = valuate(t, f, tq, {MOVE_ABOVE: 0.0, DESCEND: 2.0})
+    assert v.orientation_penalty == -ValuationParameters().p_const and 'hold' in v.message
