@@ -11,6 +11,7 @@
   <exec_depend>grasp_msgs</exec_depend>
   <exec_depend>grasp_vision</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>std_srvs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
 
   <test_depend>python3-pytest</test_depend>

@@ -24,6 +24,8 @@ setup(
         'console_scripts': [
             'orientation_learner = grasp_learner.learner_node:orientation_main',
             'position_learner = grasp_learner.learner_node:position_main',
+            'self_valuation = grasp_learner.self_valuation_node:main',
+            'grasp_supervisor = grasp_learner.supervisor_node:main',
         ],
     },
 )

@@ -19,3 +19,19 @@ nodes:
     package: grasp_vision
     executable: hand_camera_vision
     parameters: [package://grasp_vision/config/hand_camera_vision.yaml]
+  - name: self_valuation
+    package: grasp_learner
+    executable: self_valuation
+    parameters: [package://grasp_learner/config/self_valuation.yaml]
+  - name: orientation_learner
+    package: grasp_learner
+    executable: orientation_learner
+    parameters: [package://grasp_learner/config/learners.yaml]
+  - name: position_learner
+    package: grasp_learner
+    executable: position_learner
+    parameters: [package://grasp_learner/config/learners.yaml]
+  - name: grasp_supervisor
+    package: grasp_learner
+    executable: grasp_supervisor
+    parameters: [package://grasp_learner/config/grasp_supervisor.yaml]

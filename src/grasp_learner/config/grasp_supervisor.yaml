@@ -1,0 +1,17 @@
+/**:
+  ros__parameters:
+    steps_max: 30
+    orientation_steps: 4
+    position_steps: 6
+    orientation_tolerance: 0.3      # locally optimal when the penalty is above -this
+    torque_threshold: 0.002         # N m: globally optimal below
+    search_view: [0.52, 0.0, 0.45]  # m: x, y, height
+    view_height: 0.40               # m
+    max_opening: 0.08               # m
+    gripper_force: 20.0             # N
+    hold_time: 0.8                  # s
+    approach_height: 0.10           # m
+    grasp_offset: 0.007             # m above half the object's height
+    grasp_limit: 0.06               # m
+    call_timeout: 120.0             # s (wall)
+    store_path: ""

@@ -1,0 +1,113 @@
+"""self_valuation: values every grasp trial from the sensors alone.
+
+Cuts the wrist wrench stream (force_torque_sensor_broadcaster/wrench) by the executor's
+phase events (grasp_executor/phase), takes the object's observation before the trial
+(the last one before it started) and after it (the first one after it ended) from
+vision/observation, and publishes grasp_msgs/GraspValuation on self_valuation/valuation.
+"""
+
+import collections
+
+import numpy as np
+import rclpy
+from geometry_msgs.msg import WrenchStamped
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+
+from grasp_learner import valuation
+from grasp_msgs.msg import GraspValuation, ObjectObservation, TrialPhase
+
+USABLE = (ObjectObservation.STATUS_OK, ObjectObservation.STATUS_CUT_BY_BORDER)
+
+
+def seconds(stamp):
+    return stamp.sec + stamp.nanosec * 1e-9
+
+
+class SelfValuation(Node):
+
+    def __init__(self):
+        super().__init__('self_valuation')
+        d = valuation.ValuationParameters()
+        p = self._param
+        self.params = valuation.ValuationParameters(
+            tare_window=p('tare_window', d.tare_window, 's before the descent: the free-hand tare'),
+            hold_skip=p('hold_skip', d.hold_skip, 's of the hold skipped before averaging'),
+            lift_threshold=p('lift_threshold', d.lift_threshold, 'N of force step that means lifted'),
+            slip_fraction=p('slip_fraction', d.slip_fraction, 'loss of the step that means slipped'),
+            d_scale=p('d_scale', d.d_scale, '1/m weighting D_diff against Theta_diff'),
+            p_const=p('p_const', d.p_const, 'orientation penalty of a failed grip'),
+            torque_scale=p('torque_scale', d.torque_scale, 'N m per unit of position penalty'),
+            position_const=p('position_const', d.position_const, 'position penalty of a failed grip'))
+        self.wrench = collections.deque(maxlen=int(p('buffer_seconds', 120.0, 's of wrench kept') * 250))
+        self.observations = collections.deque(maxlen=50)
+        self.trials = {}
+        self.create_subscription(WrenchStamped, 'force_torque_sensor_broadcaster/wrench', self._on_wrench, 500)
+        self.create_subscription(TrialPhase, 'grasp_executor/phase', self._on_phase, 50)
+        self.create_subscription(ObjectObservation, 'vision/observation', self._on_observation, 10)
+        self.publisher = self.create_publisher(GraspValuation, 'self_valuation/valuation', 10)
+
+    def _param(self, name, default, description):
+        return self.declare_parameter(name, default, ParameterDescriptor(description=description)).value
+
+    def _on_wrench(self, msg):
+        f, t = msg.wrench.force, msg.wrench.torque
+        values = (seconds(msg.header.stamp), f.x, f.y, f.z, t.x, t.y, t.z)
+        if all(np.isfinite(values)):
+            self.wrench.append(values)
+
+    def _on_phase(self, msg):
+        trial = self.trials.setdefault(msg.trial_id, {'phases': {}, 'start_stamp': msg.header.stamp})
+        trial['phases'][msg.phase] = seconds(msg.header.stamp)
+        if msg.phase == TrialPhase.MOVE_ABOVE:
+            usable = [o for o in self.observations if o.status in USABLE
+                      and seconds(o.header.stamp) <= seconds(msg.header.stamp)]
+            trial['before'] = usable[-1] if usable else None
+        if msg.phase == TrialPhase.ABORTED:
+            self._publish(msg.trial_id, after=None)
+
+    def _on_observation(self, msg):
+        self.observations.append(msg)
+        for trial_id, trial in list(self.trials.items()):
+            done = trial['phases'].get(TrialPhase.DONE)
+            if done is not None and seconds(msg.header.stamp) >= done and msg.status in USABLE:
+                self._publish(trial_id, after=msg)
+
+    def _publish(self, trial_id, after):
+        trial = self.trials.pop(trial_id, None)
+        if trial is None:
+            return
+        data = np.array(self.wrench) if self.wrench else np.zeros((0, 7))
+        before = trial.get('before')
+
+        def pose(o):
+            return None if o is None else ((o.centroid.x, o.centroid.y), o.axis_angle)
+        v = valuation.valuate(data[:, 0], data[:, 1:4], data[:, 4:7], trial['phases'],
+                              pose(before), pose(after), self.params)
+        msg = GraspValuation(trial_id=trial_id, lifted=v.lifted, stable=v.stable, slipped=v.slipped,
+                             lift_force_step=v.lift_force_step, hold_torque=v.hold_torque,
+                             theta_diff=v.theta_diff, d_diff=v.d_diff,
+                             orientation_penalty=v.orientation_penalty,
+                             position_penalty=v.position_penalty, grade=-1.0)
+        msg.header.stamp = self.get_clock().now().to_msg()
+        self.publisher.publish(msg)
+        self.get_logger().info(f'{trial_id}: {v.message}, step {v.lift_force_step:.4f} N, '
+                               f'T {v.hold_torque * 1000:.2f} mN m, penalties {v.orientation_penalty:.3f} / '
+                               f'{v.position_penalty:.3f}')
+
+
+def main(args=None):
+    rclpy.init(args=args)
+    node = SelfValuation()
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()

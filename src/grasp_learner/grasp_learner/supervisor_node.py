@@ -1,0 +1,287 @@
+"""grasp_supervisor: the learn_grasp action (grasp_msgs/LearnGrasp), Zhang & Roessler's
+Algorithm 1 over the cell's nodes.
+
+Each step is one trial: look at the object (move_hand_camera + hand_camera/trigger ->
+vision/observation), compute the grasp features (vision/compute_grasp_features), ask a
+learner for an action, execute the grasp (execute_grasp), look again, wait for the
+valuation (self_valuation/valuation), and teach the learner the transition. Orientation
+episodes run until the grip is locally optimal (the object did not move: orientation
+penalty above -orientation_tolerance) or orientation_steps; position episodes until the
+hold torque is under torque_threshold (globally optimal) or position_steps; the two
+alternate until optimal or steps_max. Every trial is written to the store.
+"""
+
+import math
+import threading
+import time
+
+import rclpy
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.action import ActionClient, ActionServer, CancelResponse, GoalResponse
+from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.node import Node
+from std_srvs.srv import Trigger
+
+from grasp_learner.learner_node import default_store_path
+from grasp_learner.store import Store
+from grasp_learner.supervisor_core import ObjectGrasp
+from grasp_msgs.action import ExecuteGrasp, LearnGrasp, MoveHandCamera
+from grasp_msgs.msg import GraspValuation, ObjectObservation
+from grasp_msgs.srv import ComputeGraspFeatures, CreateLearner, LearnTransition, SelectAction
+
+USABLE = (ObjectObservation.STATUS_OK, ObjectObservation.STATUS_CUT_BY_BORDER)
+
+
+class Failure(Exception):
+    pass
+
+
+class Supervisor(Node):
+
+    def __init__(self):
+        super().__init__('grasp_supervisor')
+        p = self._param
+        self.steps_max = p('steps_max', 30, 'trials per learn_grasp goal at most')
+        self.orientation_steps = p('orientation_steps', 4, 'steps per orientation episode at most')
+        self.position_steps = p('position_steps', 6, 'steps per position episode at most')
+        self.orientation_tolerance = p('orientation_tolerance', 0.3, 'locally optimal above -this')
+        self.torque_threshold = p('torque_threshold', 0.002, 'N m: globally optimal below')
+        self.search_view = p('search_view', [0.52, 0.0, 0.45], 'm: x, y, height to look for the object')
+        self.view_height = p('view_height', 0.40, 'm above the table for observations')
+        self.max_opening = p('max_opening', 0.08, 'm')
+        self.grasp_force = p('gripper_force', 20.0, 'N')
+        self.hold_time = p('hold_time', 0.8, 's')
+        self.approach_height = p('approach_height', 0.10, 'm')
+        self.grasp_offset = p('grasp_offset', 0.007, 'm: grasp frame height above half the object height')
+        self.grasp_limit = p('grasp_limit', 0.06, 'm: the grasp point stays this close to the centre')
+        self.timeout = p('call_timeout', 120.0, 's of wall time for one call')
+        path = p('store_path', '', 'SQLite store; empty: $CELL_STORE or ./var/cell.db') or default_store_path()
+        self.store = Store(path)
+        group = ReentrantCallbackGroup()
+        self._observations = []
+        self._valuations = {}
+        self._cond = threading.Condition()
+        self.create_subscription(ObjectObservation, 'vision/observation', self._on_observation, 10,
+                                 callback_group=group)
+        self.create_subscription(GraspValuation, 'self_valuation/valuation', self._on_valuation, 10,
+                                 callback_group=group)
+        c = self.create_client
+        self.trigger = c(Trigger, 'hand_camera/trigger', callback_group=group)
+        self.features = c(ComputeGraspFeatures, 'vision/compute_grasp_features', callback_group=group)
+        self.select = {k: c(SelectAction, f'{k}_learner/select_action', callback_group=group)
+                       for k in ('orientation', 'position')}
+        self.learn = {k: c(LearnTransition, f'{k}_learner/learn', callback_group=group)
+                      for k in ('orientation', 'position')}
+        self.create_position = c(CreateLearner, 'position_learner/create', callback_group=group)
+        self.camera = ActionClient(self, MoveHandCamera, 'move_hand_camera', callback_group=group)
+        self.grasp = ActionClient(self, ExecuteGrasp, 'execute_grasp', callback_group=group)
+        self._busy = threading.Lock()
+        self._trial = 0
+        ActionServer(self, LearnGrasp, 'learn_grasp', self._execute, callback_group=group,
+                     goal_callback=lambda _g: GoalResponse.REJECT if self._busy.locked() else GoalResponse.ACCEPT,
+                     cancel_callback=lambda _g: CancelResponse.ACCEPT)
+
+    def _param(self, name, default, description):
+        return self.declare_parameter(name, default, ParameterDescriptor(description=description)).value
+
+    # -------------------------------------------------------------- plumbing
+    def _on_observation(self, msg):
+        with self._cond:
+            self._observations.append(msg)
+            del self._observations[:-5]
+            self._cond.notify_all()
+
+    def _on_valuation(self, msg):
+        with self._cond:
+            self._valuations[msg.trial_id] = msg
+            self._cond.notify_all()
+
+    def _wait_future(self, future, what):
+        done = threading.Event()
+        future.add_done_callback(lambda _f: done.set())
+        if not done.wait(self.timeout):
+            raise Failure(f'{what} did not answer')
+        return future.result()
+
+    def _call(self, client, request, what):
+        if not client.wait_for_service(timeout_sec=10.0):
+            raise Failure(f'{what}: service not available')
+        response = self._wait_future(client.call_async(request), what)
+        if hasattr(response, 'success') and not response.success:
+            raise Failure(f'{what}: {response.message}')
+        return response
+
+    def _action(self, client, goal, what):
+        if not client.wait_for_server(timeout_sec=10.0):
+            raise Failure(f'{what}: action server not available')
+        handle = self._wait_future(client.send_goal_async(goal), what)
+        if not handle.accepted:
+            raise Failure(f'{what}: goal rejected')
+        return self._wait_future(handle.get_result_async(), what).result
+
+    def look(self, x, y, yaw):
+        goal = MoveHandCamera.Goal(height=float(self.view_height))
+        goal.view.x, goal.view.y, goal.view.yaw = float(x), float(y), float(yaw)
+        result = self._action(self.camera, goal, 'move_hand_camera')
+        if not result.success:
+            raise Failure(f'camera: {result.message}')
+        with self._cond:
+            count = len(self._observations)
+        self._call(self.trigger, Trigger.Request(), 'hand_camera/trigger')
+        with self._cond:
+            if not self._cond.wait_for(lambda: len(self._observations) > count, self.timeout):
+                raise Failure('no observation after the trigger')
+            obs = self._observations[-1]
+        if obs.status not in USABLE:
+            raise Failure(f'vision: {obs.status_message}')
+        return obs
+
+    def grasp_features(self, grasp, obs):
+        x, y, yaw = grasp.in_table((obs.centroid.x, obs.centroid.y), obs.axis_angle)
+        request = ComputeGraspFeatures.Request(max_opening=float(self.max_opening), use_observation=True,
+                                               observation=obs)
+        request.grasp.x, request.grasp.y, request.grasp.yaw = x, y, yaw
+        return self._call(self.features, request, 'compute_grasp_features').features
+
+    def trial(self, grasp, obs, object_name, learner, episode, step):
+        """Execute one grasp and return (valuation, observation after)."""
+        self._trial += 1
+        trial_id = f'{object_name}-{int(time.time())}-{self._trial}'
+        x, y, yaw = grasp.in_table((obs.centroid.x, obs.centroid.y), obs.axis_angle)
+        goal = ExecuteGrasp.Goal(trial_id=trial_id, approach_height=float(self.approach_height),
+                                 grasp_height=float(max(0.006, 0.5 * obs.centroid.z + self.grasp_offset)),
+                                 gripper_force=float(self.grasp_force), lift_height=float(self.approach_height),
+                                 hold_time=float(self.hold_time))
+        goal.grasp.header.frame_id = 'table'
+        goal.grasp.x, goal.grasp.y, goal.grasp.yaw = x, y, yaw
+        result = self._action(self.grasp, goal, 'execute_grasp')
+        after = self.look(obs.centroid.x, obs.centroid.y, obs.axis_angle)
+        with self._cond:
+            if not self._cond.wait_for(lambda: trial_id in self._valuations, self.timeout):
+                raise Failure(f'no valuation of {trial_id}')
+            valuation = self._valuations.pop(trial_id)
+        self.store.add_trial(trial_id, object_name, learner, {
+            'episode': episode, 'step': step, 'grasp': {'x': x, 'y': y, 'yaw': yaw},
+            'object_grasp': {'u': grasp.u, 'v': grasp.v, 'yaw': grasp.yaw},
+            'executor_result': int(result.result_code), 'lifted': valuation.lifted,
+            'stable': valuation.stable, 'hold_torque': valuation.hold_torque,
+            'theta_diff': valuation.theta_diff, 'd_diff': valuation.d_diff,
+            'orientation_penalty': valuation.orientation_penalty,
+            'position_penalty': valuation.position_penalty,
+            'centre_of_area': {'x': obs.centroid.x, 'y': obs.centroid.y}})
+        return valuation, after
+
+    # -------------------------------------------------------------- Algorithm 1
+    def _execute(self, goal_handle):
+        goal = goal_handle.request
+        result = LearnGrasp.Result()
+        with self._busy:
+            try:
+                self._learn(goal_handle, goal, result)
+                goal_handle.succeed()
+            except Failure as failure:
+                result.success, result.message = False, str(failure)
+                self.get_logger().error(f'learn_grasp {goal.object_name}: {failure}')
+                goal_handle.abort()
+        return result
+
+    def _learn(self, goal_handle, goal, result):
+        name = goal.object_name or 'object'
+        steps_max = goal.steps_max or self.steps_max
+        learner_id = name
+        self._call(self.create_position, CreateLearner.Request(learner_id=learner_id), 'position_learner/create')
+        result.position_learner_id = learner_id
+        obs = self.look(*self.search_view[:2], 0.0)
+        obs = self.look(obs.centroid.x, obs.centroid.y, obs.axis_angle)
+        grasp, torque, step, episode = ObjectGrasp(), 0.0, 0, 0
+        feedback = LearnGrasp.Feedback()
+
+        def report(learner, penalty):
+            feedback.step, feedback.episode, feedback.learner, feedback.last_penalty = step, episode, learner, penalty
+            x, y, yaw = grasp.in_table((obs.centroid.x, obs.centroid.y), obs.axis_angle)
+            feedback.grasp.x, feedback.grasp.y, feedback.grasp.yaw = x, y, yaw
+            goal_handle.publish_feedback(feedback)
+
+        while step < steps_max:
+            episode += 1
+            # orientation episode: local criteria
+            for _ in range(self.orientation_steps):
+                if step >= steps_max or goal_handle.is_cancel_requested:
+                    break
+                f = self.grasp_features(grasp, obs)
+                state = [f.length, f.theta1, f.theta2, f.theta3, f.theta4]
+                action = self._call(self.select['orientation'], SelectAction.Request(state=state),
+                                    'orientation select').action
+                grasp = grasp.rotated(action[0])
+                valuation, obs = self.trial(grasp, obs, name, 'orientation', episode, step)
+                step += 1
+                penalty = valuation.orientation_penalty
+                result.orientation_penalties.append(penalty)
+                local = valuation.stable and penalty > -self.orientation_tolerance
+                f2 = self.grasp_features(grasp, obs)
+                next_state = [f2.length, f2.theta1, f2.theta2, f2.theta3, f2.theta4]
+                next_action = self._call(self.select['orientation'], SelectAction.Request(state=next_state),
+                                         'orientation select').action
+                self._call(self.learn['orientation'], LearnTransition.Request(
+                    state=state, action=list(action), reward=penalty, next_state=next_state,
+                    next_action=list(next_action), terminal=local), 'orientation learn')
+                torque = valuation.hold_torque
+                report('orientation', penalty)
+                if local:
+                    break
+            # position episode: global criteria
+            for _ in range(self.position_steps):
+                if step >= steps_max or goal_handle.is_cancel_requested:
+                    break
+                f = self.grasp_features(grasp, obs)
+                state = [f.distance, torque]
+                action = self._call(self.select['position'], SelectAction.Request(learner_id=learner_id,
+                                                                                  state=state),
+                                    'position select').action
+                grasp = grasp.translated(action[0], action[1], self.grasp_limit)
+                valuation, obs = self.trial(grasp, obs, name, 'position', episode, step)
+                step += 1
+                penalty = valuation.position_penalty
+                result.position_penalties.append(penalty)
+                torque = valuation.hold_torque
+                optimal = valuation.stable and abs(torque) < self.torque_threshold
+                f2 = self.grasp_features(grasp, obs)
+                next_state = [f2.distance, torque]
+                next_action = self._call(self.select['position'], SelectAction.Request(
+                    learner_id=learner_id, state=next_state), 'position select').action
+                self._call(self.learn['position'], LearnTransition.Request(
+                    learner_id=learner_id, state=state, action=list(action), reward=penalty,
+                    next_state=next_state, next_action=list(next_action), terminal=optimal), 'position learn')
+                report('position', penalty)
+                if optimal:
+                    result.success = True
+                    break
+            if result.success or goal_handle.is_cancel_requested:
+                break
+        x, y, yaw = grasp.in_table((obs.centroid.x, obs.centroid.y), obs.axis_angle)
+        result.grasp.header.frame_id = 'table'
+        result.grasp.x, result.grasp.y, result.grasp.yaw = x, y, yaw
+        result.steps = result.trials = step
+        result.hold_torque = torque
+        result.message = 'optimal grasp found' if result.success else f'no optimal grasp in {step} steps'
+
+
+def main(args=None):
+    rclpy.init(args=args)
+    node = Supervisor()
+    executor = MultiThreadedExecutor(num_threads=4)
+    executor.add_node(node)
+    try:
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        executor.shutdown(timeout_sec=1.0)
+        node.store.close()
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()
