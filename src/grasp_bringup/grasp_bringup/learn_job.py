@@ -1,10 +1,15 @@
-"""The cell's main job, behind ``./cell learn``.
+"""The cell's main job, behind ``./cell learn``: bring the cell up, present the training
+objects one after the other at random poses, let the supervisor learn a grasp for each
+(learn_grasp action), show progress, and report.
 
-For now it brings the default cell up, waits until the cell monitor sees every expected
-node with sim time running, prints what exists, and stops the cell.
+The report (a table per object on stdout, ``learn.csv`` and ``learning_curves.png`` in
+the output directory) uses the simulator's ground truth for the centre of mass; the
+learning loop never sees it.
 """
 
 import argparse
+import csv
+import math
 import os
 import sys
 import threading
@@ -12,35 +17,105 @@ import time
 
 import rclpy
 from ament_index_python.packages import get_package_share_directory
+from rclpy.action import ActionClient
 from rclpy.qos import DurabilityPolicy, QoSProfile
 
 from grasp_bringup import cell_description, runner
+from grasp_msgs.action import LearnGrasp
 from grasp_msgs.msg import CellStatus
+from grasp_msgs.srv import GetObjectState, RemoveObject, SpawnObject
+
+DEFAULT_OBJECTS = ['ledge_3', 'ledge_5', 'ledge_bolt', 'l_shape']
+
+
+def spin_until(node, predicate, timeout):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline and not predicate():
+        rclpy.spin_once(node, timeout_sec=0.05)
+    return predicate()
+
+
+def call(node, client, request, timeout=30.0):
+    if not client.wait_for_service(timeout_sec=timeout):
+        raise RuntimeError(f'{client.srv_name} not available')
+    future = client.call_async(request)
+    if not spin_until(node, future.done, timeout):
+        raise RuntimeError(f'{client.srv_name} did not answer')
+    return future.result()
 
 
 def wait_for_cell(node, timeout):
-    """Spin until a CellStatus with nothing missing and the clock running arrives."""
     latest = {}
     qos = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
     node.create_subscription(CellStatus, 'cell/status', lambda m: latest.update(msg=m), qos)
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        rclpy.spin_once(node, timeout_sec=0.1)
-        msg = latest.get('msg')
-        if msg is not None and not msg.missing and msg.clock_running and msg.catalog:
-            return msg
+    spin_until(node, lambda: 'msg' in latest and not latest['msg'].missing and latest['msg'].clock_running,
+               timeout)
     return latest.get('msg')
+
+
+def progress(name, feedback, steps_max):
+    width = 24
+    done = min(width, int(width * feedback.step / max(steps_max, 1)))
+    bar = '#' * done + '.' * (width - done)
+    sys.stdout.write(f'\r  {name:12s} [{bar}] step {feedback.step:3d}/{steps_max} '
+                     f'{feedback.learner:11s} last penalty {feedback.last_penalty:7.3f}')
+    sys.stdout.flush()
+
+
+def learn_object(node, client, name, steps_max):
+    goal = LearnGrasp.Goal(object_name=name, steps_max=steps_max)
+    sent = client.send_goal_async(goal, feedback_callback=lambda f: progress(name, f.feedback, steps_max))
+    if not spin_until(node, sent.done, 60.0) or not sent.result().accepted:
+        raise RuntimeError('learn_grasp goal not accepted')
+    result = sent.result().get_result_async()
+    spin_until(node, result.done, 3600.0)
+    sys.stdout.write('\n')
+    return result.result().result
+
+
+def plot_curves(rows, path):
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    for row in rows:
+        label = f"{row['object']} #{row['presentation']}"
+        if row['orientation_penalties']:
+            axes[0].plot(range(1, len(row['orientation_penalties']) + 1), row['orientation_penalties'],
+                         marker='o', label=label)
+        if row['position_penalties']:
+            axes[1].plot(range(1, len(row['position_penalties']) + 1), row['position_penalties'],
+                         marker='o', label=label)
+    axes[0].set(title='orientation learner', xlabel='orientation step', ylabel='penalty -(Θdiff + Ddiff)')
+    axes[1].set(title='position learner', xlabel='position step', ylabel='penalty -|T| / 0.01 N m')
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
 
 
 def main(argv):
     parser = argparse.ArgumentParser(prog='./cell learn')
-    parser.add_argument('--cell', default=os.path.join(
-        get_package_share_directory('grasp_bringup'), 'config', 'cell.yaml'))
-    parser.add_argument('--timeout', type=float, default=60.0, help='s (wall) to wait for the cell')
+    share = get_package_share_directory('grasp_bringup')
+    parser.add_argument('--cell', default=os.path.join(share, 'config', 'cell.yaml'))
+    parser.add_argument('--objects', nargs='+', default=DEFAULT_OBJECTS, help='catalog objects to train on')
+    parser.add_argument('--presentations', type=int, default=1, help='times each object is presented')
+    parser.add_argument('--steps', type=int, default=12, help='steps_max per presentation')
+    parser.add_argument('--out', default=os.path.join(os.environ.get('CELL_ROOT', '.'), 'var', 'learn'))
+    parser.add_argument('--store', default='', help='SQLite store (default: OUT/cell.db, made fresh)')
+    parser.add_argument('--keep-store', action='store_true', help='continue learning in an existing store')
+    parser.add_argument('--timeout', type=float, default=120.0, help='s (wall) to wait for the cell')
     args = parser.parse_args(argv)
+    os.makedirs(args.out, exist_ok=True)
+    store = args.store or os.path.join(args.out, 'cell.db')
+    if not args.keep_store:
+        for suffix in ('', '-wal', '-shm'):
+            if os.path.exists(store + suffix):
+                os.remove(store + suffix)
+    os.environ['CELL_STORE'] = os.path.abspath(store)
     try:
-        description = cell_description.load(args.cell)
-        cell = runner.Cell(description)
+        cell = runner.Cell(cell_description.load(args.cell), output=open(os.path.join(args.out, 'cell.log'), 'wb'))
         cell.commands()
     except (cell_description.CellDescriptionError, runner.RunnerError) as error:
         print(f'cell: {error}', file=sys.stderr)
@@ -50,21 +125,64 @@ def main(argv):
     thread.start()
     rclpy.init()
     node = rclpy.create_node('learn_job')
+    rows = []
     try:
         status = wait_for_cell(node, args.timeout)
+        if status is None or status.missing:
+            print(f"cell: the cell did not come up: {', '.join(status.missing) if status else 'no status'}"
+                  f' (logs: {args.out}/cell.log)', file=sys.stderr)
+            return 1
+        print(f"cell: up with {len(status.nodes)} nodes; learning on {', '.join(args.objects)} "
+              f'({args.presentations} presentation(s), at most {args.steps} steps each); logs in {args.out}')
+        spawn = node.create_client(SpawnObject, 'sim/spawn_object')
+        remove = node.create_client(RemoveObject, 'sim/remove_object')
+        truth = node.create_client(GetObjectState, 'sim/get_object_state')
+        client = ActionClient(node, LearnGrasp, 'learn_grasp')
+        client.wait_for_server(timeout_sec=60.0)
+        started = time.monotonic()
+        for presentation in range(1, args.presentations + 1):
+            for name in args.objects:
+                spawned = call(node, spawn, SpawnObject.Request(name=name, random_pose=True))
+                if not spawned.success:
+                    print(f'cell: {spawned.message}', file=sys.stderr)
+                    return 2
+                t0 = time.monotonic()
+                result = learn_object(node, client, name, args.steps)
+                state = call(node, truth, GetObjectState.Request(object_id=spawned.object_id))
+                com = state.center_of_mass
+                from grasp_learner.store import Store
+                trials = Store(store).trials(name)
+                centre = trials[-1]['centre_of_area'] if trials else {'x': math.nan, 'y': math.nan}
+                g = result.grasp
+                rows.append({
+                    'object': name, 'presentation': presentation, 'trials': result.trials,
+                    'success': result.success, 'hold_torque_mNm': result.hold_torque * 1000,
+                    'grasp_to_centre_of_area_mm': math.hypot(g.x - centre['x'], g.y - centre['y']) * 1000,
+                    'grasp_to_centre_of_mass_mm': math.hypot(g.x - com.x, g.y - com.y) * 1000,
+                    'wall_s': time.monotonic() - t0, 'message': result.message,
+                    'orientation_penalties': list(result.orientation_penalties),
+                    'position_penalties': list(result.position_penalties)})
+                call(node, remove, RemoveObject.Request(object_id=spawned.object_id))
+        elapsed = time.monotonic() - started
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
         cell.request_stop('learn job finished')
         thread.join()
-    code, message = outcome.get('result', (1, 'the cell did not run'))
-    if status is None or status.missing or not status.clock_running:
-        missing = ', '.join(status.missing) if status else 'no status from cell_monitor'
-        print(f'cell: the cell did not come up: {missing}; {message}', file=sys.stderr)
-        return 1
-    print('cell: the cell is up with nodes:')
-    for name in status.nodes:
-        print(f'  {name}')
-    print(f"cell: catalog: {', '.join(status.catalog)}")
-    print('cell: learning is not implemented yet (issue 5); stopped the cell')
+    print(f"\n{'object':12s} {'#':>2s} {'trials':>6s} {'optimal':>7s} {'|T| mNm':>8s} "
+          f"{'to CoA mm':>9s} {'to CoM mm':>9s} {'wall s':>7s}")
+    for r in rows:
+        print(f"{r['object']:12s} {r['presentation']:2d} {r['trials']:6d} {str(r['success']):>7s} "
+              f"{abs(r['hold_torque_mNm']):8.2f} {r['grasp_to_centre_of_area_mm']:9.1f} "
+              f"{r['grasp_to_centre_of_mass_mm']:9.1f} {r['wall_s']:7.1f}")
+    total = sum(r['trials'] for r in rows)
+    print(f'{total} trials in {elapsed:.0f} s ({total / elapsed:.3f} trials/s of the whole loop)')
+    with open(os.path.join(args.out, 'learn.csv'), 'w', newline='') as out:
+        fields = [k for k in rows[0] if not k.endswith('penalties')] if rows else []
+        writer = csv.DictWriter(out, fieldnames=fields, extrasaction='ignore')
+        writer.writeheader()
+        writer.writerows(rows)
+    if rows:
+        plot_curves(rows, os.path.join(args.out, 'learning_curves.png'))
+    print(f'cell: wrote {args.out}/learn.csv and learning_curves.png')
     return 0

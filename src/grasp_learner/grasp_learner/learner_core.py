@@ -28,7 +28,7 @@ DEFAULTS = {
         'sarsa': {'alpha': 0.5, 'gamma': 0.9, 'lam': 0.7, 'epsilon': 0.1, 'trace': 'replacing'},
     },
     POSITION: {
-        # D (m), T (N m, signed), x, y (m, in the grasp frame: along the line, across it)
+        # D (m), T (N m, signed), x, y (m: along the least-inertia axis, across it)
         'dimensions': [[0.0, 0.06, 3, 2], [-0.03, 0.03, 6, 2], [-0.03, 0.03, 6, 2], [-0.03, 0.03, 6, 2]],
         'actions': [[x, 0.0] for x in np.linspace(-0.03, 0.03, 13)],
         'sarsa': {'alpha': 0.5, 'gamma': 0.9, 'lam': 0.7, 'epsilon': 0.1, 'trace': 'replacing'},

@@ -63,9 +63,12 @@ class SarsaLearner:
         return self.q.value(self._x(state, action))
 
     def greedy(self, state):
-        values = [self.q_value(state, a) for a in self.actions]
-        best = int(np.argmax(values))
-        return self.actions[best].copy(), float(values[best])
+        """The best action; ties (an untrained Q is flat) are broken at random."""
+        values = np.array([self.q_value(state, a) for a in self.actions])
+        best_value = values.max()
+        best = np.flatnonzero(values >= best_value - 1e-12)
+        choice = int(best[0] if len(best) == 1 else self.rng.choice(best))
+        return self.actions[choice].copy(), float(values[choice])
 
     def select(self, state, greedy=False):
         """Epsilon-greedy action (and its Q value) in a state."""

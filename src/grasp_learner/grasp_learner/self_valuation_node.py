@@ -43,7 +43,7 @@ class SelfValuation(Node):
         self.wrench = collections.deque(maxlen=int(p('buffer_seconds', 120.0, 's of wrench kept') * 250))
         self.observations = collections.deque(maxlen=50)
         self.trials = {}
-        self.create_subscription(WrenchStamped, 'force_torque_sensor_broadcaster/wrench', self._on_wrench, 500)
+        self.create_subscription(WrenchStamped, 'force_torque_sensor_broadcaster/wrench', self._on_wrench, 2000)
         self.create_subscription(TrialPhase, 'grasp_executor/phase', self._on_phase, 50)
         self.create_subscription(ObjectObservation, 'vision/observation', self._on_observation, 10)
         self.publisher = self.create_publisher(GraspValuation, 'self_valuation/valuation', 10)
@@ -78,7 +78,9 @@ class SelfValuation(Node):
         trial = self.trials.pop(trial_id, None)
         if trial is None:
             return
-        data = np.array(self.wrench) if self.wrench else np.zeros((0, 7))
+        start = trial['phases'].get(TrialPhase.MOVE_ABOVE, 0.0)
+        data = [w for w in reversed(self.wrench) if w[0] >= start - 1.0][::-1] if self.wrench else []
+        data = np.array(data) if data else np.zeros((0, 7))
         before = trial.get('before')
 
         def pose(o):

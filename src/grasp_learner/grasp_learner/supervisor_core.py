@@ -30,9 +30,7 @@ class ObjectGrasp:
         return ObjectGrasp(self.u, self.v, math.pi / 2 + wrap_rotation(self.yaw - math.pi / 2 + phi))
 
     def translated(self, dx, dy, limit):
-        """The position learner's action: move the grasp point (dx along the line's normal
-        direction, i.e. along the axis for a perpendicular line; dy along the line)."""
-        normal = self.yaw - math.pi / 2
-        u = self.u + math.cos(normal) * dx - math.sin(normal) * dy
-        v = self.v + math.sin(normal) * dx + math.cos(normal) * dy
-        return ObjectGrasp(max(-limit, min(limit, u)), max(-limit, min(limit, v)), self.yaw)
+        """The position learner's action: move the grasp point by (dx, dy) in the object's
+        frame (dx along the least-inertia axis, dy across it), within +-limit."""
+        return ObjectGrasp(max(-limit, min(limit, self.u + dx)), max(-limit, min(limit, self.v + dy)),
+                           self.yaw)

@@ -126,12 +126,17 @@ class Supervisor(Node):
         result = self._action(self.camera, goal, 'move_hand_camera')
         if not result.success:
             raise Failure(f'camera: {result.message}')
+        for attempt in range(3):         # an image can be lost on a busy machine: trigger again
+            with self._cond:
+                count = len(self._observations)
+            self._call(self.trigger, Trigger.Request(), 'hand_camera/trigger')
+            with self._cond:
+                if self._cond.wait_for(lambda: len(self._observations) > count, 10.0):
+                    break
+            self.get_logger().warning(f'no observation after trigger {attempt + 1}, triggering again')
+        else:
+            raise Failure('no observation after three triggers')
         with self._cond:
-            count = len(self._observations)
-        self._call(self.trigger, Trigger.Request(), 'hand_camera/trigger')
-        with self._cond:
-            if not self._cond.wait_for(lambda: len(self._observations) > count, self.timeout):
-                raise Failure('no observation after the trigger')
             obs = self._observations[-1]
         if obs.status not in USABLE:
             raise Failure(f'vision: {obs.status_message}')

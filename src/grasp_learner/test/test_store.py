@@ -20,7 +20,7 @@ def test_a_reopened_learner_continues_exactly(tmp_path):
     again = PersistentLearner(Store(path), 'orientation', ORIENTATION, seed=3)
     assert again.steps == 2
     assert np.array_equal(again.sarsa.q.weights, weights)
-    assert again.select(state, greedy=True)[0] == pytest.approx(learner.select(state, greedy=True)[0])
+    assert again.select(state, greedy=True)[1] == pytest.approx(learner.select(state, greedy=True)[1])
 
 
 def test_position_learners_by_id_and_copies(tmp_path):

@@ -12,6 +12,7 @@
     motion_timeout_margin: 2.0        # s
     gripper_timeout: 5.0              # s
     wall_timeout: 120.0               # s of wall time (a stalled /clock)
+    min_wall_wait: 2.0                # s of wall time before a sim-time timeout counts
     trajectory_points: 10
     gripper:
       open_position: 0.08             # m

@@ -3,7 +3,8 @@
   ros__parameters:
     seed: 0
     time_step: 0.0020833333333333333   # s (480 Hz)
-    real_time_factor: 0.0              # 0: as fast as possible
+    real_time_factor: 2.0              # sim s per wall s; 0: as fast as possible
+                                       # (2 cores: faster and sensor consumers drop samples)
     table_frame: table
     ft_rate: 240.0                     # Hz of sim time
     joint_state_rate: 100.0

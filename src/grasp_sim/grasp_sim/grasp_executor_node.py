@@ -67,6 +67,7 @@ class GraspExecutor(Node):
         self.timeout_margin = p('motion_timeout_margin', 2.0, 's beyond the planned duration')
         self.gripper_timeout = p('gripper_timeout', 5.0, 's for a gripper goal')
         self.wall_timeout = p('wall_timeout', 120.0, 's of wall time a wait may take (stalled clock)')
+        self.min_wait = p('min_wall_wait', 2.0, 's of wall time before a sim-time timeout counts')
         self.open_position = p('gripper.open_position', 0.08, 'm, finger gap when open')
         self.open_effort = p('gripper.open_effort', 20.0, 'N')
         self.points = p('trajectory_points', 10, 'points per planned motion')
@@ -146,11 +147,14 @@ class GraspExecutor(Node):
         """Wait until ``done()``; raise Abort on timeout (sim time, and wall time for a
         stalled clock) or cancel."""
         deadline = self.now() + sim_timeout
-        wall_deadline = time.monotonic() + (wall_timeout or self.wall_timeout)
+        start = time.monotonic()
+        wall_deadline = start + (wall_timeout or self.wall_timeout)
         while not done():
             if goal_handle.is_cancel_requested:
                 raise Abort(ExecuteGrasp.Result.CANCELED, f'canceled during {what}')
-            if self.now() > deadline or time.monotonic() > wall_deadline:
+            # a fast sim must not time out what the messages have not had time to do
+            late = self.now() > deadline and time.monotonic() - start > self.min_wait
+            if late or time.monotonic() > wall_deadline:
                 raise Abort(None, f'{what} timed out')
             time.sleep(0.002)
 
@@ -193,7 +197,8 @@ class GraspExecutor(Node):
             if not handle.accepted:
                 raise Abort(ExecuteGrasp.Result.GRIPPER_TIMEOUT, 'gripper rejected the goal')
             result = handle.get_result_async()
-            self._wait(result.done, self.gripper_timeout, goal_handle, f'{what} (gripper)')
+            # the gripper decides its own timeout; wait a little longer for its answer
+            self._wait(result.done, self.gripper_timeout + 2.0, goal_handle, f'{what} (gripper)')
         except Abort as abort:
             raise Abort(abort.code or ExecuteGrasp.Result.GRIPPER_TIMEOUT, str(abort)) from None
         return result.result().result
@@ -268,6 +273,8 @@ class GraspExecutor(Node):
                 phase(P.RETREAT)
                 self.move_joints(above, goal_handle, 'retreat')
                 phase(P.DONE)
+                self.get_logger().info(f'execute_grasp {goal.trial_id!r}: done (stalled {result.stalled}, '
+                                       f'gap {result.closed_position * 1000:.1f} mm)')
                 result.result_code, result.message = ExecuteGrasp.Result.SUCCEEDED, 'every phase ran'
                 goal_handle.succeed()
             except Abort as abort:

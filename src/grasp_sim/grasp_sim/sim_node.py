@@ -322,9 +322,9 @@ class SimNode(Node):
         if goal is None:
             return
         gap, speed, effort = self.sim.gripper_state()
-        reached = abs(gap - goal.target) < 0.0005
+        reached = abs(gap - goal.target) < 0.001
         moving = abs(speed) > 0.002
-        if not moving:
+        if not moving and now - goal.start_time > 0.1:      # the fingers need a moment to start
             goal.still_since = now if goal.still_since is None else goal.still_since
         else:
             goal.still_since = None

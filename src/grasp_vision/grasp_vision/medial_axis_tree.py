@@ -81,11 +81,14 @@ def _skeleton_graph(skeleton):
             if (start, nxt) in seen:
                 continue
             path, prev, cur = [start], start, nxt
+            on_path = {start}
             while True:
                 path.append(cur)
+                on_path.add(cur)
                 if cur in nodes:
                     break
-                options = [q for q in neighbours(cur) if q != prev and q not in path[-3:-1]]
+                # never step back onto the path: a blob of pixels would loop forever
+                options = [q for q in neighbours(cur) if q != prev and q not in on_path]
                 if not options:
                     break
                 prev, cur = cur, options[0]

@@ -75,3 +75,13 @@ def test_edit_distance_is_symmetric_and_obeys_the_triangle_inequality():
 def test_bad_trees_are_rejected(parent, length, message):
     with pytest.raises(mat.TreeError, match=message):
         mat.validate(parent, length)
+
+
+def test_skeleton_walk_ends_on_pixel_blobs():
+    # thick clusters (not one pixel wide) once made the branch walk circle forever
+    rng = np.random.default_rng(0)
+    for _ in range(100):
+        pixels = rng.random((12, 12)) < 0.5
+        _, branches = mat._skeleton_graph(pixels)
+        for path in branches:
+            assert len(path) == len(set(path)) or path[0] == path[-1]
