@@ -101,6 +101,9 @@ def _main(kind, args=None):
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except RuntimeError:
+        if rclpy.ok():          # a take racing the shutdown on SIGINT is not an error
+            raise
     finally:
         node.store.close()
         node.destroy_node()

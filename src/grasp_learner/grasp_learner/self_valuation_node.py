@@ -106,6 +106,9 @@ def main(args=None):
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except RuntimeError:
+        if rclpy.ok():          # a take racing the shutdown on SIGINT is not an error
+            raise
     finally:
         node.destroy_node()
         rclpy.try_shutdown()

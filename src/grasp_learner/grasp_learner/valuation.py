@@ -62,6 +62,10 @@ def valuate(times, forces, torques, phases, before=None, after=None, params=None
         v.orientation_penalty, v.position_penalty = -p.p_const, -p.position_const
         return v
     tare = (times >= phases[DESCEND] - p.tare_window) & (times < phases[DESCEND])
+    if tare.sum() < 3:          # samples lost on a busy machine: the last ones before the descent
+        before = np.flatnonzero((times < phases[DESCEND]) & (times >= phases[DESCEND] - 1.0))
+        tare = np.zeros_like(tare)
+        tare[before[-36:]] = True
     hold = (times >= phases[HOLD] + p.hold_skip) & (times < phases[LOWER])
     if tare.sum() < 3 or hold.sum() < 8:
         v.message = f'too few wrench samples (tare {tare.sum()}, hold {hold.sum()})'

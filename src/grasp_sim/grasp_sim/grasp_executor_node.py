@@ -71,6 +71,9 @@ class GraspExecutor(Node):
         self.open_position = p('gripper.open_position', 0.08, 'm, finger gap when open')
         self.open_effort = p('gripper.open_effort', 20.0, 'N')
         self.points = p('trajectory_points', 10, 'points per planned motion')
+        self.finger_joints = p('finger_joints', ['panda_finger_joint1', 'panda_finger_joint2'],
+                               'joints whose positions add up to the finger gap')
+        self._gap = None
         self.mount = grasp_plan.CameraMount(tuple(p('hand_camera.xyz', [0.07, 0.0, -0.105], 'm')),
                                             tuple(p('hand_camera.rpy', [0.0, 0.0, 0.0], 'rad')))
         self._joint_lock = threading.Lock()
@@ -105,6 +108,8 @@ class GraspExecutor(Node):
             return
         with self._joint_lock:
             self._joint_history.append((stamp_seconds(msg.header.stamp), q))
+            if all(n in index for n in self.finger_joints):
+                self._gap = sum(msg.position[index[n]] for n in self.finger_joints)
 
     def wait_for_joints(self, timeout=10.0):
         """True once joint_states arrived (the arm driver may still be starting)."""
@@ -200,7 +205,15 @@ class GraspExecutor(Node):
             # the gripper decides its own timeout; wait a little longer for its answer
             self._wait(result.done, self.gripper_timeout + 2.0, goal_handle, f'{what} (gripper)')
         except Abort as abort:
-            raise Abort(abort.code or ExecuteGrasp.Result.GRIPPER_TIMEOUT, str(abort)) from None
+            if abort.code == ExecuteGrasp.Result.CANCELED or self._gap is None:
+                raise Abort(abort.code or ExecuteGrasp.Result.GRIPPER_TIMEOUT, str(abort)) from None
+            # no answer from the gripper: judge it from its joint states, as a driver would
+            with self._joint_lock:
+                gap = self._gap
+            self.get_logger().warning(f'{what}: no gripper result; finger gap {gap * 1000:.1f} mm '
+                                      'from joint_states')
+            return GripperCommand.Result(position=float(gap), effort=0.0, stalled=gap > position + 0.002,
+                                         reached_goal=abs(gap - position) < 0.002)
         return result.result().result
 
     # ---------------------------------------------------------------- actions

@@ -6,7 +6,9 @@ Subscribes hand_camera/{image_raw, camera_info, depth/image_raw} and hand_camera
 Bad images get an observation with a status and a logged warning; the node goes on.
 """
 
+import faulthandler
 import math
+import signal
 
 import numpy as np
 import rclpy
@@ -161,12 +163,16 @@ class HandCameraVision(Node):
 
 
 def main(args=None):
+    faulthandler.register(signal.SIGUSR1)      # kill -USR1 <pid>: print every thread's stack
     rclpy.init(args=args)
     node = HandCameraVision()
     try:
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except RuntimeError:
+        if rclpy.ok():          # a take racing the shutdown on SIGINT is not an error
+            raise
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
