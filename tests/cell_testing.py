@@ -73,3 +73,7 @@ def descendants(pid):
     return result
 VISION_NODE = {'name': 'hand_camera_vision', 'package': 'grasp_vision', 'executable': 'hand_camera_vision',
                'parameters': ['package://grasp_vision/config/hand_camera_vision.yaml']}
+ORIENTATION_NODE = {'name': 'orientation_learner', 'package': 'grasp_learner', 'executable': 'orientation_learner',
+                    'parameters': ['package://grasp_learner/config/learners.yaml']}
+POSITION_NODE = {'name': 'position_learner', 'package': 'grasp_learner', 'executable': 'position_learner',
+                 'parameters': ['package://grasp_learner/config/learners.yaml']}

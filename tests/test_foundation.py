@@ -115,3 +115,20 @@ def test_up_rejects_a_missing_cell_file(tmp_path):
     result = run_cell_command('up', str(tmp_path / 'nothing.yaml'))
     assert result.returncode == 2
     assert result.stderr.strip().endswith('No such file or directory')
+
+
+def test_nodes_die_with_a_killed_runner(ros_node, tmp_path):
+    path = write_cell(tmp_path, [SIM_NODE, MONITOR_NODE])
+    up = subprocess.Popen([CELL, 'up', path], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                          stdin=subprocess.DEVNULL)
+    latest = status_listener(ros_node)
+    assert spin_until(ros_node, lambda: cell_ready(latest), 60.0)
+    nodes = [pid for pid, command in descendants(up.pid) if 'lib/grasp_' in command]
+    assert len(nodes) == 2
+    os.kill(up.pid, signal.SIGKILL)            # ./cell execs the runner: no chance to stop its nodes
+    up.wait(30)
+
+    def gone():
+        return all(not os.path.exists(f'/proc/{pid}') or
+                   open(f'/proc/{pid}/stat').read().rsplit(')', 1)[1].split()[0] == 'Z' for pid in nodes)
+    assert spin_until(ros_node, gone, 30.0)

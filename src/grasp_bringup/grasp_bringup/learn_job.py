@@ -11,6 +11,7 @@ import argparse
 import csv
 import math
 import os
+import signal
 import sys
 import threading
 import time
@@ -123,6 +124,11 @@ def main(argv):
     outcome = {}
     thread = threading.Thread(target=lambda: outcome.update(result=cell.run()), daemon=True)
     thread.start()
+
+    def stop(sig, _frame):
+        cell.request_stop(f'stopped by {signal.Signals(sig).name}')
+        raise KeyboardInterrupt
+    signal.signal(signal.SIGTERM, stop)
     rclpy.init()
     node = rclpy.create_node('learn_job')
     rows = []
@@ -164,6 +170,9 @@ def main(argv):
                     'position_penalties': list(result.position_penalties)})
                 call(node, remove, RemoveObject.Request(object_id=spawned.object_id))
         elapsed = time.monotonic() - started
+    except KeyboardInterrupt:
+        print('\ncell: learning interrupted; stopping the cell', file=sys.stderr)
+        return 130
     finally:
         node.destroy_node()
         rclpy.try_shutdown()

@@ -36,12 +36,23 @@ def find_executable(package, executable):
     return path
 
 
+def _die_with_parent():
+    """In the child before exec: get SIGTERM when the runner dies, however it dies
+    (prctl PR_SET_PDEATHSIG), so that no node outlives a killed cell."""
+    try:
+        import ctypes
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, signal.SIGTERM, 0, 0, 0)          # PR_SET_PDEATHSIG = 1
+    except (OSError, AttributeError):
+        pass
+
+
 class _Child:
     def __init__(self, name, argv, env, output):
         self.name = name
         self.process = subprocess.Popen(
             argv, env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-            stderr=subprocess.STDOUT, start_new_session=True)
+            stderr=subprocess.STDOUT, start_new_session=True, preexec_fn=_die_with_parent)
         self._pump = threading.Thread(target=self._forward, args=(output,), daemon=True)
         self._pump.start()
 
