@@ -60,6 +60,7 @@ class Supervisor(Node):
         self.store = Store(path)
         group = ReentrantCallbackGroup()
         self._observations = []
+        self._observation_count = 0
         self._valuations = {}
         self._cond = threading.Condition()
         self.create_subscription(ObjectObservation, 'vision/observation', self._on_observation, 10,
@@ -90,6 +91,7 @@ class Supervisor(Node):
         with self._cond:
             self._observations.append(msg)
             del self._observations[:-5]
+            self._observation_count += 1
             self._cond.notify_all()
 
     def _on_valuation(self, msg):
@@ -128,10 +130,10 @@ class Supervisor(Node):
             raise Failure(f'camera: {result.message}')
         for attempt in range(3):         # an image can be lost on a busy machine: trigger again
             with self._cond:
-                count = len(self._observations)
+                count = self._observation_count
             self._call(self.trigger, Trigger.Request(), 'hand_camera/trigger')
             with self._cond:
-                if self._cond.wait_for(lambda: len(self._observations) > count, 10.0):
+                if self._cond.wait_for(lambda: self._observation_count > count, 10.0):
                     break
             self.get_logger().warning(f'no observation after trigger {attempt + 1}, triggering again')
         else:

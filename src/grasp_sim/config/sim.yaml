@@ -6,6 +6,7 @@
     real_time_factor: 2.0              # sim s per wall s; 0: as fast as possible
                                        # (2 cores: faster and sensor consumers drop samples)
     table_frame: table
+    clock_rate: 100.0                  # Hz of sim time (every sim-time node takes each /clock)
     ft_rate: 240.0                     # Hz of sim time
     joint_state_rate: 100.0
     gripper:

@@ -11,6 +11,8 @@ every hand-camera image, from forward kinematics of the joint state at that time
 """
 
 import bisect
+import faulthandler
+import signal
 import collections
 import math
 import os
@@ -345,6 +347,7 @@ class GraspExecutor(Node):
 
 
 def main(args=None):
+    faulthandler.register(signal.SIGUSR1)      # kill -USR1 <pid>: print every thread's stack
     rclpy.init(args=args)
     node = GraspExecutor()
     executor = MultiThreadedExecutor(num_threads=4)

@@ -98,6 +98,8 @@ class SimNode(Node):
         self.table_frame = self._param('table_frame', 'table', 'frame of the table (= world)')
         self.ft_frame = self._param('ft_frame', 'ft_sensor', 'frame of the wrist F/T sensor')
         self.ft_rate = self._param('ft_rate', 240.0, 'Hz (sim time) of the wrench topic')
+        self.clock_rate = self._param('clock_rate', 100.0, 'Hz (sim time) of /clock: every node with '
+                                      'use_sim_time takes each message, so keep it modest')
         self.joint_state_rate = self._param('joint_state_rate', 100.0, 'Hz (sim time)')
         self.publish_depth = self._param('publish_depth', True, 'publish depth images too')
         self.gripper_timeout = self._param('gripper_timeout', 5.0, 's (sim) a gripper goal may take')
@@ -180,7 +182,7 @@ class SimNode(Node):
     def run(self):
         """Step the physics and publish, until shutdown."""
         c = self.config
-        next_joint = next_ft = 0.0
+        next_joint = next_ft = next_clock = 0.0
         wall_start, sim_start = time.monotonic(), self.sim.time
         while rclpy.ok():
             with self.lock:
@@ -188,7 +190,9 @@ class SimNode(Node):
                 now = self.sim.time
                 self._check_gripper(now)
                 stamp = to_time(now)
-                self.clock_pub.publish(Clock(clock=stamp))
+                if now + 1e-9 >= next_clock:
+                    next_clock = now + 1.0 / self.clock_rate
+                    self.clock_pub.publish(Clock(clock=stamp))
                 if now + 1e-9 >= next_ft:
                     next_ft = now + 1.0 / self.ft_rate
                     self._publish_wrench(stamp)

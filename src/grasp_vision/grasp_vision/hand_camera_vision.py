@@ -94,12 +94,15 @@ class HandCameraVision(Node):
         k = key(msg.header.stamp)
         entry = self._pending.setdefault(k, {})
         entry[kind] = msg
-        for old in [s for s in self._pending if s < k][:-10]:
-            del self._pending[old]
         needed = {'rgb', 'info', 'pose'} | ({'depth'} if self.use_depth else set())
         if needed <= set(entry):
             del self._pending[k]
+            for old in [s for s in self._pending if s < k]:     # older images will not complete
+                missing = ', '.join(sorted(needed - set(self._pending.pop(old))))
+                self.get_logger().warning(f'image at {old[0]}.{old[1]:09d} dropped: no {missing} arrived')
             self._process(entry)
+        elif len(self._pending) > 20:
+            self._pending.pop(min(self._pending))
 
     def _process(self, entry):
         rgb_msg, info = entry['rgb'], entry['info']
