@@ -9,7 +9,7 @@ import threading
 import numpy as np
 import pytest
 
-from cell_testing import ORIENTATION_NODE, POSITION_NODE, call_service, write_cell
+from cell_testing import ORIENTATION_NODE, POSITION_NODE, call_service, spin_until, write_cell
 from grasp_bringup import cell_description, runner
 from grasp_learner.store import Store
 from grasp_msgs.srv import CreateLearner, LearnTransition, SelectAction
@@ -17,12 +17,23 @@ from grasp_msgs.srv import CreateLearner, LearnTransition, SelectAction
 STATE = [0.022, 1.4, 1.5, 1.5, 1.3]
 
 
-def start(tmp_path, store):
+def start(tmp_path, store, node):
     cell = runner.Cell(cell_description.load(write_cell(tmp_path, [ORIENTATION_NODE, POSITION_NODE])),
                        env=dict(os.environ, CELL_STORE=store))
     outcome = {}
     thread = threading.Thread(target=lambda: outcome.update(result=cell.run()), daemon=True)
     thread.start()
+    # endpoints of learners from an earlier cell linger in discovery until their lease
+    # ends, and a request sent to them is lost: wait until these learners answer
+    for service, learner_id, state in (('orientation_learner/select_action', '', STATE),
+                                       ('position_learner/select_action', 'probe', [0.0, 0.0])):
+        probe = node.create_client(SelectAction, service)
+        for _ in range(30):
+            probe.wait_for_service(timeout_sec=5.0)
+            future = probe.call_async(SelectAction.Request(learner_id=learner_id, state=state))
+            if spin_until(node, future.done, 2.0):
+                break
+        node.destroy_client(probe)
     return cell, thread, outcome
 
 
@@ -40,7 +51,7 @@ def teach(node, client, learner_id, state, count):
 
 def test_a_killed_learner_loses_no_committed_step(ros_node, tmp_path):
     store_path = str(tmp_path / 'cell.db')
-    cell, thread, outcome = start(tmp_path, store_path)
+    cell, thread, outcome = start(tmp_path, store_path, ros_node)
     response = teach(ros_node, 'orientation_learner/learn', '', STATE, 5)
     assert response.message == 'step 5 committed'
     created = call_service(ros_node, ros_node.create_client(CreateLearner, 'position_learner/create'),
@@ -54,7 +65,7 @@ def test_a_killed_learner_loses_no_committed_step(ros_node, tmp_path):
     assert outcome['result'][0] == 1 and "'orientation_learner' exited with code -9" in outcome['result'][1]
     saved = Store(store_path).load_learner('orientation')
     assert saved[4] == 5 and np.array_equal(saved[2], weights)
-    cell, thread, outcome = start(tmp_path, store_path)
+    cell, thread, outcome = start(tmp_path, store_path, ros_node)
     try:
         response = teach(ros_node, 'orientation_learner/learn', '', STATE, 1)
         assert response.message == 'step 6 committed'
@@ -74,7 +85,7 @@ def test_a_killed_learner_loses_no_committed_step(ros_node, tmp_path):
     ('orientation_learner/select_action', dict(state=[math.nan] * 5), 'state must be 5 finite numbers'),
 ])
 def test_bad_requests_are_rejected(ros_node, tmp_path, service, request_fields, message):
-    cell, thread, _ = start(tmp_path, str(tmp_path / 'cell.db'))
+    cell, thread, _ = start(tmp_path, str(tmp_path / 'cell.db'), ros_node)
     try:
         client = ros_node.create_client(SelectAction, service)
         response = call_service(ros_node, client, SelectAction.Request(**request_fields))

@@ -1,7 +1,8 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!-- Fast DDS transports of the cell: camera images (0.9 MB rgb, 1.2 MB depth) must fit a
      shared-memory segment (the default 0.5 MB one sends them as UDP fragments, which on a
-     busy machine took seconds of reliable-repair round trips), and UDP stays on loopback. -->
+     busy machine took seconds of reliable-repair round trips), UDP stays on loopback, and
+     dead participants are dropped after 3 s. -->
 <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <transport_descriptors>
     <transport_descriptor>
@@ -21,6 +22,14 @@
   </transport_descriptors>
   <participant profile_name="cell_participant" is_default_profile="true">
     <rtps>
+      <!-- a killed node's endpoints leave discovery after 3 s (default 20 s), so that a
+           restarted node is not shadowed by its dead predecessor -->
+      <builtin>
+        <discovery_config>
+          <leaseDuration><sec>3</sec></leaseDuration>
+          <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+        </discovery_config>
+      </builtin>
       <userTransports>
         <transport_id>cell_shm</transport_id>
         <transport_id>cell_udp</transport_id>
