@@ -51,6 +51,18 @@ EXECUTOR_NODE = {'name': 'grasp_executor', 'package': 'grasp_sim', 'executable':
                  'parameters': ['package://grasp_sim/config/grasp_executor.yaml']}
 
 
+def running_cell(directory, nodes):
+    """Generator for module fixtures: a cell of ``nodes`` run by the runner, stopped after."""
+    import threading
+    from grasp_bringup import cell_description, runner
+    cell = runner.Cell(cell_description.load(write_cell(directory, nodes)))
+    thread = threading.Thread(target=cell.run, daemon=True)
+    thread.start()
+    yield cell
+    cell.request_stop('tests over')
+    thread.join(30.0)
+
+
 def descendants(pid):
     """PIDs of every descendant of ``pid`` (from /proc), with their command lines."""
     children = {}

@@ -4,7 +4,6 @@ cancel abort with a reason; camera poses come with every image; bad requests are
 rejected while the nodes keep running."""
 
 import math
-import threading
 
 import numpy as np
 import pytest
@@ -14,8 +13,7 @@ from sensor_msgs.msg import CameraInfo, JointState
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from cell_testing import EXECUTOR_NODE, PACED_SIM_NODE, call_service, spin_until, write_cell
-from grasp_bringup import cell_description, runner
+from cell_testing import EXECUTOR_NODE, PACED_SIM_NODE, call_service, running_cell, spin_until
 from grasp_msgs.action import ExecuteGrasp, GripperCommand, MoveHandCamera
 from grasp_msgs.msg import GraspPose2D, TrialPhase
 from grasp_msgs.srv import GetObjectState, ListObjects, RemoveObject, SpawnObject
@@ -23,13 +21,7 @@ from grasp_msgs.srv import GetObjectState, ListObjects, RemoveObject, SpawnObjec
 
 @pytest.fixture(scope='module')
 def cell(tmp_path_factory, ros_node):
-    path = write_cell(tmp_path_factory.mktemp('cell'), [PACED_SIM_NODE, EXECUTOR_NODE])
-    cell = runner.Cell(cell_description.load(path))
-    thread = threading.Thread(target=cell.run, daemon=True)
-    thread.start()
-    yield cell
-    cell.request_stop('tests over')
-    thread.join(30.0)
+    yield from running_cell(tmp_path_factory.mktemp('cell'), [PACED_SIM_NODE, EXECUTOR_NODE])
 
 
 def stamp(t):

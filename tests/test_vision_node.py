@@ -2,16 +2,14 @@
 pose the executor reports, grasp features on request, bad images rejected."""
 
 import math
-import threading
 
 import pytest
 from rclpy.action import ActionClient
 from sensor_msgs.msg import Image
 from std_srvs.srv import Trigger
 
-from cell_testing import (EXECUTOR_NODE, PACED_SIM_NODE, VISION_NODE, call_service, spin_until,
-                          write_cell)
-from grasp_bringup import cell_description, runner
+from cell_testing import (EXECUTOR_NODE, PACED_SIM_NODE, VISION_NODE, call_service, running_cell,
+                          spin_until)
 from grasp_msgs.action import MoveHandCamera
 from grasp_msgs.msg import GraspPose2D, ObjectObservation
 from grasp_msgs.srv import ComputeGraspFeatures, GetObjectState, SpawnObject
@@ -19,13 +17,7 @@ from grasp_msgs.srv import ComputeGraspFeatures, GetObjectState, SpawnObject
 
 @pytest.fixture(scope='module')
 def cell(tmp_path_factory, ros_node):
-    path = write_cell(tmp_path_factory.mktemp('cell'), [PACED_SIM_NODE, EXECUTOR_NODE, VISION_NODE])
-    cell = runner.Cell(cell_description.load(path))
-    thread = threading.Thread(target=cell.run, daemon=True)
-    thread.start()
-    yield cell
-    cell.request_stop('tests over')
-    thread.join(30.0)
+    yield from running_cell(tmp_path_factory.mktemp('cell'), [PACED_SIM_NODE, EXECUTOR_NODE, VISION_NODE])
 
 
 def observe(node, observations):
