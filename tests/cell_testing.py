@@ -89,3 +89,5 @@ ORIENTATION_NODE = {'name': 'orientation_learner', 'package': 'grasp_learner', '
                     'parameters': ['package://grasp_learner/config/learners.yaml']}
 POSITION_NODE = {'name': 'position_learner', 'package': 'grasp_learner', 'executable': 'position_learner',
                  'parameters': ['package://grasp_learner/config/learners.yaml']}
+SIDE_VISION_NODE = {'name': 'side_camera_vision', 'package': 'grasp_vision', 'executable': 'side_camera_vision',
+                    'parameters': ['package://grasp_vision/config/side_camera_vision.yaml']}

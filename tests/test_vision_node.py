@@ -8,16 +8,17 @@ from rclpy.action import ActionClient
 from sensor_msgs.msg import Image
 from std_srvs.srv import Trigger
 
-from cell_testing import (EXECUTOR_NODE, PACED_SIM_NODE, VISION_NODE, call_service, running_cell,
-                          spin_until)
+from cell_testing import (EXECUTOR_NODE, PACED_SIM_NODE, SIDE_VISION_NODE, VISION_NODE, call_service,
+                          running_cell, spin_until)
 from grasp_msgs.action import MoveHandCamera
-from grasp_msgs.msg import GraspPose2D, ObjectObservation
+from grasp_msgs.msg import GraspPose2D, ObjectObservation, SideView
 from grasp_msgs.srv import ComputeGraspFeatures, GetObjectState, SpawnObject
 
 
 @pytest.fixture(scope='module')
 def cell(tmp_path_factory, ros_node):
-    yield from running_cell(tmp_path_factory.mktemp('cell'), [PACED_SIM_NODE, EXECUTOR_NODE, VISION_NODE])
+    yield from running_cell(tmp_path_factory.mktemp('cell'), [PACED_SIM_NODE, EXECUTOR_NODE, VISION_NODE,
+                                                                 SIDE_VISION_NODE])
 
 
 def observe(node, observations):
@@ -80,3 +81,15 @@ def test_bad_images_are_rejected_and_the_node_keeps_running(cell, ros_node):
     empty = ComputeGraspFeatures.Request(max_opening=0.08, use_observation=True)
     assert not call_service(ros_node, features, empty).success
     assert all(code is None for code in cell.exit_codes().values())
+
+
+def test_the_side_view_of_an_empty_gripper(cell, ros_node):
+    views = []
+    ros_node.create_subscription(SideView, 'vision/side_view', views.append, 5)
+    trigger = ros_node.create_client(Trigger, 'side_camera/trigger')
+    for _ in range(3):                      # the first image may go out before matching
+        assert call_service(ros_node, trigger, Trigger.Request()).success
+        if spin_until(ros_node, lambda: views, 5.0):
+            break
+    assert views and views[-1].header.frame_id == 'table'
+    assert not views[-1].object_visible     # nothing hangs below the open fingers

@@ -23,6 +23,7 @@ setup(
     entry_points={
         'console_scripts': [
             'hand_camera_vision = grasp_vision.hand_camera_vision:main',
+            'side_camera_vision = grasp_vision.side_camera_vision:main',
         ],
     },
 )

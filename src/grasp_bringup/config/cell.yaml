@@ -35,3 +35,7 @@ nodes:
     package: grasp_learner
     executable: grasp_supervisor
     parameters: [package://grasp_learner/config/grasp_supervisor.yaml]
+  - name: side_camera_vision
+    package: grasp_vision
+    executable: side_camera_vision
+    parameters: [package://grasp_vision/config/side_camera_vision.yaml]

@@ -85,6 +85,9 @@ class GraspExecutor(Node):
         self.create_subscription(JointState, 'joint_states', self._on_joints, 20, callback_group=callbacks)
         self.create_subscription(CameraInfo, 'hand_camera/camera_info', self._on_camera_info, 5,
                                  callback_group=callbacks)
+        self.create_subscription(CameraInfo, 'side_camera/camera_info', self._on_side_camera_info, 5,
+                                 callback_group=callbacks)
+        self.tool_pose_pub = self.create_publisher(PoseStamped, 'grasp_executor/tool_pose', 10)
         self.trajectory_pub = self.create_publisher(JointTrajectory, 'arm_controller/joint_trajectory', 10)
         self.phase_pub = self.create_publisher(TrialPhase, 'grasp_executor/phase', 20)
         self.camera_pose_pub = self.create_publisher(PoseStamped, 'hand_camera/pose', 10)
@@ -145,6 +148,19 @@ class GraspExecutor(Node):
         o = pose.pose.orientation
         o.x, o.y, o.z, o.w = (float(v) for v in quaternion_from_matrix(rotation))
         self.camera_pose_pub.publish(pose)
+
+    def _on_side_camera_info(self, msg):
+        """The tool pose at the stamp of each side-camera image (for the side view)."""
+        q = self._joints_at(stamp_seconds(msg.header.stamp))
+        if q is None:
+            return
+        position, rotation = self.kinematics.forward(q)
+        pose = PoseStamped()
+        pose.header.stamp, pose.header.frame_id = msg.header.stamp, self.table_frame
+        pose.pose.position.x, pose.pose.position.y, pose.pose.position.z = (float(v) for v in position)
+        o = pose.pose.orientation
+        o.x, o.y, o.z, o.w = (float(v) for v in quaternion_from_matrix(rotation))
+        self.tool_pose_pub.publish(pose)
 
     def now(self):
         return self.get_clock().now().nanoseconds * 1e-9

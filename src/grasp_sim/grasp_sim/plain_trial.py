@@ -70,7 +70,8 @@ class PlainTrial:
         self._run(duration)
 
     def run(self, x, y, yaw, approach_height=0.10, grasp_height=0.012, gripper_force=20.0,
-            lift_height=0.10, hold_time=1.0, opening=0.08):
+            lift_height=0.10, hold_time=1.0, opening=0.08, on_hold=None):
+        """One trial; ``on_hold(sim)`` is called at the end of the hold (e.g. to render)."""
         self._rows = []
         _, above, at, lifted = grasp_plan.plan_grasp(self.kinematics, x, y, yaw, approach_height,
                                                      grasp_height, lift_height, self.sim.arm_positions())
@@ -87,6 +88,8 @@ class PlainTrial:
         self._move(lifted)
         starts['hold'] = self.sim.time
         self._run(hold_time)
+        if on_hold is not None:
+            on_hold(self.sim)
         held = self.sim.object_state(self.object_id) if self.object_id is not None else {}
         starts['lower'] = self.sim.time
         self._move(at)

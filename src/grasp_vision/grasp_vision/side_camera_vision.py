@@ -1,0 +1,97 @@
+"""side_camera_vision: how far the held object hangs below the fingers, from the fixed
+side camera's depth image (the input of Kamon's grade).
+
+Subscribes side_camera/depth/image_raw, side_camera/camera_info and
+grasp_executor/tool_pose (the tool pose for each side-camera image, from the executor's
+kinematics); publishes vision/side_view (grasp_msgs/SideView). The camera's pose is its
+calibration, given as parameters (eye and target, as the camera was mounted).
+"""
+
+import numpy as np
+import rclpy
+from geometry_msgs.msg import PoseStamped
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from sensor_msgs.msg import CameraInfo, Image
+
+from grasp_msgs.msg import SideView
+from grasp_vision.camera_model import PinholeCamera
+from grasp_vision.hand_camera_vision import image_to_array, key
+from grasp_vision.side_view import SideViewParameters, held_object_min_height
+
+
+def look_at(eye, target):
+    """Optical frame (z to the target, x horizontal) of a camera at ``eye``."""
+    eye, target = np.asarray(eye, float), np.asarray(target, float)
+    z = (target - eye) / np.linalg.norm(target - eye)
+    x = np.cross(z, [0.0, 0.0, 1.0])
+    x /= np.linalg.norm(x)
+    return eye, np.column_stack([x, np.cross(z, x), z])
+
+
+class SideCameraVision(Node):
+
+    def __init__(self):
+        super().__init__('side_camera_vision')
+        p = lambda n, d, t: self.declare_parameter(n, d, ParameterDescriptor(description=t)).value  # noqa: E731
+        self.eye, self.rotation = look_at(p('camera.eye', [0.5, -0.55, 0.20], 'm, calibrated position'),
+                                          p('camera.target', [0.5, 0.0, 0.15], 'm, point on the optical axis'))
+        d = SideViewParameters()
+        self.params = SideViewParameters(radius=p('radius', d.radius, 'm around the tool axis'),
+                                         table_height=p('table_height', d.table_height, 'm'),
+                                         min_height_above_table=p('min_height_above_table',
+                                                                  d.min_height_above_table, 'm'),
+                                         finger_reach=p('finger_reach', d.finger_reach, 'm below the tool frame'))
+        self.table_frame = p('table_frame', 'table', 'frame of the tool pose')
+        self._pending = {}
+        self.create_subscription(Image, 'side_camera/depth/image_raw', lambda m: self._store(m, 'depth'), 5)
+        self.create_subscription(CameraInfo, 'side_camera/camera_info', lambda m: self._store(m, 'info'), 5)
+        self.create_subscription(PoseStamped, 'grasp_executor/tool_pose', lambda m: self._store(m, 'tool'), 5)
+        self.publisher = self.create_publisher(SideView, 'vision/side_view', 10)
+
+    def _store(self, msg, kind):
+        k = key(msg.header.stamp)
+        entry = self._pending.setdefault(k, {})
+        entry[kind] = msg
+        if {'depth', 'info', 'tool'} <= set(entry):
+            del self._pending[k]
+            for old in [s for s in self._pending if s < k]:
+                del self._pending[old]
+            self._process(entry)
+
+    def _process(self, entry):
+        view = SideView()
+        view.header.stamp, view.header.frame_id = entry['depth'].header.stamp, self.table_frame
+        try:
+            depth = image_to_array(entry['depth'])
+            info = entry['info']
+            camera = PinholeCamera.from_k(info.k, info.width, info.height, self.eye, self.rotation)
+            if depth.shape != (camera.height, camera.width):
+                raise ValueError('depth image size differs from camera_info')
+            tool = entry['tool'].pose.position
+            view.object_visible, view.min_height = held_object_min_height(
+                depth, camera, (tool.x, tool.y, tool.z), self.params)
+        except ValueError as error:
+            self.get_logger().warning(f'side image rejected: {error}')
+            return
+        self.publisher.publish(view)
+
+
+def main(args=None):
+    rclpy.init(args=args)
+    node = SideCameraVision()
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except RuntimeError:
+        if rclpy.ok():
+            raise
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,38 @@
+"""The side camera's view of a held object: how far it hangs below the fingers. No rclpy.
+
+Kamon, Flash & Edelman grade a grasp by the held object's minimal height against that
+of a firm grip: an object that slipped or swung in the fingers hangs lower. From the
+fixed side camera's depth image, every point within ``radius`` of the tool's vertical
+axis and above the table by ``min_height_above_table`` belongs to the gripper or to what
+it holds; the lowest of them, relative to the tool frame's height, is the measure (the
+fingers themselves reach ``finger_reach`` below the tool frame).
+"""
+
+import dataclasses
+
+import numpy as np
+
+
+@dataclasses.dataclass
+class SideViewParameters:
+    radius: float = 0.20                  # m around the tool's vertical axis
+    table_height: float = 0.0             # m
+    min_height_above_table: float = 0.03  # m: lower points are the table and what lies on it
+    finger_reach: float = 0.012           # m: the fingertips end this far below the tool frame
+
+
+def held_object_min_height(depth, camera, tool_position, params=None):
+    """``(visible, min_height)``: lowest point near the tool minus the tool's height (m);
+    ``visible`` is false when nothing hangs below the fingertips."""
+    p = params or SideViewParameters()
+    depth = np.asarray(depth, dtype=np.float32)
+    valid = np.isfinite(depth) & (depth > 0)
+    points = camera.points_from_depth(np.where(valid, depth, 0.0))[valid]
+    tool = np.asarray(tool_position, dtype=float)
+    near = np.hypot(points[:, 0] - tool[0], points[:, 1] - tool[1]) < p.radius
+    above = points[:, 2] > p.table_height + p.min_height_above_table
+    candidates = points[near & above]
+    if len(candidates) == 0:
+        return False, 0.0
+    lowest = float(np.percentile(candidates[:, 2], 0.5)) - tool[2]   # robust to a stray pixel
+    return bool(lowest < -p.finger_reach), lowest

@@ -1,0 +1,68 @@
+"""The side camera sees how far a held object hangs below the fingers (Kamon's grade
+input): a firm grip against one that let the object swing."""
+
+import math
+import os
+
+import pytest
+from ament_index_python.packages import get_package_share_directory
+
+from grasp_sim.arm_kinematics import ArmKinematics
+from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig
+from grasp_sim.plain_trial import PlainTrial
+from grasp_vision.camera_model import PinholeCamera
+from grasp_vision.side_view import held_object_min_height
+
+CATALOG = os.path.join(get_package_share_directory('grasp_sim'), 'objects', 'catalog.yaml')
+
+
+def hold_and_look(dx, force):
+    sim = CellSim(SimConfig(catalog_file=CATALOG))
+    kinematics = ArmKinematics(PANDA_URDF, 'panda_link0', 'panda_grasptarget')
+    object_id = sim.spawn('ledge_bolt', (0.5, 0.0, 0.0))
+    seen = {}
+
+    def look(s):
+        image = s.render_side_camera()
+        c = s.config.side_camera
+        fx, fy, cx, cy = c.intrinsics()
+        camera = PinholeCamera(fx, fy, cx, cy, c.width, c.height, image.camera_position, image.camera_rotation)
+        tool = kinematics.forward(s.arm_positions())[0]      # the executor's FK, not sim state
+        seen['view'] = held_object_min_height(image.depth, camera, tool)
+        seen['truth'] = pb_lowest(s, object_id) - tool[2]
+    PlainTrial(sim, kinematics, object_id).run(0.5 + dx, 0.0, math.pi / 2, gripper_force=force, lift_height=0.2,
+                                               on_hold=look)
+    sim.close()
+    return seen
+
+
+def pb_lowest(sim, object_id):
+    """Lowest corner of the object's boxes at its true pose (ground truth, test only)."""
+    import itertools
+
+    import numpy as np
+    from grasp_sim.cell_sim import rotation_matrix
+    state = sim.object_state(object_id)
+    rotation = rotation_matrix(state['orientation'])
+    lowest = math.inf
+    for part in sim.catalog[sim.objects[object_id].name].primitives:
+        if part.kind != 'box':
+            continue
+        for signs in itertools.product((-0.5, 0.5), repeat=3):
+            corner = part.xyz + part.rotation @ (np.array(signs) * part.size)
+            lowest = min(lowest, float((state['position'] + rotation @ corner)[2]))
+    return lowest
+
+
+def test_a_firm_grip_and_a_swinging_one():
+    com_dx = 0.0232
+    firm = hold_and_look(com_dx, 20.0)
+    swung = hold_and_look(-0.06, 5.0)
+    firm_visible, firm_height = firm['view']
+    swung_visible, swung_height = swung['view']
+    print(f"\nside view: firm grip {firm_height * 1000:.1f} mm (true lowest {firm['truth'] * 1000:.1f}), "
+          f"swung {swung_height * 1000:.1f} mm (true {swung['truth'] * 1000:.1f})")
+    assert firm_height == pytest.approx(firm['truth'], abs=0.004)
+    # hanging steeply, its very lowest corner faces away from the camera: 10 mm
+    assert swung_visible and swung_height == pytest.approx(swung['truth'], abs=0.010)
+    assert swung_height < firm_height - 0.02
