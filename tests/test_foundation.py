@@ -132,3 +132,24 @@ def test_nodes_die_with_a_killed_runner(ros_node, tmp_path):
         return all(not os.path.exists(f'/proc/{pid}') or
                    open(f'/proc/{pid}/stat').read().rsplit(')', 1)[1].split()[0] == 'Z' for pid in nodes)
     assert spin_until(ros_node, gone, 30.0)
+
+
+def test_setup_names_what_is_missing(tmp_path):
+    wrong = subprocess.run([CELL, 'setup'], capture_output=True, text=True,
+                           env=dict(os.environ, CELL_PYTHON='python3.11-missing'))
+    assert wrong.returncode == 2
+    assert 'Python 3.11 not found' in wrong.stderr and 'python3.11-venv' in wrong.stderr
+    # a PATH with everything but cmake
+    bin_dir = tmp_path / 'bin'
+    bin_dir.mkdir()
+    for directory in os.environ['PATH'].split(os.pathsep):
+        if not os.path.isdir(directory):
+            continue
+        for name in os.listdir(directory):
+            target = bin_dir / name
+            if name != 'cmake' and not target.exists():
+                target.symlink_to(os.path.join(directory, name))
+    no_cmake = subprocess.run([CELL, 'setup'], capture_output=True, text=True,
+                              env=dict(os.environ, PATH=str(bin_dir)))
+    assert no_cmake.returncode == 2
+    assert "cmake not found; install Debian's cmake" in no_cmake.stderr
