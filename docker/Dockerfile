@@ -14,7 +14,7 @@ RUN apt-get update \
 # are built against it).
 RUN python3 -m venv --system-site-packages /opt/cell-venv \
  && /opt/cell-venv/bin/pip install --no-cache-dir pybullet==3.2.7 ikpy==4.2.1 \
-      'opencv-python-headless<4.11'
+      'opencv-python-headless<4.11' 'scikit-image<0.25'
 ENV PATH=/opt/cell-venv/bin:$PATH
 WORKDIR /cell
 COPY src /cell/ros_ws/src
