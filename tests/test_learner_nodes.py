@@ -28,12 +28,12 @@ def start(tmp_path, store, node):
     for service, learner_id, state in (('orientation_learner/select_action', '', STATE),
                                        ('position_learner/select_action', 'probe', [0.0, 0.0])):
         probe = node.create_client(SelectAction, service)
-        for _ in range(30):
-            probe.wait_for_service(timeout_sec=5.0)
+        for _ in range(15):
+            assert not outcome, f'the learners died: {outcome}'
+            probe.wait_for_service(timeout_sec=2.0)
             future = probe.call_async(SelectAction.Request(learner_id=learner_id, state=state))
             if spin_until(node, future.done, 2.0):
                 break
-        node.destroy_client(probe)
     return cell, thread, outcome
 
 
@@ -79,22 +79,26 @@ def test_a_killed_learner_loses_no_committed_step(ros_node, tmp_path):
         thread.join(30.0)
 
 
+@pytest.fixture(scope='module')
+def learners(tmp_path_factory, ros_node):
+    directory = tmp_path_factory.mktemp('learners')
+    cell, thread, _ = start(directory, str(directory / 'cell.db'), ros_node)
+    yield cell
+    cell.request_stop('tests over')
+    thread.join(30.0)
+
+
 @pytest.mark.parametrize('service, request_fields, message', [
     ('position_learner/select_action', dict(learner_id='nobody', state=[0.0, 0.0]), "no position learner 'nobody'"),
     ('orientation_learner/select_action', dict(state=[0.0, 1.0]), 'state must be 5 finite numbers'),
     ('orientation_learner/select_action', dict(state=[math.nan] * 5), 'state must be 5 finite numbers'),
 ])
-def test_bad_requests_are_rejected(ros_node, tmp_path, service, request_fields, message):
-    cell, thread, _ = start(tmp_path, str(tmp_path / 'cell.db'), ros_node)
-    try:
-        client = ros_node.create_client(SelectAction, service)
-        response = call_service(ros_node, client, SelectAction.Request(**request_fields))
-        assert not response.success and message in response.message
-        learn = ros_node.create_client(LearnTransition, 'orientation_learner/learn')
-        bad = call_service(ros_node, learn, LearnTransition.Request(state=STATE, action=[0.0], reward=math.inf,
-                                                                    terminal=True))
-        assert not bad.success and 'reward must be finite' in bad.message
-        assert all(code is None for code in cell.exit_codes().values())
-    finally:
-        cell.request_stop('test over')
-        thread.join(30.0)
+def test_bad_requests_are_rejected(ros_node, learners, service, request_fields, message):
+    client = ros_node.create_client(SelectAction, service)
+    response = call_service(ros_node, client, SelectAction.Request(**request_fields))
+    assert not response.success and message in response.message
+    learn = ros_node.create_client(LearnTransition, 'orientation_learner/learn')
+    bad = call_service(ros_node, learn, LearnTransition.Request(state=STATE, action=[0.0], reward=math.inf,
+                                                                terminal=True))
+    assert not bad.success and 'reward must be finite' in bad.message
+    assert all(code is None for code in learners.exit_codes().values())
