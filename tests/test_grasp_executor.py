@@ -71,6 +71,8 @@ def test_a_commanded_grasp_lifts_the_ledge_and_the_wrench_steps_by_its_weight(ce
         if msg.phase == TrialPhase.HOLD:
             future = state.call_async(GetObjectState.Request(object_id=object_id))
             future.add_done_callback(lambda f: held.update(state=f.result()))
+    # subscriptions live as long as the module's node: destroying entities and creating
+    # new ones on it once deadlocked rclpy's create_client
     subs = [ros_node.create_subscription(TrialPhase, 'grasp_executor/phase', on_phase, 20),
             ros_node.create_subscription(
                 WrenchStamped, 'force_torque_sensor_broadcaster/wrench',
@@ -78,8 +80,6 @@ def test_a_commanded_grasp_lifts_the_ledge_and_the_wrench_steps_by_its_weight(ce
     client = ActionClient(ros_node, ExecuteGrasp, 'execute_grasp')
     _, response = run_goal(ros_node, client, grasp_goal())
     assert spin_until(ros_node, lambda: 'state' in held and TrialPhase.DONE in phases, 10.0), (held, phases, response.result)
-    for sub in subs:
-        ros_node.destroy_subscription(sub)
     result = response.result
     assert result.result_code == ExecuteGrasp.Result.SUCCEEDED, result.message
     assert result.stalled and 0.015 < result.closed_position < 0.03
@@ -136,7 +136,7 @@ def test_the_camera_pose_comes_with_every_hand_camera_image(cell, ros_node):
     p = response.result.camera_pose.pose.position
     assert (p.x, p.y, p.z) == pytest.approx((0.5, 0.0, 0.40), abs=0.003)
     infos, poses = [], {}
-    subs = [ros_node.create_subscription(CameraInfo, 'hand_camera/camera_info',
+    subs = [ros_node.create_subscription(CameraInfo,  # kept, see above 'hand_camera/camera_info',
                                          lambda m: infos.append(stamp(m.header.stamp)), 5),
             ros_node.create_subscription(PoseStamped, 'hand_camera/pose',
                                          lambda m: poses.update({stamp(m.header.stamp): m}), 5)]
@@ -147,8 +147,6 @@ def test_the_camera_pose_comes_with_every_hand_camera_image(cell, ros_node):
     matched = poses[[t for t in infos if t in poses][-1]]
     assert matched.header.frame_id == 'table'
     assert matched.pose.position.z == pytest.approx(0.40, abs=0.003)
-    for sub in subs:
-        ros_node.destroy_subscription(sub)
 
 
 def test_the_gripper_action_reports_reaching_its_goal(cell, ros_node):
