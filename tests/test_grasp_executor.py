@@ -136,7 +136,7 @@ def test_the_camera_pose_comes_with_every_hand_camera_image(cell, ros_node):
     p = response.result.camera_pose.pose.position
     assert (p.x, p.y, p.z) == pytest.approx((0.5, 0.0, 0.40), abs=0.003)
     infos, poses = [], {}
-    subs = [ros_node.create_subscription(CameraInfo,  # kept, see above 'hand_camera/camera_info',
+    subs = [ros_node.create_subscription(CameraInfo, 'hand_camera/camera_info',  # kept, see above
                                          lambda m: infos.append(stamp(m.header.stamp)), 5),
             ros_node.create_subscription(PoseStamped, 'hand_camera/pose',
                                          lambda m: poses.update({stamp(m.header.stamp): m}), 5)]
