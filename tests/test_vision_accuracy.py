@@ -42,6 +42,15 @@ class Viewer:
         camera = PinholeCamera(fx, fy, cx, cy, c.width, c.height, image.camera_position, image.camera_rotation)
         return silhouette.extract(image.rgb, image.depth, camera)
 
+    def observe(self, x, y, yaw=0.0, second_view_area=3.0e-5):
+        """The supervisor's procedure: look, and look again from over the tall parts when
+        the vision reports the object hidden behind them, the image turned along the
+        object's axis so that it fits. Returns (first, final) views."""
+        first = self.look(x, y, yaw)
+        if first.view_point is not None and first.occluded_area > second_view_area:
+            return first, self.look(*first.view_point, first.axis_angle)
+        return first, first
+
     def truth(self, object_id):
         state = self.sim.object_state(object_id)
         yaw = pb.getEulerFromQuaternion(state['orientation'])[2]
@@ -51,7 +60,7 @@ class Viewer:
 
 def test_centre_axis_and_grasp_length_against_ground_truth():
     viewer = Viewer(seed=11)
-    rows = []
+    rows, first_errors = [], []
     for name in FLAT + ['ledge_bolt']:
         object_id = viewer.sim.spawn(name)
         for _ in range(6):
@@ -59,8 +68,11 @@ def test_centre_axis_and_grasp_length_against_ground_truth():
             for _ in range(60):
                 viewer.sim.step()
             truth = viewer.truth(object_id)
-            seen = viewer.look(*truth.centroid, yaw=float(np.random.default_rng(len(rows)).uniform(-1, 1)))
+            first, seen = viewer.observe(*truth.centroid, yaw=float(np.random.default_rng(len(rows)).uniform(-1, 1)))
             assert seen.status == silhouette.STATUS_OK, (name, seen.message)
+            # only the bolt standing 38 mm above the ledge hides part of the object
+            assert (first is not seen) == (name == 'ledge_bolt'), (name, first.occluded_area)
+            first_errors.append(float(np.linalg.norm(first.centroid - truth.centroid)))
             centre_error = float(np.linalg.norm(seen.centroid - truth.centroid))
             axis_error = abs(silhouette.wrap_axis(seen.axis_angle - truth.axis_angle))
             across = truth.axis_angle + math.pi / 2
@@ -69,20 +81,19 @@ def test_centre_axis_and_grasp_length_against_ground_truth():
             rows.append((name, centre_error, axis_error, abs(length - true_length) if true_length else None))
         viewer.sim.remove(object_id)
     viewer.sim.close()
-    flat = [r for r in rows if r[0] != 'ledge_bolt']
-    centre = np.array([r[1] for r in flat]) * 1000
+    centre = np.array([r[1] for r in rows]) * 1000
     axis = np.degrees([r[2] for r in rows if r[0] in ELONGATED])
     lengths = np.array([r[3] for r in rows if r[3] is not None and r[0] in ELONGATED]) * 1000
     bolt = np.array([r[1] for r in rows if r[0] == 'ledge_bolt']) * 1000
     print(f'\n{len(rows)} images (640x480, 0.40 m above the object, noise 2 grey levels):')
-    print(f'  centre of area, flat parts  : mean {centre.mean():.2f} mm, worst {centre.max():.2f} mm')
-    print(f'  centre of area, ledge_bolt  : mean {bolt.mean():.2f} mm, worst {bolt.max():.2f} mm '
-          '(its 48 mm bolt hides part of the ledge)')
+    first_bolt = np.array([e for e, r in zip(first_errors, rows) if r[0] == 'ledge_bolt']) * 1000
+    print(f'  centre of area, all parts   : mean {centre.mean():.2f} mm, worst {centre.max():.2f} mm')
+    print(f'  centre of area, ledge_bolt  : mean {bolt.mean():.2f} mm, worst {bolt.max():.2f} mm from over the '
+          f'bolt; {first_bolt.mean():.2f} / {first_bolt.max():.2f} mm from over the centre (bolt hides the ledge end)')
     print(f'  least-inertia axis          : mean {axis.mean():.3f} deg, worst {axis.max():.3f} deg')
     print(f'  L across the centre of area : mean {lengths.mean():.2f} mm, worst {lengths.max():.2f} mm')
     assert len(rows) >= 50
     assert centre.max() <= 1.0 and axis.max() <= 1.0 and lengths.max() <= 2.0
-    assert bolt.max() <= 2.0
 
 
 def test_trees_of_one_object_are_far_closer_than_trees_of_different_objects():

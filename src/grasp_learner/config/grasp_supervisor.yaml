@@ -7,6 +7,7 @@
     torque_threshold: 0.002         # N m: globally optimal below
     search_view: [0.52, 0.0, 0.45]  # m: x, y, height
     view_height: 0.40               # m
+    second_view_area: 3.0e-5        # m^2 hidden behind tall parts: look again from over them
     max_opening: 0.08               # m
     gripper_force: 20.0             # N
     hold_time: 0.8                  # s

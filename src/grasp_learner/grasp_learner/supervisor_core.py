@@ -34,3 +34,10 @@ class ObjectGrasp:
         frame (dx along the least-inertia axis, dy across it), within +-limit."""
         return ObjectGrasp(max(-limit, min(limit, self.u + dx)), max(-limit, min(limit, self.v + dy)),
                            self.yaw)
+
+
+def to_object_frame(centre, axis, point):
+    """``(u, v)`` of a table point in the object's frame (inverse of in_table's offset)."""
+    dx, dy = point[0] - centre[0], point[1] - centre[1]
+    c, s = math.cos(axis), math.sin(axis)
+    return c * dx + s * dy, -s * dx + c * dy

@@ -25,7 +25,7 @@ from std_srvs.srv import Trigger
 
 from grasp_learner.learner_node import default_store_path
 from grasp_learner.store import Store
-from grasp_learner.supervisor_core import ObjectGrasp
+from grasp_learner.supervisor_core import ObjectGrasp, to_object_frame
 from grasp_msgs.action import ExecuteGrasp, LearnGrasp, MoveHandCamera
 from grasp_msgs.msg import GraspValuation, ObjectObservation
 from grasp_msgs.srv import ComputeGraspFeatures, CreateLearner, LearnTransition, SelectAction
@@ -49,6 +49,8 @@ class Supervisor(Node):
         self.torque_threshold = p('torque_threshold', 0.002, 'N m: globally optimal below')
         self.search_view = p('search_view', [0.52, 0.0, 0.45], 'm: x, y, height to look for the object')
         self.view_height = p('view_height', 0.40, 'm above the table for observations')
+        self.second_view_area = p('second_view_area', 3.0e-5,
+                                  'm^2 hidden behind tall parts above which to look again from over them')
         self.max_opening = p('max_opening', 0.08, 'm')
         self.grasp_force = p('gripper_force', 20.0, 'N')
         self.hold_time = p('hold_time', 0.8, 's')
@@ -144,6 +146,22 @@ class Supervisor(Node):
             raise Failure(f'vision: {obs.status_message}')
         return obs
 
+    def observe(self, obs):
+        """Look at the object seen in ``obs`` again. A part standing above the rest (a bolt
+        on a ledge) hides the object behind it in perspective; when the vision reports that,
+        the camera is centred over the tall parts, and stays there (in the object's frame)
+        for the rest of the goal."""
+        centre = (obs.centroid.x, obs.centroid.y)
+        x, y, _ = ObjectGrasp(*self._view_offset, 0.0).in_table(centre, obs.axis_angle)
+        seen = self.look(x, y, obs.axis_angle)
+        if seen.has_view_point and seen.occluded_area > self.second_view_area:
+            centre = (seen.centroid.x, seen.centroid.y)
+            self._view_offset = to_object_frame(centre, seen.axis_angle, (seen.view_point.x, seen.view_point.y))
+            self.get_logger().info(f'{seen.occluded_area * 1e6:.0f} mm^2 hidden behind tall parts: looking '
+                                   f'from ({seen.view_point.x:.3f}, {seen.view_point.y:.3f})')
+            seen = self.look(seen.view_point.x, seen.view_point.y, seen.axis_angle)
+        return seen
+
     def grasp_features(self, grasp, obs):
         x, y, yaw = grasp.in_table((obs.centroid.x, obs.centroid.y), obs.axis_angle)
         request = ComputeGraspFeatures.Request(max_opening=float(self.max_opening), use_observation=True,
@@ -163,7 +181,7 @@ class Supervisor(Node):
         goal.grasp.header.frame_id = 'table'
         goal.grasp.x, goal.grasp.y, goal.grasp.yaw = x, y, yaw
         result = self._action(self.grasp, goal, 'execute_grasp')
-        after = self.look(obs.centroid.x, obs.centroid.y, obs.axis_angle)
+        after = self.observe(obs)
         with self._cond:
             if not self._cond.wait_for(lambda: trial_id in self._valuations, self.timeout):
                 raise Failure(f'no valuation of {trial_id}')
@@ -199,8 +217,9 @@ class Supervisor(Node):
         learner_id = name
         self._call(self.create_position, CreateLearner.Request(learner_id=learner_id), 'position_learner/create')
         result.position_learner_id = learner_id
+        self._view_offset = (0.0, 0.0)
         obs = self.look(*self.search_view[:2], 0.0)
-        obs = self.look(obs.centroid.x, obs.centroid.y, obs.axis_angle)
+        obs = self.observe(obs)
         grasp, torque, step, episode = ObjectGrasp(), 0.0, 0, 0
         feedback = LearnGrasp.Feedback()
 

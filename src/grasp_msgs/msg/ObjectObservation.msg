@@ -25,4 +25,11 @@ float64 area                        # m^2
 float64 major_length                # m, extent along the least-inertia axis
 float64 minor_length                # m, extent across it
 geometry_msgs/Point[] contour       # polygon vertices (z = table height)
+
+# Occlusion: a part standing above the silhouette plane hides what lies behind it in
+# perspective. occluded_area is the area next to the silhouette so hidden; when
+# has_view_point, a second image with the camera centred over view_point sees around it.
+float64 occluded_area               # m^2
+bool has_view_point
+geometry_msgs/Point view_point      # table frame, over the object's tallest parts
 MedialAxisTree tree

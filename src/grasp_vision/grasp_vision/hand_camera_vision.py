@@ -138,6 +138,11 @@ class HandCameraVision(Node):
         obs.axis_angle, obs.area = float(result.axis_angle), float(result.area)
         obs.major_length, obs.minor_length = float(result.major_length), float(result.minor_length)
         obs.contour = [Point(x=float(x), y=float(y), z=float(result.top_height)) for x, y in result.contour]
+        obs.occluded_area = float(result.occluded_area)
+        obs.has_view_point = result.view_point is not None
+        if obs.has_view_point:
+            obs.view_point = Point(x=float(result.view_point[0]), y=float(result.view_point[1]),
+                                   z=float(result.top_height))
         tree = medial_axis_tree.medial_axis_tree(result, **self.tree_params)
         obs.tree = MedialAxisTree(parent=list(tree.parent), branch_length=[float(v) for v in tree.length],
                                   position=[Point(x=float(x), y=float(y)) for x, y in tree.position])

@@ -57,6 +57,8 @@ class Silhouette:
     major_length: float = 0.0           # m
     minor_length: float = 0.0
     contour: np.ndarray = None          # (n, 2) closed polygon (last != first), table frame
+    occluded_area: float = 0.0          # m^2 next to the silhouette hidden by its taller parts
+    view_point: np.ndarray = None       # (x, y) over the tall parts: look from there to see around them
 
     @property
     def ok(self):
@@ -176,6 +178,7 @@ def _metric(result, score, threshold, component, camera, params, from_depth):
     map_u, map_v = u.astype(np.float32), v.astype(np.float32)
     sampled = cv2.remap(score32, map_u, map_v, cv2.INTER_LINEAR, borderValue=0)
     consistent = np.ones(gx.shape, bool)
+    cell_height = np.zeros(gx.shape)
     if from_depth:
         # Orthographic footprint from the depth map: a cell belongs to the object if at
         # some height h above it the pixel that sees (x, y, h) sees a surface at h. Parts
@@ -186,7 +189,9 @@ def _metric(result, score, threshold, component, camera, params, from_depth):
             hu, hv = camera.project(np.stack([gx, gy, np.full_like(gx, params.table_height + h)], axis=-1))
             seen = cv2.remap(score32, hu.astype(np.float32), hv.astype(np.float32), cv2.INTER_NEAREST,
                              borderValue=0)
-            consistent |= np.abs(seen - h) < 0.0025
+            match = np.abs(seen - h) < 0.0025
+            consistent |= match
+            cell_height[match] = h
     inside = cv2.dilate(component.astype(np.uint8), np.ones((3, 3), np.uint8))
     near = cv2.remap(inside, map_u, map_v, cv2.INTER_NEAREST, borderValue=0) > 0
     # half-way between table (0) and object: an unbiased edge
@@ -223,6 +228,27 @@ def _metric(result, score, threshold, component, camera, params, from_depth):
     if len(simplified) > 1 and np.allclose(simplified[0], simplified[-1]):
         simplified = simplified[:-1]
     result.contour = simplified
+    if from_depth:
+        _occlusion(result, score32, cell_height, camera, params, xs, ys, gx, gy)
+
+
+def _occlusion(result, score32, cell_height, camera, params, xs, ys, gx, gy):
+    """Cells next to the silhouette whose table point is hidden by something higher.
+
+    From a single view, a part taller than the rest (a bolt standing on a ledge) hides the
+    object's surface behind it: those cells are neither object nor table. Their area is
+    reported with the point above the tall parts, from where a second look sees them.
+    """
+    tu, tv = camera.project(np.stack([gx, gy, np.full_like(gx, params.table_height)], axis=-1))
+    seen = cv2.remap(score32, tu.astype(np.float32), tv.astype(np.float32), cv2.INTER_NEAREST, borderValue=0)
+    near = cv2.dilate(result.grid.astype(np.uint8), np.ones((7, 7), np.uint8)).astype(bool)
+    # hidden by parts above the silhouette plane (an object's own side walls do not count)
+    hidden = near & ~result.grid & (seen > result.top_height - params.table_height + params.height_threshold)
+    result.occluded_area = float(hidden.sum()) * result.resolution ** 2
+    tall = result.grid & (cell_height > result.top_height + 0.01)
+    if tall.any():
+        rows, cols = np.nonzero(tall)
+        result.view_point = np.array([xs[cols].mean(), ys[rows].mean()])
 
 
 def _polygon_area(points):
