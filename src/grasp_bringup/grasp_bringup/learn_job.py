@@ -63,14 +63,26 @@ def progress(name, feedback, steps_max):
     sys.stdout.flush()
 
 
-def learn_object(node, client, name, steps_max):
+class CellStopped(Exception):
+    """The cell stopped (a node died) while the job waited on it."""
+
+
+def learn_object(node, client, name, steps_max, outcome):
     goal = LearnGrasp.Goal(object_name=name, steps_max=steps_max)
     sent = client.send_goal_async(goal, feedback_callback=lambda f: progress(name, f.feedback, steps_max))
-    if not spin_until(node, sent.done, 60.0) or not sent.result().accepted:
+    if not spin_until(node, lambda: sent.done() or 'result' in outcome, 60.0):
+        raise RuntimeError('learn_grasp goal not answered')
+    if 'result' in outcome:
+        raise CellStopped(outcome['result'][1])
+    if not sent.result().accepted:
         raise RuntimeError('learn_grasp goal not accepted')
     result = sent.result().get_result_async()
-    spin_until(node, result.done, 3600.0)
+    spin_until(node, lambda: result.done() or 'result' in outcome, 3600.0)
     sys.stdout.write('\n')
+    if 'result' in outcome and not result.done():
+        raise CellStopped(outcome['result'][1])
+    if not result.done():
+        raise RuntimeError('learn_grasp timed out')
     return result.result().result
 
 
@@ -153,7 +165,7 @@ def main(argv):
                     print(f'cell: {spawned.message}', file=sys.stderr)
                     return 2
                 t0 = time.monotonic()
-                result = learn_object(node, client, name, args.steps)
+                result = learn_object(node, client, name, args.steps, outcome)
                 state = call(node, truth, GetObjectState.Request(object_id=spawned.object_id))
                 com = state.center_of_mass
                 from grasp_learner.store import Store
@@ -173,6 +185,13 @@ def main(argv):
     except KeyboardInterrupt:
         print('\ncell: learning interrupted; stopping the cell', file=sys.stderr)
         return 130
+    except CellStopped as stopped:
+        print(f'\ncell: the cell stopped: {stopped}; every committed trial and weight is in {store}, '
+              'continue with --keep-store', file=sys.stderr)
+        return 1
+    except RuntimeError as error:
+        print(f'\ncell: {error}', file=sys.stderr)
+        return 1
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
