@@ -10,7 +10,7 @@ import pytest
 from ament_index_python.packages import get_package_share_directory
 
 from footprint import TrueSilhouette
-from grasp_sim.arm_kinematics import ArmKinematics
+from grasp_sim.arm_kinematics import ArmKinematics, KinematicsError
 from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig
 from grasp_sim.grasp_plan import CameraMount
 from grasp_sim.plain_trial import PlainTrial
@@ -34,8 +34,15 @@ class Viewer:
         self.mount = CameraMount(self.sim.config.hand_camera_xyz, self.sim.config.hand_camera_rpy)
 
     def look(self, x, y, yaw=0.0, height=0.40):
-        pose = self.mount.tool_pose_for_view(x, y, height, yaw)
-        self.driver._move(self.kinematics.inverse(*pose, self.sim.arm_positions()))
+        # like the executor's move_hand_camera: the view turned by pi if yaw is out of reach
+        for view_yaw in (yaw, yaw + math.pi):
+            try:
+                q = self.kinematics.inverse(*self.mount.tool_pose_for_view(x, y, height, view_yaw),
+                                            self.sim.arm_positions())
+                break
+            except KinematicsError:
+                continue
+        self.driver._move(q)
         image = self.sim.render_hand_camera()
         fx, fy, cx, cy = self.sim.config.hand_camera.intrinsics()
         c = self.sim.config.hand_camera
@@ -145,3 +152,28 @@ def test_theta_diff_and_d_diff_recover_a_known_rotation_and_shift():
     assert true_rotation == pytest.approx(math.radians(12), abs=math.radians(0.2))
     assert abs(measured_rotation - true_rotation) < math.radians(1.0)
     assert abs(measured_shift - true_shift) < 0.001
+
+
+def test_the_axis_points_to_the_same_end_of_the_object_whatever_its_pose():
+    """A canonical direction of the axis: the learners' object frame must not flip with
+    the pose (ledge_bolt: towards the bolt, seen in depth; l_shape: from the bounding-box
+    centre to the centre of area, as in Zhang & Roessler's cell)."""
+    viewer = Viewer(seed=4)
+    for name in ('ledge_bolt', 'l_shape'):
+        object_id = viewer.sim.spawn(name)
+        directions = []
+        for yaw in (0.3, 0.3 + math.pi, -1.2, -1.2 + math.pi):
+            viewer.sim.place(object_id, (0.5, 0.0, yaw))
+            for _ in range(60):
+                viewer.sim.step()
+            truth = viewer.truth(object_id)
+            _, seen = viewer.observe(*truth.centroid, yaw=0.0)
+            # the seen direction in the object's own frame: the same for every pose
+            directions.append(math.remainder(seen.axis_angle - yaw, 2 * math.pi))
+        viewer.sim.remove(object_id)
+        spread = max(abs(math.remainder(d - directions[0], 2 * math.pi)) for d in directions)
+        print(f'{name}: axis direction in the object frame {np.degrees(directions).round(2)} deg')
+        assert spread < math.radians(2.0), (name, directions)
+        if name == 'ledge_bolt':        # the bolt stands at +x of the object's frame
+            assert abs(directions[0]) < math.radians(2.0)
+    viewer.sim.close()

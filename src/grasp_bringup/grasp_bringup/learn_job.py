@@ -203,6 +203,9 @@ def main(argv):
         print(f"{r['object']:12s} {r['presentation']:2d} {r['trials']:6d} {str(r['success']):>7s} "
               f"{abs(r['hold_torque_mNm']):8.2f} {r['grasp_to_centre_of_area_mm']:9.1f} "
               f"{r['grasp_to_centre_of_mass_mm']:9.1f} {r['wall_s']:7.1f}")
+    for r in rows:
+        if not r['success']:
+            print(f"  {r['object']} #{r['presentation']}: {r['message']}")
     total = sum(r['trials'] for r in rows)
     print(f'{total} trials in {elapsed:.0f} s ({total / elapsed:.3f} trials/s of the whole loop)')
     with open(os.path.join(args.out, 'learn.csv'), 'w', newline='') as out:

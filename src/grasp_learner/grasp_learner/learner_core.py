@@ -94,7 +94,16 @@ class PersistentLearner:
         return delta
 
     def learn_trail(self, first_state, actions, final_reward):
-        delta = self.sarsa.learn_trail(np.asarray(first_state, float), actions, final_reward, self.compose)
+        """Learn an episode's composed actions from its first state (``actions``: a flat
+        list, each of the action size, or a list of actions)."""
+        first_state, _ = self._check(first_state)
+        size = len(self.config['actions'][0])
+        actions = np.asarray(actions, float).reshape(-1)
+        if actions.size == 0 or actions.size % size or not np.all(np.isfinite(actions)):
+            raise ValueError(f'trail actions must be a non-empty multiple of {size} finite numbers')
+        if not math.isfinite(final_reward):
+            raise ValueError('reward must be finite')
+        delta = self.sarsa.learn_trail(first_state, list(actions.reshape(-1, size)), final_reward, self.compose)
         self.save()
         return delta
 

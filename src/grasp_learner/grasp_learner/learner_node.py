@@ -1,7 +1,8 @@
 """orientation_learner and position_learner: Sarsa learners behind services.
 
 Services (relative names, ``<node>/...``): select_action (grasp_msgs/SelectAction),
-learn (grasp_msgs/LearnTransition) and, for position learners, create
+learn (grasp_msgs/LearnTransition), learn_trail (grasp_msgs/LearnTrail: the paper's
+accumulating trails) and, for position learners, create
 (grasp_msgs/CreateLearner: fresh or a copy). Every learning step is committed to the
 store (SQLite, WAL) before the response is sent; a restarted node continues from it.
 Bad requests (unknown ids, wrong sizes, NaN) get success=false and a message.
@@ -16,7 +17,7 @@ from rclpy.node import Node
 
 from grasp_learner.learner_core import ORIENTATION, POSITION, PersistentLearner
 from grasp_learner.store import Store
-from grasp_msgs.srv import CreateLearner, LearnTransition, SelectAction
+from grasp_msgs.srv import CreateLearner, LearnTrail, LearnTransition, SelectAction
 
 
 def default_store_path():
@@ -37,6 +38,7 @@ class LearnerNode(Node):
             self._learner('orientation')
         self.create_service(SelectAction, f'{self.get_name()}/select_action', self._select)
         self.create_service(LearnTransition, f'{self.get_name()}/learn', self._learn)
+        self.create_service(LearnTrail, f'{self.get_name()}/learn_trail', self._learn_trail)
         if kind == POSITION:
             self.create_service(CreateLearner, f'{self.get_name()}/create', self._create)
         known = self.store.learner_ids(kind)
@@ -72,6 +74,17 @@ class LearnerNode(Node):
         except (KeyError, ValueError) as error:
             response.success, response.message = False, str(error)
             self.get_logger().warning(f'learn: {error}')
+        return response
+
+    def _learn_trail(self, request, response):
+        try:
+            learner = self._learner(request.learner_id, create=False)
+            response.td_error = learner.learn_trail(list(request.first_state), list(request.actions),
+                                                    request.final_reward)
+            response.success, response.message = True, f'trail of {len(request.actions)} values committed'
+        except (KeyError, ValueError) as error:
+            response.success, response.message = False, str(error)
+            self.get_logger().warning(f'learn_trail: {error}')
         return response
 
     def _create(self, request, response):

@@ -41,3 +41,135 @@ def to_object_frame(centre, axis, point):
     dx, dy = point[0] - centre[0], point[1] - centre[1]
     c, s = math.cos(axis), math.sin(axis)
     return c * dx + s * dy, -s * dx + c * dy
+
+
+def object_torque(sensor_torque, executed_yaw, axis):
+    """The hold torque in the object's frame: positive when the centre of mass lies on the
+    +u side (along ``axis``) of the grasp line.
+
+    The wrist sensor's y axis is the hand's closing direction; the executor may turn the
+    hand by pi (the same grasp for a parallel gripper), which flips the sensor's sign. The
+    position learner's actions are translations in the object's frame, so its state must be
+    too: the reading is projected with the angle between closing direction and axis.
+    """
+    return sensor_torque * math.sin(executed_yaw - axis)
+
+
+def continue_axis(axis, previous):
+    """``axis`` or ``axis + pi``, whichever is nearer ``previous``: an elongated object's
+    least-inertia axis is only defined modulo pi, and its object frame must not flip from
+    one observation to the next."""
+    turn = math.remainder(axis - previous, 2 * math.pi)
+    if abs(turn) > math.pi / 2:
+        axis = axis + math.pi if turn < 0 else axis - math.pi
+    return math.remainder(axis, 2 * math.pi)
+
+
+# ------------------------------------------------------------------ Algorithm 1
+@dataclasses.dataclass
+class AlgorithmParameters:
+    steps_max: int = 30                 # trials per goal at most
+    orientation_steps: int = 4          # per orientation episode at most
+    position_steps: int = 6             # per position episode at most
+    orientation_tolerance: float = 0.3  # locally optimal: orientation penalty above -this
+    torque_threshold: float = 0.002     # N m: globally optimal below
+    grasp_limit: float = 0.06           # m: the grasp point stays this close to the centre
+
+
+@dataclasses.dataclass
+class LearningOutcome:
+    grasp: ObjectGrasp = dataclasses.field(default_factory=ObjectGrasp)
+    observation: object = None          # the last observation (the grasp's frame)
+    steps: int = 0
+    episodes: int = 0
+    success: bool = False
+    hold_torque: float = 0.0            # N m, object frame, of the last trial
+    orientation_penalties: list = dataclasses.field(default_factory=list)
+    position_penalties: list = dataclasses.field(default_factory=list)
+    orientation_steps_per_episode: list = dataclasses.field(default_factory=list)
+
+
+def orientation_state(features):
+    return [features.length, features.theta1, features.theta2, features.theta3, features.theta4]
+
+
+def learn_grasp(cell, observation, learner_id, params, grasp=None):
+    """Zhang & Roessler's Algorithm 1 on one object.
+
+    ``cell`` provides the sensors, the executor and the learners (the supervisor node
+    through ROS; an experiment in-process):
+
+    - ``features(grasp, obs)``: the vision's grasp features (``length``, ``theta1..4``,
+      ``distance``) of an :class:`ObjectGrasp` on the object seen in ``obs``;
+    - ``select(kind, learner_id, state)`` -> action; ``learn(kind, learner_id, state,
+      action, reward, next_state, next_action, terminal)``; ``learn_trail(kind,
+      learner_id, first_state, actions, final_reward)``;
+    - ``trial(grasp, obs, kind, episode, step)`` -> ``(valuation, obs_after, torque)``
+      with the valuation's ``stable``, ``orientation_penalty``, ``position_penalty`` and
+      ``hold_torque`` (sensor frame) and ``torque`` in the object's frame;
+    - ``report(outcome, kind, penalty)`` after every step; ``cancelled()`` -> bool.
+
+    Orientation episodes run until the grip is locally optimal (stable, the object did not
+    move) or ``orientation_steps``; position episodes until globally optimal (stable, hold
+    torque under the threshold) or ``position_steps``; alternating until optimal or
+    ``steps_max``. A goal reached in several steps is also learned as an accumulating trail.
+    """
+    out = LearningOutcome(grasp=grasp or ObjectGrasp(), observation=observation)
+    torque = 0.0
+
+    def step_budget(limit):
+        return max(0, min(limit, params.steps_max - out.steps))
+
+    while out.steps < params.steps_max and not cell.cancelled():
+        out.episodes += 1
+        trail, taken = [], 0
+        for _ in range(step_budget(params.orientation_steps)):
+            if cell.cancelled():
+                break
+            state = orientation_state(cell.features(out.grasp, out.observation))
+            action = list(cell.select('orientation', '', state))
+            out.grasp = out.grasp.rotated(action[0])
+            trail.append((state, action))
+            valuation, out.observation, torque = cell.trial(out.grasp, out.observation, 'orientation',
+                                                            out.episodes, out.steps)
+            out.steps, taken = out.steps + 1, taken + 1
+            penalty = float(valuation.orientation_penalty)
+            out.orientation_penalties.append(penalty)
+            local = bool(valuation.stable) and penalty > -params.orientation_tolerance
+            next_state = orientation_state(cell.features(out.grasp, out.observation))
+            next_action = list(cell.select('orientation', '', next_state))
+            cell.learn('orientation', '', state, action, penalty, next_state, next_action, local)
+            out.hold_torque = torque
+            cell.report(out, 'orientation', penalty)
+            if local:
+                if len(trail) > 1:
+                    cell.learn_trail('orientation', '', trail[0][0], [a for _, a in trail], penalty)
+                break
+        out.orientation_steps_per_episode.append(taken)
+        trail = []
+        for _ in range(step_budget(params.position_steps)):
+            if cell.cancelled():
+                break
+            state = [cell.features(out.grasp, out.observation).distance, torque]
+            action = list(cell.select('position', learner_id, state))
+            out.grasp = out.grasp.translated(action[0], action[1], params.grasp_limit)
+            trail.append((state, action))
+            valuation, out.observation, torque = cell.trial(out.grasp, out.observation, 'position',
+                                                            out.episodes, out.steps)
+            out.steps += 1
+            penalty = float(valuation.position_penalty)
+            out.position_penalties.append(penalty)
+            optimal = bool(valuation.stable) and abs(valuation.hold_torque) < params.torque_threshold
+            next_state = [cell.features(out.grasp, out.observation).distance, torque]
+            next_action = list(cell.select('position', learner_id, next_state))
+            cell.learn('position', learner_id, state, action, penalty, next_state, next_action, optimal)
+            out.hold_torque = torque
+            cell.report(out, 'position', penalty)
+            if optimal:
+                if len(trail) > 1:
+                    cell.learn_trail('position', learner_id, trail[0][0], [a for _, a in trail], penalty)
+                out.success = True
+                break
+        if out.success:
+            break
+    return out

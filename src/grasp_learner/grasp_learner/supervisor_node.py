@@ -11,6 +11,7 @@ hold torque is under torque_threshold (globally optimal) or position_steps; the 
 alternate until optimal or steps_max. Every trial is written to the store.
 """
 
+import dataclasses
 import math
 import threading
 import time
@@ -25,10 +26,11 @@ from std_srvs.srv import Trigger
 
 from grasp_learner.learner_node import default_store_path
 from grasp_learner.store import Store
-from grasp_learner.supervisor_core import ObjectGrasp, to_object_frame
+from grasp_learner.supervisor_core import (AlgorithmParameters, ObjectGrasp, continue_axis, learn_grasp,
+                                           object_torque, to_object_frame)
 from grasp_msgs.action import ExecuteGrasp, LearnGrasp, MoveHandCamera
 from grasp_msgs.msg import GraspValuation, ObjectObservation
-from grasp_msgs.srv import ComputeGraspFeatures, CreateLearner, LearnTransition, SelectAction
+from grasp_msgs.srv import ComputeGraspFeatures, CreateLearner, LearnTrail, LearnTransition, SelectAction
 
 USABLE = (ObjectObservation.STATUS_OK, ObjectObservation.STATUS_CUT_BY_BORDER)
 
@@ -42,11 +44,13 @@ class Supervisor(Node):
     def __init__(self):
         super().__init__('grasp_supervisor')
         p = self._param
-        self.steps_max = p('steps_max', 30, 'trials per learn_grasp goal at most')
-        self.orientation_steps = p('orientation_steps', 4, 'steps per orientation episode at most')
-        self.position_steps = p('position_steps', 6, 'steps per position episode at most')
-        self.orientation_tolerance = p('orientation_tolerance', 0.3, 'locally optimal above -this')
-        self.torque_threshold = p('torque_threshold', 0.002, 'N m: globally optimal below')
+        self.algorithm = AlgorithmParameters(
+            steps_max=p('steps_max', 30, 'trials per learn_grasp goal at most'),
+            orientation_steps=p('orientation_steps', 4, 'steps per orientation episode at most'),
+            position_steps=p('position_steps', 6, 'steps per position episode at most'),
+            orientation_tolerance=p('orientation_tolerance', 0.3, 'locally optimal above -this'),
+            torque_threshold=p('torque_threshold', 0.002, 'N m: globally optimal below'),
+            grasp_limit=p('grasp_limit', 0.06, 'm: the grasp point stays this close to the centre'))
         self.search_view = p('search_view', [0.52, 0.0, 0.45], 'm: x, y, height to look for the object')
         self.view_height = p('view_height', 0.40, 'm above the table for observations')
         self.second_view_area = p('second_view_area', 3.0e-5,
@@ -56,7 +60,6 @@ class Supervisor(Node):
         self.hold_time = p('hold_time', 0.8, 's')
         self.approach_height = p('approach_height', 0.10, 'm')
         self.grasp_offset = p('grasp_offset', 0.007, 'm: grasp frame height above half the object height')
-        self.grasp_limit = p('grasp_limit', 0.06, 'm: the grasp point stays this close to the centre')
         self.timeout = p('call_timeout', 120.0, 's of wall time for one call')
         path = p('store_path', '', 'SQLite store; empty: $CELL_STORE or ./var/cell.db') or default_store_path()
         self.store = Store(path)
@@ -71,10 +74,12 @@ class Supervisor(Node):
                                  callback_group=group)
         c = self.create_client
         self.trigger = c(Trigger, 'hand_camera/trigger', callback_group=group)
-        self.features = c(ComputeGraspFeatures, 'vision/compute_grasp_features', callback_group=group)
-        self.select = {k: c(SelectAction, f'{k}_learner/select_action', callback_group=group)
+        self.features_client = c(ComputeGraspFeatures, 'vision/compute_grasp_features', callback_group=group)
+        self.selects = {k: c(SelectAction, f'{k}_learner/select_action', callback_group=group)
                        for k in ('orientation', 'position')}
-        self.learn = {k: c(LearnTransition, f'{k}_learner/learn', callback_group=group)
+        self.learns = {k: c(LearnTransition, f'{k}_learner/learn', callback_group=group)
+                      for k in ('orientation', 'position')}
+        self.trails = {k: c(LearnTrail, f'{k}_learner/learn_trail', callback_group=group)
                       for k in ('orientation', 'position')}
         self.create_position = c(CreateLearner, 'position_learner/create', callback_group=group)
         self.camera = ActionClient(self, MoveHandCamera, 'move_hand_camera', callback_group=group)
@@ -154,12 +159,15 @@ class Supervisor(Node):
         centre = (obs.centroid.x, obs.centroid.y)
         x, y, _ = ObjectGrasp(*self._view_offset, 0.0).in_table(centre, obs.axis_angle)
         seen = self.look(x, y, obs.axis_angle)
+        seen.axis_angle = continue_axis(seen.axis_angle, obs.axis_angle)
         if seen.has_view_point and seen.occluded_area > self.second_view_area:
             centre = (seen.centroid.x, seen.centroid.y)
             self._view_offset = to_object_frame(centre, seen.axis_angle, (seen.view_point.x, seen.view_point.y))
             self.get_logger().info(f'{seen.occluded_area * 1e6:.0f} mm^2 hidden behind tall parts: looking '
                                    f'from ({seen.view_point.x:.3f}, {seen.view_point.y:.3f})')
-            seen = self.look(seen.view_point.x, seen.view_point.y, seen.axis_angle)
+            axis = seen.axis_angle
+            seen = self.look(seen.view_point.x, seen.view_point.y, axis)
+            seen.axis_angle = continue_axis(seen.axis_angle, axis)
         return seen
 
     def grasp_features(self, grasp, obs):
@@ -167,10 +175,11 @@ class Supervisor(Node):
         request = ComputeGraspFeatures.Request(max_opening=float(self.max_opening), use_observation=True,
                                                observation=obs)
         request.grasp.x, request.grasp.y, request.grasp.yaw = x, y, yaw
-        return self._call(self.features, request, 'compute_grasp_features').features
+        return self._call(self.features_client, request, 'compute_grasp_features').features
 
-    def trial(self, grasp, obs, object_name, learner, episode, step):
-        """Execute one grasp and return (valuation, observation after)."""
+    def run_trial(self, grasp, obs, object_name, learner, episode, step):
+        """Execute one grasp; return (valuation, observation after, hold torque in the
+        object's frame)."""
         self._trial += 1
         trial_id = f'{object_name}-{int(time.time())}-{self._trial}'
         x, y, yaw = grasp.in_table((obs.centroid.x, obs.centroid.y), obs.axis_angle)
@@ -186,16 +195,18 @@ class Supervisor(Node):
             if not self._cond.wait_for(lambda: trial_id in self._valuations, self.timeout):
                 raise Failure(f'no valuation of {trial_id}')
             valuation = self._valuations.pop(trial_id)
+        torque = object_torque(valuation.hold_torque, result.executed_yaw, obs.axis_angle)
         self.store.add_trial(trial_id, object_name, learner, {
             'episode': episode, 'step': step, 'grasp': {'x': x, 'y': y, 'yaw': yaw},
             'object_grasp': {'u': grasp.u, 'v': grasp.v, 'yaw': grasp.yaw},
             'executor_result': int(result.result_code), 'lifted': valuation.lifted,
-            'stable': valuation.stable, 'hold_torque': valuation.hold_torque,
+            'stable': valuation.stable, 'hold_torque': valuation.hold_torque, 'object_torque': torque,
+            'executed_yaw': result.executed_yaw,
             'theta_diff': valuation.theta_diff, 'd_diff': valuation.d_diff,
             'orientation_penalty': valuation.orientation_penalty,
             'position_penalty': valuation.position_penalty,
             'centre_of_area': {'x': obs.centroid.x, 'y': obs.centroid.y}})
-        return valuation, after
+        return valuation, after, torque
 
     # -------------------------------------------------------------- Algorithm 1
     def _execute(self, goal_handle):
@@ -213,84 +224,56 @@ class Supervisor(Node):
 
     def _learn(self, goal_handle, goal, result):
         name = goal.object_name or 'object'
-        steps_max = goal.steps_max or self.steps_max
+        params = dataclasses.replace(self.algorithm, steps_max=goal.steps_max or self.algorithm.steps_max)
         learner_id = name
         self._call(self.create_position, CreateLearner.Request(learner_id=learner_id), 'position_learner/create')
         result.position_learner_id = learner_id
         self._view_offset = (0.0, 0.0)
-        obs = self.look(*self.search_view[:2], 0.0)
-        obs = self.observe(obs)
-        grasp, torque, step, episode = ObjectGrasp(), 0.0, 0, 0
-        feedback = LearnGrasp.Feedback()
-
-        def report(learner, penalty):
-            feedback.step, feedback.episode, feedback.learner, feedback.last_penalty = step, episode, learner, penalty
-            x, y, yaw = grasp.in_table((obs.centroid.x, obs.centroid.y), obs.axis_angle)
-            feedback.grasp.x, feedback.grasp.y, feedback.grasp.yaw = x, y, yaw
-            goal_handle.publish_feedback(feedback)
-
-        while step < steps_max:
-            episode += 1
-            # orientation episode: local criteria
-            for _ in range(self.orientation_steps):
-                if step >= steps_max or goal_handle.is_cancel_requested:
-                    break
-                f = self.grasp_features(grasp, obs)
-                state = [f.length, f.theta1, f.theta2, f.theta3, f.theta4]
-                action = self._call(self.select['orientation'], SelectAction.Request(state=state),
-                                    'orientation select').action
-                grasp = grasp.rotated(action[0])
-                valuation, obs = self.trial(grasp, obs, name, 'orientation', episode, step)
-                step += 1
-                penalty = valuation.orientation_penalty
-                result.orientation_penalties.append(penalty)
-                local = valuation.stable and penalty > -self.orientation_tolerance
-                f2 = self.grasp_features(grasp, obs)
-                next_state = [f2.length, f2.theta1, f2.theta2, f2.theta3, f2.theta4]
-                next_action = self._call(self.select['orientation'], SelectAction.Request(state=next_state),
-                                         'orientation select').action
-                self._call(self.learn['orientation'], LearnTransition.Request(
-                    state=state, action=list(action), reward=penalty, next_state=next_state,
-                    next_action=list(next_action), terminal=local), 'orientation learn')
-                torque = valuation.hold_torque
-                report('orientation', penalty)
-                if local:
-                    break
-            # position episode: global criteria
-            for _ in range(self.position_steps):
-                if step >= steps_max or goal_handle.is_cancel_requested:
-                    break
-                f = self.grasp_features(grasp, obs)
-                state = [f.distance, torque]
-                action = self._call(self.select['position'], SelectAction.Request(learner_id=learner_id,
-                                                                                  state=state),
-                                    'position select').action
-                grasp = grasp.translated(action[0], action[1], self.grasp_limit)
-                valuation, obs = self.trial(grasp, obs, name, 'position', episode, step)
-                step += 1
-                penalty = valuation.position_penalty
-                result.position_penalties.append(penalty)
-                torque = valuation.hold_torque
-                optimal = valuation.stable and abs(torque) < self.torque_threshold
-                f2 = self.grasp_features(grasp, obs)
-                next_state = [f2.distance, torque]
-                next_action = self._call(self.select['position'], SelectAction.Request(
-                    learner_id=learner_id, state=next_state), 'position select').action
-                self._call(self.learn['position'], LearnTransition.Request(
-                    learner_id=learner_id, state=state, action=list(action), reward=penalty,
-                    next_state=next_state, next_action=list(next_action), terminal=optimal), 'position learn')
-                report('position', penalty)
-                if optimal:
-                    result.success = True
-                    break
-            if result.success or goal_handle.is_cancel_requested:
-                break
-        x, y, yaw = grasp.in_table((obs.centroid.x, obs.centroid.y), obs.axis_angle)
+        self._goal_handle, self._feedback = goal_handle, LearnGrasp.Feedback()
+        self._object_name = name
+        obs = self.observe(self.look(*self.search_view[:2], 0.0))
+        out = learn_grasp(self, obs, learner_id, params)
+        x, y, yaw = out.grasp.in_table((out.observation.centroid.x, out.observation.centroid.y),
+                                       out.observation.axis_angle)
         result.grasp.header.frame_id = 'table'
         result.grasp.x, result.grasp.y, result.grasp.yaw = x, y, yaw
-        result.steps = result.trials = step
-        result.hold_torque = torque
-        result.message = 'optimal grasp found' if result.success else f'no optimal grasp in {step} steps'
+        result.steps = result.trials = out.steps
+        result.success, result.hold_torque = out.success, out.hold_torque
+        result.orientation_penalties = out.orientation_penalties
+        result.position_penalties = out.position_penalties
+        result.message = 'optimal grasp found' if out.success else f'no optimal grasp in {out.steps} steps'
+
+    # the cell as Algorithm 1 sees it (supervisor_core.learn_grasp)
+    def features(self, grasp, obs):
+        return self.grasp_features(grasp, obs)
+
+    def select(self, kind, learner_id, state):
+        return self._call(self.selects[kind], SelectAction.Request(learner_id=learner_id, state=state),
+                          f'{kind} select').action
+
+    def learn(self, kind, learner_id, state, action, reward, next_state, next_action, terminal):
+        self._call(self.learns[kind], LearnTransition.Request(
+            learner_id=learner_id, state=state, action=action, reward=reward, next_state=next_state,
+            next_action=next_action, terminal=terminal), f'{kind} learn')
+
+    def learn_trail(self, kind, learner_id, first_state, actions, final_reward):
+        request = LearnTrail.Request(learner_id=learner_id, first_state=[float(v) for v in first_state],
+                                     actions=[float(v) for action in actions for v in action],
+                                     final_reward=float(final_reward))
+        self._call(self.trails[kind], request, f'{kind} learn_trail')
+
+    def trial(self, grasp, obs, kind, episode, step):
+        return self.run_trial(grasp, obs, self._object_name, kind, episode, step)
+
+    def report(self, out, kind, penalty):
+        f = self._feedback
+        f.step, f.episode, f.learner, f.last_penalty = out.steps, out.episodes, kind, float(penalty)
+        o = out.observation
+        f.grasp.x, f.grasp.y, f.grasp.yaw = out.grasp.in_table((o.centroid.x, o.centroid.y), o.axis_angle)
+        self._goal_handle.publish_feedback(f)
+
+    def cancelled(self):
+        return self._goal_handle.is_cancel_requested
 
 
 def main(args=None):

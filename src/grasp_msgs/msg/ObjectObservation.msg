@@ -20,7 +20,8 @@ geometry_msgs/Point[] contour_px    # polygon vertices from contour tracking (x=
 
 # In metres, in the table frame
 geometry_msgs/Point centroid        # centre of area
-float64 axis_angle                  # rad, yaw of the least-inertia axis, in (-pi/2, pi/2]
+float64 axis_angle                  # rad in (-pi, pi]: the least-inertia axis, directed from the bounding-box
+                                    # centre to the centre of area (or, symmetric, towards the tall parts)
 float64 area                        # m^2
 float64 major_length                # m, extent along the least-inertia axis
 float64 minor_length                # m, extent across it

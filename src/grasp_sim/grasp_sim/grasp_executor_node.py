@@ -278,11 +278,12 @@ class GraspExecutor(Node):
                 if not self.wait_for_joints():
                     raise Abort(ExecuteGrasp.Result.TRAJECTORY_TIMEOUT, 'no joint_states received')
                 try:
-                    _, above, at, lifted = grasp_plan.plan_grasp(
+                    executed_yaw, above, at, lifted = grasp_plan.plan_grasp(
                         self.kinematics, goal.grasp.x, goal.grasp.y, goal.grasp.yaw,
                         goal.approach_height, goal.grasp_height, goal.lift_height, self.joints())
                 except KinematicsError as error:
                     raise Abort(ExecuteGrasp.Result.UNREACHABLE, str(error)) from None
+                result.executed_yaw = float(executed_yaw)
                 opening = goal.opening if goal.opening > 0 else self.open_position
                 phase = lambda ph: self._phase(goal.trial_id, ph, goal_handle, ExecuteGrasp.Feedback, stamps)
                 phase(P.MOVE_ABOVE)

@@ -26,6 +26,7 @@ class TrialRecord:
     object_orientation: np.ndarray     # quaternion (x, y, z, w)
     held_state: dict                   # ground truth at the end of the hold
     closed_gap: float                  # m
+    executed_yaw: float = 0.0          # rad, the hand's yaw: the requested one or it + pi
 
     def mean_wrench(self, start, end):
         """Mean (force, torque) over sim times [start, end)."""
@@ -73,7 +74,7 @@ class PlainTrial:
             lift_height=0.10, hold_time=1.0, opening=0.08, on_hold=None):
         """One trial; ``on_hold(sim)`` is called at the end of the hold (e.g. to render)."""
         self._rows = []
-        _, above, at, lifted = grasp_plan.plan_grasp(self.kinematics, x, y, yaw, approach_height,
+        executed_yaw, above, at, lifted = grasp_plan.plan_grasp(self.kinematics, x, y, yaw, approach_height,
                                                      grasp_height, lift_height, self.sim.arm_positions())
         starts = {}
         starts['move_above'] = self.sim.time
@@ -100,4 +101,5 @@ class PlainTrial:
         starts['done'] = self.sim.time
         columns = list(zip(*self._rows))
         return TrialRecord(starts, np.array(columns[0]), np.array(columns[1]), np.array(columns[2]),
-                           np.array(columns[3]), np.array(columns[4]), np.array(columns[5]), held, closed_gap)
+                           np.array(columns[3]), np.array(columns[4]), np.array(columns[5]), held, closed_gap,
+                           executed_yaw)

@@ -35,6 +35,7 @@ class SilhouetteParameters:
     resolution: float = 0.0005          # m per cell of the metric grid
     contour_tolerance: float = 0.0005   # m, straight-segment simplification
     open_px: int = 3                    # opening kernel against speckle noise
+    direction_tolerance: float = 0.001  # m: offsets that give the axis its direction
 
 
 @dataclasses.dataclass
@@ -52,7 +53,7 @@ class Silhouette:
     resolution: float = 0.0
     top_height: float = 0.0             # m, plane the silhouette lies in
     centroid: np.ndarray = None         # (x, y) centre of area, table frame
-    axis_angle: float = 0.0             # rad in (-pi/2, pi/2]
+    axis_angle: float = 0.0             # rad in (-pi, pi]: the least-inertia axis, directed (see below)
     area: float = 0.0                   # m^2
     major_length: float = 0.0           # m
     minor_length: float = 0.0
@@ -214,6 +215,10 @@ def _metric(result, score, threshold, component, camera, params, from_depth):
     across = (points - result.centroid) @ np.array([-axis[1], axis[0]])
     result.major_length = float(along.max() - along.min() + r)
     result.minor_length = float(across.max() - across.min() + r)
+    rows, cols = np.nonzero(grid)
+    heights = cell_height[rows, cols] if from_depth else np.ones(len(points))
+    if _points_backwards(along, across, heights, params.direction_tolerance):
+        result.axis_angle = result.axis_angle + math.pi if result.axis_angle <= 0 else result.axis_angle - math.pi
     # sub-cell outline: iso-contour of the filled field at the edge level, the field
     # smoothed at the scale of a pixel so that the staircase of a pixel-sharp edge
     # (depth images have no anti-aliasing) does not become a string of tiny segments
@@ -249,6 +254,34 @@ def _occlusion(result, score32, cell_height, camera, params, xs, ys, gx, gy):
     if tall.any():
         rows, cols = np.nonzero(tall)
         result.view_point = np.array([xs[cols].mean(), ys[rows].mean()])
+
+
+def _points_backwards(along, across, heights, tolerance):
+    """Whether to turn the axis by pi, to give the object's frame (u along the axis, v
+    across it) a canonical sense that does not flip with the object's pose.
+
+    As in Zhang & Roessler's cell (the centre of area on the right half of the image, the
+    bounding box centred), +u points from the bounding-box centre to the centre of area.
+    When a silhouette is symmetric along the axis, the turn is decided by the next cue
+    that is not: the third moment of the area along u; the same two across it (an L seen
+    along its major axis: its corner lies towards -v); the centre of the volume under the
+    depth map (a ledge with a bolt: towards the bolt). Offsets under ``tolerance`` (m)
+    and third moments under 0.1 do not count; with none, the moments' sense stays.
+    """
+    weights = np.clip(heights, 0.0, None)
+    for coordinate in (along, across):
+        box_centre = 0.5 * (coordinate.max() + coordinate.min())      # centre of area at 0
+        if abs(box_centre) > tolerance:
+            return box_centre > 0
+        skew = float(np.mean(coordinate ** 3) / max(np.mean(coordinate ** 2), 1e-12) ** 1.5)
+        if abs(skew) > 0.1:
+            return skew > 0
+    if weights.sum() > 0:
+        for coordinate in (along, across):
+            volume_centre = float(coordinate @ weights / weights.sum())
+            if abs(volume_centre) > tolerance:
+                return volume_centre < 0
+    return False
 
 
 def _polygon_area(points):

@@ -1,0 +1,53 @@
+"""The supervisor's object-frame geometry, against hand-worked cases."""
+
+import math
+
+import numpy as np
+import pytest
+
+from grasp_learner.learner_core import ORIENTATION, PersistentLearner
+from grasp_learner.store import Store
+from grasp_learner.supervisor_core import ObjectGrasp, continue_axis, object_torque, to_object_frame
+
+
+def test_object_torque_is_the_same_whichever_way_the_hand_turned():
+    # the centre of mass on the +u side; the executor closed along yaw or yaw + pi, and the
+    # sensor's y axis (closing direction) and with it the reading flipped
+    axis = 0.3
+    reading = -0.0065                           # N m, hand closing along axis - pi/2
+    assert object_torque(reading, axis - math.pi / 2, axis) == pytest.approx(0.0065)
+    assert object_torque(-reading, axis + math.pi / 2, axis) == pytest.approx(0.0065)
+    # a grasp line along the axis cannot feel an offset along it
+    assert object_torque(reading, axis, axis) == pytest.approx(0.0, abs=1e-12)
+
+
+def test_the_axis_continues_instead_of_flipping():
+    assert continue_axis(-1.55, 1.55) == pytest.approx(-1.55 + math.pi)
+    assert continue_axis(1.55, -1.55) == pytest.approx(1.55 - math.pi)
+    assert continue_axis(0.2, 0.1) == pytest.approx(0.2)
+    assert continue_axis(-1.5, 1.6 + math.pi) == pytest.approx(-1.5)
+
+
+def test_object_frame_round_trip():
+    grasp = ObjectGrasp(0.02, -0.005, 1.0)
+    x, y, _ = grasp.in_table((0.5, 0.1), 0.7)
+    assert to_object_frame((0.5, 0.1), 0.7, (x, y)) == pytest.approx((0.02, -0.005))
+
+
+def test_trail_requests_are_checked_and_composed(tmp_path):
+    learner = PersistentLearner(Store(str(tmp_path / 'cell.db')), 'orientation', ORIENTATION)
+    state = [0.022, 1.4, 1.5, 1.5, 1.3]
+    with pytest.raises(ValueError, match='multiple of 1'):
+        learner.learn_trail(state, [], -0.1)
+    with pytest.raises(ValueError, match='finite'):
+        learner.learn_trail(state, [0.5, math.nan], -0.1)
+    with pytest.raises(ValueError, match='reward must be finite'):
+        learner.learn_trail(state, [0.5, 0.5], math.inf)
+    composed = np.array([math.radians(60.0)])   # 30 deg + 30 deg, an action of the set
+    before = learner.sarsa.q_value(state, composed)
+    _, phi = learner.sarsa.q.basis(np.concatenate([state, composed]))
+    learner.learn_trail(state, [math.radians(30.0), math.radians(30.0)], -0.05)
+    # one terminal step on the composed action: c += alpha * delta * phi
+    expected = before + 0.5 * (-0.05 - before) * float(phi @ phi)
+    assert learner.sarsa.q_value(state, composed) == pytest.approx(expected)
+    assert learner.steps == 0 and Store(str(tmp_path / 'cell.db')).load_learner('orientation')[2] is not None
