@@ -10,6 +10,9 @@
   <exec_depend>rclpy</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
   <exec_depend>grasp_msgs</exec_depend>
+  <exec_depend>grasp_sim</exec_depend>
+  <exec_depend>grasp_vision</exec_depend>
+  <exec_depend>grasp_learner</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
 

@@ -115,61 +115,95 @@ def learn_grasp(cell, observation, learner_id, params, grasp=None):
     ``steps_max``. A goal reached in several steps is also learned as an accumulating trail.
     """
     out = LearningOutcome(grasp=grasp or ObjectGrasp(), observation=observation)
-    torque = 0.0
-
-    def step_budget(limit):
-        return max(0, min(limit, params.steps_max - out.steps))
-
     while out.steps < params.steps_max and not cell.cancelled():
         out.episodes += 1
-        trail, taken = [], 0
-        for _ in range(step_budget(params.orientation_steps)):
-            if cell.cancelled():
-                break
-            state = orientation_state(cell.features(out.grasp, out.observation))
-            action = list(cell.select('orientation', '', state))
-            out.grasp = out.grasp.rotated(action[0])
-            trail.append((state, action))
-            valuation, out.observation, torque = cell.trial(out.grasp, out.observation, 'orientation',
-                                                            out.episodes, out.steps)
-            out.steps, taken = out.steps + 1, taken + 1
-            penalty = float(valuation.orientation_penalty)
-            out.orientation_penalties.append(penalty)
-            local = bool(valuation.stable) and penalty > -params.orientation_tolerance
-            next_state = orientation_state(cell.features(out.grasp, out.observation))
-            next_action = list(cell.select('orientation', '', next_state))
-            cell.learn('orientation', '', state, action, penalty, next_state, next_action, local)
-            out.hold_torque = torque
-            cell.report(out, 'orientation', penalty)
-            if local:
-                if len(trail) > 1:
-                    cell.learn_trail('orientation', '', trail[0][0], [a for _, a in trail], penalty)
-                break
-        out.orientation_steps_per_episode.append(taken)
-        trail = []
-        for _ in range(step_budget(params.position_steps)):
-            if cell.cancelled():
-                break
-            state = [cell.features(out.grasp, out.observation).distance, torque]
-            action = list(cell.select('position', learner_id, state))
-            out.grasp = out.grasp.translated(action[0], action[1], params.grasp_limit)
-            trail.append((state, action))
-            valuation, out.observation, torque = cell.trial(out.grasp, out.observation, 'position',
-                                                            out.episodes, out.steps)
-            out.steps += 1
-            penalty = float(valuation.position_penalty)
-            out.position_penalties.append(penalty)
-            optimal = bool(valuation.stable) and abs(valuation.hold_torque) < params.torque_threshold
-            next_state = [cell.features(out.grasp, out.observation).distance, torque]
-            next_action = list(cell.select('position', learner_id, next_state))
-            cell.learn('position', learner_id, state, action, penalty, next_state, next_action, optimal)
-            out.hold_torque = torque
-            cell.report(out, 'position', penalty)
-            if optimal:
-                if len(trail) > 1:
-                    cell.learn_trail('position', learner_id, trail[0][0], [a for _, a in trail], penalty)
-                out.success = True
-                break
-        if out.success:
+        orientation_episode(cell, out, params, min(params.orientation_steps, params.steps_max - out.steps))
+        if position_episode(cell, out, learner_id, params,
+                            min(params.position_steps, params.steps_max - out.steps)):
+            out.success = True
             break
     return out
+
+
+def orientation_episode(cell, out, params, max_steps):
+    """Orientation steps until the grip is locally optimal (stable, the object did not
+    move) or ``max_steps``; updates ``out``; returns the number of steps taken and
+    whether the goal was reached."""
+    trail = []
+    for _ in range(max(0, max_steps)):
+        if cell.cancelled():
+            break
+        state = orientation_state(cell.features(out.grasp, out.observation))
+        action = list(cell.select('orientation', '', state))
+        out.grasp = out.grasp.rotated(action[0])
+        trail.append((state, action))
+        valuation, out.observation, out.hold_torque = cell.trial(out.grasp, out.observation, 'orientation',
+                                                                 out.episodes, out.steps)
+        out.steps += 1
+        penalty = float(valuation.orientation_penalty)
+        out.orientation_penalties.append(penalty)
+        local = bool(valuation.stable) and penalty > -params.orientation_tolerance
+        next_state = orientation_state(cell.features(out.grasp, out.observation))
+        next_action = list(cell.select('orientation', '', next_state))
+        cell.learn('orientation', '', state, action, penalty, next_state, next_action, local)
+        cell.report(out, 'orientation', penalty)
+        if local:
+            if len(trail) > 1:
+                cell.learn_trail('orientation', '', trail[0][0], [a for _, a in trail], penalty)
+            break
+    else:
+        local = False
+    out.orientation_steps_per_episode.append(len(trail))
+    return len(trail), bool(trail) and local
+
+
+def position_episode(cell, out, learner_id, params, max_steps):
+    """Position steps until the grasp is globally optimal (stable, hold torque under the
+    threshold) or ``max_steps``; updates ``out``; returns whether it is optimal."""
+    trail = []
+    for _ in range(max(0, max_steps)):
+        if cell.cancelled():
+            break
+        state = [cell.features(out.grasp, out.observation).distance, out.hold_torque]
+        action = list(cell.select('position', learner_id, state))
+        out.grasp = out.grasp.translated(action[0], action[1], params.grasp_limit)
+        trail.append((state, action))
+        valuation, out.observation, out.hold_torque = cell.trial(out.grasp, out.observation, 'position',
+                                                                 out.episodes, out.steps)
+        out.steps += 1
+        penalty = float(valuation.position_penalty)
+        out.position_penalties.append(penalty)
+        optimal = bool(valuation.stable) and abs(valuation.hold_torque) < params.torque_threshold
+        next_state = [cell.features(out.grasp, out.observation).distance, out.hold_torque]
+        next_action = list(cell.select('position', learner_id, next_state))
+        cell.learn('position', learner_id, state, action, penalty, next_state, next_action, optimal)
+        cell.report(out, 'position', penalty)
+        if optimal:
+            if len(trail) > 1:
+                cell.learn_trail('position', learner_id, trail[0][0], [a for _, a in trail], penalty)
+            return True
+    return False
+
+
+def observe(look, obs, view_offset, second_view_area):
+    """Look at the object seen in ``obs`` again; returns ``(observation, view_offset)``.
+
+    ``look(x, y, yaw)`` centres the hand camera over a table point and returns the
+    vision's observation (``centroid.x/y``, ``axis_angle``, ``occluded_area``,
+    ``has_view_point``, ``view_point.x/y``). A part standing above the rest (a bolt on a
+    ledge) hides the object behind it in perspective; when the vision reports more than
+    ``second_view_area`` (m^2) so hidden, the camera is centred over the tall parts, and
+    that offset (in the object's frame) is kept for the next looks. The axis continues
+    the previous one rather than flipping by pi.
+    """
+    x, y, _ = ObjectGrasp(view_offset[0], view_offset[1], 0.0).in_table(
+        (obs.centroid.x, obs.centroid.y), obs.axis_angle)
+    seen = look(x, y, obs.axis_angle)
+    seen.axis_angle = continue_axis(seen.axis_angle, obs.axis_angle)
+    if seen.has_view_point and seen.occluded_area > second_view_area:
+        view_offset = to_object_frame((seen.centroid.x, seen.centroid.y), seen.axis_angle,
+                                      (seen.view_point.x, seen.view_point.y))
+        axis = seen.axis_angle
+        seen = look(seen.view_point.x, seen.view_point.y, axis)
+        seen.axis_angle = continue_axis(seen.axis_angle, axis)
+    return seen, view_offset

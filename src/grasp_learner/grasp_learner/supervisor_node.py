@@ -18,7 +18,7 @@ import time
 
 import rclpy
 from rcl_interfaces.msg import ParameterDescriptor
-from rclpy.action import ActionClient, ActionServer, CancelResponse, GoalResponse
+from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
@@ -26,11 +26,11 @@ from std_srvs.srv import Trigger
 
 from grasp_learner.learner_node import default_store_path
 from grasp_learner.store import Store
-from grasp_learner.supervisor_core import (AlgorithmParameters, ObjectGrasp, continue_axis, learn_grasp,
-                                           object_torque, to_object_frame)
+from grasp_learner.supervisor_core import AlgorithmParameters, learn_grasp, object_torque, observe
 from grasp_msgs.action import ExecuteGrasp, LearnGrasp, MoveHandCamera
 from grasp_msgs.msg import GraspValuation, ObjectObservation
 from grasp_msgs.srv import ComputeGraspFeatures, CreateLearner, LearnTrail, LearnTransition, SelectAction
+from grasp_sim.action_client import SafeActionClient
 
 USABLE = (ObjectObservation.STATUS_OK, ObjectObservation.STATUS_CUT_BY_BORDER)
 
@@ -82,8 +82,8 @@ class Supervisor(Node):
         self.trails = {k: c(LearnTrail, f'{k}_learner/learn_trail', callback_group=group)
                       for k in ('orientation', 'position')}
         self.create_position = c(CreateLearner, 'position_learner/create', callback_group=group)
-        self.camera = ActionClient(self, MoveHandCamera, 'move_hand_camera', callback_group=group)
-        self.grasp = ActionClient(self, ExecuteGrasp, 'execute_grasp', callback_group=group)
+        self.camera = SafeActionClient(self, MoveHandCamera, 'move_hand_camera', callback_group=group)
+        self.grasp = SafeActionClient(self, ExecuteGrasp, 'execute_grasp', callback_group=group)
         self._busy = threading.Lock()
         self._trial = 0
         ActionServer(self, LearnGrasp, 'learn_grasp', self._execute, callback_group=group,
@@ -152,22 +152,13 @@ class Supervisor(Node):
         return obs
 
     def observe(self, obs):
-        """Look at the object seen in ``obs`` again. A part standing above the rest (a bolt
-        on a ledge) hides the object behind it in perspective; when the vision reports that,
-        the camera is centred over the tall parts, and stays there (in the object's frame)
-        for the rest of the goal."""
-        centre = (obs.centroid.x, obs.centroid.y)
-        x, y, _ = ObjectGrasp(*self._view_offset, 0.0).in_table(centre, obs.axis_angle)
-        seen = self.look(x, y, obs.axis_angle)
-        seen.axis_angle = continue_axis(seen.axis_angle, obs.axis_angle)
-        if seen.has_view_point and seen.occluded_area > self.second_view_area:
-            centre = (seen.centroid.x, seen.centroid.y)
-            self._view_offset = to_object_frame(centre, seen.axis_angle, (seen.view_point.x, seen.view_point.y))
-            self.get_logger().info(f'{seen.occluded_area * 1e6:.0f} mm^2 hidden behind tall parts: looking '
-                                   f'from ({seen.view_point.x:.3f}, {seen.view_point.y:.3f})')
-            axis = seen.axis_angle
-            seen = self.look(seen.view_point.x, seen.view_point.y, axis)
-            seen.axis_angle = continue_axis(seen.axis_angle, axis)
+        """Look again at the object seen in ``obs`` (supervisor_core.observe: from over its
+        tall parts when they hide some of it)."""
+        seen, offset = observe(self.look, obs, self._view_offset, self.second_view_area)
+        if offset != self._view_offset:
+            self.get_logger().info(f'object partly hidden behind its tall parts: looking from over them '
+                                   f'({offset[0] * 1000:.0f}, {offset[1] * 1000:.0f}) mm from its centre')
+        self._view_offset = offset
         return seen
 
     def grasp_features(self, grasp, obs):

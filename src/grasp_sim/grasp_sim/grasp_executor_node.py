@@ -24,7 +24,7 @@ import pybullet_data
 import rclpy
 from geometry_msgs.msg import PoseStamped
 from rcl_interfaces.msg import ParameterDescriptor
-from rclpy.action import ActionClient, ActionServer, CancelResponse, GoalResponse
+from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
@@ -35,6 +35,7 @@ from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 from grasp_msgs.action import ExecuteGrasp, GripperCommand, MoveHandCamera
 from grasp_msgs.msg import TrialPhase
 from grasp_sim import grasp_plan
+from grasp_sim.action_client import SafeActionClient
 from grasp_sim.arm_kinematics import ArmKinematics, KinematicsError
 from grasp_sim.cell_sim import quaternion_from_matrix
 from grasp_sim.trajectory import minimum_jerk
@@ -91,7 +92,7 @@ class GraspExecutor(Node):
         self.trajectory_pub = self.create_publisher(JointTrajectory, 'arm_controller/joint_trajectory', 10)
         self.phase_pub = self.create_publisher(TrialPhase, 'grasp_executor/phase', 20)
         self.camera_pose_pub = self.create_publisher(PoseStamped, 'hand_camera/pose', 10)
-        self.gripper = ActionClient(self, GripperCommand, 'gripper_controller/gripper_cmd',
+        self.gripper = SafeActionClient(self, GripperCommand, 'gripper_controller/gripper_cmd',
                                     callback_group=callbacks)
         for action, name, execute in ((ExecuteGrasp, 'execute_grasp', self._execute_grasp),
                                       (MoveHandCamera, 'move_hand_camera', self._move_hand_camera)):

@@ -1,0 +1,203 @@
+"""The cell in one process, for experiments over many seeds. No rclpy.
+
+The same pieces as the node graph -- the pybullet cell (``CellSim``, driven through a
+grasp trial by ``PlainTrial``), hand-camera images, the vision (``silhouette``,
+``grasp_features``, ``medial_axis_tree``), the self-valuation (``valuation``), the
+persistent learners and Algorithm 1 (``supervisor_core.learn_grasp``) -- called directly
+instead of over DDS, so that a trial costs about a third of the wall time. The learning
+loop still sees only images and the wrist wrench; the simulator's ground truth is read
+only by :meth:`PlainCell.truth`, for reports.
+"""
+
+import dataclasses
+import math
+import os
+import types
+
+import numpy as np
+from ament_index_python.packages import get_package_share_directory
+
+from grasp_learner import valuation as valuation_core
+from grasp_learner.learner_core import ORIENTATION, POSITION, PersistentLearner
+from grasp_learner.store import Store
+from grasp_learner.supervisor_core import AlgorithmParameters, learn_grasp, object_torque, observe
+from grasp_sim.arm_kinematics import ArmKinematics, KinematicsError
+from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig
+from grasp_sim.grasp_plan import CameraMount
+from grasp_sim.plain_trial import PlainTrial
+from grasp_vision import medial_axis_tree, silhouette
+from grasp_vision.camera_model import PinholeCamera
+from grasp_vision.grasp_features import compute
+
+PHASES = {'move_above': valuation_core.MOVE_ABOVE, 'descend': valuation_core.DESCEND,
+          'close': valuation_core.CLOSE, 'lift': valuation_core.LIFT, 'hold': valuation_core.HOLD,
+          'lower': valuation_core.LOWER}
+
+
+@dataclasses.dataclass
+class TrialSettings:
+    """The supervisor's trial parameters (grasp_supervisor.yaml has the same defaults)."""
+    view_height: float = 0.40           # m
+    second_view_area: float = 3.0e-5    # m^2
+    approach_height: float = 0.10       # m
+    grasp_offset: float = 0.007         # m above half the object's height
+    gripper_force: float = 20.0         # N
+    hold_time: float = 0.8              # s
+    max_opening: float = 0.08           # m
+    search_view: tuple = (0.52, 0.0)    # m
+
+
+class Observation:
+    """A silhouette dressed as grasp_msgs/ObjectObservation for supervisor_core."""
+
+    def __init__(self, seen):
+        self.silhouette = seen
+        self.status = seen.status
+        self.centroid = types.SimpleNamespace(x=float(seen.centroid[0]), y=float(seen.centroid[1]),
+                                              z=float(seen.top_height))
+        self.axis_angle = float(seen.axis_angle)
+        self.occluded_area = float(seen.occluded_area)
+        self.has_view_point = seen.view_point is not None
+        vp = seen.view_point if self.has_view_point else (0.0, 0.0)
+        self.view_point = types.SimpleNamespace(x=float(vp[0]), y=float(vp[1]))
+
+    def tree(self):
+        return medial_axis_tree.medial_axis_tree(self.silhouette)
+
+
+class PlainCell:
+    """Algorithm 1's ``cell`` (see supervisor_core.learn_grasp) in-process."""
+
+    def __init__(self, store_path, seed=0, catalog_file=None, settings=None, algorithm=None,
+                 learner_configs=None):
+        catalog_file = catalog_file or os.path.join(get_package_share_directory('grasp_sim'), 'objects',
+                                                    'catalog.yaml')
+        self.sim = CellSim(SimConfig(catalog_file=catalog_file, seed=seed))
+        self.kinematics = ArmKinematics(PANDA_URDF, 'panda_link0', 'panda_grasptarget')
+        self.driver = PlainTrial(self.sim, self.kinematics)
+        self.mount = CameraMount(self.sim.config.hand_camera_xyz, self.sim.config.hand_camera_rpy)
+        self.settings = settings or TrialSettings()
+        self.algorithm = algorithm or AlgorithmParameters()
+        self.store = Store(store_path)
+        self.seed = seed
+        self.configs = learner_configs or {}
+        self.learners = {}
+        self.object_id = None
+        self.trials = 0
+        self.view_offset = (0.0, 0.0)
+        self.on_step = None             # callback(outcome, kind, penalty)
+
+    # ------------------------------------------------------------ the object
+    def present(self, name, pose=None):
+        """Put catalog object ``name`` on the table (random pose unless given)."""
+        if self.object_id is not None:
+            self.sim.remove(self.object_id)
+        self.object_id = self.sim.spawn(name, pose)
+        self.driver.object_id = self.object_id
+        for _ in range(100):
+            self.sim.step()
+        self.view_offset = (0.0, 0.0)
+        return self.object_id
+
+    def truth(self):
+        """Ground truth of the object (reports only): the simulator's object state."""
+        return self.sim.object_state(self.object_id)
+
+    # ------------------------------------------------------------ sensors
+    def look(self, x, y, yaw):
+        """Centre the hand camera over (x, y), image, vision: an :class:`Observation`."""
+        for view_yaw in (yaw, yaw + math.pi):       # like the executor's move_hand_camera
+            try:
+                q = self.kinematics.inverse(*self.mount.tool_pose_for_view(x, y, self.settings.view_height,
+                                                                             view_yaw),
+                                            self.sim.arm_positions())
+                break
+            except KinematicsError as error:
+                problem = error
+        else:
+            raise RuntimeError(f'camera view unreachable: {problem}')
+        self.driver._move(q)
+        image = self.sim.render_hand_camera()
+        c = self.sim.config.hand_camera
+        camera = PinholeCamera(*c.intrinsics(), c.width, c.height, image.camera_position, image.camera_rotation)
+        seen = silhouette.extract(image.rgb, image.depth, camera)
+        if not seen.ok:
+            raise RuntimeError(f'vision: {seen.message}')
+        return Observation(seen)
+
+    def first_look(self):
+        obs = self.look(*self.settings.search_view, 0.0)
+        return self.observe(obs)
+
+    def observe(self, obs):
+        seen, self.view_offset = observe(self.look, obs, self.view_offset, self.settings.second_view_area)
+        return seen
+
+    def features(self, grasp, obs):
+        x, y, yaw = grasp.in_table((obs.centroid.x, obs.centroid.y), obs.axis_angle)
+        s = obs.silhouette
+        f = compute(s.contour, s.centroid, s.major_length, (x, y), yaw, self.settings.max_opening)
+        return types.SimpleNamespace(length=f.length, theta1=f.theta[0], theta2=f.theta[1], theta3=f.theta[2],
+                                     theta4=f.theta[3], distance=f.distance, raw=f)
+
+    # ------------------------------------------------------------ learners
+    def learner(self, kind, learner_id):
+        key = 'orientation' if kind == 'orientation' else learner_id
+        if key not in self.learners:
+            self.learners[key] = PersistentLearner(self.store, key, ORIENTATION if kind == 'orientation'
+                                                   else POSITION, self.configs.get(kind), seed=self.seed)
+        return self.learners[key]
+
+    def copy_position_learner(self, source, new_id):
+        self.learners[new_id] = self.learner('position', source).copy_to(new_id)
+        return self.learners[new_id]
+
+    def select(self, kind, learner_id, state):
+        return self.learner(kind, learner_id).select(state)[0]
+
+    def learn(self, kind, learner_id, state, action, reward, next_state, next_action, terminal):
+        self.learner(kind, learner_id).learn(state, action, reward, next_state, next_action, terminal)
+
+    def learn_trail(self, kind, learner_id, first_state, actions, final_reward):
+        self.learner(kind, learner_id).learn_trail(first_state, actions, final_reward)
+
+    # ------------------------------------------------------------ a trial
+    def trial(self, grasp, obs, kind, episode, step):
+        s = self.settings
+        x, y, yaw = grasp.in_table((obs.centroid.x, obs.centroid.y), obs.axis_angle)
+        record = self.driver.run(x, y, yaw, approach_height=s.approach_height,
+                                 grasp_height=max(0.006, 0.5 * obs.centroid.z + s.grasp_offset),
+                                 gripper_force=s.gripper_force, lift_height=s.approach_height,
+                                 hold_time=s.hold_time, opening=s.max_opening)
+        self.trials += 1
+        after = self.observe(obs)
+        phases = {PHASES[k]: t for k, t in record.phase_start.items() if k in PHASES}
+        v = valuation_core.valuate(record.times, record.force, record.torque, phases,
+                                   ((obs.centroid.x, obs.centroid.y), obs.axis_angle),
+                                   ((after.centroid.x, after.centroid.y), after.axis_angle))
+        return v, after, object_torque(v.hold_torque, record.executed_yaw, obs.axis_angle)
+
+    def report(self, out, kind, penalty):
+        if self.on_step is not None:
+            self.on_step(out, kind, penalty)
+
+    def cancelled(self):
+        return False
+
+    # ------------------------------------------------------------ Algorithm 1
+    def learn_grasp(self, learner_id, steps_max=None, grasp=None):
+        params = dataclasses.replace(self.algorithm, steps_max=steps_max or self.algorithm.steps_max)
+        return learn_grasp(self, self.first_look(), learner_id, params, grasp)
+
+    def close(self):
+        self.store.close()
+        self.sim.close()
+
+
+def grasp_error(cell, out):
+    """Distances (m) of a learned grasp point from the seen centre of area and from the
+    true centre of mass (ground truth, for reports)."""
+    o = out.observation
+    x, y, _ = out.grasp.in_table((o.centroid.x, o.centroid.y), o.axis_angle)
+    com = cell.truth()['center_of_mass']
+    return math.hypot(x - o.centroid.x, y - o.centroid.y), math.hypot(x - com[0], y - com[1])
