@@ -78,15 +78,16 @@ def cmd_test(args):
         return subprocess.run(command, cwd=ROOT, env=env).returncode
 
 
-def cmd_bench(args):
-    """Run benchmarks/NAME.py in the private network namespace, on a domain of its own."""
+def cmd_bench(args, directory='benchmarks', what='bench'):
+    """Run benchmarks/NAME.py (or experiments/NAME.py) in the private network namespace,
+    on a domain of its own."""
     isolation.isolate_or_continue([sys.executable, *sys.orig_argv[1:]])
     if not args.args:
-        names = sorted(f[:-3] for f in os.listdir(os.path.join(ROOT, 'benchmarks')) if f.endswith('.py'))
-        fail(f"usage: ./cell bench NAME [ARGS]; NAME is one of {', '.join(names)}")
-    script = os.path.join(ROOT, 'benchmarks', args.args[0] + '.py')
+        names = sorted(f[:-3] for f in os.listdir(os.path.join(ROOT, directory)) if f.endswith('.py'))
+        fail(f"usage: ./cell {what} NAME [ARGS]; NAME is one of {', '.join(names)}")
+    script = os.path.join(ROOT, directory, args.args[0] + '.py')
     if not os.path.isfile(script):
-        fail(f"no benchmark '{args.args[0]}' in benchmarks/")
+        fail(f"no script '{args.args[0]}' in {directory}/")
     with isolation.DomainLease() as lease:
         env = dict(os.environ)
         env.setdefault('ROS_DOMAIN_ID', str(lease.domain_id))
@@ -107,6 +108,8 @@ def main(argv):
         return cmd_learn(argparse.Namespace(args=rest))
     if command == 'bench':
         return cmd_bench(argparse.Namespace(args=rest))
+    if command == 'experiment':
+        return cmd_bench(argparse.Namespace(args=rest), 'experiments', 'experiment')
     if command == 'up':
         parser = argparse.ArgumentParser(prog='./cell up')
         parser.add_argument('cell', nargs='?', default=DEFAULT_CELL)

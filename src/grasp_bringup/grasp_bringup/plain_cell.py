@@ -44,7 +44,7 @@ class TrialSettings:
     gripper_force: float = 20.0         # N
     hold_time: float = 0.8              # s
     max_opening: float = 0.08           # m
-    search_view: tuple = (0.52, 0.0)    # m
+    search_view: tuple = (0.52, 0.0, 0.45)  # m: x, y, height to look for the object
 
 
 class Observation:
@@ -99,17 +99,28 @@ class PlainCell:
         self.view_offset = (0.0, 0.0)
         return self.object_id
 
+    def place(self, rng=None):
+        """Put the object at a new random pose (drawn from ``rng`` if given, so that two
+        runs can share their poses) and let it settle."""
+        c = self.sim.config
+        pose = None if rng is None else (float(rng.uniform(*c.spawn_x)), float(rng.uniform(*c.spawn_y)),
+                                         float(rng.uniform(-math.pi, math.pi)))
+        self.sim.place(self.object_id, pose)
+        for _ in range(100):
+            self.sim.step()
+        self.view_offset = (0.0, 0.0)
+
     def truth(self):
         """Ground truth of the object (reports only): the simulator's object state."""
         return self.sim.object_state(self.object_id)
 
     # ------------------------------------------------------------ sensors
-    def look(self, x, y, yaw):
+    def look(self, x, y, yaw, height=None):
         """Centre the hand camera over (x, y), image, vision: an :class:`Observation`."""
+        height = height or self.settings.view_height
         for view_yaw in (yaw, yaw + math.pi):       # like the executor's move_hand_camera
             try:
-                q = self.kinematics.inverse(*self.mount.tool_pose_for_view(x, y, self.settings.view_height,
-                                                                             view_yaw),
+                q = self.kinematics.inverse(*self.mount.tool_pose_for_view(x, y, height, view_yaw),
                                             self.sim.arm_positions())
                 break
             except KinematicsError as error:
@@ -126,7 +137,8 @@ class PlainCell:
         return Observation(seen)
 
     def first_look(self):
-        obs = self.look(*self.settings.search_view, 0.0)
+        x, y, height = self.settings.search_view
+        obs = self.look(x, y, 0.0, height)
         return self.observe(obs)
 
     def observe(self, obs):

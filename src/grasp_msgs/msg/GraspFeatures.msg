@@ -1,7 +1,7 @@
 # Features of a grasp line on a silhouette, for both papers' learners.
 # Zhang & Roessler: the orientation learner's state (L, theta1..theta4) and D.
 float64 length                # L, m: grasp-line length between the two contact points
-float64 theta1                # rad, angles between the grasp line and the contour
+float64 theta1                # rad in [0, pi), angles from the grasp line (counter-clockwise) to the contour
 float64 theta2                #   segments flanking contact 1 (theta1, theta2)
 float64 theta3                #   and contact 2 (theta3, theta4)
 float64 theta4

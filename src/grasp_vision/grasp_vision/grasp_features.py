@@ -7,7 +7,10 @@ the outermost crossings of the line with the contour.
 - Zhang & Roessler: L = |P1 P2|; Theta1, Theta2 (at P1) and Theta3, Theta4 (at P2): the
   angles between the grasp line and the contour segments flanking the contact, i.e. the
   chords from the contact to the contour points ``flank`` metres before and after it
-  along the contour (pi/2: the contour runs perpendicular to the line); D: distance of
+  along the contour, measured counter-clockwise from the line, modulo pi, in [0, pi)
+  (pi/2: the contour runs perpendicular to the line). Directed, so that a line turned by
+  +phi and by -phi from the normal are different states (pi/2 - phi and pi/2 + phi): the
+  orientation learner has to know which way to turn back. D: distance of
   the grasp-line centre (midpoint of P1 P2) from the centre of area.
 - Kamon, Flash & Edelman: a1, a2: angles between the grasp line and the contour normals
   at P1, P2 (0: the line is along the normal, the ideal); d: distance from the centre of
@@ -66,6 +69,14 @@ def _acute(u, v):
     return math.acos(min(1.0, abs(float(u @ v)) / (nu * nv)))
 
 
+def _directed(u, v):
+    """Angle from line direction u to line direction v, counter-clockwise, modulo pi, in [0, pi)."""
+    if np.linalg.norm(u) == 0 or np.linalg.norm(v) == 0:
+        return 0.0
+    angle = math.atan2(v[1], v[0]) - math.atan2(u[1], u[0])
+    return angle % math.pi
+
+
 def compute(contour, centroid, major_length, centre, yaw, max_opening, flank=0.005):
     """Features of the grasp line through ``centre`` at ``yaw`` on a closed polygon."""
     contour = np.asarray(contour, dtype=float)
@@ -99,7 +110,7 @@ def compute(contour, centroid, major_length, centre, yaw, max_opening, flank=0.0
         contact = _point_along(contour, cumulative, perimeter, arc)
         before = _point_along(contour, cumulative, perimeter, arc - flank)
         after = _point_along(contour, cumulative, perimeter, arc + flank)
-        thetas += [_acute(direction, before - contact), _acute(direction, after - contact)]
+        thetas += [_directed(direction, before - contact), _directed(direction, after - contact)]
         tangent = after - before
         normal_angles.append(_acute(direction, np.array([-tangent[1], tangent[0]])))
     features.theta = tuple(thetas)

@@ -35,13 +35,21 @@ def test_slanted_line_angles():
     f = features(0.0, 0.0, yaw)
     assert f.length == pytest.approx(0.02 / math.cos(math.radians(20)))
     assert f.a1 == pytest.approx(math.radians(20)) and f.a2 == pytest.approx(math.radians(20))
-    assert f.theta == pytest.approx((math.radians(70),) * 4)
+    # contour edges along x, seen counter-clockwise from a line at 70 deg: 110 deg
+    assert f.theta == pytest.approx((math.radians(110),) * 4)
+
+
+def test_turning_the_line_either_way_gives_different_states():
+    plus, minus = features(0.0, 0.0, HALF_PI + math.radians(20)), features(0.0, 0.0, HALF_PI - math.radians(20))
+    assert plus.length == pytest.approx(minus.length)
+    assert plus.theta == pytest.approx((math.radians(70),) * 4)
+    assert minus.theta == pytest.approx((math.radians(110),) * 4)
 
 
 def test_near_a_corner_one_flank_turns_the_corner():
     f = features(0.028, 0.0, HALF_PI)             # 2 mm from the end; flanks reach 5 mm
-    turned = sorted(f.theta)
-    assert turned[0] < math.radians(60) and turned[-1] == pytest.approx(HALF_PI)
+    off_normal = sorted(abs(t - HALF_PI) for t in f.theta)
+    assert off_normal[-1] > math.radians(30) and off_normal[0] == pytest.approx(0.0, abs=1e-9)
 
 
 def test_opening_decides_whether_the_fingers_cover():
