@@ -106,3 +106,25 @@ class Store:
                 (' WHERE object_name = ?' if object_name else '') + ' ORDER BY id',
                 (object_name,) if object_name else ()).fetchall()
         return [dict(trial_id=t, object_name=o, learner=l, **json.loads(r)) for t, o, l, r in rows]
+
+    # ------------------------------------------------------------ object library
+    def save_object(self, object_name, parent, length, learner_id):
+        """Store (or replace) an object's medial-axis tree and position learner id."""
+        tree = json.dumps({'parent': [int(p) for p in parent], 'length': [float(v) for v in length]})
+        with self._lock:
+            self._db.execute('INSERT INTO objects VALUES (?, ?, ?, ?) ON CONFLICT(object_name) DO UPDATE SET '
+                             'tree = excluded.tree, learner_id = excluded.learner_id, updated = excluded.updated',
+                             (object_name, tree, learner_id, time.time()))
+
+    def objects(self):
+        """``[(object_name, parent, length, learner_id)]`` in the order they were stored."""
+        with self._lock:
+            rows = self._db.execute('SELECT object_name, tree, learner_id FROM objects ORDER BY rowid').fetchall()
+        result = []
+        for name, tree, learner_id in rows:
+            try:
+                t = json.loads(tree)
+                result.append((name, t['parent'], t['length'], learner_id))
+            except (ValueError, KeyError, TypeError):
+                raise StoreError(f"object '{name}' has a malformed tree in the store") from None
+        return result

@@ -276,7 +276,9 @@ def medial_axis_tree(silhouette, smoothing=0.001, spur_ratio=1.6, min_spur_fract
 
 
 # --------------------------------------------------------------- edit distance
-def _postorder(tree):
+def postorder(tree):
+    """(lengths, leftmost leaf, keyroots) of a tree in postorder (0-based), as the
+    Zhang-Shasha algorithm wants them."""
     kids = tree.children()
     order, leftmost = [], {}
 
@@ -297,8 +299,8 @@ def edit_distance(a, b):
     """Zhang-Shasha ordered-tree edit distance with branch-length costs (m):
     deleting or inserting a node costs its branch length, relabelling costs the
     difference of the lengths."""
-    la, lmla, kra = _postorder(a)
-    lb, lmlb, krb = _postorder(b)
+    la, lmla, kra = postorder(a)
+    lb, lmlb, krb = postorder(b)
     td = np.zeros((len(la), len(lb)))
     for i in kra:
         for j in krb:

@@ -1,0 +1,97 @@
+"""object_similarity: the library of learned objects behind two services.
+
+- ``object_similarity/query`` (grasp_msgs/QuerySimilarObject): a medial-axis tree in;
+  the nearest stored object, its tree distance, its position learner and the case
+  (A: reuse within ``d_min``, B: copy within ``d_max``, C: new learner).
+- ``object_similarity/store`` (grasp_msgs/StoreObject): object name, tree, learner id.
+
+The library lives in the cell's store (table ``objects``) and is loaded at start, so it
+survives restarts. Bad trees (empty, wrong parent indices or cycles, NaN or negative
+lengths) are rejected with the reason; the node keeps running.
+"""
+
+import time
+
+import rclpy
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+
+from grasp_learner.learner_node import default_store_path
+from grasp_learner.store import Store, StoreError
+from grasp_msgs.srv import QuerySimilarObject, StoreObject
+from grasp_similarity.library import CASE_NAMES, TreeLibrary
+from grasp_similarity.tree_distance import TreeError
+
+
+class ObjectSimilarity(Node):
+
+    def __init__(self):
+        super().__init__('object_similarity')
+
+        def p(name, default, description):
+            return self.declare_parameter(name, default, ParameterDescriptor(description=description)).value
+        distance = p('distance', 'edit', 'tree distance: edit (Zhang-Shasha) or alignment (Jiang-Wang-Zhang)')
+        d_min = p('d_min', 0.010, 'm: case A (reuse) within this tree distance')
+        d_max = p('d_max', 0.040, 'm: case B (copy) within this, case C beyond')
+        path = p('store_path', '', 'SQLite store; empty: $CELL_STORE or ./var/cell.db') or default_store_path()
+        self.library = TreeLibrary(distance, d_min, d_max)
+        self.store = Store(path)
+        for name, parent, length, learner_id in self.store.objects():
+            try:
+                self.library.add(name, (parent, length), learner_id)
+            except (TreeError, ValueError) as error:
+                self.get_logger().error(f"stored object '{name}' skipped: {error}")
+        self.create_service(QuerySimilarObject, 'object_similarity/query', self._query)
+        self.create_service(StoreObject, 'object_similarity/store', self._store)
+        self.get_logger().info(f'store {path}: {len(self.library)} objects; {distance} distance, '
+                               f'D_min {d_min * 1000:.0f} mm, D_max {d_max * 1000:.0f} mm')
+
+    def _query(self, request, response):
+        try:
+            started = time.perf_counter()
+            match = self.library.nearest((list(request.tree.parent), list(request.tree.branch_length)))
+            response.success, response.found = True, match.found
+            response.decision = match.decision
+            if match.found:
+                response.object_name, response.learner_id = match.object_name, match.learner_id
+                response.distance = float(match.distance)
+                response.message = (f"nearest '{match.object_name}' at {match.distance * 1000:.1f} mm: case "
+                                    f'{CASE_NAMES[match.decision]} ({match.exact_distances} exact distances, '
+                                    f'{(time.perf_counter() - started) * 1000:.1f} ms)')
+            else:
+                response.distance = float('inf')
+                response.message = 'library empty: case C (new)'
+        except (TreeError, ValueError) as error:
+            response.success, response.message = False, f'bad tree: {error}'
+            self.get_logger().warning(f'query rejected: {error}')
+        return response
+
+    def _store(self, request, response):
+        try:
+            tree = (list(request.tree.parent), list(request.tree.branch_length))
+            self.library.add(request.object_name, tree, request.learner_id)
+            self.store.save_object(request.object_name, *tree, request.learner_id)
+            response.success = True
+            response.message = f"'{request.object_name}' stored with learner '{request.learner_id}'"
+        except (TreeError, ValueError, StoreError) as error:
+            response.success, response.message = False, f'not stored: {error}'
+            self.get_logger().warning(f'store rejected: {error}')
+        return response
+
+
+def main(args=None):
+    rclpy.init(args=args)
+    node = ObjectSimilarity()
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.store.close()
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,100 @@
+"""Tree distances and the library against hand-worked cases and brute force."""
+
+import math
+
+import numpy as np
+import pytest
+
+from grasp_learner.store import Store
+from grasp_similarity import tree_distance as td
+from grasp_similarity.library import CASE_A, CASE_B, CASE_C, TreeLibrary, decide
+
+# r -> [x -> [b, c], d]  and  r -> [b, y -> [c, d]]: lengths x = y = 0.5, b = c = d = 1
+T1 = ([-1, 0, 1, 1, 0], [0.0, 0.5, 1.0, 1.0, 1.0])
+T2 = ([-1, 0, 0, 2, 2], [0.0, 1.0, 0.5, 1.0, 1.0])
+
+
+def random_tree(rng, n):
+    """A random rooted ordered tree with n nodes in preorder, lengths 2..50 mm."""
+    parent = [-1] + [int(rng.integers(0, k)) for k in range(1, n)]
+    kids = [[] for _ in range(n)]
+    for k in range(1, n):
+        kids[parent[k]].append(k)
+    order = []
+
+    def walk(u):
+        order.append(u)
+        for c in kids[u]:
+            walk(c)
+    walk(0)
+    index = {u: i for i, u in enumerate(order)}
+    return [-1] + [index[parent[u]] for u in order[1:]], [0.0] + list(rng.uniform(0.002, 0.05, n - 1))
+
+
+def test_hand_worked_edit_and_alignment():
+    # edit: delete x (0.5) and insert y (0.5); an alignment cannot, as b and c are not
+    # siblings under y's parent in the other tree: it pays 2.0
+    assert td.zhang_shasha(T1, T2) == pytest.approx(1.0)
+    assert td.zhang_shasha_python(T1, T2) == pytest.approx(1.0)
+    assert td.alignment(T1, T2) == pytest.approx(2.0)
+    assert td.zhang_shasha(T1, T1) == 0.0 and td.alignment(T2, T2) == 0.0
+    # a root alone against a chain of two branches: insert both (their lengths)
+    assert td.zhang_shasha(([-1], [0.0]), ([-1, 0, 1], [0.0, 0.02, 0.03])) == pytest.approx(0.05)
+    # one branch longer: relabel by the difference
+    assert td.zhang_shasha(([-1, 0], [0.0, 0.02]), ([-1, 0], [0.0, 0.035])) == pytest.approx(0.015)
+
+
+def test_c_equals_python_and_bounds_hold_on_random_trees():
+    rng = np.random.default_rng(1)
+    for _ in range(300):
+        a, b = random_tree(rng, int(rng.integers(1, 14))), random_tree(rng, int(rng.integers(1, 14)))
+        edit = td.zhang_shasha(a, b)
+        assert edit == pytest.approx(td.zhang_shasha_python(a, b), abs=1e-12)
+        assert td.lower_bound(a, b) <= edit + 1e-12
+        assert edit <= td.alignment(a, b) + 1e-12
+        assert edit == pytest.approx(td.zhang_shasha(b, a), abs=1e-12)
+
+
+@pytest.mark.parametrize('tree, reason', [
+    (([], []), 'empty tree'),
+    (([0, 0], [0.0, 0.01]), 'root'),
+    (([-1, 2, 1], [0.0, 0.01, 0.01]), 'not an earlier node'),
+    (([-1, 0], [0.0, math.nan]), 'finite'),
+    (([-1, 0], [0.0, -0.01]), 'non-negative'),
+    (([-1, 0, 0], [0.0, 0.01]), 'branch lengths'),
+])
+def test_bad_trees_are_rejected_with_a_reason(tree, reason):
+    with pytest.raises(td.TreeError, match=reason):
+        td.prepare(tree)
+
+
+def test_library_search_is_exact_and_prunes():
+    rng = np.random.default_rng(2)
+    library = TreeLibrary('edit', d_min=0.01, d_max=0.04)
+    stored = [random_tree(rng, int(rng.integers(2, 30))) for _ in range(300)]
+    for k, tree in enumerate(stored):
+        library.add(f'object_{k}', tree, f'learner_{k}')
+    for _ in range(20):
+        parent, length = stored[int(rng.integers(len(stored)))]
+        query = (parent, [v + float(rng.normal(0, 0.002)) * (v > 0) for v in length])
+        query = (parent, [abs(v) for v in query[1]])
+        fast, slow = library.nearest(query), library.nearest(query, prune=False)
+        assert fast.distance == pytest.approx(slow.distance) and fast.object_name == slow.object_name
+        assert fast.exact_distances < 0.2 * len(stored)
+
+
+def test_decisions_and_persistence(tmp_path):
+    assert [decide(d, 0.01, 0.04) for d in (0.0, 0.01, 0.02, 0.04, 0.05)] == [CASE_A, CASE_A, CASE_B, CASE_B, CASE_C]
+    library = TreeLibrary('alignment', 0.01, 0.04)
+    assert not library.nearest(T1).found
+    library.add('ledge', ([-1, 0, 0], [0.0, 0.05, 0.05]), 'ledge')
+    match = library.nearest(([-1, 0, 0], [0.0, 0.045, 0.05]))
+    assert match.found and match.object_name == 'ledge' and match.decision == CASE_A
+    assert match.distance == pytest.approx(0.005)
+    store = Store(str(tmp_path / 'cell.db'))
+    store.save_object('ledge', [-1, 0, 0], [0.0, 0.05, 0.05], 'ledge')
+    store.save_object('ledge', [-1, 0, 0], [0.0, 0.06, 0.05], 'ledge')     # replaced, not doubled
+    store.close()
+    assert Store(str(tmp_path / 'cell.db')).objects() == [('ledge', [-1, 0, 0], [0.0, 0.06, 0.05], 'ledge')]
+    with pytest.raises(ValueError, match='unknown tree distance'):
+        TreeLibrary('euclid')
