@@ -62,7 +62,7 @@ def main():
     os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})        # one core
     rng = np.random.default_rng(args.seed)
     started = time.perf_counter()
-    library = TreeLibrary('edit', 0.01, 0.04)
+    library = TreeLibrary('edit', 0.015, 0.06, pivots=24)
     trees = [random_tree(rng, int(rng.integers(2, 41))) for _ in range(args.library)]
     for k, tree in enumerate(trees):
         library.add(f'object_{k}', tree, f'learner_{k}')

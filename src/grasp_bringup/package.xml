@@ -13,6 +13,7 @@
   <exec_depend>grasp_sim</exec_depend>
   <exec_depend>grasp_vision</exec_depend>
   <exec_depend>grasp_learner</exec_depend>
+  <exec_depend>grasp_similarity</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
 

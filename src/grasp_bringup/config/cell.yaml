@@ -31,6 +31,10 @@ nodes:
     package: grasp_learner
     executable: position_learner
     parameters: [package://grasp_learner/config/learners.yaml]
+  - name: object_similarity
+    package: grasp_similarity
+    executable: object_similarity
+    parameters: [package://grasp_similarity/config/object_similarity.yaml]
   - name: grasp_supervisor
     package: grasp_learner
     executable: grasp_supervisor

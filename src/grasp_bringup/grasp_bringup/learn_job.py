@@ -172,8 +172,12 @@ def main(argv):
                 trials = Store(store).trials(name)
                 centre = trials[-1]['centre_of_area'] if trials else {'x': math.nan, 'y': math.nan}
                 g = result.grasp
+                case = 'ABC'[result.similarity_decision] if result.similarity_decision <= 2 else '?'
+                similar = (f'{case} ({result.similar_object} at {result.tree_distance * 1000:.0f} mm)'
+                           if result.similar_object else 'C (library empty)')
                 rows.append({
                     'object': name, 'presentation': presentation, 'trials': result.trials,
+                    'similarity': similar, 'position_learner': result.position_learner_id,
                     'success': result.success, 'hold_torque_mNm': result.hold_torque * 1000,
                     'grasp_to_centre_of_area_mm': math.hypot(g.x - centre['x'], g.y - centre['y']) * 1000,
                     'grasp_to_centre_of_mass_mm': math.hypot(g.x - com.x, g.y - com.y) * 1000,
@@ -197,12 +201,13 @@ def main(argv):
         rclpy.try_shutdown()
         cell.request_stop('learn job finished')
         thread.join()
-    print(f"\n{'object':12s} {'#':>2s} {'trials':>6s} {'optimal':>7s} {'|T| mNm':>8s} "
-          f"{'to CoA mm':>9s} {'to CoM mm':>9s} {'wall s':>7s}")
+    print(f"\n{'object':13s} {'#':>2s} {'trials':>6s} {'optimal':>7s} {'|T| mNm':>8s} "
+          f"{'to CoA mm':>9s} {'to CoM mm':>9s} {'wall s':>7s}  similarity case -> position learner")
     for r in rows:
-        print(f"{r['object']:12s} {r['presentation']:2d} {r['trials']:6d} {str(r['success']):>7s} "
+        print(f"{r['object']:13s} {r['presentation']:2d} {r['trials']:6d} {str(r['success']):>7s} "
               f"{abs(r['hold_torque_mNm']):8.2f} {r['grasp_to_centre_of_area_mm']:9.1f} "
-              f"{r['grasp_to_centre_of_mass_mm']:9.1f} {r['wall_s']:7.1f}")
+              f"{r['grasp_to_centre_of_mass_mm']:9.1f} {r['wall_s']:7.1f}  {r['similarity']} -> "
+              f"{r['position_learner']}")
     for r in rows:
         if not r['success']:
             print(f"  {r['object']} #{r['presentation']}: {r['message']}")

@@ -20,7 +20,9 @@ from ament_index_python.packages import get_package_share_directory
 from grasp_learner import valuation as valuation_core
 from grasp_learner.learner_core import ORIENTATION, POSITION, PersistentLearner
 from grasp_learner.store import Store
-from grasp_learner.supervisor_core import AlgorithmParameters, learn_grasp, object_torque, observe
+from grasp_learner.supervisor_core import (AlgorithmParameters, learn_grasp, object_torque, observe,
+                                           position_learner_for)
+from grasp_similarity.library import TreeLibrary
 from grasp_sim.arm_kinematics import ArmKinematics, KinematicsError
 from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig
 from grasp_sim.grasp_plan import CameraMount
@@ -69,7 +71,7 @@ class PlainCell:
     """Algorithm 1's ``cell`` (see supervisor_core.learn_grasp) in-process."""
 
     def __init__(self, store_path, seed=0, catalog_file=None, settings=None, algorithm=None,
-                 learner_configs=None):
+                 learner_configs=None, d_min=0.015, d_max=0.075):
         catalog_file = catalog_file or os.path.join(get_package_share_directory('grasp_sim'), 'objects',
                                                     'catalog.yaml')
         self.sim = CellSim(SimConfig(catalog_file=catalog_file, seed=seed))
@@ -82,6 +84,9 @@ class PlainCell:
         self.seed = seed
         self.configs = learner_configs or {}
         self.learners = {}
+        self.library = TreeLibrary('edit', d_min, d_max)
+        for name, parent, length, learner_id in self.store.objects():
+            self.library.add(name, (parent, length), learner_id)
         self.object_id = None
         self.trials = 0
         self.view_offset = (0.0, 0.0)
@@ -164,6 +169,27 @@ class PlainCell:
         self.learners[new_id] = self.learner('position', source).copy_to(new_id)
         return self.learners[new_id]
 
+    def create_position_learner(self, learner_id, copy_from=''):
+        if learner_id in self.store.learner_ids(POSITION):
+            return self.learner('position', learner_id)
+        if copy_from:
+            return self.copy_position_learner(copy_from, learner_id)
+        return self.learner('position', learner_id)
+
+    def choose_position_learner(self, name, obs):
+        """The similarity decision (as the supervisor makes it): (learner id, match)."""
+        tree = obs.tree()
+        match = self.library.nearest((tree.parent, tree.length))
+        learner_id = position_learner_for(name, match.found, match.decision, match.learner_id,
+                                          self.create_position_learner)
+        return learner_id, match
+
+    def remember(self, name, obs, learner_id):
+        """Store the object in the library (after learning, as the supervisor does)."""
+        tree = obs.tree()
+        self.library.add(name, (tree.parent, tree.length), learner_id)
+        self.store.save_object(name, tree.parent, tree.length, learner_id)
+
     def select(self, kind, learner_id, state):
         return self.learner(kind, learner_id).select(state)[0]
 
@@ -197,9 +223,20 @@ class PlainCell:
         return False
 
     # ------------------------------------------------------------ Algorithm 1
-    def learn_grasp(self, learner_id, steps_max=None, grasp=None):
+    def learn_grasp(self, learner_id, steps_max=None, grasp=None, similarity=False):
+        """Algorithm 1 on the object on the table. With ``similarity``, ``learner_id`` is
+        the object's name and the library picks the position learner (returned as
+        ``outcome.learner_id``, with ``outcome.match``), and stores the object after."""
         params = dataclasses.replace(self.algorithm, steps_max=steps_max or self.algorithm.steps_max)
-        return learn_grasp(self, self.first_look(), learner_id, params, grasp)
+        obs = self.first_look()
+        name, match = learner_id, None
+        if similarity:
+            learner_id, match = self.choose_position_learner(name, obs)
+        out = learn_grasp(self, obs, learner_id, params, grasp)
+        out.learner_id, out.match = learner_id, match
+        if similarity:
+            self.remember(name, obs, learner_id)
+        return out
 
     def close(self):
         self.store.close()

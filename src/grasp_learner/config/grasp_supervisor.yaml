@@ -15,4 +15,5 @@
     grasp_offset: 0.007             # m above half the object's height
     grasp_limit: 0.06               # m
     call_timeout: 120.0             # s (wall)
+    use_similarity: true            # position learner by tree distance (object_similarity)
     store_path: ""

@@ -207,3 +207,17 @@ def observe(look, obs, view_offset, second_view_area):
         seen = look(seen.view_point.x, seen.view_point.y, axis)
         seen.axis_angle = continue_axis(seen.axis_angle, axis)
     return seen, view_offset
+
+
+CASE_A, CASE_B, CASE_C = 0, 1, 2        # grasp_msgs/QuerySimilarObject
+
+
+def position_learner_for(name, found, decision, similar_learner, create):
+    """Zhang & Roessler section 6: which position learner learns object ``name``, given
+    the similarity library's answer. Case A reuses the nearest object's learner; B
+    creates one for ``name`` as a copy of it; C (or nothing found) a fresh one.
+    ``create(learner_id, copy_from)`` makes the learner (keeping one that exists)."""
+    if found and decision == CASE_A:
+        return similar_learner
+    create(name, similar_learner if found and decision == CASE_B else '')
+    return name

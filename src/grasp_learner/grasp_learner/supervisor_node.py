@@ -26,10 +26,12 @@ from std_srvs.srv import Trigger
 
 from grasp_learner.learner_node import default_store_path
 from grasp_learner.store import Store
-from grasp_learner.supervisor_core import AlgorithmParameters, learn_grasp, object_torque, observe
+from grasp_learner.supervisor_core import (AlgorithmParameters, learn_grasp, object_torque, observe,
+                                           position_learner_for)
 from grasp_msgs.action import ExecuteGrasp, LearnGrasp, MoveHandCamera
 from grasp_msgs.msg import GraspValuation, ObjectObservation
-from grasp_msgs.srv import ComputeGraspFeatures, CreateLearner, LearnTrail, LearnTransition, SelectAction
+from grasp_msgs.srv import (ComputeGraspFeatures, CreateLearner, LearnTrail, LearnTransition, QuerySimilarObject,
+                            SelectAction, StoreObject)
 from grasp_sim.action_client import SafeActionClient
 
 USABLE = (ObjectObservation.STATUS_OK, ObjectObservation.STATUS_CUT_BY_BORDER)
@@ -61,6 +63,8 @@ class Supervisor(Node):
         self.approach_height = p('approach_height', 0.10, 'm')
         self.grasp_offset = p('grasp_offset', 0.007, 'm: grasp frame height above half the object height')
         self.timeout = p('call_timeout', 120.0, 's of wall time for one call')
+        self.use_similarity = p('use_similarity', True, 'pick the position learner by tree distance '
+                                '(object_similarity); false: one fresh learner per object name')
         path = p('store_path', '', 'SQLite store; empty: $CELL_STORE or ./var/cell.db') or default_store_path()
         self.store = Store(path)
         group = ReentrantCallbackGroup()
@@ -82,6 +86,8 @@ class Supervisor(Node):
         self.trails = {k: c(LearnTrail, f'{k}_learner/learn_trail', callback_group=group)
                       for k in ('orientation', 'position')}
         self.create_position = c(CreateLearner, 'position_learner/create', callback_group=group)
+        self.similar = c(QuerySimilarObject, 'object_similarity/query', callback_group=group)
+        self.store_object = c(StoreObject, 'object_similarity/store', callback_group=group)
         self.camera = SafeActionClient(self, MoveHandCamera, 'move_hand_camera', callback_group=group)
         self.grasp = SafeActionClient(self, ExecuteGrasp, 'execute_grasp', callback_group=group)
         self._busy = threading.Lock()
@@ -216,14 +222,17 @@ class Supervisor(Node):
     def _learn(self, goal_handle, goal, result):
         name = goal.object_name or 'object'
         params = dataclasses.replace(self.algorithm, steps_max=goal.steps_max or self.algorithm.steps_max)
-        learner_id = name
-        self._call(self.create_position, CreateLearner.Request(learner_id=learner_id), 'position_learner/create')
-        result.position_learner_id = learner_id
         self._view_offset = (0.0, 0.0)
         self._goal_handle, self._feedback = goal_handle, LearnGrasp.Feedback()
         self._object_name = name
         obs = self.observe(self.look(*self.search_view[:2], 0.0))
+        learner_id = self.choose_position_learner(name, obs, result)
+        result.position_learner_id = learner_id
         out = learn_grasp(self, obs, learner_id, params)
+        if self.use_similarity:
+            stored = self._call(self.store_object, StoreObject.Request(object_name=name, tree=obs.tree,
+                                                                       learner_id=learner_id), 'object_similarity/store')
+            self.get_logger().info(stored.message)
         x, y, yaw = out.grasp.in_table((out.observation.centroid.x, out.observation.centroid.y),
                                        out.observation.axis_angle)
         result.grasp.header.frame_id = 'table'
@@ -233,6 +242,27 @@ class Supervisor(Node):
         result.orientation_penalties = out.orientation_penalties
         result.position_penalties = out.position_penalties
         result.message = 'optimal grasp found' if out.success else f'no optimal grasp in {out.steps} steps'
+
+    def choose_position_learner(self, name, obs, result):
+        """Zhang & Roessler section 6: the nearest stored object by medial-axis tree
+        distance decides: case A reuses its position learner, B starts one for this object
+        from a copy of it, C starts a fresh one."""
+        result.similarity_decision, result.tree_distance = QuerySimilarObject.Request.CASE_C, math.inf
+        found, decision, similar_learner = False, QuerySimilarObject.Request.CASE_C, ''
+        if self.use_similarity:
+            answer = self._call(self.similar, QuerySimilarObject.Request(tree=obs.tree), 'object_similarity/query')
+            self.get_logger().info(f'{name}: {answer.message}')
+            if answer.found:
+                found, decision, similar_learner = True, answer.decision, answer.learner_id
+                result.similarity_decision, result.similar_object = answer.decision, answer.object_name
+                result.tree_distance = answer.distance
+
+        def create(learner_id, copy_from):
+            created = self._call(self.create_position, CreateLearner.Request(learner_id=learner_id,
+                                                                             copy_from=copy_from),
+                                 'position_learner/create')
+            self.get_logger().info(f'{name}: position learner {created.message}')
+        return position_learner_for(name, found, decision, similar_learner, create)
 
     # the cell as Algorithm 1 sees it (supervisor_core.learn_grasp)
     def features(self, grasp, obs):

@@ -45,6 +45,13 @@ objects:
       - {type: cylinder, radius: 0.0035, length: 0.030, xyz: [0.075, 0, 0.025], material: red_plastic}
       - {type: cylinder, radius: 0.010, length: 0.008, xyz: [0.075, 0, 0.044], material: red_plastic}
       - {type: box, size: [0.020, 0.020, 0.012], xyz: [0.075, 0, 0.016], material: blue_plastic}
+  ledge_bolt_5:
+    description: 5-hole ledge with a bolt and a nut in its end hole (a smaller member of the ledge_bolt family)
+    parts:
+      - {type: ledge, holes: 5, material: beech}
+      - {type: cylinder, radius: 0.0035, length: 0.030, xyz: [0.050, 0, 0.025], material: red_plastic}
+      - {type: cylinder, radius: 0.010, length: 0.008, xyz: [0.050, 0, 0.044], material: red_plastic}
+      - {type: box, size: [0.020, 0.020, 0.012], xyz: [0.050, 0, 0.016], material: blue_plastic}
   l_shape:
     description: L-shaped aggregate, a 5-hole ledge joined flat across the end of another
     parts:
@@ -60,3 +67,8 @@ objects:
     parts:
       - {type: ledge, holes: 7, material: beech}
       - {type: ledge, holes: 5, xyz: [0, 0.050, 0], rpy: [0, 0, 1.5707963267948966], material: beech}
+  t_shape_short:
+    description: T-shaped aggregate, a 3-hole ledge joined flat across the middle of a 7-hole ledge (a variant of t_shape)
+    parts:
+      - {type: ledge, holes: 7, material: beech}
+      - {type: ledge, holes: 3, xyz: [0, 0.025, 0], rpy: [0, 0, 1.5707963267948966], material: beech}

@@ -11,7 +11,8 @@ distance found, so the answer is the same as brute force. The bound is the large
   (Mico, Oncina & Vidal 1994): with the exact distances of every stored tree to a few
   pivot trees kept, |d(q, p) - d(x, p)| <= d(q, x) by the triangle inequality.
 
-Pivots are chosen (farthest first) once the library holds ``pivot_from`` trees.
+Pivots are chosen (farthest first) once the library holds ``pivot_from`` trees. They are
+off by default: benchmarks/similarity_query.py measured that they do not pay.
 """
 
 import dataclasses
@@ -45,7 +46,7 @@ def decide(distance, d_min, d_max):
 
 class TreeLibrary:
 
-    def __init__(self, distance='edit', d_min=0.01, d_max=0.04, max_nodes=64, pivots=24, pivot_from=200):
+    def __init__(self, distance='edit', d_min=0.015, d_max=0.075, max_nodes=64, pivots=0, pivot_from=200):
         if not 0 <= d_min <= d_max:
             raise ValueError('need 0 <= d_min <= d_max')
         self.distance_name = distance

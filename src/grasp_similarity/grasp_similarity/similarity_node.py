@@ -32,8 +32,8 @@ class ObjectSimilarity(Node):
         def p(name, default, description):
             return self.declare_parameter(name, default, ParameterDescriptor(description=description)).value
         distance = p('distance', 'edit', 'tree distance: edit (Zhang-Shasha) or alignment (Jiang-Wang-Zhang)')
-        d_min = p('d_min', 0.010, 'm: case A (reuse) within this tree distance')
-        d_max = p('d_max', 0.040, 'm: case B (copy) within this, case C beyond')
+        d_min = p('d_min', 0.015, 'm: case A (reuse) within this tree distance')
+        d_max = p('d_max', 0.075, 'm: case B (copy) within this, case C beyond')
         path = p('store_path', '', 'SQLite store; empty: $CELL_STORE or ./var/cell.db') or default_store_path()
         self.library = TreeLibrary(distance, d_min, d_max)
         self.store = Store(path)

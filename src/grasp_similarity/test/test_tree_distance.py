@@ -68,9 +68,10 @@ def test_bad_trees_are_rejected_with_a_reason(tree, reason):
         td.prepare(tree)
 
 
-def test_library_search_is_exact_and_prunes():
+@pytest.mark.parametrize('pivots', [0, 24])
+def test_library_search_is_exact_and_prunes(pivots):
     rng = np.random.default_rng(2)
-    library = TreeLibrary('edit', d_min=0.01, d_max=0.04)
+    library = TreeLibrary('edit', d_min=0.01, d_max=0.04, pivots=pivots)
     stored = [random_tree(rng, int(rng.integers(2, 30))) for _ in range(300)]
     for k, tree in enumerate(stored):
         library.add(f'object_{k}', tree, f'learner_{k}')
@@ -79,7 +80,9 @@ def test_library_search_is_exact_and_prunes():
         query = (parent, [v + float(rng.normal(0, 0.002)) * (v > 0) for v in length])
         query = (parent, [abs(v) for v in query[1]])
         fast, slow = library.nearest(query), library.nearest(query, prune=False)
+        python = library.nearest(query, strings=False)
         assert fast.distance == pytest.approx(slow.distance) and fast.object_name == slow.object_name
+        assert python.distance == pytest.approx(slow.distance)
         assert fast.exact_distances < 0.2 * len(stored)
 
 
