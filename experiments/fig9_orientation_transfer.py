@@ -35,7 +35,10 @@ def episode(cell, rng, max_steps, tolerance):
     start = ObjectGrasp(yaw=math.pi / 2 + float(rng.uniform(-math.pi / 2, math.pi / 2)))
     out = LearningOutcome(grasp=start, observation=cell.first_look())
     params = AlgorithmParameters(orientation_tolerance=tolerance)
-    steps, reached = orientation_episode(cell, out, params, max_steps)
+    try:
+        steps, reached = orientation_episode(cell, out, params, max_steps)
+    except RuntimeError:            # the object left the camera's view: the episode failed
+        steps, reached = max_steps, False
     return steps, reached
 
 
@@ -66,8 +69,8 @@ def main():
     parser = argparse.ArgumentParser(prog='./cell experiment fig9_orientation_transfer')
     parser.add_argument('--seeds', type=int, default=5)
     parser.add_argument('--train-object', default='ledge_5')
-    parser.add_argument('--test-object', default='t_shape')
-    parser.add_argument('--train-episodes', type=int, default=8)
+    parser.add_argument('--test-object', default='ledge_bolt')
+    parser.add_argument('--train-episodes', type=int, default=15)
     parser.add_argument('--test-episodes', type=int, default=8)
     parser.add_argument('--max-steps', type=int, default=6, help='orientation steps per episode at most')
     parser.add_argument('--tolerance', type=float, default=0.3, help='locally optimal: penalty above -this')

@@ -39,7 +39,12 @@ def learn_new(store, seed, args, similarity):
             cell.present(args.new)
             cell.place(poses)
             name = args.new if similarity else f'{args.new}_fresh'
-            out = cell.learn_grasp(name, steps_max=args.steps, similarity=similarity)
+            try:
+                out = cell.learn_grasp(name, steps_max=args.steps, similarity=similarity)
+            except RuntimeError as error:       # the object left the camera's view (knocked off)
+                print(f'  seed {seed}: {name}: {error}; counted as not reached', flush=True)
+                trials.append((args.steps + 1, False, float('nan'), 'lost', float('nan')))
+                continue
             _, com = grasp_error(cell, out)
             trials.append((out.steps if out.success else args.steps + 1, out.success, com,
                            CASE_NAMES[out.match.decision] if out.match else 'fresh',
@@ -59,8 +64,12 @@ def run(job):
         try:
             for _ in range(args.presentations):
                 cell.present(args.family)
-                out = cell.learn_grasp(args.family, steps_max=args.steps, similarity=True)
-                training.append((out.steps, out.success))
+                try:
+                    out = cell.learn_grasp(args.family, steps_max=args.steps, similarity=True)
+                    training.append((out.steps, out.success))
+                except RuntimeError as error:   # the object left the camera's view
+                    print(f'  seed {seed}: {args.family}: {error}', flush=True)
+                    training.append((args.steps, False))
         finally:
             cell.close()
         results = {}

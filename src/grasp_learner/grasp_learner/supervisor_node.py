@@ -230,9 +230,13 @@ class Supervisor(Node):
         result.position_learner_id = learner_id
         out = learn_grasp(self, obs, learner_id, params)
         if self.use_similarity:
-            stored = self._call(self.store_object, StoreObject.Request(object_name=name, tree=obs.tree,
-                                                                       learner_id=learner_id), 'object_similarity/store')
-            self.get_logger().info(stored.message)
+            try:
+                stored = self._call(self.store_object, StoreObject.Request(object_name=name, tree=obs.tree,
+                                                                           learner_id=learner_id),
+                                    'object_similarity/store')
+                self.get_logger().info(stored.message)
+            except Failure as failure:
+                self.get_logger().warning(f'{name} not stored in the library: {failure}')
         x, y, yaw = out.grasp.in_table((out.observation.centroid.x, out.observation.centroid.y),
                                        out.observation.axis_angle)
         result.grasp.header.frame_id = 'table'
@@ -249,10 +253,15 @@ class Supervisor(Node):
         from a copy of it, C starts a fresh one."""
         result.similarity_decision, result.tree_distance = QuerySimilarObject.Request.CASE_C, math.inf
         found, decision, similar_learner = False, QuerySimilarObject.Request.CASE_C, ''
+        answer = None
         if self.use_similarity:
-            answer = self._call(self.similar, QuerySimilarObject.Request(tree=obs.tree), 'object_similarity/query')
-            self.get_logger().info(f'{name}: {answer.message}')
-            if answer.found:
+            try:
+                answer = self._call(self.similar, QuerySimilarObject.Request(tree=obs.tree),
+                                    'object_similarity/query')
+                self.get_logger().info(f'{name}: {answer.message}')
+            except Failure as failure:      # no library (or it refused the tree): a new learner
+                self.get_logger().warning(f'{name}: {failure}; case C')
+            if answer is not None and answer.found:
                 found, decision, similar_learner = True, answer.decision, answer.learner_id
                 result.similarity_decision, result.similar_object = answer.decision, answer.object_name
                 result.tree_distance = answer.distance
