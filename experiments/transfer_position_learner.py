@@ -94,7 +94,10 @@ def main():
     parser.add_argument('--steps', type=int, default=12)
     parser.add_argument('--jobs', type=int, default=2)
     parser.add_argument('--out', default=os.path.join(ROOT, 'docs', 'results', 'transfer'))
+    parser.add_argument('--plot-only', action='store_true', help='plot OUT/transfer.csv again')
     args = parser.parse_args()
+    if args.plot_only:
+        return plot_csv(args)
     print(f'Transfer: position learner for {args.new} from the library (trained on {args.family}, '
           f'{args.presentations} presentations) vs fresh; {args.seeds} seeds, {args.tests} presentations each, '
           f'at most {args.steps} trials', flush=True)
@@ -122,6 +125,19 @@ def main():
     return 0
 
 
+def plot_csv(args):
+    with open(os.path.join(args.out, 'transfer.csv')) as f:
+        rows = list(csv.DictReader(f))
+    summary = {}
+    for condition in ('library', 'fresh'):
+        seeds = sorted({int(r['seed']) for r in rows})
+        summary[condition] = np.array([[float(r['trials_to_optimal']) for r in rows
+                                         if int(r['seed']) == s and r['condition'] == condition] for s in seeds])
+        print(f'  {condition:8s}: {summary[condition].mean():.2f} ± {summary[condition].mean(axis=1).std(ddof=1):.2f}')
+    plot(summary, args)
+    return 0
+
+
 def plot(summary, args):
     import matplotlib
     matplotlib.use('Agg')
@@ -129,7 +145,7 @@ def plot(summary, args):
     fig, ax = plt.subplots(figsize=(5, 4))
     names = list(summary)
     means = [summary[n].mean(axis=1) for n in names]
-    ax.boxplot(means, labels=[f'{n}\n(case A/B)' if n == 'library' else 'fresh learner' for n in names])
+    ax.boxplot(means, tick_labels=[f'{n}\n(case A/B)' if n == 'library' else 'fresh learner' for n in names])
     for k, m in enumerate(means, 1):
         ax.scatter(np.full(len(m), k), m, color='k', zorder=3)
     ax.set(ylabel=f'trials to the optimal grasp on {args.new}', title=f'Position learner transfer ({len(means[0])} seeds)')
