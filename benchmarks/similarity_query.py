@@ -74,7 +74,8 @@ def main():
     variants = {'brute force (C Zhang-Shasha)': dict(prune=False),
                 'sorted-lengths bound': dict(pivots=False, strings=False),
                 'sorted + 24 pivots': dict(strings=False),
-                'sorted + pivots + traversal strings (default)': dict()}
+                'sorted + traversal strings (the default)': dict(pivots=False),
+                'sorted + pivots + traversal strings': dict()}
     times = {name: [] for name in variants}
     counts = {name: [] for name in variants}
     for q in queries:

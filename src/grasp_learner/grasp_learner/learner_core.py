@@ -25,13 +25,13 @@ DEFAULTS = {
         # L (m), Theta1..4 (rad, directed: [0, pi)), phi (rad)
         'dimensions': [[0.0, 0.08, 2, 2]] + [[0.0, math.pi, 2, 2]] * 4 + [[-math.pi / 2, math.pi / 2, 6, 2]],
         'actions': [[a] for a in np.linspace(-math.pi / 2, math.pi / 2, 13)],
-        'sarsa': {'alpha': 0.5, 'gamma': 0.9, 'lam': 0.7, 'epsilon': 0.1, 'trace': 'replacing'},
+        'sarsa': {'alpha': 0.5, 'gamma': 0.9, 'lam': 0.7, 'epsilon': 0.1, 'trace': 'replacing', 'step': 'normalized'},
     },
     POSITION: {
         # D (m), T (N m, signed), x, y (m: along the least-inertia axis, across it)
         'dimensions': [[0.0, 0.06, 3, 2], [-0.03, 0.03, 6, 2], [-0.03, 0.03, 6, 2], [-0.03, 0.03, 6, 2]],
         'actions': [[x, 0.0] for x in np.linspace(-0.03, 0.03, 7)],     # on the x knots
-        'sarsa': {'alpha': 0.5, 'gamma': 0.9, 'lam': 0.7, 'epsilon': 0.1, 'trace': 'replacing'},
+        'sarsa': {'alpha': 0.5, 'gamma': 0.9, 'lam': 0.7, 'epsilon': 0.1, 'trace': 'replacing', 'step': 'normalized'},
     },
 }
 

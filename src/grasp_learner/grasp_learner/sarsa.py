@@ -4,9 +4,16 @@ discretized action set, and the paper's accumulating trails. No rclpy.
 Q(s, a) is approximated on x = (s, a). A step (s, a, r, s', a'):
 
     delta = r + gamma * Q(s', a') - Q(s, a)        (r alone if s' is terminal)
-    e     = gamma * lambda * e, then e_i = max(e_i, phi_i) (replacing, Singh & Sutton
-            1996) or e_i += phi_i (accumulating), phi = dQ/dc at (s, a)
+    e     = gamma * lambda * e, then e_i = max(e_i, g_i) (replacing, Singh & Sutton
+            1996) or e_i += g_i (accumulating); g = phi = dQ/dc at (s, a), or phi / sum(phi^2)
     c    += alpha * delta * e
+
+Step 'gradient' (the paper's rule) puts phi into the traces. It moves Q at the visited
+point by only alpha * delta * sum(phi^2): with linear B-splines in six dimensions
+sum(phi^2) is as small as 0.5^6 = 0.016 between knots, and the orientation learner
+learned almost nothing in fifty trials. Step 'normalized' (the default; normalized least
+mean squares) puts phi / sum(phi^2) into the traces instead, so that every visited
+(s, a) has its Q moved by alpha * delta * (gamma * lambda)^age wherever it lies.
 
 Accumulating trails (Zhang & Roessler): when an episode reaches its goal through several
 actions, their composition (for rotations a_k <> a_l = a_k + a_l wrapped into the
@@ -29,6 +36,7 @@ class SarsaParameters:
     lam: float = 0.7
     epsilon: float = 0.1
     trace: str = 'replacing'          # or accumulating
+    step: str = 'normalized'          # or gradient (see the module docstring)
 
     def check(self):
         if not (0 < self.alpha <= 1 and 0 <= self.gamma <= 1 and 0 <= self.lam <= 1
@@ -36,6 +44,8 @@ class SarsaParameters:
             raise ValueError('need 0 < alpha <= 1 and gamma, lambda, epsilon in [0, 1]')
         if self.trace not in ('replacing', 'accumulating'):
             raise ValueError("trace must be 'replacing' or 'accumulating'")
+        if self.step not in ('normalized', 'gradient'):
+            raise ValueError("step must be 'normalized' or 'gradient'")
 
 
 def wrap_rotation(angle, half_range=math.pi / 2):
@@ -89,10 +99,11 @@ class SarsaLearner:
             target += p.gamma * self.q.value(self._x(next_state, next_action))
         delta = target - float(phi @ self.q.weights[indices])
         self.traces *= p.gamma * p.lam
+        g = phi / max(float(phi @ phi), 1e-12) if p.step == 'normalized' else phi
         if p.trace == 'replacing':
-            self.traces[indices] = np.maximum(self.traces[indices], phi)
+            self.traces[indices] = np.maximum(self.traces[indices], g)
         else:
-            self.traces[indices] += phi
+            self.traces[indices] += g
         self.q.weights += p.alpha * delta * self.traces
         if terminal:
             self.traces[:] = 0.0

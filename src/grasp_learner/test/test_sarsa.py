@@ -64,3 +64,19 @@ def test_the_trail_teaches_the_composed_action():
     learner.learn_trail([0.0], [[math.radians(30)], [math.radians(30)]], 1.0, compose_rotations)
     assert learner.q_value([0.0], composed) == pytest.approx(1.0, abs=1e-9)
     assert learner.greedy([0.0])[0][0] == pytest.approx(math.radians(60))
+
+
+@pytest.mark.parametrize('step', ['normalized', 'gradient'])
+def test_the_step_between_knots(step):
+    # (s, a) in the middle of a cell of five linear B-spline dimensions: sum(phi^2) = 0.5^5
+    q = BSplineApproximator([Dimension(0.0, 1.0, 1, 2)] * 4 + [Dimension(-1.0, 1.0, 1, 2)])
+    learner = SarsaLearner(q, [[0.0]], SarsaParameters(alpha=0.5, epsilon=0.0, step=step))
+    state = [0.5, 0.5, 0.5, 0.5]
+    learner.learn(state, [0.0], -1.0, terminal=True)
+    moved = learner.q_value(state, [0.0])
+    if step == 'normalized':
+        assert moved == pytest.approx(-0.5)             # alpha * delta, wherever the point lies
+    else:
+        assert moved == pytest.approx(-0.5 * 0.5 ** 5)  # the paper's gradient step: sum(phi^2) of it
+    with pytest.raises(ValueError, match='step must be'):
+        SarsaParameters(step='newton').check()

@@ -47,7 +47,7 @@ def test_trail_requests_are_checked_and_composed(tmp_path):
     before = learner.sarsa.q_value(state, composed)
     _, phi = learner.sarsa.q.basis(np.concatenate([state, composed]))
     learner.learn_trail(state, [math.radians(30.0), math.radians(30.0)], -0.05)
-    # one terminal step on the composed action: c += alpha * delta * phi
-    expected = before + 0.5 * (-0.05 - before) * float(phi @ phi)
+    # one terminal step on the composed action: the normalized step moves Q there by alpha * delta
+    expected = before + 0.5 * (-0.05 - before)
     assert learner.sarsa.q_value(state, composed) == pytest.approx(expected)
     assert learner.steps == 0 and Store(str(tmp_path / 'cell.db')).load_learner('orientation')[2] is not None
