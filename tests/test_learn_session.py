@@ -57,7 +57,7 @@ def test_learners_killed_mid_session_lose_nothing_and_learning_goes_on(tmp_path)
         assert done[kind] - 1 <= learned[kind] <= done[kind], (kind, learned, done)
     assert learned['orientation'] >= 2
 
-    job = learn(tmp_path, '--objects', 'ledge_5', '--steps', '3', '--keep-store')
+    job = learn(tmp_path, '--objects', 'ledge_5', '--presentations', '1', '--steps', '3', '--keep-store')
     output, _ = job.communicate(timeout=600)
     assert job.returncode == 0, output[-3000:]
     store = Store(store_path)

@@ -113,7 +113,7 @@ def main(argv):
     share = get_package_share_directory('grasp_bringup')
     parser.add_argument('--cell', default=os.path.join(share, 'config', 'cell.yaml'))
     parser.add_argument('--objects', nargs='+', default=DEFAULT_OBJECTS, help='catalog objects to train on')
-    parser.add_argument('--presentations', type=int, default=1, help='times each object is presented')
+    parser.add_argument('--presentations', type=int, default=2, help='times each object is presented')
     parser.add_argument('--steps', type=int, default=12, help='steps_max per presentation')
     parser.add_argument('--out', default=os.path.join(os.environ.get('CELL_ROOT', '.'), 'var', 'learn'))
     parser.add_argument('--store', default='', help='SQLite store (default: OUT/cell.db, made fresh)')
