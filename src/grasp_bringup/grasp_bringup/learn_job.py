@@ -181,6 +181,9 @@ def main(argv):
                     'success': result.success, 'hold_torque_mNm': result.hold_torque * 1000,
                     'grasp_to_centre_of_area_mm': math.hypot(g.x - centre['x'], g.y - centre['y']) * 1000,
                     'grasp_to_centre_of_mass_mm': math.hypot(g.x - com.x, g.y - com.y) * 1000,
+                    # what the hold torque depends on: the centre of mass's distance from the grasp line
+                    'centre_of_mass_to_line_mm': abs(-(com.x - g.x) * math.sin(g.yaw) + (com.y - g.y) * math.cos(g.yaw))
+                    * 1000,
                     'wall_s': time.monotonic() - t0, 'message': result.message,
                     'orientation_penalties': list(result.orientation_penalties),
                     'position_penalties': list(result.position_penalties)})
@@ -202,11 +205,12 @@ def main(argv):
         cell.request_stop('learn job finished')
         thread.join()
     print(f"\n{'object':13s} {'#':>2s} {'trials':>6s} {'optimal':>7s} {'|T| mNm':>8s} "
-          f"{'to CoA mm':>9s} {'to CoM mm':>9s} {'wall s':>7s}  similarity case -> position learner")
+          f"{'to CoA mm':>9s} {'to CoM mm':>9s} {'CoM-line':>8s} {'wall s':>7s}  similarity case -> position learner")
     for r in rows:
         print(f"{r['object']:13s} {r['presentation']:2d} {r['trials']:6d} {str(r['success']):>7s} "
               f"{abs(r['hold_torque_mNm']):8.2f} {r['grasp_to_centre_of_area_mm']:9.1f} "
-              f"{r['grasp_to_centre_of_mass_mm']:9.1f} {r['wall_s']:7.1f}  {r['similarity']} -> "
+              f"{r['grasp_to_centre_of_mass_mm']:9.1f} {r['centre_of_mass_to_line_mm']:8.1f} {r['wall_s']:7.1f}  "
+              f"{r['similarity']} -> "
               f"{r['position_learner']}")
     for r in rows:
         if not r['success']:
