@@ -51,13 +51,22 @@ EXECUTOR_NODE = {'name': 'grasp_executor', 'package': 'grasp_sim', 'executable':
                  'parameters': ['package://grasp_sim/config/grasp_executor.yaml']}
 
 
-def running_cell(directory, nodes):
-    """Generator for module fixtures: a cell of ``nodes`` run by the runner, stopped after."""
+def running_cell(directory, nodes, node=None):
+    """Generator for module fixtures: a cell of ``nodes`` run by the runner, stopped after.
+
+    With a ``node``, first waits until no simulator is on the domain, then until this
+    cell's is: a simulator of an earlier test's cell still shutting down (or its endpoints,
+    until their lease ends) would otherwise answer services and mix its wrench stream in."""
     import threading
     from grasp_bringup import cell_description, runner
+    if node is not None:
+        assert spin_until(node, lambda: node.count_publishers('/clock') == 0, 30.0), \
+            'a simulator of an earlier test is still on this ROS domain'
     cell = runner.Cell(cell_description.load(write_cell(directory, nodes)))
     thread = threading.Thread(target=cell.run, daemon=True)
     thread.start()
+    if node is not None:
+        spin_until(node, lambda: node.count_publishers('/clock') >= 1, 30.0)
     yield cell
     cell.request_stop('tests over')
     thread.join(30.0)

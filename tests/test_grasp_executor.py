@@ -21,7 +21,7 @@ from grasp_msgs.srv import GetObjectState, ListObjects, RemoveObject, SpawnObjec
 
 @pytest.fixture(scope='module')
 def cell(tmp_path_factory, ros_node):
-    yield from running_cell(tmp_path_factory.mktemp('cell'), [PACED_SIM_NODE, EXECUTOR_NODE])
+    yield from running_cell(tmp_path_factory.mktemp('cell'), [PACED_SIM_NODE, EXECUTOR_NODE], ros_node)
 
 
 def stamp(t):

@@ -18,7 +18,7 @@ from grasp_msgs.srv import ComputeGraspFeatures, GetObjectState, SpawnObject
 @pytest.fixture(scope='module')
 def cell(tmp_path_factory, ros_node):
     yield from running_cell(tmp_path_factory.mktemp('cell'), [PACED_SIM_NODE, EXECUTOR_NODE, VISION_NODE,
-                                                                 SIDE_VISION_NODE])
+                                                                 SIDE_VISION_NODE], ros_node)
 
 
 def observe(node, observations):
