@@ -10,9 +10,9 @@ import pytest
 from ament_index_python.packages import get_package_share_directory
 
 from footprint import TrueSilhouette
-from grasp_sim.arm_kinematics import ArmKinematics, KinematicsError
+from grasp_sim.arm_kinematics import ArmKinematics
 from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig
-from grasp_sim.grasp_plan import CameraMount
+from grasp_sim.grasp_plan import CameraMount, solve_view
 from grasp_sim.plain_trial import PlainTrial
 from grasp_vision import medial_axis_tree, silhouette, visual_valuation
 from grasp_vision.camera_model import PinholeCamera
@@ -34,15 +34,8 @@ class Viewer:
         self.mount = CameraMount(self.sim.config.hand_camera_xyz, self.sim.config.hand_camera_rpy)
 
     def look(self, x, y, yaw=0.0, height=0.40):
-        # like the executor's move_hand_camera: the view turned by pi if yaw is out of reach
-        for view_yaw in (yaw, yaw + math.pi):
-            try:
-                q = self.kinematics.inverse(*self.mount.tool_pose_for_view(x, y, height, view_yaw),
-                                            self.sim.arm_positions())
-                break
-            except KinematicsError:
-                continue
-        self.driver._move(q)
+        # as the executor's move_hand_camera: the view turned by pi if yaw is out of reach
+        self.driver._move(solve_view(self.kinematics, self.mount, x, y, height, yaw, self.sim.arm_positions()))
         image = self.sim.render_hand_camera()
         fx, fy, cx, cy = self.sim.config.hand_camera.intrinsics()
         c = self.sim.config.hand_camera

@@ -10,6 +10,7 @@ only by :meth:`PlainCell.truth`, for reports.
 """
 
 import dataclasses
+import functools
 import math
 import os
 import types
@@ -25,7 +26,7 @@ from grasp_learner.supervisor_core import (AlgorithmParameters, learn_grasp, obj
 from grasp_similarity.library import TreeLibrary
 from grasp_sim.arm_kinematics import ArmKinematics, KinematicsError
 from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig
-from grasp_sim.grasp_plan import CameraMount
+from grasp_sim.grasp_plan import CameraMount, solve_view
 from grasp_sim.plain_trial import PlainTrial
 from grasp_vision import medial_axis_tree, silhouette
 from grasp_vision.camera_model import PinholeCamera
@@ -63,7 +64,9 @@ class Observation:
         vp = seen.view_point if self.has_view_point else (0.0, 0.0)
         self.view_point = types.SimpleNamespace(x=float(vp[0]), y=float(vp[1]))
 
+    @functools.cached_property
     def tree(self):
+        """The medial-axis tree (computed once, when first asked for)."""
         return medial_axis_tree.medial_axis_tree(self.silhouette)
 
 
@@ -122,16 +125,11 @@ class PlainCell:
     # ------------------------------------------------------------ sensors
     def look(self, x, y, yaw, height=None):
         """Centre the hand camera over (x, y), image, vision: an :class:`Observation`."""
-        height = height or self.settings.view_height
-        for view_yaw in (yaw, yaw + math.pi):       # like the executor's move_hand_camera
-            try:
-                q = self.kinematics.inverse(*self.mount.tool_pose_for_view(x, y, height, view_yaw),
-                                            self.sim.arm_positions())
-                break
-            except KinematicsError as error:
-                problem = error
-        else:
-            raise RuntimeError(f'camera view unreachable: {problem}')
+        try:
+            q = solve_view(self.kinematics, self.mount, x, y, height or self.settings.view_height, yaw,
+                           self.sim.arm_positions())
+        except KinematicsError as error:
+            raise RuntimeError(f'camera view unreachable: {error}') from None
         self.driver._move(q)
         image = self.sim.render_hand_camera()
         c = self.sim.config.hand_camera
@@ -165,20 +163,15 @@ class PlainCell:
                                                    else POSITION, self.configs.get(kind), seed=self.seed)
         return self.learners[key]
 
-    def copy_position_learner(self, source, new_id):
-        self.learners[new_id] = self.learner('position', source).copy_to(new_id)
-        return self.learners[new_id]
-
     def create_position_learner(self, learner_id, copy_from=''):
-        if learner_id in self.store.learner_ids(POSITION):
-            return self.learner('position', learner_id)
-        if copy_from:
-            return self.copy_position_learner(copy_from, learner_id)
+        """A fresh position learner or a copy of ``copy_from``; one that exists is kept."""
+        if copy_from and learner_id not in self.store.learner_ids(POSITION):
+            self.learners[learner_id] = self.learner('position', copy_from).copy_to(learner_id)
         return self.learner('position', learner_id)
 
     def choose_position_learner(self, name, obs):
         """The similarity decision (as the supervisor makes it): (learner id, match)."""
-        tree = obs.tree()
+        tree = obs.tree
         match = self.library.nearest((tree.parent, tree.length))
         learner_id = position_learner_for(name, match.found, match.decision, match.learner_id,
                                           self.create_position_learner)
@@ -186,7 +179,7 @@ class PlainCell:
 
     def remember(self, name, obs, learner_id):
         """Store the object in the library (after learning, as the supervisor does)."""
-        tree = obs.tree()
+        tree = obs.tree
         self.library.add(name, (tree.parent, tree.length), learner_id)
         self.store.save_object(name, tree.parent, tree.length, learner_id)
 

@@ -333,19 +333,12 @@ class GraspExecutor(Node):
                     raise Abort(ExecuteGrasp.Result.INVALID_GOAL, 'view needs finite values and height > 0')
                 if not self.wait_for_joints():
                     raise Abort(ExecuteGrasp.Result.TRAJECTORY_TIMEOUT, 'no joint_states received')
-                candidates = []
-                for yaw in (goal.view.yaw, goal.view.yaw + math.pi):
-                    try:
-                        position, rotation = self.mount.tool_pose_for_view(goal.view.x, goal.view.y,
-                                                                           goal.height, yaw)
-                        candidates.append(self.kinematics.inverse(position, rotation, self.joints()))
-                    except KinematicsError as error:
-                        last = error
-                    if candidates:
-                        break
-                if not candidates:
-                    raise Abort(ExecuteGrasp.Result.UNREACHABLE, str(last))
-                self.move_joints(candidates[0], goal_handle, 'move camera')
+                try:
+                    q = grasp_plan.solve_view(self.kinematics, self.mount, goal.view.x, goal.view.y, goal.height,
+                                              goal.view.yaw, self.joints())
+                except KinematicsError as error:
+                    raise Abort(ExecuteGrasp.Result.UNREACHABLE, str(error)) from None
+                self.move_joints(q, goal_handle, 'move camera')
                 position, rotation = self.mount.camera_pose(*self.kinematics.forward(self.joints()))
                 result.camera_pose.header.stamp = self.get_clock().now().to_msg()
                 result.camera_pose.header.frame_id = self.table_frame

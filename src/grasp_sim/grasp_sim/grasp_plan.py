@@ -62,6 +62,18 @@ def wrap_half_turn(angle):
     return angle
 
 
+def solve_view(kinematics, mount, x, y, height, yaw, seed):
+    """Joint positions that put the hand camera over ``(x, y, height)`` with its image x
+    axis along ``yaw``, or along ``yaw + pi`` when that one is out of reach (the same
+    view, turned); raises the last KinematicsError when neither is reachable."""
+    for view_yaw in (yaw, yaw + math.pi):
+        try:
+            return kinematics.inverse(*mount.tool_pose_for_view(x, y, height, view_yaw), seed)
+        except KinematicsError as error:
+            last = error
+    raise last
+
+
 def solve_poses(kinematics, poses, seed):
     """IK through a chain of tool poses, each seeded by the solution before."""
     solutions = []

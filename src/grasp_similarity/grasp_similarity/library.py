@@ -60,6 +60,7 @@ class TreeLibrary:
         self._pivot_from = max(pivot_from, pivots)
         self._pivots = []                           # prepared pivot trees
         self._to_pivots = np.zeros((0, 0))          # (n, pivots) exact distances
+        self._pack = None                           # the trees as arrays for the C search
 
     def __len__(self):
         return len(self.names)
@@ -108,7 +109,7 @@ class TreeLibrary:
 
     def _packed(self):
         """The library's trees as concatenated arrays for the C search (cached)."""
-        if getattr(self, '_pack', None) is None or self._pack[0] != len(self.trees):
+        if self._pack is None or self._pack[0] != len(self.trees):
             trees = self.trees
             nodes = np.cumsum([0] + [len(t) for t in trees]).astype(np.int32)
             keyroots = np.cumsum([0] + [len(t.keyroots) for t in trees]).astype(np.int32)

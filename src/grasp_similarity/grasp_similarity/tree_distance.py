@@ -117,21 +117,11 @@ def alignment(a, b):
                    forest(p, plo, phi, q, qlo, qhi - 1) + gone_b[t])
         # s deleted: its children join the alignment with a suffix of b's forest
         for k in range(qlo, qhi + 1):
-            best = min(best, la[s] + forest(p, plo, phi - 1, q, qlo, k) + cross(s, q, k, qhi))
+            best = min(best, la[s] + forest(p, plo, phi - 1, q, qlo, k) + forest(s, 0, len(ka[s]), q, k, qhi))
         # t inserted: its children take a suffix of a's forest
         for k in range(plo, phi + 1):
-            best = min(best, lb[t] + forest(p, plo, k, q, qlo, qhi - 1) + cross_b(p, k, phi, t))
+            best = min(best, lb[t] + forest(p, plo, k, q, qlo, qhi - 1) + forest(p, k, phi, t, 0, len(kb[t])))
         return best
-
-    @functools.lru_cache(maxsize=None)
-    def cross(s, q, lo, hi):
-        """All children of a[s] against children lo..hi-1 of b[q]."""
-        return forest(s, 0, len(ka[s]), q, lo, hi)
-
-    @functools.lru_cache(maxsize=None)
-    def cross_b(p, lo, hi, t):
-        """Children lo..hi-1 of a[p] against all children of b[t]."""
-        return forest(p, lo, hi, t, 0, len(kb[t]))
 
     return float(tree(0, 0))
 
