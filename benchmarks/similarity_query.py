@@ -4,9 +4,10 @@ Run: ./cell bench similarity_query [--library 10000] [--queries 60]
 The library: random rooted ordered trees of 2..40 nodes, branches 2..80 mm (seeded).
 The queries: most are stored trees seen again (every length moved by 1 mm sensor noise,
 a third with a spur added or removed), the rest new random trees. Printed: the time of
-the exact search (sorted-lengths lower bound of all trees, then exact Zhang-Shasha
-distances in order of the bound until the bound passes the best) at p50/p95, how many
-exact distances it needed, and brute force over the whole library for the same queries.
+the exact search (sorted-lengths lower bound of all trees, then, in order of the bound
+until it passes the best, the Euler-string bound and the exact Zhang-Shasha distance of
+each candidate) at p50/p95, how many exact distances it needed, and brute force over
+the whole library for the same queries.
 One core: the search is single-threaded.
 """
 
@@ -72,10 +73,10 @@ def main():
     queries = [tree_distance.prepare(seen_again(rng, trees[int(rng.integers(len(trees)))]) if kind == 'seen again'
                                      else random_tree(rng, int(rng.integers(2, 41)))) for kind in kinds]
     variants = {'brute force (C Zhang-Shasha)': dict(prune=False),
-                'sorted-lengths bound': dict(pivots=False, strings=False),
-                'sorted + 24 pivots': dict(strings=False),
-                'sorted + traversal strings (the default)': dict(pivots=False),
-                'sorted + pivots + traversal strings': dict()}
+                'sorted-lengths bound': dict(pivots=False, euler=False),
+                'sorted + 24 pivots': dict(euler=False),
+                'sorted + Euler strings (the default)': dict(pivots=False),
+                'sorted + pivots + Euler strings': dict()}
     times = {name: [] for name in variants}
     counts = {name: [] for name in variants}
     for q in queries:

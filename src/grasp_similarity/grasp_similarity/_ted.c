@@ -47,29 +47,61 @@ static double zhang_shasha(Py_ssize_t na, const double *la, const int *lmla, Py_
     return td[(na - 1) * nb + nb - 1];
 }
 
-/* String edit distance of two label sequences with the same costs: a lower bound of the
- * tree edit distance when the sequences are the trees' preorder (or postorder)
- * traversals, as a tree edit mapping keeps both orders. row: (nb + 1) doubles. */
-static double string_distance(Py_ssize_t na, const double *a, Py_ssize_t nb, const double *b, double *row) {
-    row[0] = 0.0;
-    for (Py_ssize_t y = 1; y <= nb; y++) row[y] = row[y - 1] + b[y - 1];
-    for (Py_ssize_t x = 1; x <= na; x++) {
-        double diagonal = row[0];
-        row[0] += a[x - 1];
-        for (Py_ssize_t y = 1; y <= nb; y++) {
-            double up = row[y];
-            row[y] = min3(up + a[x - 1], row[y - 1] + b[y - 1], diagonal + fabs(a[x - 1] - b[y - 1]));
-            diagonal = up;
-        }
+/* Edit distance of two signed Euler strings (each node of a tree gives +length on
+ * entering and -length, -0.0 for the root, on leaving it): an edit operation on a node
+ * of length l changes the node's two symbols by l each, so half this string distance is
+ * a lower bound of the tree edit distance (Akutsu's Euler-string bound, with lengths as
+ * costs). A symbol is never substituted for one of the other kind for less than
+ * deleting one and inserting the other, which |a - b| of the signed values gives by
+ * itself. Stops as soon as the distance cannot stay below ``limit``: every alignment
+ * passes row x at some column y and the rest costs at least the difference of the
+ * remaining lengths, so min over y of row[y] + |rest_a - rest_b[y]| is a lower bound;
+ * returns it when it reaches ``limit``. row: (nb + 1) doubles, rest_b: 3 (nb + 1). */
+static double euler_distance(Py_ssize_t na, const double *a, Py_ssize_t nb, const double *b, double limit,
+                             double *row, double *rest_b) {
+    /* row holds row[y] - prefix_b[y] (prefix_b: the lengths of b[0..y)), so that the
+     * insertions of a row are a running minimum; rest_b[y] = the lengths of b[y..) */
+    double rest_a = 0.0;
+    for (Py_ssize_t x = 0; x < na; x++) rest_a += fabs(a[x]);
+    double *prefix = rest_b + nb + 1, *cost_b = prefix + nb + 1;
+    prefix[0] = 0.0;
+    for (Py_ssize_t y = 1; y <= nb; y++) {
+        cost_b[y] = fabs(b[y - 1]);
+        prefix[y] = prefix[y - 1] + cost_b[y];
     }
-    return row[nb];
+    for (Py_ssize_t y = 0; y <= nb; y++) {
+        rest_b[y] = prefix[nb] - prefix[y];
+        row[y] = 0.0;
+    }
+    for (Py_ssize_t x = 1; x <= na; x++) {
+        double ax = a[x - 1], cost_a = fabs(ax);
+        rest_a -= cost_a;
+        /* deletions and substitutions from the row above (no dependence along the row),
+         * from the last column down so that row[y - 1] is still the row above */
+        for (Py_ssize_t y = nb; y >= 1; y--) {
+            double deleted = row[y] + cost_a;
+            double substituted = row[y - 1] - cost_b[y] + fabs(ax - b[y - 1]);
+            row[y] = deleted < substituted ? deleted : substituted;
+        }
+        row[0] += cost_a;
+        /* insertions: a running minimum, and the bound */
+        double running = row[0], bound = row[0] + fabs(rest_a - rest_b[0]);
+        for (Py_ssize_t y = 1; y <= nb; y++) {
+            running = row[y] < running ? row[y] : running;
+            row[y] = running;
+            double here = running + prefix[y] + fabs(rest_a - rest_b[y]);
+            bound = here < bound ? here : bound;
+        }
+        if (bound >= limit) return bound;
+    }
+    return row[nb] + prefix[nb];
 }
 
 /* search(query arrays..., library arrays..., order, bounds, best) -> (index, distance,
- * string distances, tree distances): the exact nearest neighbour among the library trees
- * visited in ``order`` (increasing lower ``bounds``), stopping when a bound reaches the
- * best distance; candidates whose preorder or postorder string distance reaches it are
- * skipped without the tree distance. */
+ * Euler-string distances, tree distances): the exact nearest neighbour among the library
+ * trees visited in ``order`` (increasing lower ``bounds``), stopping when a bound reaches
+ * the best distance; candidates whose Euler-string bound reaches it are skipped without
+ * the tree distance. */
 static PyObject *py_search(PyObject *self, PyObject *args) {
     Py_buffer q[4], lib[6], ord, bnd;
     double best;
@@ -78,8 +110,8 @@ static PyObject *py_search(PyObject *self, PyObject *args) {
                           &lib[3], &lib[4], &lib[5], &ord, &bnd, &best, &use_strings))
         return NULL;
     PyObject *result = NULL;
-    /* query: post lengths, post leftmost, keyroots, pre lengths
-     * library: post lengths, post leftmost (local indices), keyroots, pre lengths (concatenated),
+    /* query: post lengths, post leftmost, keyroots, signed Euler string
+     * library: post lengths, post leftmost (local indices), keyroots, Euler strings (concatenated),
      *          node offsets (n + 1 int32), keyroot offsets (n + 1 int32) */
     Py_ssize_t nq = q[0].len / (Py_ssize_t)sizeof(double), nkq = q[2].len / (Py_ssize_t)sizeof(int);
     Py_ssize_t count = ord.len / (Py_ssize_t)sizeof(int), ntrees = lib[4].len / (Py_ssize_t)sizeof(int) - 1;
@@ -90,13 +122,14 @@ static PyObject *py_search(PyObject *self, PyObject *args) {
         if (node_off[t + 1] - node_off[t] > max_nodes) max_nodes = node_off[t + 1] - node_off[t];
     double *td = calloc((size_t)(nq * max_nodes) + 1, sizeof(double));
     double *fd = calloc((size_t)((nq + 1) * (max_nodes + 1)), sizeof(double));
-    double *row = calloc((size_t)(max_nodes + 1), sizeof(double));
-    if (!td || !fd || !row) {
+    double *row = calloc((size_t)(2 * max_nodes + 1), sizeof(double));
+    double *prefix = calloc((size_t)(3 * (2 * max_nodes + 1)), sizeof(double));
+    if (!td || !fd || !row || !prefix) {
         PyErr_NoMemory();
         goto done;
     }
     long best_index = -1, strings = 0, trees = 0;
-    const double *post = lib[0].buf, *pre = lib[3].buf;
+    const double *post = lib[0].buf, *euler = lib[3].buf;
     const int *lml = lib[1].buf, *kr = lib[2].buf;
     for (Py_ssize_t k = 0; k < count; k++) {
         int t = order[k];
@@ -108,8 +141,8 @@ static PyObject *py_search(PyObject *self, PyObject *args) {
         Py_ssize_t off = node_off[t], n = node_off[t + 1] - off;
         if (use_strings) {
             strings++;
-            if (string_distance(nq, q[3].buf, n, pre + off, row) >= best) continue;
-            if (string_distance(nq, q[0].buf, n, post + off, row) >= best) continue;
+            if (0.5 * euler_distance(2 * nq, q[3].buf, 2 * n, euler + 2 * off, 2.0 * best, row, prefix) >= best)
+                continue;
         }
         trees++;
         double d = zhang_shasha(nq, q[0].buf, q[1].buf, nkq, q[2].buf, n, post + off, lml + off,
@@ -124,6 +157,7 @@ done:
     free(td);
     free(fd);
     free(row);
+    free(prefix);
     for (int k = 0; k < 4; k++) PyBuffer_Release(&q[k]);
     for (int k = 0; k < 6; k++) PyBuffer_Release(&lib[k]);
     PyBuffer_Release(&ord);
@@ -159,13 +193,34 @@ done:
     return result;
 }
 
+static PyObject *py_euler_distance(PyObject *self, PyObject *args) {
+    Py_buffer a, b;
+    double limit;
+    if (!PyArg_ParseTuple(args, "y*y*d", &a, &b, &limit)) return NULL;
+    PyObject *result = NULL;
+    Py_ssize_t na = a.len / (Py_ssize_t)sizeof(double), nb = b.len / (Py_ssize_t)sizeof(double);
+    double *row = calloc((size_t)(nb + 1), sizeof(double)), *prefix = calloc((size_t)(3 * (nb + 1)), sizeof(double));
+    if (!row || !prefix)
+        PyErr_NoMemory();
+    else
+        result = PyFloat_FromDouble(euler_distance(na, a.buf, nb, b.buf, limit, row, prefix));
+    free(row);
+    free(prefix);
+    PyBuffer_Release(&a);
+    PyBuffer_Release(&b);
+    return result;
+}
+
 static PyMethodDef methods[] = {
     {"zhang_shasha", py_zhang_shasha, METH_VARARGS,
      "zhang_shasha(lengths_a, leftmost_a, keyroots_a, lengths_b, leftmost_b, keyroots_b) -> float\n"
      "Postorder float64 lengths and int32 leftmost leaves and keyroots of two trees."},
     {"search", py_search, METH_VARARGS,
      "search(query post lengths, leftmost, keyroots, pre lengths, library post lengths, leftmost, keyroots,\n"
-     "pre lengths, node offsets, keyroot offsets, order, bounds, best, use_strings) -> (index, distance, strings, trees)"},
+     "Euler strings, node offsets, keyroot offsets, order, bounds, best, use_strings) -> (index, distance, strings, trees)"},
+    {"euler_distance", py_euler_distance, METH_VARARGS,
+     "euler_distance(signed Euler string a, b, limit) -> float: their edit distance, or a lower bound of it\n"
+     "that reaches limit (twice a lower bound of the trees' edit distance)."},
     {NULL, NULL, 0, NULL}};
 
 static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_ted", "Tree edit distance in C.", -1, methods};

@@ -7,6 +7,8 @@ increasing bound and the search stops as soon as the next bound is not below the
 distance found, so the answer is the same as brute force. The bound is the larger of
 
 - the sorted-lengths bound (tree_distance.lower_bound), and
+- the Euler-string bound (tree_distance.euler_bound), computed per candidate just
+  before its exact distance and abandoned as soon as it must reach the best distance;
 - for the edit distance, which is a metric with these costs, the pivot bound of LAESA
   (Mico, Oncina & Vidal 1994): with the exact distances of every stored tree to a few
   pivot trees kept, |d(q, p) - d(x, p)| <= d(q, x) by the triangle inequality.
@@ -116,14 +118,14 @@ class TreeLibrary:
             self._pack = (len(trees), np.concatenate([t.post_lengths for t in trees]),
                           np.concatenate([t.post_leftmost for t in trees]).astype(np.int32),
                           np.concatenate([t.keyroots for t in trees]).astype(np.int32),
-                          np.concatenate([t.pre_lengths for t in trees]), nodes, keyroots)
+                          np.concatenate([t.euler for t in trees]), nodes, keyroots)
         return self._pack[1:]
 
-    def _nearest_c(self, query, bounds, order, strings, pivot_distances):
+    def _nearest_c(self, query, bounds, order, euler, pivot_distances):
         index, distance, _, trees = tree_distance._ted.search(
-            query.post_lengths, query.post_leftmost, query.keyroots, query.pre_lengths, *self._packed(),
+            query.post_lengths, query.post_leftmost, query.keyroots, query.euler, *self._packed(),
             np.ascontiguousarray(order, dtype=np.int32), np.ascontiguousarray(bounds, dtype=np.float64),
-            float('inf'), bool(strings))
+            float('inf'), bool(euler))
         return Match(True, self.names[index], self.learners[index], distance,
                      decide(distance, self.d_min, self.d_max), pivot_distances + trees)
 
@@ -157,11 +159,11 @@ class TreeLibrary:
             bounds = np.maximum(bounds, np.abs(self._to_pivots[:n] - dq).max(axis=1))
         return bounds
 
-    def nearest(self, query, prune=True, pivots=True, strings=True):
+    def nearest(self, query, prune=True, pivots=True, euler=True):
         """The stored object nearest ``query`` (exact), with the A/B/C decision.
         ``prune``: order by lower bounds and stop early (else brute force); ``pivots``:
-        use the pivot bound; ``strings``: skip candidates by the traversal string
-        distances (edit distance, C search only)."""
+        use the pivot bound; ``euler``: skip candidates whose Euler-string bound reaches
+        the best distance found."""
         query = tree_distance.prepare(query)
         if not self.names:
             return Match(found=False)
@@ -171,12 +173,14 @@ class TreeLibrary:
         else:
             bounds, order = None, range(len(self.names))
         if prune and self.distance_name == 'edit' and tree_distance._ted is not None:
-            return self._nearest_c(query, bounds, order, strings, len(self._pivots) if pivots else 0)
+            return self._nearest_c(query, bounds, order, euler, len(self._pivots) if pivots else 0)
         best, best_k = float('inf'), -1
         computed = len(self._pivots) if prune and pivots else 0
         for k in order:
             if prune and bounds[k] >= best:
                 break
+            if prune and euler and best < float('inf') and tree_distance.euler_bound(query, self.trees[k]) >= best:
+                continue
             d = self.distance(query, self.trees[k])
             computed += 1
             if d < best:

@@ -16,6 +16,12 @@ nodes one to one (paying the length differences) and deletes or inserts the rest
 (paying their lengths), so the cost of the best unconstrained matching of the two
 length multisets -- sorted lengths, the shorter list padded with zeros, compared
 element-wise -- never exceeds it.
+
+``euler_bound`` is tighter and costs a string edit distance: the Euler string of a tree
+(+length on entering a node, -length on leaving it) changes by two symbols of the same
+cost under each edit operation, so half the string edit distance of the Euler strings
+is at most the edit distance (Akutsu's bound for unit costs, here with lengths; the
+alignment distance is above the edit distance, so it holds there too).
 """
 
 import functools
@@ -46,12 +52,14 @@ class PreparedTree:
         self.post_leftmost = np.array(leftmost, dtype=np.int32)
         self.keyroots = np.array(keyroots, dtype=np.int32)
         self.sorted_lengths = np.sort(self.length)[::-1]
-        order, todo = [], [0]
-        while todo:                                     # the preorder traversal (children in order)
-            node = todo.pop()
-            order.append(node)
-            todo.extend(reversed(self.children[node]))
-        self.pre_lengths = np.ascontiguousarray(self.length[order], dtype=np.float64)
+        euler, todo = [], [(0, False)]
+        while todo:                         # entering a node: +length; leaving it: -length
+            node, leaving = todo.pop()
+            euler.append(-self.length[node] if leaving else self.length[node])
+            if not leaving:
+                todo.append((node, True))
+                todo.extend((child, False) for child in reversed(self.children[node]))
+        self.euler = np.array(euler, dtype=np.float64)      # the root leaves with -0.0
         subtree = self.length.copy()
         for node in range(len(parent) - 1, 0, -1):      # preorder: children after parents
             subtree[parent[node]] += subtree[node]
@@ -126,6 +134,28 @@ def alignment(a, b):
     return float(tree(0, 0))
 
 
+def euler_bound(a, b):
+    """Half the edit distance of the signed Euler strings (m): a lower bound of both
+    tree distances. In C when the extension is there."""
+    a, b = prepare(a), prepare(b)
+    if _ted is not None:
+        return 0.5 * _ted.euler_distance(a.euler, b.euler, float('inf'))
+    return 0.5 * euler_string_distance_python(a, b)
+
+
+def euler_string_distance_python(a, b):
+    """The signed Euler strings' edit distance in Python (the C extension's reference)."""
+    x, y = prepare(a).euler, prepare(b).euler
+    row = np.concatenate([[0.0], np.cumsum(np.abs(y))])
+    for u in x:
+        diagonal, row[0] = row[0], row[0] + abs(u)
+        for k, v in enumerate(y, start=1):
+            up = row[k]
+            row[k] = min(up + abs(u), row[k - 1] + abs(v), diagonal + abs(u - v))    # other kind: |u| + |v|
+            diagonal = up
+    return float(row[-1])
+
+
 def lower_bound(a, b):
     """Sorted-lengths bound (m) under both distances."""
     a, b = prepare(a), prepare(b)
@@ -147,4 +177,4 @@ def distance_function(name):
 
 
 __all__ = ['PreparedTree', 'TreeError', 'prepare', 'zhang_shasha', 'zhang_shasha_python', 'alignment',
-           'lower_bound', 'distance_function']
+           'lower_bound', 'euler_bound', 'distance_function']

@@ -51,8 +51,27 @@ def test_c_equals_python_and_bounds_hold_on_random_trees():
         edit = td.zhang_shasha(a, b)
         assert edit == pytest.approx(td.zhang_shasha_python(a, b), abs=1e-12)
         assert td.lower_bound(a, b) <= edit + 1e-12
+        assert td.euler_bound(a, b) <= edit + 1e-12
+        assert 2 * td.euler_bound(a, b) == pytest.approx(td.euler_string_distance_python(a, b), abs=1e-12)
         assert edit <= td.alignment(a, b) + 1e-12
         assert edit == pytest.approx(td.zhang_shasha(b, a), abs=1e-12)
+
+
+def test_euler_bound_by_hand():
+    # one branch longer: both its symbols change by 0.015, the bound is the distance
+    assert td.euler_bound(([-1, 0], [0.0, 0.02]), ([-1, 0], [0.0, 0.035])) == pytest.approx(0.015)
+    # two siblings (0.02, 0.03) against the chain 0.02 -> 0.03: the edit distance maps the
+    # 0.03 branches and deletes and inserts the 0.02 ones (0.04); the Euler strings
+    # (0, .02, -.02, .03, -.03, -0) and (0, .02, .03, -.03, -.02, -0) differ by moving
+    # the -.02 symbol: 0.04, half of it 0.02
+    siblings, chain = ([-1, 0, 0], [0.0, 0.02, 0.03]), ([-1, 0, 1], [0.0, 0.02, 0.03])
+    assert td.zhang_shasha(siblings, chain) == pytest.approx(0.04)
+    assert td.euler_bound(siblings, chain) == pytest.approx(0.02)
+    # the C version stops early with a lower bound that reaches the limit
+    a, b = td.prepare(siblings), td.prepare(([-1], [0.0]))
+    if td._ted is not None:
+        assert td._ted.euler_distance(a.euler, b.euler, 0.01) >= 0.01
+        assert td._ted.euler_distance(a.euler, b.euler, 1.0) == pytest.approx(0.1)
 
 
 @pytest.mark.parametrize('tree, reason', [
@@ -80,7 +99,7 @@ def test_library_search_is_exact_and_prunes(pivots):
         query = (parent, [v + float(rng.normal(0, 0.002)) * (v > 0) for v in length])
         query = (parent, [abs(v) for v in query[1]])
         fast, slow = library.nearest(query), library.nearest(query, prune=False)
-        python = library.nearest(query, strings=False)
+        python = library.nearest(query, euler=False)
         assert fast.distance == pytest.approx(slow.distance) and fast.object_name == slow.object_name
         assert python.distance == pytest.approx(slow.distance)
         assert fast.exact_distances < 0.2 * len(stored)
