@@ -100,6 +100,12 @@ def cmd_learn(args):
     return learn_job.main(args.args)
 
 
+def cmd_eval(args):
+    isolation.isolate_or_continue([sys.executable, *sys.orig_argv[1:]])
+    from grasp_bringup import evaluation
+    return evaluation.main(args.args)
+
+
 def main(argv):
     command, rest = (argv[0], argv[1:]) if argv else ('help', [])
     if command == 'test':
@@ -108,6 +114,8 @@ def main(argv):
         return cmd_learn(argparse.Namespace(args=rest))
     if command == 'bench':
         return cmd_bench(argparse.Namespace(args=rest))
+    if command == 'eval':
+        return cmd_eval(argparse.Namespace(args=rest))
     if command == 'experiment':
         return cmd_bench(argparse.Namespace(args=rest), 'experiments', 'experiment')
     if command == 'up':

@@ -67,8 +67,8 @@ class CellStopped(Exception):
     """The cell stopped (a node died) while the job waited on it."""
 
 
-def learn_object(node, client, name, steps_max, outcome):
-    goal = LearnGrasp.Goal(object_name=name, steps_max=steps_max)
+def learn_object(node, client, name, steps_max, outcome, strategy=''):
+    goal = LearnGrasp.Goal(object_name=name, steps_max=steps_max, strategy=strategy)
     sent = client.send_goal_async(goal, feedback_callback=lambda f: progress(name, f.feedback, steps_max))
     if not spin_until(node, lambda: sent.done() or 'result' in outcome, 60.0):
         raise RuntimeError('learn_grasp goal not answered')
@@ -115,6 +115,8 @@ def main(argv):
     parser.add_argument('--objects', nargs='+', default=DEFAULT_OBJECTS, help='catalog objects to train on')
     parser.add_argument('--presentations', type=int, default=2, help='times each object is presented')
     parser.add_argument('--steps', type=int, default=12, help='steps_max per presentation')
+    parser.add_argument('--strategy', default='', choices=['', 'zhang', 'kamon', 'heuristic', 'centroid'],
+                        help="the supervisor's strategy for these goals (default: its parameter, zhang)")
     parser.add_argument('--out', default=os.path.join(os.environ.get('CELL_ROOT', '.'), 'var', 'learn'))
     parser.add_argument('--store', default='', help='SQLite store (default: OUT/cell.db, made fresh)')
     parser.add_argument('--keep-store', action='store_true', help='continue learning in an existing store')
@@ -165,7 +167,7 @@ def main(argv):
                     print(f'cell: {spawned.message}', file=sys.stderr)
                     return 2
                 t0 = time.monotonic()
-                result = learn_object(node, client, name, args.steps, outcome)
+                result = learn_object(node, client, name, args.steps, outcome, args.strategy)
                 state = call(node, truth, GetObjectState.Request(object_id=spawned.object_id))
                 com = state.center_of_mass
                 from grasp_learner.store import Store
@@ -178,7 +180,7 @@ def main(argv):
                 rows.append({
                     'object': name, 'presentation': presentation, 'trials': result.trials,
                     'similarity': similar, 'position_learner': result.position_learner_id,
-                    'success': result.success, 'hold_torque_mNm': result.hold_torque * 1000,
+                    'success': result.success, 'grade': result.grade, 'hold_torque_mNm': result.hold_torque * 1000,
                     'grasp_to_centre_of_area_mm': math.hypot(g.x - centre['x'], g.y - centre['y']) * 1000,
                     'grasp_to_centre_of_mass_mm': math.hypot(g.x - com.x, g.y - com.y) * 1000,
                     # what the hold torque depends on: the centre of mass's distance from the grasp line
@@ -204,10 +206,11 @@ def main(argv):
         rclpy.try_shutdown()
         cell.request_stop('learn job finished')
         thread.join()
-    print(f"\n{'object':13s} {'#':>2s} {'trials':>6s} {'optimal':>7s} {'|T| mNm':>8s} "
+    print(f"\n{'object':13s} {'#':>2s} {'trials':>6s} {'optimal':>7s} {'grade':>5s} {'|T| mNm':>8s} "
           f"{'to CoA mm':>9s} {'to CoM mm':>9s} {'CoM-line':>8s} {'wall s':>7s}  similarity case -> position learner")
     for r in rows:
-        print(f"{r['object']:13s} {r['presentation']:2d} {r['trials']:6d} {str(r['success']):>7s} "
+        grade = f"{r['grade']:5.0f}" if r['grade'] >= 0 else '    -'
+        print(f"{r['object']:13s} {r['presentation']:2d} {r['trials']:6d} {str(r['success']):>7s} {grade} "
               f"{abs(r['hold_torque_mNm']):8.2f} {r['grasp_to_centre_of_area_mm']:9.1f} "
               f"{r['grasp_to_centre_of_mass_mm']:9.1f} {r['centre_of_mass_to_line_mm']:8.1f} {r['wall_s']:7.1f}  "
               f"{r['similarity']} -> "

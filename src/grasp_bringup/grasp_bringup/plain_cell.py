@@ -31,6 +31,7 @@ from grasp_sim.plain_trial import PlainTrial
 from grasp_vision import medial_axis_tree, silhouette
 from grasp_vision.camera_model import PinholeCamera
 from grasp_vision.grasp_features import compute
+from grasp_vision.side_view import held_object_min_height, side_view_grade
 
 PHASES = {'move_above': valuation_core.MOVE_ABOVE, 'descend': valuation_core.DESCEND,
           'close': valuation_core.CLOSE, 'lift': valuation_core.LIFT, 'hold': valuation_core.HOLD,
@@ -74,10 +75,10 @@ class PlainCell:
     """Algorithm 1's ``cell`` (see supervisor_core.learn_grasp) in-process."""
 
     def __init__(self, store_path, seed=0, catalog_file=None, settings=None, algorithm=None,
-                 learner_configs=None, d_min=0.015, d_max=0.075):
+                 learner_configs=None, d_min=0.015, d_max=0.075, object_dirs=()):
         catalog_file = catalog_file or os.path.join(get_package_share_directory('grasp_sim'), 'objects',
                                                     'catalog.yaml')
-        self.sim = CellSim(SimConfig(catalog_file=catalog_file, seed=seed))
+        self.sim = CellSim(SimConfig(catalog_file=catalog_file, seed=seed, object_dirs=tuple(object_dirs)))
         self.kinematics = ArmKinematics(PANDA_URDF, 'panda_link0', 'panda_grasptarget')
         self.driver = PlainTrial(self.sim, self.kinematics)
         self.mount = CameraMount(self.sim.config.hand_camera_xyz, self.sim.config.hand_camera_rpy)
@@ -94,6 +95,8 @@ class PlainCell:
         self.trials = 0
         self.view_offset = (0.0, 0.0)
         self.on_step = None             # callback(outcome, kind, penalty)
+        self.grade_trials = False       # grade every trial from the side camera (Kamon)
+        self.trial_log = []             # one dict per trial while grade_trials
 
     # ------------------------------------------------------------ the object
     def present(self, name, pose=None):
@@ -196,17 +199,35 @@ class PlainCell:
     def trial(self, grasp, obs, kind, episode, step):
         s = self.settings
         x, y, yaw = grasp.in_table((obs.centroid.x, obs.centroid.y), obs.axis_angle)
-        record = self.driver.run(x, y, yaw, approach_height=s.approach_height,
-                                 grasp_height=max(0.006, 0.5 * obs.centroid.z + s.grasp_offset),
+        grasp_height = max(0.006, 0.5 * obs.centroid.z + s.grasp_offset)
+        side = {}
+        record = self.driver.run(x, y, yaw, approach_height=s.approach_height, grasp_height=grasp_height,
                                  gripper_force=s.gripper_force, lift_height=s.approach_height,
-                                 hold_time=s.hold_time, opening=s.max_opening)
+                                 hold_time=s.hold_time, opening=s.max_opening,
+                                 on_hold=(lambda sim: side.update(self.side_view())) if self.grade_trials else None)
         self.trials += 1
-        after = self.observe(obs)
         phases = {PHASES[k]: t for k, t in record.phase_start.items() if k in PHASES}
-        v = valuation_core.valuate(record.times, record.force, record.torque, phases,
-                                   ((obs.centroid.x, obs.centroid.y), obs.axis_angle),
+        before = ((obs.centroid.x, obs.centroid.y), obs.axis_angle)
+        if self.grade_trials:           # logged before the look after, which may fail
+            held = valuation_core.valuate(record.times, record.force, record.torque, phases)
+            torque = object_torque(held.hold_torque, record.executed_yaw, obs.axis_angle)
+            self.trial_log.append(dict(kind=kind, x=x, y=y, yaw=yaw, stable=held.stable, torque=torque,
+                                       min_height=side['min_height'],
+                                       grade=side_view_grade(side['min_height'], grasp_height, held.stable)))
+        after = self.observe(obs)
+        v = valuation_core.valuate(record.times, record.force, record.torque, phases, before,
                                    ((after.centroid.x, after.centroid.y), after.axis_angle))
         return v, after, object_torque(v.hold_torque, record.executed_yaw, obs.axis_angle)
+
+    def side_view(self):
+        """The side camera's minimal height of what hangs from the tool (pixels only; the
+        tool pose from the arm's kinematics)."""
+        image = self.sim.render_side_camera()
+        c = self.sim.config.side_camera
+        camera = PinholeCamera(*c.intrinsics(), c.width, c.height, image.camera_position, image.camera_rotation)
+        tool = self.kinematics.forward(self.sim.arm_positions())[0]
+        visible, min_height = held_object_min_height(image.depth, camera, tool)
+        return {'visible': visible, 'min_height': min_height}
 
     def report(self, out, kind, penalty):
         if self.on_step is not None:

@@ -1,5 +1,6 @@
 /**:
   ros__parameters:
+    strategy: zhang                 # zhang (the two learners), kamon, heuristic or centroid (one trial each)
     steps_max: 30
     orientation_steps: 4
     position_steps: 6
@@ -16,4 +17,6 @@
     grasp_limit: 0.06               # m
     call_timeout: 120.0             # s (wall)
     use_similarity: true            # position learner by tree distance (object_similarity)
+    finger_reach: 0.012             # m: fingertips below the tool frame (the side-view grade's reference)
+    side_view_timeout: 10.0         # s (wall) to wait for the side view of a graded trial
     store_path: ""

@@ -35,6 +35,11 @@ CREATE TABLE IF NOT EXISTS objects (
     learner_id TEXT NOT NULL,
     updated REAL NOT NULL
 );
+CREATE TABLE IF NOT EXISTS knowledge (
+    name TEXT PRIMARY KEY,
+    data TEXT NOT NULL,
+    updated REAL NOT NULL
+);
 """
 
 
@@ -128,3 +133,22 @@ class Store:
             except (ValueError, KeyError, TypeError):
                 raise StoreError(f"object '{name}' has a malformed tree in the store") from None
         return result
+
+    # ------------------------------------------------------------ Kamon's knowledge base
+    def save_knowledge(self, name, data):
+        """Store (or replace) a knowledge base (a JSON-able dict) in one commit."""
+        text = json.dumps(data, allow_nan=False)
+        with self._lock:
+            self._db.execute('INSERT INTO knowledge VALUES (?, ?, ?) ON CONFLICT(name) DO UPDATE SET '
+                             'data = excluded.data, updated = excluded.updated', (name, text, time.time()))
+
+    def load_knowledge(self, name):
+        """The knowledge base stored as ``name``, or None."""
+        with self._lock:
+            row = self._db.execute('SELECT data FROM knowledge WHERE name = ?', (name,)).fetchone()
+        if row is None:
+            return None
+        try:
+            return json.loads(row[0])
+        except ValueError:
+            raise StoreError(f"knowledge base '{name}' is malformed in the store") from None

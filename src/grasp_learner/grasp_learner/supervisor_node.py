@@ -1,5 +1,8 @@
 """grasp_supervisor: the learn_grasp action (grasp_msgs/LearnGrasp), Zhang & Roessler's
-Algorithm 1 over the cell's nodes.
+Algorithm 1 over the cell's nodes -- or, by the ``strategy`` parameter (or the goal's
+``strategy``), one trial of Kamon, Flash & Edelman's scheme (``kamon``, its knowledge
+base kept in the store), of their S3 heuristic alone (``heuristic``) or across the centre
+of area (``centroid``), graded from the side camera.
 
 Each step is one trial: look at the object (move_hand_camera + hand_camera/trigger ->
 vision/observation), compute the grasp features (vision/compute_grasp_features), ask a
@@ -25,14 +28,16 @@ from rclpy.node import Node
 from std_srvs.srv import Trigger
 
 from grasp_learner.learner_node import default_store_path
-from grasp_learner.store import Store
+from grasp_learner.store import Store, StoreError
+from grasp_learner.strategies import STRATEGIES, SUCCESS_GRADE, ImageSearch, choose_grasp, scheme_for
 from grasp_learner.supervisor_core import (AlgorithmParameters, learn_grasp, object_torque, observe,
                                            position_learner_for)
 from grasp_msgs.action import ExecuteGrasp, LearnGrasp, MoveHandCamera
-from grasp_msgs.msg import GraspValuation, ObjectObservation
+from grasp_msgs.msg import GraspValuation, ObjectObservation, SideView, TrialPhase
 from grasp_msgs.srv import (ComputeGraspFeatures, CreateLearner, LearnTrail, LearnTransition, QuerySimilarObject,
                             SelectAction, StoreObject)
 from grasp_sim.action_client import SafeActionClient
+from grasp_vision.side_view import side_view_grade
 
 USABLE = (ObjectObservation.STATUS_OK, ObjectObservation.STATUS_CUT_BY_BORDER)
 
@@ -65,6 +70,12 @@ class Supervisor(Node):
         self.timeout = p('call_timeout', 120.0, 's of wall time for one call')
         self.use_similarity = p('use_similarity', True, 'pick the position learner by tree distance '
                                 '(object_similarity); false: one fresh learner per object name')
+        self.strategy = p('strategy', 'zhang', 'zhang (the two learners), kamon, heuristic or centroid '
+                          '(one trial each); a goal may name its own')
+        if self.strategy not in STRATEGIES:
+            raise ValueError(f"strategy must be one of {', '.join(STRATEGIES)}, not '{self.strategy}'")
+        self.finger_reach = p('finger_reach', 0.012, 'm: the fingertips end this far below the tool frame')
+        self.side_view_timeout = p('side_view_timeout', 10.0, 's of wall time to wait for the side view')
         path = p('store_path', '', 'SQLite store; empty: $CELL_STORE or ./var/cell.db') or default_store_path()
         self.store = Store(path)
         group = ReentrantCallbackGroup()
@@ -76,8 +87,12 @@ class Supervisor(Node):
                                  callback_group=group)
         self.create_subscription(GraspValuation, 'self_valuation/valuation', self._on_valuation, 10,
                                  callback_group=group)
+        self._graded_trial, self._side_views = None, []
+        self.create_subscription(TrialPhase, 'grasp_executor/phase', self._on_phase, 20, callback_group=group)
+        self.create_subscription(SideView, 'vision/side_view', self._on_side_view, 10, callback_group=group)
         c = self.create_client
         self.trigger = c(Trigger, 'hand_camera/trigger', callback_group=group)
+        self.side_trigger = c(Trigger, 'side_camera/trigger', callback_group=group)
         self.features_client = c(ComputeGraspFeatures, 'vision/compute_grasp_features', callback_group=group)
         self.selects = {k: c(SelectAction, f'{k}_learner/select_action', callback_group=group)
                        for k in ('orientation', 'position')}
@@ -92,6 +107,7 @@ class Supervisor(Node):
         self.grasp = SafeActionClient(self, ExecuteGrasp, 'execute_grasp', callback_group=group)
         self._busy = threading.Lock()
         self._trial = 0
+        self.last_grade = -1.0
         ActionServer(self, LearnGrasp, 'learn_grasp', self._execute, callback_group=group,
                      goal_callback=lambda _g: GoalResponse.REJECT if self._busy.locked() else GoalResponse.ACCEPT,
                      cancel_callback=lambda _g: CancelResponse.ACCEPT)
@@ -111,6 +127,17 @@ class Supervisor(Node):
         with self._cond:
             self._valuations[msg.trial_id] = msg
             self._cond.notify_all()
+
+    def _on_phase(self, msg):
+        """At the end of the hold of a trial to grade, one side-camera image."""
+        if msg.trial_id == self._graded_trial and msg.phase == TrialPhase.LOWER and self.side_trigger.service_is_ready():
+            self.side_trigger.call_async(Trigger.Request())
+
+    def _on_side_view(self, msg):
+        with self._cond:
+            if self._graded_trial is not None:
+                self._side_views.append(msg)
+                self._cond.notify_all()
 
     def _wait_future(self, future, what):
         done = threading.Event()
@@ -174,25 +201,41 @@ class Supervisor(Node):
         request.grasp.x, request.grasp.y, request.grasp.yaw = x, y, yaw
         return self._call(self.features_client, request, 'compute_grasp_features').features
 
-    def run_trial(self, grasp, obs, object_name, learner, episode, step):
+    def run_trial(self, grasp, obs, object_name, learner, episode, step, graded=False):
         """Execute one grasp; return (valuation, observation after, hold torque in the
-        object's frame)."""
+        object's frame). ``graded``: also Kamon's grade from the side camera at the end of
+        the hold (``self.last_grade``, -1 when no side view came)."""
         self._trial += 1
         trial_id = f'{object_name}-{int(time.time())}-{self._trial}'
         x, y, yaw = grasp.in_table((obs.centroid.x, obs.centroid.y), obs.axis_angle)
+        grasp_height = float(max(0.006, 0.5 * obs.centroid.z + self.grasp_offset))
         goal = ExecuteGrasp.Goal(trial_id=trial_id, approach_height=float(self.approach_height),
-                                 grasp_height=float(max(0.006, 0.5 * obs.centroid.z + self.grasp_offset)),
+                                 grasp_height=grasp_height,
                                  gripper_force=float(self.grasp_force), lift_height=float(self.approach_height),
                                  hold_time=float(self.hold_time))
         goal.grasp.header.frame_id = 'table'
         goal.grasp.x, goal.grasp.y, goal.grasp.yaw = x, y, yaw
-        result = self._action(self.grasp, goal, 'execute_grasp')
+        with self._cond:
+            self._graded_trial, self._side_views = (trial_id if graded else None), []
+        try:
+            result = self._action(self.grasp, goal, 'execute_grasp')
+            with self._cond:
+                if graded and not self._cond.wait_for(lambda: self._side_views, self.side_view_timeout):
+                    self.get_logger().warning(f'{trial_id}: no side view of the hold; not graded')
+                views = list(self._side_views)
+        finally:
+            with self._cond:
+                self._graded_trial = None
         after = self.observe(obs)
         with self._cond:
             if not self._cond.wait_for(lambda: trial_id in self._valuations, self.timeout):
                 raise Failure(f'no valuation of {trial_id}')
             valuation = self._valuations.pop(trial_id)
         torque = object_torque(valuation.hold_torque, result.executed_yaw, obs.axis_angle)
+        self.last_grade = -1.0
+        if views:
+            self.last_grade = side_view_grade(min(v.min_height for v in views), grasp_height, valuation.stable,
+                                              self.finger_reach)
         self.store.add_trial(trial_id, object_name, learner, {
             'episode': episode, 'step': step, 'grasp': {'x': x, 'y': y, 'yaw': yaw},
             'object_grasp': {'u': grasp.u, 'v': grasp.v, 'yaw': grasp.yaw},
@@ -202,7 +245,7 @@ class Supervisor(Node):
             'theta_diff': valuation.theta_diff, 'd_diff': valuation.d_diff,
             'orientation_penalty': valuation.orientation_penalty,
             'position_penalty': valuation.position_penalty,
-            'centre_of_area': {'x': obs.centroid.x, 'y': obs.centroid.y}})
+            'centre_of_area': {'x': obs.centroid.x, 'y': obs.centroid.y}, 'grade': self.last_grade})
         return valuation, after, torque
 
     # -------------------------------------------------------------- Algorithm 1
@@ -221,11 +264,17 @@ class Supervisor(Node):
 
     def _learn(self, goal_handle, goal, result):
         name = goal.object_name or 'object'
+        strategy = goal.strategy or self.strategy
+        if strategy not in STRATEGIES:
+            raise Failure(f"unknown strategy '{strategy}' (one of {', '.join(STRATEGIES)})")
         params = dataclasses.replace(self.algorithm, steps_max=goal.steps_max or self.algorithm.steps_max)
         self._view_offset = (0.0, 0.0)
         self._goal_handle, self._feedback = goal_handle, LearnGrasp.Feedback()
         self._object_name = name
+        result.grade = -1.0
         obs = self.observe(self.look(*self.search_view[:2], 0.0))
+        if strategy != 'zhang':
+            return self._one_trial(strategy, name, obs, result)
         learner_id = self.choose_position_learner(name, obs, result)
         result.position_learner_id = learner_id
         out = learn_grasp(self, obs, learner_id, params)
@@ -246,6 +295,47 @@ class Supervisor(Node):
         result.orientation_penalties = out.orientation_penalties
         result.position_penalties = out.position_penalties
         result.message = 'optimal grasp found' if out.success else f'no optimal grasp in {out.steps} steps'
+
+    def _one_trial(self, strategy, name, obs, result):
+        """One trial of a one-trial strategy, graded; Kamon's scheme learns from the grade
+        and its knowledge base is committed to the store."""
+        try:
+            search = ImageSearch([(p.x, p.y) for p in obs.contour], (obs.centroid.x, obs.centroid.y),
+                                 obs.axis_angle, obs.major_length, self.max_opening)
+        except ValueError as error:
+            raise Failure(f'vision: {error}') from None
+        scheme = None
+        if strategy in ('kamon', 'heuristic'):
+            try:
+                stored = self.store.load_knowledge('kamon') if strategy == 'kamon' else None
+                scheme = scheme_for(strategy, stored)
+            except (StoreError, ValueError) as error:
+                raise Failure(f'the knowledge base in the store is unusable: {error}') from None
+        grasp, candidate = choose_grasp(strategy, search, scheme)
+        if grasp is None:
+            result.success, result.message = False, 'not graspable: no candidate passed the estimators'
+            return
+        _valuation, after, torque = self.run_trial(grasp, obs, name, strategy, 1, 1, graded=True)
+        result.grade = self.last_grade
+        if strategy == 'kamon' and self.last_grade >= 0:
+            happened = scheme.learn(candidate, self.last_grade)
+            self.store.save_knowledge('kamon', scheme.knowledge.to_dict())
+            self.get_logger().info(f'{name}: kamon trial graded {self.last_grade:.0f} ({candidate.source}); '
+                                   f'{len(happened["matched"])} examples matched, {len(happened["deleted"])} deleted, '
+                                   f'{"stored" if happened["stored"] else "not stored"}; '
+                                   f'{len(scheme.knowledge.examples)} in the knowledge base')
+        x, y, yaw = grasp.in_table((obs.centroid.x, obs.centroid.y), obs.axis_angle)
+        result.grasp.header.frame_id = 'table'
+        result.grasp.x, result.grasp.y, result.grasp.yaw = x, y, yaw
+        result.steps = result.trials = 1
+        result.hold_torque = torque
+        result.success = self.last_grade >= SUCCESS_GRADE
+        result.message = (f'{strategy}: graded {self.last_grade:.0f}' if self.last_grade >= 0
+                          else f'{strategy}: not graded (no side view)')
+        f = self._feedback
+        f.step, f.episode, f.learner, f.last_penalty = 1, 1, strategy, float(self.last_grade)
+        f.grasp.x, f.grasp.y, f.grasp.yaw = x, y, yaw
+        self._goal_handle.publish_feedback(f)
 
     def choose_position_learner(self, name, obs, result):
         """Zhang & Roessler section 6: the nearest stored object by medial-axis tree

@@ -48,3 +48,17 @@ def test_a_bad_store_file_is_a_clear_error(tmp_path):
     path.write_bytes(b'this is not a database' * 100)
     with pytest.raises(StoreError, match='cannot open the store'):
         Store(str(path))
+
+
+def test_a_knowledge_base_survives_a_reopen(tmp_path):
+    from grasp_learner.kamon import Example, KnowledgeBase
+    path = str(tmp_path / 'cell.db')
+    store = Store(path)
+    kb = KnowledgeBase(examples=[Example((0.1, 0.05), (0.1, 0.2, 0.03), 95.0, 3, 0.1)], trials=7)
+    store.save_knowledge('kamon', kb.to_dict())
+    store.close()
+    store = Store(path)
+    again = KnowledgeBase.from_dict(store.load_knowledge('kamon'))
+    assert again.trials == 7 and again.examples[0].to_dict() == kb.examples[0].to_dict()
+    assert store.load_knowledge('nothing') is None
+    store.close()

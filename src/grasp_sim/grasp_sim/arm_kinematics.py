@@ -56,6 +56,10 @@ class ArmKinematics:
         self.bounds = [self.chain.links[i].bounds for i in self._active]
         self.position_tolerance = position_tolerance
         self.orientation_tolerance = orientation_tolerance
+        # where a search from the current configuration gets stuck (an arm left folded
+        # by an earlier motion), it starts again from the middle of every joint's range
+        finite = [(lo if lo is not None else -np.pi, hi if hi is not None else np.pi) for lo, hi in self.bounds]
+        self.restart_seeds = [np.array([(lo + hi) / 2 for lo, hi in finite])]
 
     def _full(self, q):
         full = np.zeros(len(self.chain.links))
@@ -77,17 +81,19 @@ class ArmKinematics:
         rotation = np.asarray(rotation, dtype=float)
         if not (np.all(np.isfinite(position)) and np.all(np.isfinite(rotation))):
             raise KinematicsError('target pose has NaN or infinite values')
-        seed = np.clip(np.asarray(seed, dtype=float),
-                       [b[0] for b in self.bounds], [b[1] for b in self.bounds])
-        full = self.chain.inverse_kinematics(position, rotation, orientation_mode='all',
-                                             initial_position=self._full(seed))
-        q = full[self._active]
-        reached, reached_rotation = self.forward(q)
-        position_error = float(np.linalg.norm(reached - position))
-        cos = (np.trace(reached_rotation.T @ rotation) - 1.0) / 2.0
-        angle_error = float(np.arccos(np.clip(cos, -1.0, 1.0)))
-        if position_error > self.position_tolerance or angle_error > self.orientation_tolerance:
-            raise KinematicsError(
-                f'pose unreachable: best solution misses it by {position_error * 1000:.1f} mm '
-                f'and {np.degrees(angle_error):.1f} deg')
-        return q
+        lo = [b[0] if b[0] is not None else -np.inf for b in self.bounds]
+        hi = [b[1] if b[1] is not None else np.inf for b in self.bounds]
+        first = None
+        for start in [np.asarray(seed, dtype=float)] + self.restart_seeds:
+            full = self.chain.inverse_kinematics(position, rotation, orientation_mode='all',
+                                                 initial_position=self._full(np.clip(start, lo, hi)))
+            q = full[self._active]
+            reached, reached_rotation = self.forward(q)
+            position_error = float(np.linalg.norm(reached - position))
+            cos = (np.trace(reached_rotation.T @ rotation) - 1.0) / 2.0
+            angle_error = float(np.arccos(np.clip(cos, -1.0, 1.0)))
+            if position_error <= self.position_tolerance and angle_error <= self.orientation_tolerance:
+                return q
+            first = first or (position_error, angle_error)
+        raise KinematicsError(f'pose unreachable: best solution misses it by {first[0] * 1000:.1f} mm '
+                              f'and {np.degrees(first[1]):.1f} deg')

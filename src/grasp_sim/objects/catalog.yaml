@@ -8,6 +8,7 @@ materials:
   yellow_plastic: {density: 1050.0, lateral_friction: 0.4, spinning_friction: 0.001, rgba: [0.95, 0.80, 0.10, 1.0]}
   blue_plastic: {density: 1050.0, lateral_friction: 0.4, spinning_friction: 0.001, rgba: [0.10, 0.25, 0.85, 1.0]}
   green_plastic: {density: 1050.0, lateral_friction: 0.4, spinning_friction: 0.001, rgba: [0.10, 0.60, 0.20, 1.0]}
+  steel: {density: 7850.0, lateral_friction: 0.4, spinning_friction: 0.001, rgba: [0.55, 0.57, 0.60, 1.0]}
 
 # A ledge: holes at a pitch of 25 mm, 22 mm wide, 10 mm thick, square holes of 12 mm.
 ledge: {pitch: 0.025, width: 0.022, thickness: 0.010, hole: 0.012}
@@ -72,3 +73,12 @@ objects:
     parts:
       - {type: ledge, holes: 7, material: beech}
       - {type: ledge, holes: 3, xyz: [0, 0.025, 0], rpy: [0, 0, 1.5707963267948966], material: beech}
+  steel_bar:
+    description: steel bar 140 x 20 x 15 mm, 330 g (heavy, like Kamon's metal parts; where it is held matters)
+    parts:
+      - {type: box, size: [0.140, 0.020, 0.015], xyz: [0, 0, 0.0075], material: steel}
+  steel_bar_block:
+    description: steel bar 140 x 20 x 15 mm with a steel block 20 x 20 x 20 mm on one end (393 g; centre of mass 10 mm off the bar's centre)
+    parts:
+      - {type: box, size: [0.140, 0.020, 0.015], xyz: [0, 0, 0.0075], material: steel}
+      - {type: box, size: [0.020, 0.020, 0.020], xyz: [0.060, 0, 0.025], material: steel}

@@ -164,3 +164,19 @@ def test_unreachable_grasps_are_reported(kinematics):
     from grasp_sim.grasp_plan import plan_grasp
     with pytest.raises(KinematicsError, match='unreachable'):
         plan_grasp(kinematics, 1.5, 0.0, 0.0, 0.10, 0.012, 0.10, np.zeros(7))
+
+
+def test_a_folded_arm_still_finds_a_reachable_pose(kinematics):
+    # from this configuration (an arm left folded) ikpy's search alone ends 100+ mm away;
+    # the restart from the middle of the joint ranges reaches the pose
+    from grasp_sim.grasp_plan import tool_rotation
+    folded = [0.81, -0.84, -2.72, -3.09, 1.86, 3.48, 0.63]
+    target = ([0.5, 0.0, 0.1], tool_rotation(0.3))
+    restarts, kinematics.restart_seeds = kinematics.restart_seeds, []
+    try:
+        with pytest.raises(KinematicsError, match='unreachable'):
+            kinematics.inverse(*target, folded)
+    finally:
+        kinematics.restart_seeds = restarts
+    reached = kinematics.forward(kinematics.inverse(*target, folded))[0]
+    assert np.linalg.norm(reached - target[0]) < 0.002

@@ -36,3 +36,30 @@ def held_object_min_height(depth, camera, tool_position, params=None):
         return False, 0.0
     lowest = float(np.percentile(candidates[:, 2], 0.5)) - tool[2]   # robust to a stray pixel
     return bool(lowest < -p.finger_reach), lowest
+
+
+@dataclasses.dataclass
+class GradeParameters:
+    tolerance: float = 0.003      # m: a firm grip hangs within this of its reference
+    zero_drop: float = 0.030      # m: hanging this much lower than a firm grip grades 0
+
+
+def side_view_grade(min_height, grasp_height, held, finger_reach=0.012, params=None):
+    """Kamon's grade (0..100) of a held object from its minimal height in the side view.
+
+    A firm grip lifts the object rigidly: its lowest point stays where the table was,
+    ``grasp_height`` below the tool frame (or the fingertips, when they reach lower). An
+    object that slipped or swung hangs lower: the grade falls linearly from 100 at
+    ``tolerance`` below that reference to 0 at ``zero_drop``. ``held`` comes from the wrist
+    wrench (the load stepped up and stayed): a thin object held flat does not reach below
+    the fingertips, so the side view alone cannot tell it from empty fingers; an object not
+    held grades 0."""
+    p = params or GradeParameters()
+    if not held:
+        return 0.0
+    values = (min_height, grasp_height, finger_reach, p.tolerance, p.zero_drop)
+    if not all(np.isfinite(v) for v in values) or not 0 <= p.tolerance < p.zero_drop:
+        raise ValueError('side_view_grade needs finite heights and 0 <= tolerance < zero_drop')
+    firm = -max(grasp_height, finger_reach)
+    drop = firm - min_height
+    return float(100.0 * np.clip(1.0 - (drop - p.tolerance) / (p.zero_drop - p.tolerance), 0.0, 1.0))

@@ -65,3 +65,4 @@ def test_s0_points_lie_on_the_boundary(rect):
 def test_bad_contours_are_rejected(points):
     with pytest.raises(ValueError, match='contour'):
         cs.Contour(points)
+
