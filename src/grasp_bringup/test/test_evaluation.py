@@ -56,3 +56,27 @@ def test_bad_arguments_are_refused(tmp_path, capsys):
     assert 'no URDF file' in capsys.readouterr().err
     with pytest.raises(SystemExit):
         evaluation.main(['--iterations', '0'])
+
+
+BOX_URDF = """<?xml version="1.0"?>
+<robot name="user_bar">
+  <link name="base">
+    <inertial><origin xyz="0 0 0.0075"/><mass value="0.12"/>
+      <inertia ixx="0.0000045" iyy="0.0001" izz="0.0001" ixy="0" ixz="0" iyz="0"/></inertial>
+    <visual><origin xyz="0 0 0.0075"/><geometry><box size="0.10 0.02 0.015"/></geometry></visual>
+    <collision><origin xyz="0 0 0.0075"/><geometry><box size="0.10 0.02 0.015"/></geometry></collision>
+  </link>
+</robot>
+"""
+
+
+def test_any_urdf_can_be_evaluated(tmp_path):
+    urdf = tmp_path / 'objects' / 'user_bar.urdf'
+    urdf.parent.mkdir()
+    urdf.write_text(BOX_URDF)
+    code = evaluation.main(['--objects', str(urdf), '--strategies', 'centroid', '--iterations', '1', '--jobs', '1',
+                            '--out', str(tmp_path / 'out')])
+    assert code == 0
+    with open(tmp_path / 'out' / 'trials.csv') as f:
+        (r,) = list(csv.DictReader(f))
+    assert r['object'] == 'user_bar' and r['trials'] == '1', r

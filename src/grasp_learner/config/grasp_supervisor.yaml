@@ -15,6 +15,7 @@
     approach_height: 0.10           # m
     grasp_offset: 0.007             # m above half the object's height
     grasp_limit: 0.06               # m
+    keep_best: false                # an episode that misses its goal hands on its best grasp, not its last
     call_timeout: 120.0             # s (wall)
     use_similarity: true            # position learner by tree distance (object_similarity)
     finger_reach: 0.012             # m: fingertips below the tool frame (the side-view grade's reference)

@@ -74,6 +74,7 @@ class AlgorithmParameters:
     orientation_tolerance: float = 0.3  # locally optimal: orientation penalty above -this
     torque_threshold: float = 0.002     # N m: globally optimal below
     grasp_limit: float = 0.06           # m: the grasp point stays this close to the centre
+    keep_best: bool = False             # an episode that misses its goal hands on its best grasp, not its last
 
 
 @dataclasses.dataclass
@@ -129,7 +130,7 @@ def orientation_episode(cell, out, params, max_steps):
     """Orientation steps until the grip is locally optimal (stable, the object did not
     move) or ``max_steps``; updates ``out``; returns the number of steps taken and
     whether the goal was reached."""
-    trail = []
+    trail, best = [], None
     for _ in range(max(0, max_steps)):
         if cell.cancelled():
             break
@@ -143,6 +144,8 @@ def orientation_episode(cell, out, params, max_steps):
         penalty = float(valuation.orientation_penalty)
         out.orientation_penalties.append(penalty)
         local = bool(valuation.stable) and penalty > -params.orientation_tolerance
+        if params.keep_best and (best is None or penalty > best[0]):
+            best = (penalty, out.grasp, out.hold_torque)
         next_state = orientation_state(cell.features(out.grasp, out.observation))
         next_action = list(cell.select('orientation', '', next_state))
         cell.learn('orientation', '', state, action, penalty, next_state, next_action, local)
@@ -153,6 +156,8 @@ def orientation_episode(cell, out, params, max_steps):
             break
     else:
         local = False
+        if best is not None:        # the episode's best grip, not its last, goes on
+            _, out.grasp, out.hold_torque = best
     out.orientation_steps_per_episode.append(len(trail))
     return len(trail), bool(trail) and local
 
@@ -160,7 +165,7 @@ def orientation_episode(cell, out, params, max_steps):
 def position_episode(cell, out, learner_id, params, max_steps):
     """Position steps until the grasp is globally optimal (stable, hold torque under the
     threshold) or ``max_steps``; updates ``out``; returns whether it is optimal."""
-    trail = []
+    trail, best = [], None
     for _ in range(max(0, max_steps)):
         if cell.cancelled():
             break
@@ -174,6 +179,8 @@ def position_episode(cell, out, learner_id, params, max_steps):
         penalty = float(valuation.position_penalty)
         out.position_penalties.append(penalty)
         optimal = bool(valuation.stable) and abs(valuation.hold_torque) < params.torque_threshold
+        if params.keep_best and (best is None or penalty > best[0]):
+            best = (penalty, out.grasp, out.hold_torque)
         next_state = [cell.features(out.grasp, out.observation).distance, out.hold_torque]
         next_action = list(cell.select('position', learner_id, next_state))
         cell.learn('position', learner_id, state, action, penalty, next_state, next_action, optimal)
@@ -182,6 +189,8 @@ def position_episode(cell, out, learner_id, params, max_steps):
             if len(trail) > 1:
                 cell.learn_trail('position', learner_id, trail[0][0], [a for _, a in trail], penalty)
             return True
+    if best is not None:            # the episode's best grasp, not its last, goes on
+        _, out.grasp, out.hold_torque = best
     return False
 
 

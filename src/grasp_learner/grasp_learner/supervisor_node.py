@@ -57,7 +57,8 @@ class Supervisor(Node):
             position_steps=p('position_steps', 6, 'steps per position episode at most'),
             orientation_tolerance=p('orientation_tolerance', 0.3, 'locally optimal above -this'),
             torque_threshold=p('torque_threshold', 0.002, 'N m: globally optimal below'),
-            grasp_limit=p('grasp_limit', 0.06, 'm: the grasp point stays this close to the centre'))
+            grasp_limit=p('grasp_limit', 0.06, 'm: the grasp point stays this close to the centre'),
+            keep_best=p('keep_best', False, 'an episode that misses its goal hands on its best grasp, not its last'))
         self.search_view = p('search_view', [0.52, 0.0, 0.45], 'm: x, y, height to look for the object')
         self.view_height = p('view_height', 0.40, 'm above the table for observations')
         self.second_view_area = p('second_view_area', 3.0e-5,

@@ -51,3 +51,51 @@ def test_trail_requests_are_checked_and_composed(tmp_path):
     expected = before + 0.5 * (-0.05 - before)
     assert learner.sarsa.q_value(state, composed) == pytest.approx(expected)
     assert learner.steps == 0 and Store(str(tmp_path / 'cell.db')).load_learner('orientation')[2] is not None
+
+
+class ScriptedCell:
+    """Algorithm 1's cell with scripted valuations: rotations by the given actions, the
+    penalties in order."""
+
+    def __init__(self, actions, penalties, stable):
+        self.actions, self.penalties, self.stable = list(actions), list(penalties), list(stable)
+        self.learned = []
+
+    def features(self, grasp, obs):
+        from types import SimpleNamespace
+        return SimpleNamespace(length=0.02, theta1=1.5, theta2=1.5, theta3=1.5, theta4=1.5, distance=0.0)
+
+    def select(self, kind, learner_id, state):
+        return [self.actions[0]] if kind == 'orientation' else [0.01, 0.0]
+
+    def trial(self, grasp, obs, kind, episode, step):
+        from types import SimpleNamespace
+        self.actions.pop(0)
+        penalty, stable = self.penalties.pop(0), self.stable.pop(0)
+        v = SimpleNamespace(stable=stable, orientation_penalty=penalty, position_penalty=penalty,
+                            hold_torque=0.01 * (1 + len(self.penalties)))
+        return v, obs, v.hold_torque
+
+    def learn(self, *args):
+        self.learned.append(args)
+
+    def learn_trail(self, *args):
+        pass
+
+    def report(self, *args):
+        pass
+
+    def cancelled(self):
+        return False
+
+
+@pytest.mark.parametrize('keep_best', [True, False])
+def test_an_episode_that_misses_hands_on_its_best_grasp(keep_best):
+    from grasp_learner.supervisor_core import AlgorithmParameters, LearningOutcome, orientation_episode
+    # three rotations of 0.2 rad: penalties -1.0, -0.5 (the best, still not locally optimal), -3.0
+    cell = ScriptedCell([0.2, 0.2, 0.2, 0.2], [-1.0, -0.5, -3.0], [True, True, False])
+    out = LearningOutcome(grasp=ObjectGrasp(), observation=None)
+    steps, reached = orientation_episode(cell, out, AlgorithmParameters(keep_best=keep_best), 3)
+    assert (steps, reached) == (3, False) and len(cell.learned) == 3
+    turned = 2 if keep_best else 3
+    assert out.grasp.yaw == pytest.approx(math.pi / 2 + turned * 0.2)
