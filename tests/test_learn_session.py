@@ -55,7 +55,8 @@ def test_learners_killed_mid_session_lose_nothing_and_learning_goes_on(tmp_path)
     # each learner is without its committed step
     for kind in learned:
         assert done[kind] - 1 <= learned[kind] <= done[kind], (kind, learned, done)
-    assert learned['orientation'] >= 2
+    # three trials: the first is an orientation step, the others either learner's
+    assert learned['orientation'] >= 1 and learned['orientation'] + learned['position'] >= 2
 
     job = learn(tmp_path, '--objects', 'ledge_5', '--presentations', '1', '--steps', '3', '--keep-store')
     output, _ = job.communicate(timeout=600)
