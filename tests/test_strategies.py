@@ -46,3 +46,61 @@ def test_kamon_learns_from_side_view_grades_and_keeps_its_knowledge(tmp_path):
 def test_an_unknown_strategy_is_refused(tmp_path):
     job = learn(tmp_path, '--objects', 'ledge_5', '--strategy', 'magic')
     assert job.returncode == 2 and "invalid choice: 'magic'" in job.stdout
+
+
+KAMON_NODE = {'name': 'kamon_learner', 'package': 'grasp_learner', 'executable': 'kamon_learner',
+              'parameters': ['package://grasp_learner/config/kamon_learner.yaml'], 'use_sim_time': False}
+
+
+def rectangle_observation():
+    """A 100 x 40 mm silhouette seen at (0.5, 0) along x, as the vision reports it."""
+    from geometry_msgs.msg import Point
+    from grasp_msgs.msg import ObjectObservation
+    obs = ObjectObservation(status=ObjectObservation.STATUS_OK, axis_angle=0.0, major_length=0.1, minor_length=0.04)
+    obs.header.frame_id = 'table'
+    obs.centroid.x, obs.centroid.y = 0.5, 0.0
+    obs.contour = [Point(x=0.5 + x, y=y) for x, y in ((-0.05, -0.02), (0.05, -0.02), (0.05, 0.02), (-0.05, 0.02))]
+    return obs
+
+
+def test_the_kamon_node_rejects_bad_requests_and_keeps_what_it_learned(tmp_path, ros_node):
+    import math
+    import os
+    import threading
+
+    from cell_testing import call_service, write_cell
+    from grasp_bringup import cell_description, runner
+    from grasp_msgs.srv import KamonChoose, KamonLearn
+    store_path = str(tmp_path / 'cell.db')
+    cell = runner.Cell(cell_description.load(write_cell(tmp_path, [KAMON_NODE])),
+                       env=dict(os.environ, CELL_STORE=store_path))
+    thread = threading.Thread(target=cell.run, daemon=True)
+    thread.start()
+    try:
+        choose = ros_node.create_client(KamonChoose, 'kamon_learner/choose')
+        learn = ros_node.create_client(KamonLearn, 'kamon_learner/learn')
+        obs = rectangle_observation()
+        chosen = call_service(ros_node, choose, KamonChoose.Request(observation=obs, max_opening=0.08))
+        assert chosen.success and chosen.found and chosen.source == 'heuristic', chosen.message
+        assert abs(chosen.grasp.x - 0.5) < 0.05 and len(chosen.quality) == 3
+        # bad requests: a NaN grade, an empty contour, an unknown estimator
+        bad = call_service(ros_node, learn, KamonLearn.Request(location=chosen.location, quality=chosen.quality,
+                                                              grade=math.nan))
+        assert not bad.success and 'finite' in bad.message
+        empty = rectangle_observation()
+        empty.contour = []
+        assert 'contour' in call_service(ros_node, choose, KamonChoose.Request(observation=empty,
+                                                                               max_opening=0.08)).message
+        assert 'estimator' in call_service(ros_node, choose, KamonChoose.Request(
+            observation=obs, max_opening=0.08, estimator='magic')).message
+        learned = call_service(ros_node, learn, KamonLearn.Request(location=chosen.location, quality=chosen.quality,
+                                                                  grade=96.0))
+        assert learned.success and learned.stored and learned.trials == 1 and learned.examples == 1
+        # the stored example comes first now, through the estimators
+        again = call_service(ros_node, choose, KamonChoose.Request(observation=obs, max_opening=0.08))
+        assert again.found and again.source == 'knowledge' and again.estimate == 96.0
+    finally:
+        cell.request_stop('test over')
+        thread.join(30.0)
+    knowledge = KnowledgeBase.from_dict(Store(store_path).load_knowledge('kamon'))
+    assert knowledge.trials == 1 and len(knowledge.examples) == 1

@@ -26,6 +26,7 @@ setup(
             'position_learner = grasp_learner.learner_node:position_main',
             'self_valuation = grasp_learner.self_valuation_node:main',
             'grasp_supervisor = grasp_learner.supervisor_node:main',
+            'kamon_learner = grasp_learner.kamon_node:main',
         ],
     },
 )

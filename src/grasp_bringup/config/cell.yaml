@@ -43,3 +43,7 @@ nodes:
     package: grasp_vision
     executable: side_camera_vision
     parameters: [package://grasp_vision/config/side_camera_vision.yaml]
+  - name: kamon_learner
+    package: grasp_learner
+    executable: kamon_learner
+    parameters: [package://grasp_learner/config/kamon_learner.yaml]

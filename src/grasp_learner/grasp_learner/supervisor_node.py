@@ -1,8 +1,9 @@
 """grasp_supervisor: the learn_grasp action (grasp_msgs/LearnGrasp), Zhang & Roessler's
 Algorithm 1 over the cell's nodes -- or, by the ``strategy`` parameter (or the goal's
-``strategy``), one trial of Kamon, Flash & Edelman's scheme (``kamon``, its knowledge
-base kept in the store), of their S3 heuristic alone (``heuristic``) or across the centre
-of area (``centroid``), graded from the side camera.
+``strategy``), one trial of Kamon, Flash & Edelman's scheme (``kamon``: the kamon_learner
+node chooses the candidate and learns from the grade), of their S3 heuristic alone
+(``heuristic``, also from kamon_learner) or across the centre of area (``centroid``),
+graded from the side camera.
 
 Each step is one trial: look at the object (move_hand_camera + hand_camera/trigger ->
 vision/observation), compute the grasp features (vision/compute_grasp_features), ask a
@@ -28,14 +29,14 @@ from rclpy.node import Node
 from std_srvs.srv import Trigger
 
 from grasp_learner.learner_node import default_store_path
-from grasp_learner.store import Store, StoreError
-from grasp_learner.strategies import STRATEGIES, SUCCESS_GRADE, ImageSearch, choose_grasp, scheme_for
-from grasp_learner.supervisor_core import (AlgorithmParameters, learn_grasp, object_torque, observe,
-                                           position_learner_for)
+from grasp_learner.store import Store
+from grasp_learner.strategies import STRATEGIES, SUCCESS_GRADE
+from grasp_learner.supervisor_core import (AlgorithmParameters, ObjectGrasp, learn_grasp, object_torque, observe,
+                                           position_learner_for, to_object_frame)
 from grasp_msgs.action import ExecuteGrasp, LearnGrasp, MoveHandCamera
 from grasp_msgs.msg import GraspValuation, ObjectObservation, SideView, TrialPhase
-from grasp_msgs.srv import (ComputeGraspFeatures, CreateLearner, LearnTrail, LearnTransition, QuerySimilarObject,
-                            SelectAction, StoreObject)
+from grasp_msgs.srv import (ComputeGraspFeatures, CreateLearner, KamonChoose, KamonLearn, LearnTrail,
+                            LearnTransition, QuerySimilarObject, SelectAction, StoreObject)
 from grasp_sim.action_client import SafeActionClient
 from grasp_vision.side_view import side_view_grade
 
@@ -104,6 +105,8 @@ class Supervisor(Node):
         self.create_position = c(CreateLearner, 'position_learner/create', callback_group=group)
         self.similar = c(QuerySimilarObject, 'object_similarity/query', callback_group=group)
         self.store_object = c(StoreObject, 'object_similarity/store', callback_group=group)
+        self.kamon_choose = c(KamonChoose, 'kamon_learner/choose', callback_group=group)
+        self.kamon_learn = c(KamonLearn, 'kamon_learner/learn', callback_group=group)
         self.camera = SafeActionClient(self, MoveHandCamera, 'move_hand_camera', callback_group=group)
         self.grasp = SafeActionClient(self, ExecuteGrasp, 'execute_grasp', callback_group=group)
         self._busy = threading.Lock()
@@ -298,33 +301,28 @@ class Supervisor(Node):
         result.message = 'optimal grasp found' if out.success else f'no optimal grasp in {out.steps} steps'
 
     def _one_trial(self, strategy, name, obs, result):
-        """One trial of a one-trial strategy, graded; Kamon's scheme learns from the grade
-        and its knowledge base is committed to the store."""
-        try:
-            search = ImageSearch([(p.x, p.y) for p in obs.contour], (obs.centroid.x, obs.centroid.y),
-                                 obs.axis_angle, obs.major_length, self.max_opening)
-        except ValueError as error:
-            raise Failure(f'vision: {error}') from None
-        scheme = None
-        if strategy in ('kamon', 'heuristic'):
-            try:
-                stored = self.store.load_knowledge('kamon') if strategy == 'kamon' else None
-                scheme = scheme_for(strategy, stored)
-            except (StoreError, ValueError) as error:
-                raise Failure(f'the knowledge base in the store is unusable: {error}') from None
-        grasp, candidate = choose_grasp(strategy, search, scheme)
-        if grasp is None:
-            result.success, result.message = False, 'not graspable: no candidate passed the estimators'
-            return
+        """One trial of a one-trial strategy, graded from the side camera; for ``kamon``
+        the kamon_learner node learns from the grade (and commits its knowledge base)."""
+        if strategy == 'centroid':
+            grasp = ObjectGrasp()
+        else:
+            request = KamonChoose.Request(observation=obs, max_opening=float(self.max_opening),
+                                          heuristic_only=strategy == 'heuristic')
+            chosen = self._call(self.kamon_choose, request, 'kamon_learner/choose')
+            if not chosen.found:
+                result.success, result.message = False, chosen.message
+                return
+            g = chosen.grasp
+            u, v = to_object_frame((obs.centroid.x, obs.centroid.y), obs.axis_angle, (g.x, g.y))
+            grasp = ObjectGrasp(u, v, g.yaw - obs.axis_angle)
         _valuation, after, torque = self.run_trial(grasp, obs, name, strategy, 1, 1, graded=True)
         result.grade = self.last_grade
         if strategy == 'kamon' and self.last_grade >= 0:
-            happened = scheme.learn(candidate, self.last_grade)
-            self.store.save_knowledge('kamon', scheme.knowledge.to_dict())
-            self.get_logger().info(f'{name}: kamon trial graded {self.last_grade:.0f} ({candidate.source}); '
-                                   f'{len(happened["matched"])} examples matched, {len(happened["deleted"])} deleted, '
-                                   f'{"stored" if happened["stored"] else "not stored"}; '
-                                   f'{len(scheme.knowledge.examples)} in the knowledge base')
+            learned = self._call(self.kamon_learn, KamonLearn.Request(location=chosen.location, quality=chosen.quality,
+                                                                      grade=float(self.last_grade)),
+                                 'kamon_learner/learn')
+            self.get_logger().info(f'{name}: kamon trial graded {self.last_grade:.0f} ({chosen.source}); '
+                                   f'{learned.message}')
         x, y, yaw = grasp.in_table((obs.centroid.x, obs.centroid.y), obs.axis_angle)
         result.grasp.header.frame_id = 'table'
         result.grasp.x, result.grasp.y, result.grasp.yaw = x, y, yaw
