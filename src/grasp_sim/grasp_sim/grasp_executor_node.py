@@ -271,6 +271,7 @@ class GraspExecutor(Node):
         result = ExecuteGrasp.Result()
         stamps = {}
         P = TrialPhase
+        above, opening = None, self.open_position
         with self._busy:
             try:
                 problem = self._check_goal(goal)
@@ -314,7 +315,9 @@ class GraspExecutor(Node):
                 code = ExecuteGrasp.Result.TRAJECTORY_TIMEOUT if abort.code is None else abort.code
                 result.result_code, result.message = code, str(abort)
                 self._phase(goal.trial_id, P.ABORTED, goal_handle, ExecuteGrasp.Feedback, stamps)
-                self.get_logger().warning(f'execute_grasp {goal.trial_id!r}: {abort}')
+                if above is not None and code != ExecuteGrasp.Result.CANCELED:
+                    result.message += '; ' + self._back_off(above, opening, goal_handle)
+                self.get_logger().warning(f'execute_grasp {goal.trial_id!r}: {result.message}')
                 if abort.code == ExecuteGrasp.Result.CANCELED:
                     goal_handle.canceled()
                 else:
@@ -322,6 +325,16 @@ class GraspExecutor(Node):
         zero = rclpy.time.Time().to_msg()
         result.phase_stamps = [stamps.get(k, zero) for k in range(P.ABORTED + 1)]
         return result
+
+    def _back_off(self, above, opening, goal_handle):
+        """After a motion stopped half-way (fingers on a part or on the table), open and go
+        back to the pose above the grasp, so that the next motion starts free."""
+        try:
+            self.command_gripper(opening, self.open_effort, goal_handle, 'backing off (open)')
+            self.move_joints(above, goal_handle, 'backing off')
+        except Abort as abort:
+            return f'backing off failed: {abort}'
+        return 'backed off to the pose above the grasp'
 
     def _move_hand_camera(self, goal_handle):
         goal = goal_handle.request
