@@ -94,15 +94,12 @@ def present(cell, scheme, strategy, args, iteration, k):
                 return row
             row['source'] = candidate.source if candidate else ''
             cell.trial(grasp, obs, strategy, 1, 1)
-            if strategy == 'kamon':
-                scheme.learn(candidate, cell.trial_log[-1]['grade'])
-                cell.store.save_knowledge('kamon', scheme.knowledge.to_dict())
     except RuntimeError as error:       # the object left the view, or a pose out of reach
         row['note'] = str(error)[:80]
-        if strategy == 'kamon' and candidate is not None and len(cell.trial_log) > start:
-            scheme.learn(candidate, cell.trial_log[-1]['grade'])
-            cell.store.save_knowledge('kamon', scheme.knowledge.to_dict())
     trials = cell.trial_log[start:]
+    if strategy == 'kamon' and candidate is not None and trials:    # graded, even if the look after failed
+        scheme.learn(candidate, trials[-1]['grade'])
+        cell.store.save_knowledge('kamon', scheme.knowledge.to_dict())
     row['trials'] = len(trials)
     if trials:
         last = trials[-1]

@@ -207,17 +207,22 @@ class PlainCell:
                                  on_hold=(lambda sim: side.update(self.side_view())) if self.grade_trials else None)
         self.trials += 1
         phases = {PHASES[k]: t for k, t in record.phase_start.items() if k in PHASES}
-        before = ((obs.centroid.x, obs.centroid.y), obs.axis_angle)
-        if self.grade_trials:           # logged before the look after, which may fail
-            held = valuation_core.valuate(record.times, record.force, record.torque, phases)
-            torque = object_torque(held.hold_torque, record.executed_yaw, obs.axis_angle)
-            self.trial_log.append(dict(kind=kind, x=x, y=y, yaw=yaw, stable=held.stable, torque=torque,
+        after, lost = None, None
+        try:
+            after = self.observe(obs)
+        except RuntimeError as error:   # the trial is still valued and logged, then the error goes on
+            lost = error
+        v = valuation_core.valuate(record.times, record.force, record.torque, phases,
+                                   ((obs.centroid.x, obs.centroid.y), obs.axis_angle),
+                                   None if after is None else ((after.centroid.x, after.centroid.y), after.axis_angle))
+        torque = object_torque(v.hold_torque, record.executed_yaw, obs.axis_angle)
+        if self.grade_trials:
+            self.trial_log.append(dict(kind=kind, x=x, y=y, yaw=yaw, stable=v.stable, torque=torque,
                                        min_height=side['min_height'],
-                                       grade=side_view_grade(side['min_height'], grasp_height, held.stable)))
-        after = self.observe(obs)
-        v = valuation_core.valuate(record.times, record.force, record.torque, phases, before,
-                                   ((after.centroid.x, after.centroid.y), after.axis_angle))
-        return v, after, object_torque(v.hold_torque, record.executed_yaw, obs.axis_angle)
+                                       grade=side_view_grade(side['min_height'], grasp_height, v.stable)))
+        if lost is not None:
+            raise lost
+        return v, after, torque
 
     def side_view(self):
         """The side camera's minimal height of what hangs from the tool (pixels only; the

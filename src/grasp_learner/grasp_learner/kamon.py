@@ -169,7 +169,6 @@ class KnowledgeBase:
         self.params = params or SchemeParameters()
         self.examples = list(examples or [])
         self.trials = trials                 # learned trials (the ranges filter's n)
-        self.nn = NearestNeighbour(self.params.quality_scale)
 
     def sorted_examples(self):
         """General examples first: by average grade, then by matches."""

@@ -8,6 +8,7 @@
 ``zhang`` (the two learners, Algorithm 1) is supervisor_core.learn_grasp.
 """
 
+import dataclasses
 import math
 
 import numpy as np
@@ -56,7 +57,7 @@ def scheme_for(strategy, stored=None, params=None, rng=None):
         raise ValueError(f"strategy '{strategy}' runs no Kamon scheme")
     base = params or kamon.SchemeParameters()
     if strategy == 'heuristic':
-        base = kamon.SchemeParameters(**{**base.__dict__, 'estimator': 'none'})
+        base = dataclasses.replace(base, estimator='none')
         stored = None
     knowledge = kamon.KnowledgeBase.from_dict(stored, base) if stored else kamon.KnowledgeBase(base)
     return kamon.Scheme(knowledge, base, rng)

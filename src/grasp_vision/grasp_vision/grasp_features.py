@@ -23,6 +23,8 @@ import math
 
 import numpy as np
 
+from grasp_vision.contour_search import Contour
+
 
 @dataclasses.dataclass
 class Features:
@@ -49,16 +51,6 @@ def _crossings(contour, centre, direction):
         point = a[k] + s * (b[k] - a[k])
         result.append((float((point - centre) @ direction), int(k), float(s)))
     return result
-
-
-def _point_along(contour, cumulative, perimeter, arc):
-    arc = arc % perimeter
-    k = int(np.searchsorted(cumulative, arc, side='right')) - 1
-    k = min(max(k, 0), len(contour) - 1)
-    a, b = contour[k], contour[(k + 1) % len(contour)]
-    span = cumulative[k + 1] - cumulative[k]
-    s = 0.0 if span == 0 else (arc - cumulative[k]) / span
-    return a + s * (b - a)
 
 
 def _acute(u, v):
@@ -100,16 +92,12 @@ def compute(contour, centroid, major_length, centre, yaw, max_opening, flank=0.0
     features.contact1, features.contact2 = tuple(p1), tuple(p2)
     features.length = float(t_max[0] - t_min[0])
     features.distance = float(np.linalg.norm((p1 + p2) / 2 - centroid))
-    edges = np.roll(contour, -1, axis=0) - contour
-    lengths = np.linalg.norm(edges, axis=1)
-    cumulative = np.concatenate([[0.0], np.cumsum(lengths)])
-    perimeter = cumulative[-1]
+    boundary = Contour(contour)
     thetas, normal_angles = [], []
     for _, k, s in (t_max, t_min):
-        arc = cumulative[k] + s * lengths[k]
-        contact = _point_along(contour, cumulative, perimeter, arc)
-        before = _point_along(contour, cumulative, perimeter, arc - flank)
-        after = _point_along(contour, cumulative, perimeter, arc + flank)
+        arc = boundary.cumulative[k] + s * boundary.lengths[k]
+        contact = boundary.point_at(arc)
+        before, after = boundary.point_at(arc - flank), boundary.point_at(arc + flank)
         thetas += [_directed(direction, before - contact), _directed(direction, after - contact)]
         tangent = after - before
         normal_angles.append(_acute(direction, np.array([-tangent[1], tangent[0]])))
