@@ -49,18 +49,38 @@ class StoreError(RuntimeError):
 
 class Store:
 
-    def __init__(self, path):
+    def __init__(self, path, open_timeout=10.0):
         directory = os.path.dirname(os.path.abspath(path))
         os.makedirs(directory, exist_ok=True)
-        try:
-            self._db = sqlite3.connect(path, check_same_thread=False, isolation_level=None)
-            self._db.execute('PRAGMA journal_mode=WAL')
-            self._db.execute('PRAGMA synchronous=FULL')
-            self._db.executescript(SCHEMA)
-        except sqlite3.DatabaseError as error:
-            raise StoreError(f'cannot open the store {path}: {error}') from None
+        # Processes starting together (the two learners of a cell) open a fresh file at
+        # once; switching it to WAL takes an exclusive lock for which SQLite's busy
+        # handler is not always called, so "database is locked" is retried here.
+        deadline = time.monotonic() + open_timeout
+        while True:
+            try:
+                self._db = self._open(path)
+                break
+            except sqlite3.OperationalError as error:
+                busy = 'locked' in str(error) or 'busy' in str(error)
+                if not busy or time.monotonic() > deadline:
+                    raise StoreError(f'cannot open the store {path}: {error}') from None
+                time.sleep(0.02)
+            except sqlite3.DatabaseError as error:
+                raise StoreError(f'cannot open the store {path}: {error}') from None
         self._lock = threading.Lock()
         self.path = path
+
+    @staticmethod
+    def _open(path):
+        db = sqlite3.connect(path, timeout=5.0, check_same_thread=False, isolation_level=None)
+        try:
+            db.execute('PRAGMA journal_mode=WAL')
+            db.execute('PRAGMA synchronous=FULL')
+            db.executescript(SCHEMA)
+        except BaseException:
+            db.close()
+            raise
+        return db
 
     def close(self):
         self._db.close()

@@ -62,3 +62,31 @@ def test_a_knowledge_base_survives_a_reopen(tmp_path):
     assert again.trials == 7 and again.examples[0].to_dict() == kb.examples[0].to_dict()
     assert store.load_knowledge('nothing') is None
     store.close()
+
+
+def _open_and_close(path, barrier, results):
+    barrier.wait()
+    try:
+        Store(path).close()
+        results.put('ok')
+    except StoreError as error:
+        results.put(str(error))
+
+
+def test_processes_opening_a_fresh_store_together_all_succeed(tmp_path):
+    # the cell starts both learners at once on a new file; 4 processes at a barrier
+    # failed to open it in a third of the cases before the open retried "locked"
+    import multiprocessing
+    context = multiprocessing.get_context('spawn')
+    outcomes = []
+    for attempt in range(8):
+        path = str(tmp_path / f'cell{attempt}.db')
+        barrier, results = context.Barrier(4), context.Queue()
+        processes = [context.Process(target=_open_and_close, args=(path, barrier, results))
+                     for _ in range(4)]
+        for process in processes:
+            process.start()
+        outcomes += [results.get(timeout=60) for _ in processes]
+        for process in processes:
+            process.join()
+    assert outcomes == ['ok'] * 32
