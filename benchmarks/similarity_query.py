@@ -7,7 +7,9 @@ a third with a spur added or removed), the rest new random trees. Printed: the t
 the exact search (sorted-lengths lower bound of all trees, then, in order of the bound
 until it passes the best, the Euler-string bound and the exact Zhang-Shasha distance of
 each candidate) at p50/p95, how many exact distances it needed, and brute force over
-the whole library for the same queries.
+the whole library for the same queries. The search is multi-step (library.py): the
+candidates that pass the Euler bound wait in a heap and get their exact distance in
+order of it; "exact after each Euler bound" is the plain filter it replaced.
 One core: the search is single-threaded.
 """
 
@@ -75,7 +77,8 @@ def main():
     variants = {'brute force (C Zhang-Shasha)': dict(prune=False),
                 'sorted-lengths bound': dict(pivots=False, euler=False),
                 'sorted + 24 pivots': dict(euler=False),
-                'sorted + Euler strings (the default)': dict(pivots=False),
+                'sorted + Euler, exact after each Euler bound': dict(pivots=False, exact_every=1),
+                'sorted + Euler strings, multi-step (default)': dict(pivots=False),
                 'sorted + pivots + Euler strings': dict()}
     times = {name: [] for name in variants}
     counts = {name: [] for name in variants}

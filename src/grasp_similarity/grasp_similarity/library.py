@@ -1,17 +1,22 @@
 """The object library of Zhang & Roessler's section 6: stored medial-axis trees, each
 with the position learner that learned the object, and the A/B/C decision. No rclpy.
 
-Exact nearest-neighbour search: a lower bound of the distance of every stored tree to
-the query is one vectorized operation; the exact distance is computed in order of
-increasing bound and the search stops as soon as the next bound is not below the best
-distance found, so the answer is the same as brute force. The bound is the larger of
+Exact nearest-neighbour search, multi-step (Seidl & Kriegel 1998): a first lower bound
+of the distance of every stored tree to the query is one vectorized operation; the
+candidates are visited in order of it, each gets a second, tighter bound and waits in a
+heap ordered by it; the exact distance is computed for the heap's smallest when nothing
+cheaper can come first (or every ``EXACT_EVERY`` second bounds, so that the best
+distance found, which cuts the bounds short, tightens early). The search stops as soon
+as neither the next first bound nor the heap's smallest is below the best distance found,
+so the answer is the same as brute force. The bounds:
 
-- the sorted-lengths bound (tree_distance.lower_bound), and
-- the Euler-string bound (tree_distance.euler_bound), computed per candidate just
-  before its exact distance and abandoned as soon as it must reach the best distance;
-- for the edit distance, which is a metric with these costs, the pivot bound of LAESA
-  (Mico, Oncina & Vidal 1994): with the exact distances of every stored tree to a few
-  pivot trees kept, |d(q, p) - d(x, p)| <= d(q, x) by the triangle inequality.
+- first, the sorted-lengths bound (tree_distance.lower_bound);
+- second, the Euler-string bound (tree_distance.euler_bound), banded and abandoned as
+  soon as it must reach the best distance;
+- for the edit distance, which is a metric with these costs, optionally the pivot bound
+  of LAESA (Mico, Oncina & Vidal 1994) in the first: with the exact distances of every
+  stored tree to a few pivot trees kept, |d(q, p) - d(x, p)| <= d(q, x) by the triangle
+  inequality.
 
 Pivots are chosen (farthest first) once the library holds ``pivot_from`` trees. They are
 off by default: benchmarks/similarity_query.py measured that they do not pay.
@@ -24,6 +29,7 @@ import numpy as np
 from grasp_similarity import tree_distance
 
 CASE_A, CASE_B, CASE_C = 0, 1, 2
+EXACT_EVERY = 64               # Euler bounds without an exact distance before one is forced
 CASE_NAMES = {CASE_A: 'A (reuse)', CASE_B: 'B (copy)', CASE_C: 'C (new)'}
 
 
@@ -63,6 +69,7 @@ class TreeLibrary:
         self._pivots = []                           # prepared pivot trees
         self._to_pivots = np.zeros((0, 0))          # (n, pivots) exact distances
         self._pack = None                           # the trees as arrays for the C search
+        self._widest = 0                            # nodes of the largest tree stored
 
     def __len__(self):
         return len(self.names)
@@ -79,6 +86,7 @@ class TreeLibrary:
         row = np.zeros(self._sorted.shape[1])
         row[:len(prepared)] = prepared.sorted_lengths
         to_pivots = np.array([self.distance(prepared, p) for p in self._pivots])
+        self._widest = max(self._widest, len(prepared))
         if name in self._index:
             k = self._index[name]
             self.trees[k], self.learners[k], self._sorted[k] = prepared, learner_id, row
@@ -110,22 +118,31 @@ class TreeLibrary:
             self._to_pivots[n - 1] = to_pivots
 
     def _packed(self):
-        """The library's trees as concatenated arrays for the C search (cached)."""
-        if self._pack is None or self._pack[0] != len(self.trees):
-            trees = self.trees
-            nodes = np.cumsum([0] + [len(t) for t in trees]).astype(np.int32)
-            keyroots = np.cumsum([0] + [len(t.keyroots) for t in trees]).astype(np.int32)
-            self._pack = (len(trees), np.concatenate([t.post_lengths for t in trees]),
-                          np.concatenate([t.post_leftmost for t in trees]).astype(np.int32),
-                          np.concatenate([t.keyroots for t in trees]).astype(np.int32),
-                          np.concatenate([t.euler for t in trees]), nodes, keyroots)
+        """The library's trees as concatenated arrays for the C search, cached; trees
+        added since are appended (a replaced tree rebuilds it)."""
+        done = 0 if self._pack is None else self._pack[0]
+        if done != len(self.trees):
+            new = self.trees[done:]
+            parts = [[t.post_lengths for t in new], [t.post_leftmost for t in new],
+                     [t.keyroots for t in new], [t.euler for t in new]]
+            nodes = np.cumsum([len(t) for t in new]).astype(np.int32)
+            keyroots = np.cumsum([len(t.keyroots) for t in new]).astype(np.int32)
+            if self._pack is None:
+                old = [np.zeros(0), np.zeros(0, np.int32), np.zeros(0, np.int32), np.zeros(0),
+                       np.zeros(1, np.int32), np.zeros(1, np.int32)]
+            else:
+                old = list(self._pack[1:])
+            arrays = [np.concatenate([old[k]] + parts[k]).astype(old[k].dtype) for k in range(4)]
+            arrays.append(np.concatenate([old[4], old[4][-1] + nodes]))
+            arrays.append(np.concatenate([old[5], old[5][-1] + keyroots]))
+            self._pack = (len(self.trees), *arrays)
         return self._pack[1:]
 
-    def _nearest_c(self, query, bounds, order, euler, pivot_distances):
+    def _nearest_c(self, query, bounds, order, euler, pivot_distances, exact_every):
         index, distance, _, trees = tree_distance._ted.search(
             query.post_lengths, query.post_leftmost, query.keyroots, query.euler, *self._packed(),
             np.ascontiguousarray(order, dtype=np.int32), np.ascontiguousarray(bounds, dtype=np.float64),
-            float('inf'), bool(euler))
+            float('inf'), bool(euler), int(exact_every))
         return Match(True, self.names[index], self.learners[index], distance,
                      decide(distance, self.d_min, self.d_max), pivot_distances + trees)
 
@@ -148,32 +165,40 @@ class TreeLibrary:
         distances to the pivots computed on the way."""
         query = tree_distance.prepare(query)
         n = len(self.trees)
-        width = max(self._sorted.shape[1], len(query))
+        # columns past the largest stored tree are zero: only as many as needed
+        width = max(self._widest, len(query))
+        if width > self._sorted.shape[1]:
+            grown = np.zeros((len(self._sorted), width))
+            grown[:, :self._sorted.shape[1]] = self._sorted
+            self._sorted = grown
         q = np.zeros(width)
         q[:len(query)] = query.sorted_lengths
-        library = self._sorted[:n] if width == self._sorted.shape[1] else np.pad(
-            self._sorted[:n], ((0, 0), (0, width - self._sorted.shape[1])))
-        bounds = np.abs(library - q).sum(axis=1)
+        if tree_distance._ted is not None and n:
+            bounds = np.empty(n)
+            tree_distance._ted.sorted_bounds(self._sorted[:n], q, bounds)
+        else:
+            bounds = np.abs(self._sorted[:n, :width] - q).sum(axis=1)
         if self._pivots and pivots:
             dq = np.array([self.distance(query, p) for p in self._pivots])
             bounds = np.maximum(bounds, np.abs(self._to_pivots[:n] - dq).max(axis=1))
         return bounds
 
-    def nearest(self, query, prune=True, pivots=True, euler=True):
+    def nearest(self, query, prune=True, pivots=True, euler=True, exact_every=EXACT_EVERY):
         """The stored object nearest ``query`` (exact), with the A/B/C decision.
         ``prune``: order by lower bounds and stop early (else brute force); ``pivots``:
-        use the pivot bound; ``euler``: skip candidates whose Euler-string bound reaches
-        the best distance found."""
+        use the pivot bound; ``euler``: the Euler-string bound as the second (else the
+        exact distance in order of the first); ``exact_every``: force an exact distance
+        after this many second bounds (1: after each, as a plain filter would)."""
         query = tree_distance.prepare(query)
         if not self.names:
             return Match(found=False)
         if prune:
             bounds = self.bounds(query, pivots)
-            order = np.argsort(bounds, kind='stable')
+            order = np.argsort(bounds)
         else:
             bounds, order = None, range(len(self.names))
         if prune and self.distance_name == 'edit' and tree_distance._ted is not None:
-            return self._nearest_c(query, bounds, order, euler, len(self._pivots) if pivots else 0)
+            return self._nearest_c(query, bounds, order, euler, len(self._pivots) if pivots else 0, exact_every)
         best, best_k = float('inf'), -1
         computed = len(self._pivots) if prune and pivots else 0
         for k in order:

@@ -74,6 +74,21 @@ def test_euler_bound_by_hand():
         assert td._ted.euler_distance(a.euler, b.euler, 1.0) == pytest.approx(0.1)
 
 
+@pytest.mark.skipif(td._ted is None, reason='no compiled extension')
+def test_the_bounded_euler_distance_is_exact_below_its_limit_and_a_bound_above():
+    rng = np.random.default_rng(3)
+    for _ in range(300):
+        a, b = td.prepare(random_tree(rng, int(rng.integers(1, 16)))), td.prepare(random_tree(rng, int(rng.integers(1, 16))))
+        exact = td.euler_string_distance_python(a, b)
+        for limit in (0.5 * exact, 0.9 * exact, exact, 1.1 * exact, 3 * exact + 0.01):
+            bounded = td._ted.euler_distance(a.euler, b.euler, limit)
+            assert bounded <= exact + 1e-12                 # never above: still a lower bound
+            if exact < limit:
+                assert bounded == pytest.approx(exact, abs=1e-12)
+            else:
+                assert bounded >= limit - 1e-12
+
+
 @pytest.mark.parametrize('tree, reason', [
     (([], []), 'empty tree'),
     (([0, 0], [0.0, 0.01]), 'root'),
@@ -103,6 +118,14 @@ def test_library_search_is_exact_and_prunes(pivots):
         assert fast.distance == pytest.approx(slow.distance) and fast.object_name == slow.object_name
         assert python.distance == pytest.approx(slow.distance)
         assert fast.exact_distances < 0.2 * len(stored)
+    for _ in range(10):         # unrelated queries: the multi-step search has most to do
+        query = random_tree(rng, int(rng.integers(2, 45)))      # may be larger than any stored
+        if not pivots:
+            assert library.bounds(query) == pytest.approx([td.lower_bound(query, t) for t in stored], abs=1e-12)
+        fast, slow = library.nearest(query), library.nearest(query, prune=False)
+        assert fast.distance == pytest.approx(slow.distance, abs=1e-12)
+        for every in (1, 1000):
+            assert library.nearest(query, exact_every=every).distance == pytest.approx(slow.distance, abs=1e-12)
 
 
 def test_decisions_and_persistence(tmp_path):
