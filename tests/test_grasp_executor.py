@@ -127,17 +127,17 @@ def test_cancel_stops_a_trial(cell, ros_node):
     assert result.result().result.result_code == ExecuteGrasp.Result.CANCELED
 
 
-def test_a_blocked_descent_aborts_and_backs_off(cell, ros_node):
+def test_a_blocked_descent_stops_on_contact_and_backs_off(cell, ros_node):
     # closing along a 7-hole ledge: the open fingers come down on its top, 10 mm above
-    # the 2 mm they are sent to
+    # the 2 mm they are sent to; the wrist force stops the descent
     from grasp_sim.arm_kinematics import ArmKinematics
     from grasp_sim.cell_sim import PANDA_URDF
     object_id = spawn(ros_node, 'ledge_7', 0.45, -0.12, 0.0)
     client = ActionClient(ros_node, ExecuteGrasp, 'execute_grasp')
     _, response = run_goal(ros_node, client, grasp_goal(x=0.45, y=-0.12, yaw=0.0, grasp_height=0.002))
     remove(ros_node, object_id)
-    assert response.result.result_code == ExecuteGrasp.Result.TRAJECTORY_TIMEOUT, response.result.message
-    assert 'descend timed out' in response.result.message
+    assert response.result.result_code == ExecuteGrasp.Result.CONTACT, response.result.message
+    assert 'descend: contact' in response.result.message
     assert 'backed off to the pose above the grasp' in response.result.message
     joints = {}
     ros_node.create_subscription(JointState, 'joint_states',  # kept, see above

@@ -217,9 +217,11 @@ class PlainCell:
                                    None if after is None else ((after.centroid.x, after.centroid.y), after.axis_angle))
         torque = object_torque(v.hold_torque, record.executed_yaw, obs.axis_angle)
         if self.grade_trials:
+            # a trial stopped on the descent never held anything: no side view, grade 0
             self.trial_log.append(dict(kind=kind, x=x, y=y, yaw=yaw, stable=v.stable, torque=torque,
-                                       min_height=side['min_height'],
-                                       grade=side_view_grade(side['min_height'], grasp_height, v.stable)))
+                                       min_height=side.get('min_height', float('nan')), aborted=record.aborted,
+                                       grade=side_view_grade(side['min_height'], grasp_height, v.stable)
+                                       if side else 0.0))
         if lost is not None:
             raise lost
         return v, after, torque

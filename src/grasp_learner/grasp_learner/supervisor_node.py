@@ -223,8 +223,10 @@ class Supervisor(Node):
             self._graded_trial, self._side_views = (trial_id if graded else None), []
         try:
             result = self._action(self.grasp, goal, 'execute_grasp')
+            # a descent stopped by contact holds nothing: no side view to wait for, grade 0
+            held = result.result_code != ExecuteGrasp.Result.CONTACT
             with self._cond:
-                if graded and not self._cond.wait_for(lambda: self._side_views, self.side_view_timeout):
+                if graded and held and not self._cond.wait_for(lambda: self._side_views, self.side_view_timeout):
                     self.get_logger().warning(f'{trial_id}: no side view of the hold; not graded')
                 views = list(self._side_views)
         finally:
@@ -236,7 +238,7 @@ class Supervisor(Node):
                 raise Failure(f'no valuation of {trial_id}')
             valuation = self._valuations.pop(trial_id)
         torque = object_torque(valuation.hold_torque, result.executed_yaw, obs.axis_angle)
-        self.last_grade = -1.0
+        self.last_grade = -1.0 if held else 0.0
         if views:
             self.last_grade = side_view_grade(min(v.min_height for v in views), grasp_height, valuation.stable,
                                               self.finger_reach)

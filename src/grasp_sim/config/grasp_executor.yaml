@@ -14,6 +14,9 @@
     wall_timeout: 120.0               # s of wall time (a stalled /clock)
     min_wall_wait: 2.0                # s of wall time before a sim-time timeout counts
     trajectory_points: 10
+    contact_force: 10.0               # N: the descent stops (and backs off) when the wrist force
+                                      # moves this far from the free hand's; 0: no guard
+    contact_window: 0.1               # s before the descent whose mean force is the free hand's
     gripper:
       open_position: 0.08             # m
       open_effort: 20.0               # N

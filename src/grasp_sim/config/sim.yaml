@@ -9,6 +9,8 @@
     clock_rate: 100.0                  # Hz of sim time (every sim-time node takes each /clock)
     ft_rate: 240.0                     # Hz of sim time
     joint_state_rate: 100.0
+    reflex_force: 30.0                 # N: a moving arm stops when the contact forces on hand
+                                       # and fingers sum to more (the arm's collision reflex); 0: off
     gripper:
       max_force: 70.0                  # N per finger
       speed: 0.1                       # m/s of gap

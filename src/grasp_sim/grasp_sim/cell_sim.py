@@ -72,6 +72,10 @@ class SimConfig:
     ft_noise_torque: float = 0.0002                 # N m (std)
     ft_bias_force: tuple = (0.0, 0.0, 0.0)          # N
     ft_bias_torque: tuple = (0.0, 0.0, 0.0)         # N m
+    # the arm's collision reflex (a Panda stops itself when its external-force estimate
+    # passes a threshold): a moving arm stops where it is once the contact forces on the
+    # hand and fingers sum to more than this; 0: off
+    reflex_force: float = 30.0                      # N
     table_friction: float = 0.5
     table_rgba: tuple = (0.35, 0.37, 0.40, 1.0)
     spawn_x: tuple = (0.45, 0.60)                   # m, random poses lie in this box
@@ -190,6 +194,14 @@ class CellSim:
         self.joint_names = list(c.arm_joints) + list(c.finger_joints)
         self._ft_joint = self._joint_index[c.ft_sensor_joint]
         self._hand = self._link_index[c.hand_link]
+        parents = {j: pb.getJointInfo(self.arm, j, **self._pb)[16] for j in range(pb.getNumJoints(self.arm, **self._pb))}
+
+        def below_sensor(j):
+            while j >= 0 and j != self._ft_joint:
+                j = parents[j]
+            return j == self._ft_joint
+        self._hand_links = frozenset(j for j in parents if below_sensor(j))
+        self.reflexes = []                  # (sim time, N) of every collision reflex
         pb.enableJointForceTorqueSensor(self.arm, self._ft_joint, True, **self._pb)
         for j in self.arm_joints + self.finger_joints:
             pb.changeDynamics(self.arm, j, linearDamping=0, angularDamping=0, **self._pb)
@@ -219,6 +231,22 @@ class CellSim:
         pb.stepSimulation(**self._pb)
         self._steps += 1
         self.time = self._steps * self.config.time_step
+        if (self.config.reflex_force > 0 and self.trajectory is not None
+                and self.time < self.trajectory.end_time):
+            force = np.linalg.norm(self.hand_contact_force())
+            if force > self.config.reflex_force:
+                q = self.arm_positions()
+                self.trajectory = JointTrajectory(self.time, q, [0.0], [q])
+                self.reflexes.append((self.time, float(force)))
+
+    def hand_contact_force(self):
+        """The sum of the contact forces on the hand and fingers (N, world frame): what
+        the arm's external-force estimate sees; a squeeze between the fingers cancels."""
+        total = np.zeros(3)
+        for cp in pb.getContactPoints(bodyA=self.arm, **self._pb):
+            if cp[3] in self._hand_links:
+                total += cp[9] * np.asarray(cp[7]) + cp[10] * np.asarray(cp[11]) + cp[12] * np.asarray(cp[13])
+        return total
 
     def _apply_arm_control(self):
         forces = [self.joint_limits[n][2] or 87.0 for n in self.config.arm_joints]

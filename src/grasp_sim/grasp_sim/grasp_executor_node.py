@@ -22,7 +22,7 @@ import time
 import numpy as np
 import pybullet_data
 import rclpy
-from geometry_msgs.msg import PoseStamped
+from geometry_msgs.msg import PoseStamped, WrenchStamped
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
@@ -74,6 +74,9 @@ class GraspExecutor(Node):
         self.open_position = p('gripper.open_position', 0.08, 'm, finger gap when open')
         self.open_effort = p('gripper.open_effort', 20.0, 'N')
         self.points = p('trajectory_points', 10, 'points per planned motion')
+        self.contact_force = p('contact_force', 10.0, 'N: a descent stops when the wrist force moves this far '
+                               'from the free hand\'s; 0: no guard')
+        self.contact_window = p('contact_window', 0.1, 's of sim time before the descent that give the free hand\'s force')
         self.finger_joints = p('finger_joints', ['panda_finger_joint1', 'panda_finger_joint2'],
                                'joints whose positions add up to the finger gap')
         self._gap = None
@@ -81,9 +84,12 @@ class GraspExecutor(Node):
                                             tuple(p('hand_camera.rpy', [0.0, 0.0, 0.0], 'rad')))
         self._joint_lock = threading.Lock()
         self._joint_history = collections.deque(maxlen=300)
+        self._wrench_history = collections.deque(maxlen=200)      # (stamp s, force N in the sensor frame)
         self._busy = threading.Lock()
         callbacks = ReentrantCallbackGroup()
         self.create_subscription(JointState, 'joint_states', self._on_joints, 20, callback_group=callbacks)
+        self.create_subscription(WrenchStamped, 'force_torque_sensor_broadcaster/wrench', self._on_wrench, 50,
+                                 callback_group=callbacks)
         self.create_subscription(CameraInfo, 'hand_camera/camera_info', self._on_camera_info, 5,
                                  callback_group=callbacks)
         self.create_subscription(CameraInfo, 'side_camera/camera_info', self._on_side_camera_info, 5,
@@ -116,6 +122,35 @@ class GraspExecutor(Node):
             self._joint_history.append((stamp_seconds(msg.header.stamp), q))
             if all(n in index for n in self.finger_joints):
                 self._gap = sum(msg.position[index[n]] for n in self.finger_joints)
+
+    def _on_wrench(self, msg):
+        f = msg.wrench.force
+        force = np.array([f.x, f.y, f.z])
+        if np.all(np.isfinite(force)):
+            with self._joint_lock:
+                self._wrench_history.append((stamp_seconds(msg.header.stamp), force))
+
+    def contact_guard(self):
+        """A check for the coming descent: raises Abort(CONTACT) once the wrist force is
+        ``contact_force`` away from the free hand's (its mean over the last
+        ``contact_window``); None (with a warning) when no wrench arrives."""
+        if self.contact_force <= 0:
+            return None
+        with self._joint_lock:
+            recent = [f for t, f in self._wrench_history if t >= self.now() - self.contact_window]
+        if not recent:
+            self.get_logger().warning('no wrench in the last %.2f s: descending without the contact guard'
+                                      % self.contact_window)
+            return None
+        free = np.mean(recent, axis=0)
+
+        def check():
+            with self._joint_lock:
+                force = self._wrench_history[-1][1] if self._wrench_history else free
+            pushed = float(np.linalg.norm(force - free))
+            if pushed > self.contact_force:
+                raise Abort(ExecuteGrasp.Result.CONTACT, f'descend: contact ({pushed:.0f} N on the wrist)')
+        return check
 
     def wait_for_joints(self, timeout=10.0):
         """True once joint_states arrived (the arm driver may still be starting)."""
@@ -186,7 +221,9 @@ class GraspExecutor(Node):
         end = self.now() + duration
         self._wait(lambda: self.now() >= end, duration + 1.0, goal_handle, what)
 
-    def move_joints(self, goal_q, goal_handle, what):
+    def move_joints(self, goal_q, goal_handle, what, guard=None):
+        """Follow a planned motion to ``goal_q``; ``guard()`` is called while it runs and
+        may raise Abort, which stops the arm where it is."""
         start = self.joints()
         duration = grasp_plan.motion_duration(start, goal_q, self.max_speed, self.min_motion_time)
         times, positions, velocities = minimum_jerk(start, goal_q, duration, self.points)
@@ -199,6 +236,8 @@ class GraspExecutor(Node):
         sent = self.now()
 
         def arrived():
+            if guard is not None:
+                guard()
             q = self.joints()
             return self.now() >= sent + duration and np.max(np.abs(q - goal_q)) < self.tolerance
         try:
@@ -292,7 +331,7 @@ class GraspExecutor(Node):
                 self.command_gripper(opening, self.open_effort, goal_handle, 'opening')
                 self.move_joints(above, goal_handle, 'move above')
                 phase(P.DESCEND)
-                self.move_joints(at, goal_handle, 'descend')
+                self.move_joints(at, goal_handle, 'descend', guard=self.contact_guard())
                 phase(P.CLOSE)
                 closed = self.command_gripper(0.0, goal.gripper_force, goal_handle, 'close')
                 result.stalled, result.closed_position = closed.stalled, closed.position

@@ -151,6 +151,8 @@ class SimNode(Node):
             time_step=self._param('time_step', d.time_step, 's of sim time per physics step'),
             solver_iterations=self._param('solver_iterations', d.solver_iterations, 'contact solver iterations'),
             arm_urdf=self._param('arm_urdf', '', "the arm's URDF; empty: pybullet_data's Franka Panda") or d.arm_urdf,
+            reflex_force=self._param('reflex_force', d.reflex_force, 'N: a moving arm stops when the contact '
+                                     'forces on hand and fingers sum to more (collision reflex); 0: off'),
             gripper_max_force=self._param('gripper.max_force', d.gripper_max_force, 'N per finger'),
             gripper_speed=self._param('gripper.speed', d.gripper_speed, 'm/s of finger gap'),
             finger_friction=self._param('gripper.finger_friction', d.finger_friction, 'Coulomb coefficient'),
@@ -183,12 +185,17 @@ class SimNode(Node):
         """Step the physics and publish, until shutdown."""
         c = self.config
         next_joint = next_ft = next_clock = 0.0
+        self._reflexes_logged = len(self.sim.reflexes)
         wall_start, sim_start = time.monotonic(), self.sim.time
         while rclpy.ok():
             with self.lock:
                 self.sim.step()
                 now = self.sim.time
                 self._check_gripper(now)
+                if len(self.sim.reflexes) > self._reflexes_logged:
+                    self._reflexes_logged = len(self.sim.reflexes)
+                    self.get_logger().warning('collision reflex: the arm stopped, %.0f N on the hand'
+                                              % self.sim.reflexes[-1][1])
                 stamp = to_time(now)
                 if now + 1e-9 >= next_clock:
                     next_clock = now + 1.0 / self.clock_rate

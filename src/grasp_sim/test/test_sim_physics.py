@@ -87,11 +87,33 @@ def test_a_grasp_line_that_misses_the_object_closes_on_nothing(kinematics):
     assert np.linalg.norm(truth['position'][:2] - [0.5, 0.0]) < 0.002
 
 
-def test_an_object_wider_than_the_opening_is_not_lifted(kinematics):
-    record, _ = trial(kinematics, 'ledge_7', yaw=0.0)     # closing along its 175 mm
-    assert record.held_state['position'][2] < 0.02
-    force, _ = lift_step(record)
-    assert abs(force[2]) < 0.05
+def test_a_descent_onto_an_object_wider_than_the_opening_stops_and_backs_off(kinematics):
+    record, truth = trial(kinematics, 'ledge_7', yaw=0.0)     # closing along its 175 mm
+    assert 'contact' in record.aborted
+    assert 'close' not in record.phase_start and 'done' in record.phase_start
+    s = record.phase_start
+    free_f, _ = record.mean_wrench(s['descend'] - 0.15, s['descend'])
+    pushed = np.linalg.norm(record.force[record.times >= s['descend']] - free_f, axis=1)
+    assert pushed.max() > 10.0                    # N: the fingers met the ledge
+    assert np.linalg.norm(truth['position'][:2] - [0.5, 0.0]) < 0.005    # not pushed away
+    assert truth['position'][2] < 0.005
+    assert record.joints[-1] == pytest.approx(record.joints[record.times < s['descend']][-1], abs=0.02)
+
+
+def test_the_arm_reflex_stops_a_descent_nothing_else_guards(kinematics):
+    sim = make_sim()
+    object_id = sim.spawn('ledge_7', (0.5, 0.0, 0.0))
+    record = PlainTrial(sim, kinematics, object_id, contact_force=0.0).run(0.5, 0.0, 0.0)
+    s = record.phase_start
+    assert not record.aborted
+    assert sim.reflexes and s['descend'] < sim.reflexes[0][0] < s['close']
+    assert sim.reflexes[0][1] > sim.config.reflex_force
+    sim.close()
+    quiet = make_sim()
+    object_id = quiet.spawn('ledge_3', (0.5, 0.0, 0.0))
+    PlainTrial(quiet, kinematics, object_id).run(0.5, 0.0, ACROSS_X)   # a normal grasp and lift
+    assert quiet.reflexes == []
+    quiet.close()
 
 
 def test_same_seed_same_commands_same_trajectories(kinematics):
