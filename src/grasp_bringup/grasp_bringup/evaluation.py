@@ -34,7 +34,7 @@ import numpy as np
 
 from grasp_bringup.plain_cell import PlainCell, TrialSettings
 from grasp_learner.strategies import STRATEGIES, SUCCESS_GRADE, ImageSearch, choose_grasp, scheme_for
-from grasp_learner.supervisor_core import AlgorithmParameters
+from grasp_learner.supervisor_core import HAND_ON, AlgorithmParameters
 
 DEFAULT_OBJECTS = ['ledge_3', 'ledge_5', 'ledge_bolt', 'l_shape', 'steel_bar', 'steel_bar_block']
 TORQUE_THRESHOLD = 0.002          # N m: Zhang's globally optimal grip (AlgorithmParameters)
@@ -54,7 +54,7 @@ def run_strategy(job):
     with tempfile.TemporaryDirectory(prefix=f'eval-{strategy}-') as directory:
         cell = PlainCell(os.path.join(directory, 'cell.db'), seed=args.seed, object_dirs=args.object_dirs,
                          settings=TrialSettings(gripper_force=args.gripper_force),
-                         algorithm=AlgorithmParameters(keep_best=args.hand_on == 'best'))
+                         algorithm=AlgorithmParameters(hand_on=args.hand_on, start_on_part=args.start_at == 'part'))
         cell.grade_trials = True
         scheme = scheme_for(strategy, cell.store.load_knowledge('kamon'), rng=np.random.default_rng(args.seed)) \
             if strategy in ('kamon', 'heuristic') else None
@@ -194,7 +194,8 @@ def write_report(rows, args, strategies, seconds):
     table = summarize(rows, strategies)
     command = ('./cell eval' + (f' --objects {" ".join(args.objects)}' if args.objects != DEFAULT_OBJECTS else '')
                + f' --iterations {args.iterations} --seed {args.seed} --steps-max {args.steps_max}'
-               + f' --gripper-force {args.gripper_force:g}' + (' --hand-on best' if args.hand_on == 'best' else ''))
+               + f' --gripper-force {args.gripper_force:g}' + (f' --hand-on {args.hand_on}' if args.hand_on != 'stable' else '')
+               + (' --start-at centre' if args.start_at == 'centre' else ''))
     lines = ['# Every strategy on the same objects, poses and seed', '',
              f'Command: `{command}` ({seconds / 60:.1f} min). Objects: {", ".join(sorted({r["object"] for r in rows}))}; '
              f'{args.iterations} iterations, each presenting every object once at a random pose (the same poses '
@@ -234,8 +235,11 @@ def main(argv=None):
     parser.add_argument('--steps-max', type=int, default=8, help="zhang: trials per learn_grasp goal")
     parser.add_argument('--seed', type=int, default=0)
     parser.add_argument('--gripper-force', type=float, default=20.0, help="N (the cell's default: %(default)s)")
-    parser.add_argument('--hand-on', choices=['best', 'last'], default='last',
-                        help="zhang: an episode that misses its goal hands on its best grasp or its last")
+    parser.add_argument('--hand-on', choices=HAND_ON, default='stable',
+                        help="zhang: what an episode that misses its goal hands on (last, stable, best)")
+    parser.add_argument('--start-at', choices=['part', 'centre'], default='part',
+                        help="zhang: the first grasp on the medial axis when the centre of area is off the part, "
+                             "or always at the centre of area")
     parser.add_argument('--jobs', type=int, default=2)
     parser.add_argument('--out', default=os.path.join(ROOT, 'docs', 'results', 'eval'))
     args = parser.parse_args(argv)

@@ -21,7 +21,7 @@ from ament_index_python.packages import get_package_share_directory
 from grasp_learner import valuation as valuation_core
 from grasp_learner.learner_core import ORIENTATION, POSITION, PersistentLearner
 from grasp_learner.store import Store
-from grasp_learner.supervisor_core import (AlgorithmParameters, learn_grasp, object_torque, observe,
+from grasp_learner.supervisor_core import (AlgorithmParameters, initial_grasp, learn_grasp, object_torque, observe,
                                            position_learner_for)
 from grasp_similarity.library import TreeLibrary
 from grasp_sim.arm_kinematics import ArmKinematics, KinematicsError
@@ -134,6 +134,9 @@ class PlainCell:
         except KinematicsError as error:
             raise RuntimeError(f'camera view unreachable: {error}') from None
         self.driver._move(q)
+        missed = float(np.max(np.abs(self.sim.arm_positions() - np.asarray(q))))
+        if missed > 0.02:       # the arm's reflex stopped it on the way: no image from a wrong pose
+            raise RuntimeError(f'camera move stopped {missed:.2f} rad short (the arm met something)')
         image = self.sim.render_hand_camera()
         c = self.sim.config.hand_camera
         camera = PinholeCamera(*c.intrinsics(), c.width, c.height, image.camera_position, image.camera_rotation)
@@ -150,6 +153,10 @@ class PlainCell:
     def observe(self, obs):
         seen, self.view_offset = observe(self.look, obs, self.view_offset, self.settings.second_view_area)
         return seen
+
+    def initial_grasp(self, obs):
+        s, tree = obs.silhouette, obs.tree
+        return initial_grasp((obs.centroid.x, obs.centroid.y), obs.axis_angle, s.contour, tree.position, tree.parent)
 
     def features(self, grasp, obs):
         x, y, yaw = grasp.in_table((obs.centroid.x, obs.centroid.y), obs.axis_angle)

@@ -15,7 +15,9 @@
     approach_height: 0.10           # m
     grasp_offset: 0.007             # m above half the object's height
     grasp_limit: 0.06               # m
-    keep_best: false                # an episode that misses its goal hands on its best grasp, not its last
+    start_on_part: true             # first grasp on the medial axis when the centre of area is off the part
+    hand_on: stable                 # what an episode that misses its goal hands on: last, stable
+                                    # (the last grasp that held, when the last did not) or best
     call_timeout: 120.0             # s (wall)
     use_similarity: true            # position learner by tree distance (object_similarity)
     finger_reach: 0.012             # m: fingertips below the tool frame (the side-view grade's reference)

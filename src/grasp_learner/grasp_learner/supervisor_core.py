@@ -9,7 +9,10 @@ with it.
 import dataclasses
 import math
 
+import numpy as np
+
 from grasp_learner.sarsa import wrap_rotation
+from grasp_vision.contour_search import Contour
 
 
 @dataclasses.dataclass
@@ -34,6 +37,29 @@ class ObjectGrasp:
         frame (dx along the least-inertia axis, dy across it), within +-limit."""
         return ObjectGrasp(max(-limit, min(limit, self.u + dx)), max(-limit, min(limit, self.v + dy)),
                            self.yaw)
+
+
+def initial_grasp(centre, axis, contour, positions, parent):
+    """Algorithm 1's initial grasp point: the centre of area, or, where that lies off the
+    silhouette (an L, a ring), the nearest point of the medial axis, so that the first
+    grasps land on the part; the line across the axis.
+
+    ``contour``: the silhouette's vertices ``(x, y)``; ``positions`` and ``parent``: the
+    medial-axis tree's nodes (table frame) and preorder parents."""
+    points = np.asarray(contour, dtype=float).reshape(-1, 2)
+    if len(points) < 3 or Contour(points).contains(centre) or len(positions) < 2:
+        return ObjectGrasp()
+    c = np.asarray(centre, dtype=float)
+    best, nearest = math.inf, None
+    for node in range(1, len(parent)):
+        a, b = np.asarray(positions[parent[node]], float), np.asarray(positions[node], float)
+        d = b - a
+        t = float(np.clip(np.dot(c - a, d) / max(float(np.dot(d, d)), 1e-18), 0.0, 1.0))
+        q = a + t * d
+        if np.linalg.norm(q - c) < best:
+            best, nearest = float(np.linalg.norm(q - c)), q
+    u, v = to_object_frame(centre, axis, nearest)
+    return ObjectGrasp(float(u), float(v))
 
 
 def to_object_frame(centre, axis, point):
@@ -74,7 +100,13 @@ class AlgorithmParameters:
     orientation_tolerance: float = 0.3  # locally optimal: orientation penalty above -this
     torque_threshold: float = 0.002     # N m: globally optimal below
     grasp_limit: float = 0.06           # m: the grasp point stays this close to the centre
-    keep_best: bool = False             # an episode that misses its goal hands on its best grasp, not its last
+    hand_on: str = 'stable'             # what an episode that misses its goal hands on: HAND_ON
+    start_on_part: bool = True          # first grasp on the medial axis when the centre of area is off the part
+
+
+# What an episode that missed its goal hands on to the next one: its last grasp (Algorithm
+# 1 as written), the last grasp that held stably when the last one did not, or its best.
+HAND_ON = ('last', 'stable', 'best')
 
 
 @dataclasses.dataclass
@@ -88,6 +120,24 @@ class LearningOutcome:
     orientation_penalties: list = dataclasses.field(default_factory=list)
     position_penalties: list = dataclasses.field(default_factory=list)
     orientation_steps_per_episode: list = dataclasses.field(default_factory=list)
+    stable_grasp: tuple = None          # (grasp, hold torque) of the last trial that held stably
+
+
+def _remember(out, params, best, grasp, penalty, stable):
+    """After a trial: note the last stable grasp; return the episode's best so far."""
+    if stable:
+        out.stable_grasp = (grasp, out.hold_torque)
+    if params.hand_on == 'best' and (best is None or penalty > best[0]):
+        return (penalty, grasp, out.hold_torque)
+    return best
+
+
+def _hand_on(out, params, best, last_stable):
+    """An episode missed its goal: set what the next one starts from."""
+    if params.hand_on == 'best' and best is not None:
+        _, out.grasp, out.hold_torque = best
+    elif params.hand_on == 'stable' and not last_stable and out.stable_grasp is not None:
+        out.grasp, out.hold_torque = out.stable_grasp
 
 
 def orientation_state(features):
@@ -108,14 +158,21 @@ def learn_grasp(cell, observation, learner_id, params, grasp=None):
     - ``trial(grasp, obs, kind, episode, step)`` -> ``(valuation, obs_after, torque)``
       with the valuation's ``stable``, ``orientation_penalty``, ``position_penalty`` and
       ``hold_torque`` (sensor frame) and ``torque`` in the object's frame;
-    - ``report(outcome, kind, penalty)`` after every step; ``cancelled()`` -> bool.
+    - ``report(outcome, kind, penalty)`` after every step; ``cancelled()`` -> bool;
+    - optionally ``initial_grasp(obs)`` -> the first :class:`ObjectGrasp` (see
+      :func:`initial_grasp`; used with ``params.start_on_part``), else the centre of area.
 
     Orientation episodes run until the grip is locally optimal (stable, the object did not
     move) or ``orientation_steps``; position episodes until globally optimal (stable, hold
     torque under the threshold) or ``position_steps``; alternating until optimal or
     ``steps_max``. A goal reached in several steps is also learned as an accumulating trail.
     """
-    out = LearningOutcome(grasp=grasp or ObjectGrasp(), observation=observation)
+    if params.hand_on not in HAND_ON:
+        raise ValueError(f"hand_on must be one of {', '.join(HAND_ON)}, not '{params.hand_on}'")
+    if grasp is None:
+        grasp = cell.initial_grasp(observation) if params.start_on_part and hasattr(cell, 'initial_grasp') \
+            else ObjectGrasp()
+    out = LearningOutcome(grasp=grasp, observation=observation)
     while out.steps < params.steps_max and not cell.cancelled():
         out.episodes += 1
         orientation_episode(cell, out, params, min(params.orientation_steps, params.steps_max - out.steps))
@@ -130,7 +187,7 @@ def orientation_episode(cell, out, params, max_steps):
     """Orientation steps until the grip is locally optimal (stable, the object did not
     move) or ``max_steps``; updates ``out``; returns the number of steps taken and
     whether the goal was reached."""
-    trail, best = [], None
+    trail, best, stable = [], None, True
     for _ in range(max(0, max_steps)):
         if cell.cancelled():
             break
@@ -143,9 +200,9 @@ def orientation_episode(cell, out, params, max_steps):
         out.steps += 1
         penalty = float(valuation.orientation_penalty)
         out.orientation_penalties.append(penalty)
-        local = bool(valuation.stable) and penalty > -params.orientation_tolerance
-        if params.keep_best and (best is None or penalty > best[0]):
-            best = (penalty, out.grasp, out.hold_torque)
+        stable = bool(valuation.stable)
+        local = stable and penalty > -params.orientation_tolerance
+        best = _remember(out, params, best, out.grasp, penalty, stable)
         next_state = orientation_state(cell.features(out.grasp, out.observation))
         next_action = list(cell.select('orientation', '', next_state))
         cell.learn('orientation', '', state, action, penalty, next_state, next_action, local)
@@ -156,8 +213,7 @@ def orientation_episode(cell, out, params, max_steps):
             break
     else:
         local = False
-        if best is not None:        # the episode's best grip, not its last, goes on
-            _, out.grasp, out.hold_torque = best
+        _hand_on(out, params, best, stable)
     out.orientation_steps_per_episode.append(len(trail))
     return len(trail), bool(trail) and local
 
@@ -165,7 +221,7 @@ def orientation_episode(cell, out, params, max_steps):
 def position_episode(cell, out, learner_id, params, max_steps):
     """Position steps until the grasp is globally optimal (stable, hold torque under the
     threshold) or ``max_steps``; updates ``out``; returns whether it is optimal."""
-    trail, best = [], None
+    trail, best, stable = [], None, True
     for _ in range(max(0, max_steps)):
         if cell.cancelled():
             break
@@ -178,9 +234,9 @@ def position_episode(cell, out, learner_id, params, max_steps):
         out.steps += 1
         penalty = float(valuation.position_penalty)
         out.position_penalties.append(penalty)
-        optimal = bool(valuation.stable) and abs(valuation.hold_torque) < params.torque_threshold
-        if params.keep_best and (best is None or penalty > best[0]):
-            best = (penalty, out.grasp, out.hold_torque)
+        stable = bool(valuation.stable)
+        optimal = stable and abs(valuation.hold_torque) < params.torque_threshold
+        best = _remember(out, params, best, out.grasp, penalty, stable)
         next_state = [cell.features(out.grasp, out.observation).distance, out.hold_torque]
         next_action = list(cell.select('position', learner_id, next_state))
         cell.learn('position', learner_id, state, action, penalty, next_state, next_action, optimal)
@@ -189,8 +245,7 @@ def position_episode(cell, out, learner_id, params, max_steps):
             if len(trail) > 1:
                 cell.learn_trail('position', learner_id, trail[0][0], [a for _, a in trail], penalty)
             return True
-    if best is not None:            # the episode's best grasp, not its last, goes on
-        _, out.grasp, out.hold_torque = best
+    _hand_on(out, params, best, stable)
     return False
 
 

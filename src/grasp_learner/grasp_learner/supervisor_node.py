@@ -31,8 +31,8 @@ from std_srvs.srv import Trigger
 from grasp_learner.learner_node import default_store_path
 from grasp_learner.store import Store
 from grasp_learner.strategies import STRATEGIES, SUCCESS_GRADE
-from grasp_learner.supervisor_core import (AlgorithmParameters, ObjectGrasp, learn_grasp, object_torque, observe,
-                                           position_learner_for, to_object_frame)
+from grasp_learner.supervisor_core import (HAND_ON, AlgorithmParameters, ObjectGrasp, initial_grasp, learn_grasp,
+                                           object_torque, observe, position_learner_for, to_object_frame)
 from grasp_msgs.action import ExecuteGrasp, LearnGrasp, MoveHandCamera
 from grasp_msgs.msg import GraspValuation, ObjectObservation, SideView, TrialPhase
 from grasp_msgs.srv import (ComputeGraspFeatures, CreateLearner, KamonChoose, KamonLearn, LearnTrail,
@@ -59,7 +59,12 @@ class Supervisor(Node):
             orientation_tolerance=p('orientation_tolerance', 0.3, 'locally optimal above -this'),
             torque_threshold=p('torque_threshold', 0.002, 'N m: globally optimal below'),
             grasp_limit=p('grasp_limit', 0.06, 'm: the grasp point stays this close to the centre'),
-            keep_best=p('keep_best', False, 'an episode that misses its goal hands on its best grasp, not its last'))
+            start_on_part=p('start_on_part', True, 'first grasp on the medial axis when the centre of area is '
+                            'off the silhouette'),
+            hand_on=p('hand_on', 'stable', 'what an episode that misses its goal hands on: last, stable (the last grasp '
+                      'that held when the last one did not) or best'))
+        if self.algorithm.hand_on not in HAND_ON:
+            raise ValueError(f"parameter hand_on: '{self.algorithm.hand_on}' is not one of {', '.join(HAND_ON)}")
         self.search_view = p('search_view', [0.52, 0.0, 0.45], 'm: x, y, height to look for the object')
         self.view_height = p('view_height', 0.40, 'm above the table for observations')
         self.second_view_area = p('second_view_area', 3.0e-5,
@@ -197,6 +202,10 @@ class Supervisor(Node):
                                    f'({offset[0] * 1000:.0f}, {offset[1] * 1000:.0f}) mm from its centre')
         self._view_offset = offset
         return seen
+
+    def initial_grasp(self, obs):
+        return initial_grasp((obs.centroid.x, obs.centroid.y), obs.axis_angle, [(q.x, q.y) for q in obs.contour],
+                             [(q.x, q.y) for q in obs.tree.position], list(obs.tree.parent))
 
     def grasp_features(self, grasp, obs):
         x, y, yaw = grasp.in_table((obs.centroid.x, obs.centroid.y), obs.axis_angle)

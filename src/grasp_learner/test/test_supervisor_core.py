@@ -34,6 +34,25 @@ def test_object_frame_round_trip():
     assert to_object_frame((0.5, 0.1), 0.7, (x, y)) == pytest.approx((0.02, -0.005))
 
 
+def test_the_first_grasp_lands_on_the_part():
+    from grasp_learner.supervisor_core import initial_grasp
+    # an L: leg A along x, leg B up from its left end; medial axis: the corner to both ends
+    outline = [(-0.0625, -0.0125), (0.0625, -0.0125), (0.0625, 0.0125), (-0.0375, 0.0125), (-0.0375, 0.1125),
+               (-0.0625, 0.1125)]
+    nodes, parent = [(-0.05, 0.0), (0.05, 0.0), (-0.05, 0.1)], [-1, 0, 0]
+    # a centre of area in the notch: the nearest axis point is (-0.02, 0.0) on leg A, 28 mm
+    # away (leg B's axis is 30 mm away); in the object's frame, the axis along x
+    grasp = initial_grasp((-0.02, 0.028), 0.0, outline, nodes, parent)
+    assert (grasp.u, grasp.v, grasp.yaw) == pytest.approx((0.0, -0.028, math.pi / 2))
+    # the same with the axis along y: u and v swap roles
+    grasp = initial_grasp((-0.02, 0.028), math.pi / 2, outline, nodes, parent)
+    assert (grasp.u, grasp.v) == pytest.approx((-0.028, 0.0))
+    # a centre of area on the part: it stays the first grasp
+    assert initial_grasp((0.0, 0.0), 0.3, outline, nodes, parent) == ObjectGrasp()
+    # no tree: nothing better to go by
+    assert initial_grasp((-0.02, 0.028), 0.0, outline, [(0.0, 0.0)], [-1]) == ObjectGrasp()
+
+
 def test_trail_requests_are_checked_and_composed(tmp_path):
     learner = PersistentLearner(Store(str(tmp_path / 'cell.db')), 'orientation', ORIENTATION)
     state = [0.022, 1.4, 1.5, 1.5, 1.3]
@@ -89,13 +108,28 @@ class ScriptedCell:
         return False
 
 
-@pytest.mark.parametrize('keep_best', [True, False])
-def test_an_episode_that_misses_hands_on_its_best_grasp(keep_best):
+@pytest.mark.parametrize('hand_on, penalties, stable, turned', [
+    # penalties -1.0, -0.5 (the best, still not locally optimal), -3.0 (did not hold)
+    ('last', [-1.0, -0.5, -3.0], [True, True, False], 3),
+    ('best', [-1.0, -0.5, -3.0], [True, True, False], 2),
+    ('stable', [-1.0, -0.5, -3.0], [True, True, False], 2),
+    # every grip held, the first best: 'stable' keeps the last, 'best' the first
+    ('stable', [-0.5, -1.0, -1.2], [True, True, True], 3),
+    ('best', [-0.5, -1.0, -1.2], [True, True, True], 1),
+    # none held: nothing stable to go back to
+    ('stable', [-3.0, -3.0, -3.0], [False, False, False], 3),
+])
+def test_an_episode_that_misses_hands_on_what_hand_on_says(hand_on, penalties, stable, turned):
     from grasp_learner.supervisor_core import AlgorithmParameters, LearningOutcome, orientation_episode
-    # three rotations of 0.2 rad: penalties -1.0, -0.5 (the best, still not locally optimal), -3.0
-    cell = ScriptedCell([0.2, 0.2, 0.2, 0.2], [-1.0, -0.5, -3.0], [True, True, False])
+    # three rotations of 0.2 rad
+    cell = ScriptedCell([0.2, 0.2, 0.2, 0.2], penalties, stable)
     out = LearningOutcome(grasp=ObjectGrasp(), observation=None)
-    steps, reached = orientation_episode(cell, out, AlgorithmParameters(keep_best=keep_best), 3)
+    steps, reached = orientation_episode(cell, out, AlgorithmParameters(hand_on=hand_on), 3)
     assert (steps, reached) == (3, False) and len(cell.learned) == 3
-    turned = 2 if keep_best else 3
     assert out.grasp.yaw == pytest.approx(math.pi / 2 + turned * 0.2)
+
+
+def test_an_unknown_hand_on_is_refused():
+    from grasp_learner.supervisor_core import AlgorithmParameters, learn_grasp
+    with pytest.raises(ValueError, match='hand_on must be one of last, stable, best'):
+        learn_grasp(ScriptedCell([], [], []), None, 'x', AlgorithmParameters(hand_on='first'))

@@ -74,7 +74,7 @@ class SimConfig:
     ft_bias_torque: tuple = (0.0, 0.0, 0.0)         # N m
     # the arm's collision reflex (a Panda stops itself when its external-force estimate
     # passes a threshold): a moving arm stops where it is once the contact forces on the
-    # hand and fingers sum to more than this; 0: off
+    # hand and fingers sum to this much more than when the motion began; 0: off
     reflex_force: float = 30.0                      # N
     table_friction: float = 0.5
     table_rgba: tuple = (0.35, 0.37, 0.40, 1.0)
@@ -202,6 +202,7 @@ class CellSim:
             return j == self._ft_joint
         self._hand_links = frozenset(j for j in parents if below_sensor(j))
         self.reflexes = []                  # (sim time, N) of every collision reflex
+        self._reflex_base = 0.0             # N of contact when the current motion began
         pb.enableJointForceTorqueSensor(self.arm, self._ft_joint, True, **self._pb)
         for j in self.arm_joints + self.finger_joints:
             pb.changeDynamics(self.arm, j, linearDamping=0, angularDamping=0, **self._pb)
@@ -233,8 +234,10 @@ class CellSim:
         self.time = self._steps * self.config.time_step
         if (self.config.reflex_force > 0 and self.trajectory is not None
                 and self.time < self.trajectory.end_time):
+            # against the contact the motion started in: a motion out of a contact (after
+            # a stop, the hand still pressing) must not be stopped by it
             force = np.linalg.norm(self.hand_contact_force())
-            if force > self.config.reflex_force:
+            if force > self.config.reflex_force + self._reflex_base:
                 q = self.arm_positions()
                 self.trajectory = JointTrajectory(self.time, q, [0.0], [q])
                 self.reflexes.append((self.time, float(force)))
@@ -310,6 +313,7 @@ class CellSim:
                                               self.arm_positions(), times, positions, velocities)
         except ValueError as error:
             raise SimError(str(error)) from None
+        self._reflex_base = float(np.linalg.norm(self.hand_contact_force()))
 
     def command_gripper(self, gap, max_effort):
         """Drive both fingers towards a gap (m) with at most ``max_effort`` N each."""

@@ -137,12 +137,12 @@ class GraspExecutor(Node):
         if self.contact_force <= 0:
             return None
         with self._joint_lock:
-            recent = [f for t, f in self._wrench_history if t >= self.now() - self.contact_window]
-        if not recent:
-            self.get_logger().warning('no wrench in the last %.2f s: descending without the contact guard'
-                                      % self.contact_window)
+            history = list(self._wrench_history)
+        # the newest samples, by their own stamps: on a busy machine they arrive late
+        if not history or history[-1][0] < self.now() - 1.0:
+            self.get_logger().warning('no wrench in the last second: descending without the contact guard')
             return None
-        free = np.mean(recent, axis=0)
+        free = np.mean([f for t, f in history if t >= history[-1][0] - self.contact_window], axis=0)
 
         def check():
             with self._joint_lock:

@@ -64,14 +64,19 @@ def wrap_half_turn(angle):
 
 def solve_view(kinematics, mount, x, y, height, yaw, seed):
     """Joint positions that put the hand camera over ``(x, y, height)`` with its image x
-    axis along ``yaw``, or along ``yaw + pi`` when that one is out of reach (the same
-    view, turned); raises the last KinematicsError when neither is reachable."""
+    axis along ``yaw`` or along ``yaw + pi`` (the same view, turned), whichever reachable
+    one is nearer ``seed``: the other may need the arm to turn over, sweeping the hand
+    through the table; raises the last KinematicsError when neither is reachable."""
+    solutions, last = [], None
     for view_yaw in (yaw, yaw + math.pi):
         try:
-            return kinematics.inverse(*mount.tool_pose_for_view(x, y, height, view_yaw), seed)
+            solutions.append(kinematics.inverse(*mount.tool_pose_for_view(x, y, height, view_yaw), seed))
         except KinematicsError as error:
             last = error
-    raise last
+    if not solutions:
+        raise last
+    seed = np.asarray(seed, dtype=float)
+    return min(solutions, key=lambda q: float(np.max(np.abs(np.asarray(q) - seed))))
 
 
 def solve_poses(kinematics, poses, seed):

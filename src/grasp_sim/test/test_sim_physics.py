@@ -9,6 +9,7 @@ import numpy as np
 import pybullet as pb
 import pytest
 
+from grasp_sim import grasp_plan
 from grasp_sim.arm_kinematics import ArmKinematics, KinematicsError
 from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig, SimError
 from grasp_sim.plain_trial import PlainTrial
@@ -109,6 +110,18 @@ def test_the_arm_reflex_stops_a_descent_nothing_else_guards(kinematics):
     assert sim.reflexes and s['descend'] < sim.reflexes[0][0] < s['close']
     assert sim.reflexes[0][1] > sim.config.reflex_force
     sim.close()
+    # out of the contact it stopped in (the hand still pressing): the way up is not stopped
+    sim = make_sim()
+    sim.spawn('ledge_7', (0.5, 0.0, 0.0))
+    driver = PlainTrial(sim, kinematics, contact_force=0.0)
+    _, above, at, _ = grasp_plan.plan_grasp(kinematics, 0.5, 0.0, 0.0, 0.10, 0.002, 0.10, sim.arm_positions())
+    driver._move(above)
+    driver._move(at)
+    assert len(sim.reflexes) == 1 and np.linalg.norm(sim.hand_contact_force()) > 1.0    # stopped, pressing
+    assert driver._move(above)
+    assert len(sim.reflexes) == 1
+    assert sim.arm_positions() == pytest.approx(above, abs=0.01)
+    sim.close()
     quiet = make_sim()
     object_id = quiet.spawn('ledge_3', (0.5, 0.0, 0.0))
     PlainTrial(quiet, kinematics, object_id).run(0.5, 0.0, ACROSS_X)   # a normal grasp and lift
@@ -202,3 +215,21 @@ def test_a_folded_arm_still_finds_a_reachable_pose(kinematics):
         kinematics.restart_seeds = restarts
     reached = kinematics.forward(kinematics.inverse(*target, folded))[0]
     assert np.linalg.norm(reached - target[0]) < 0.002
+
+
+def test_a_camera_view_takes_the_turn_nearer_the_arm(kinematics):
+    # the view and the view turned by pi are the same image turned: the one the arm reaches
+    # with less turning is taken (the other swept the hand through the table, measured: a
+    # 9 s motion the arm's reflex stopped half-way)
+    mount = grasp_plan.CameraMount((0.07, 0.0, -0.105), (0.0, 0.0, 0.0))
+    seed = np.array(SimConfig().home_positions)
+    q = grasp_plan.solve_view(kinematics, mount, 0.5, 0.05, 0.40, 0.3, seed)
+    turned = grasp_plan.solve_view(kinematics, mount, 0.5, 0.05, 0.40, 0.3 + math.pi, seed)
+    assert np.max(np.abs(q - turned)) < 1e-9          # the same choice either way round
+    both = []
+    for view_yaw in (0.3, 0.3 + math.pi):
+        try:
+            both.append(kinematics.inverse(*mount.tool_pose_for_view(0.5, 0.05, 0.40, view_yaw), seed))
+        except KinematicsError:
+            pass
+    assert np.max(np.abs(q - seed)) == pytest.approx(min(np.max(np.abs(b - seed)) for b in both))
