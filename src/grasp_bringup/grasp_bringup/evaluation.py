@@ -54,7 +54,8 @@ def run_strategy(job):
     with tempfile.TemporaryDirectory(prefix=f'eval-{strategy}-') as directory:
         cell = PlainCell(os.path.join(directory, 'cell.db'), seed=args.seed, object_dirs=args.object_dirs,
                          settings=TrialSettings(gripper_force=args.gripper_force),
-                         algorithm=AlgorithmParameters(hand_on=args.hand_on, start_on_part=args.start_at == 'part'))
+                         algorithm=AlgorithmParameters(hand_on=args.hand_on, start_on_part=args.start_at == 'part',
+                                                       position_unstable=args.position_unstable))
         cell.grade_trials = True
         scheme = scheme_for(strategy, cell.store.load_knowledge('kamon'), rng=np.random.default_rng(args.seed)) \
             if strategy in ('kamon', 'heuristic') else None
@@ -195,7 +196,8 @@ def write_report(rows, args, strategies, seconds):
     command = ('./cell eval' + (f' --objects {" ".join(args.objects)}' if args.objects != DEFAULT_OBJECTS else '')
                + f' --iterations {args.iterations} --seed {args.seed} --steps-max {args.steps_max}'
                + f' --gripper-force {args.gripper_force:g}' + (f' --hand-on {args.hand_on}' if args.hand_on != 'stable' else '')
-               + (' --start-at centre' if args.start_at == 'centre' else ''))
+               + (' --start-at centre' if args.start_at == 'centre' else '')
+               + (f' --position-unstable {args.position_unstable}' if args.position_unstable else ''))
     lines = ['# Every strategy on the same objects, poses and seed', '',
              f'Command: `{command}` ({seconds / 60:.1f} min). Objects: {", ".join(sorted({r["object"] for r in rows}))}; '
              f'{args.iterations} iterations, each presenting every object once at a random pose (the same poses '
@@ -240,6 +242,8 @@ def main(argv=None):
     parser.add_argument('--start-at', choices=['part', 'centre'], default='part',
                         help="zhang: the first grasp on the medial axis when the centre of area is off the part, "
                              "or always at the centre of area")
+    parser.add_argument('--position-unstable', type=int, default=AlgorithmParameters.position_unstable,
+                        help='zhang: a position episode ends after this many grips in a row that did not hold (0: never)')
     parser.add_argument('--jobs', type=int, default=2)
     parser.add_argument('--out', default=os.path.join(ROOT, 'docs', 'results', 'eval'))
     args = parser.parse_args(argv)

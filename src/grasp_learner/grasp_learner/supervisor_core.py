@@ -102,6 +102,8 @@ class AlgorithmParameters:
     grasp_limit: float = 0.06           # m: the grasp point stays this close to the centre
     hand_on: str = 'stable'             # what an episode that misses its goal hands on: HAND_ON
     start_on_part: bool = True          # first grasp on the medial axis when the centre of area is off the part
+    position_unstable: int = 0          # a position episode ends after this many grips in a row that did
+                                        # not hold (a local problem, the orientation learner's); 0: never
 
 
 # What an episode that missed its goal hands on to the next one: its last grasp (Algorithm
@@ -220,8 +222,9 @@ def orientation_episode(cell, out, params, max_steps):
 
 def position_episode(cell, out, learner_id, params, max_steps):
     """Position steps until the grasp is globally optimal (stable, hold torque under the
-    threshold) or ``max_steps``; updates ``out``; returns whether it is optimal."""
-    trail, best, stable = [], None, True
+    threshold), ``max_steps``, or ``params.position_unstable`` grips in a row that did not
+    hold; updates ``out``; returns whether it is optimal."""
+    trail, best, stable, unstable = [], None, True, 0
     for _ in range(max(0, max_steps)):
         if cell.cancelled():
             break
@@ -245,6 +248,9 @@ def position_episode(cell, out, learner_id, params, max_steps):
             if len(trail) > 1:
                 cell.learn_trail('position', learner_id, trail[0][0], [a for _, a in trail], penalty)
             return True
+        unstable = 0 if stable else unstable + 1
+        if params.position_unstable and unstable >= params.position_unstable:
+            break
     _hand_on(out, params, best, stable)
     return False
 

@@ -61,6 +61,8 @@ class Supervisor(Node):
             grasp_limit=p('grasp_limit', 0.06, 'm: the grasp point stays this close to the centre'),
             start_on_part=p('start_on_part', True, 'first grasp on the medial axis when the centre of area is '
                             'off the silhouette'),
+            position_unstable=p('position_unstable', 0, 'a position episode ends after this many grips in a row '
+                                'that did not hold; 0: never'),
             hand_on=p('hand_on', 'stable', 'what an episode that misses its goal hands on: last, stable (the last grasp '
                       'that held when the last one did not) or best'))
         if self.algorithm.hand_on not in HAND_ON:

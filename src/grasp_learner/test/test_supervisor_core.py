@@ -133,3 +133,13 @@ def test_an_unknown_hand_on_is_refused():
     from grasp_learner.supervisor_core import AlgorithmParameters, learn_grasp
     with pytest.raises(ValueError, match='hand_on must be one of last, stable, best'):
         learn_grasp(ScriptedCell([], [], []), None, 'x', AlgorithmParameters(hand_on='first'))
+
+
+@pytest.mark.parametrize('limit, steps', [(0, 5), (2, 3)])
+def test_a_position_episode_whose_grips_do_not_hold_goes_back_to_the_orientation_learner(limit, steps):
+    from grasp_learner.supervisor_core import AlgorithmParameters, LearningOutcome, position_episode
+    # held, then nothing holds: with the limit at 2 the episode ends on the second miss in a row
+    cell = ScriptedCell([0.0] * 6, [-0.5, -3.0, -3.0, -3.0, -3.0], [True, False, False, False, False])
+    out = LearningOutcome(grasp=ObjectGrasp(), observation=None)
+    reached = position_episode(cell, out, 'p', AlgorithmParameters(position_unstable=limit), 5)
+    assert not reached and out.steps == steps and len(cell.learned) == steps
