@@ -137,7 +137,9 @@ def test_a_blocked_descent_stops_on_contact_and_backs_off(cell, ros_node):
     _, response = run_goal(ros_node, client, grasp_goal(x=0.45, y=-0.12, yaw=0.0, grasp_height=0.002))
     remove(ros_node, object_id)
     assert response.result.result_code == ExecuteGrasp.Result.CONTACT, response.result.message
-    assert 'descend: contact' in response.result.message
+    # the wrist force over the limit, or the arm stopped by its driver's reflex before a
+    # force sample over it came
+    assert response.result.message.startswith(('descend: contact', 'descend: the arm stopped'))
     assert 'backed off to the pose above the grasp' in response.result.message
     joints = {}
     ros_node.create_subscription(JointState, 'joint_states',  # kept, see above

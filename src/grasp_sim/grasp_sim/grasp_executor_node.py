@@ -131,9 +131,12 @@ class GraspExecutor(Node):
                 self._wrench_history.append((stamp_seconds(msg.header.stamp), force))
 
     def contact_guard(self):
-        """A check for the coming descent: raises Abort(CONTACT) once the wrist force is
-        ``contact_force`` away from the free hand's (its mean over the last
-        ``contact_window``); None (with a warning) when no wrench arrives."""
+        """A check for the coming descent, called with the time into the motion and its
+        planned duration: raises Abort(CONTACT) once a wrist force sample since the last
+        check is ``contact_force`` away from the free hand's (its mean over the last
+        ``contact_window``), or once the arm stands still in the middle of the motion (its
+        driver stopped it: a Panda's collision reflex; the force peak may fall between
+        two samples). None (with a warning) when no wrench arrives."""
         if self.contact_force <= 0:
             return None
         with self._joint_lock:
@@ -143,13 +146,24 @@ class GraspExecutor(Node):
             self.get_logger().warning('no wrench in the last second: descending without the contact guard')
             return None
         free = np.mean([f for t, f in history if t >= history[-1][0] - self.contact_window], axis=0)
+        checked = [history[-1][0]]
 
-        def check():
+        def check(elapsed, duration, span):
             with self._joint_lock:
-                force = self._wrench_history[-1][1] if self._wrench_history else free
-            pushed = float(np.linalg.norm(force - free))
+                new = [f for t, f in self._wrench_history if t > checked[0]]
+                if self._wrench_history:
+                    checked[0] = self._wrench_history[-1][0]
+                joints = list(self._joint_history)
+            pushed = max((float(np.linalg.norm(f - free)) for f in new), default=0.0)
             if pushed > self.contact_force:
                 raise Abort(ExecuteGrasp.Result.CONTACT, f'descend: contact ({pushed:.0f} N on the wrist)')
+            if 0.4 * duration < elapsed < 0.8 * duration and len(joints) >= 2:
+                now = joints[-1][0]
+                window = [q for t, q in joints if t >= now - self.contact_window]
+                # planned: about span * window / duration over the window, here
+                if joints[-1][0] - joints[0][0] >= self.contact_window and len(window) >= 2 and \
+                        float(np.max(np.abs(window[-1] - window[0]))) < 0.05 * span * self.contact_window / duration:
+                    raise Abort(ExecuteGrasp.Result.CONTACT, 'descend: the arm stopped half-way (its collision reflex)')
         return check
 
     def wait_for_joints(self, timeout=10.0):
@@ -222,8 +236,9 @@ class GraspExecutor(Node):
         self._wait(lambda: self.now() >= end, duration + 1.0, goal_handle, what)
 
     def move_joints(self, goal_q, goal_handle, what, guard=None):
-        """Follow a planned motion to ``goal_q``; ``guard()`` is called while it runs and
-        may raise Abort, which stops the arm where it is."""
+        """Follow a planned motion to ``goal_q``; ``guard(elapsed, duration, span)`` (span:
+        the largest joint change planned) is called while it runs and may raise Abort,
+        which stops the arm where it is."""
         start = self.joints()
         duration = grasp_plan.motion_duration(start, goal_q, self.max_speed, self.min_motion_time)
         times, positions, velocities = minimum_jerk(start, goal_q, duration, self.points)
@@ -237,7 +252,7 @@ class GraspExecutor(Node):
 
         def arrived():
             if guard is not None:
-                guard()
+                guard(self.now() - sent, duration, float(np.max(np.abs(np.asarray(goal_q) - start))))
             q = self.joints()
             return self.now() >= sent + duration and np.max(np.abs(q - goal_q)) < self.tolerance
         try:
