@@ -8,7 +8,7 @@
     max_joint_speed: 1.0              # rad/s peak
     min_motion_time: 0.5              # s
     goal_tolerance: 0.01              # rad
-    settle_time: 0.2                  # s
+    settle_time: 0.3                  # s (as the in-process trial): the free hand's tare follows it
     motion_timeout_margin: 2.0        # s
     gripper_timeout: 5.0              # s
     wall_timeout: 120.0               # s of wall time (a stalled /clock)

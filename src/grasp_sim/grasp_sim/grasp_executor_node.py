@@ -66,7 +66,7 @@ class GraspExecutor(Node):
         self.max_speed = p('max_joint_speed', 1.0, 'rad/s, peak joint speed of planned motions')
         self.min_motion_time = p('min_motion_time', 0.5, 's')
         self.tolerance = p('goal_tolerance', 0.01, 'rad, joint error at which a motion is done')
-        self.settle_time = p('settle_time', 0.2, 's of sim time to wait after a motion')
+        self.settle_time = p('settle_time', 0.3, 's of sim time to wait after a motion')
         self.timeout_margin = p('motion_timeout_margin', 2.0, 's beyond the planned duration')
         self.gripper_timeout = p('gripper_timeout', 5.0, 's for a gripper goal')
         self.wall_timeout = p('wall_timeout', 120.0, 's of wall time a wait may take (stalled clock)')
