@@ -56,8 +56,9 @@ def initial_grasp(centre, axis, contour, positions, parent):
         d = b - a
         t = float(np.clip(np.dot(c - a, d) / max(float(np.dot(d, d)), 1e-18), 0.0, 1.0))
         q = a + t * d
-        if np.linalg.norm(q - c) < best:
-            best, nearest = float(np.linalg.norm(q - c)), q
+        distance = float(np.linalg.norm(q - c))
+        if distance < best:
+            best, nearest = distance, q
     u, v = to_object_frame(centre, axis, nearest)
     return ObjectGrasp(float(u), float(v))
 
@@ -92,6 +93,11 @@ def continue_axis(axis, previous):
 
 
 # ------------------------------------------------------------------ Algorithm 1
+# What an episode that missed its goal hands on to the next one: its last grasp (Algorithm
+# 1 as written), the last grasp that held stably when the last one did not, or its best.
+HAND_ON = ('last', 'stable', 'best')
+
+
 @dataclasses.dataclass
 class AlgorithmParameters:
     steps_max: int = 30                 # trials per goal at most
@@ -105,10 +111,9 @@ class AlgorithmParameters:
     position_unstable: int = 0          # a position episode ends after this many grips in a row that did
                                         # not hold (a local problem, the orientation learner's); 0: never
 
-
-# What an episode that missed its goal hands on to the next one: its last grasp (Algorithm
-# 1 as written), the last grasp that held stably when the last one did not, or its best.
-HAND_ON = ('last', 'stable', 'best')
+    def __post_init__(self):
+        if self.hand_on not in HAND_ON:
+            raise ValueError(f"hand_on must be one of {', '.join(HAND_ON)}, not '{self.hand_on}'")
 
 
 @dataclasses.dataclass
@@ -169,8 +174,6 @@ def learn_grasp(cell, observation, learner_id, params, grasp=None):
     torque under the threshold) or ``position_steps``; alternating until optimal or
     ``steps_max``. A goal reached in several steps is also learned as an accumulating trail.
     """
-    if params.hand_on not in HAND_ON:
-        raise ValueError(f"hand_on must be one of {', '.join(HAND_ON)}, not '{params.hand_on}'")
     if grasp is None:
         grasp = cell.initial_grasp(observation) if params.start_on_part and hasattr(cell, 'initial_grasp') \
             else ObjectGrasp()

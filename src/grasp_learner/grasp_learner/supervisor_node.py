@@ -31,7 +31,7 @@ from std_srvs.srv import Trigger
 from grasp_learner.learner_node import default_store_path
 from grasp_learner.store import Store
 from grasp_learner.strategies import STRATEGIES, SUCCESS_GRADE
-from grasp_learner.supervisor_core import (HAND_ON, AlgorithmParameters, ObjectGrasp, initial_grasp, learn_grasp,
+from grasp_learner.supervisor_core import (AlgorithmParameters, ObjectGrasp, initial_grasp, learn_grasp,
                                            object_torque, observe, position_learner_for, to_object_frame)
 from grasp_msgs.action import ExecuteGrasp, LearnGrasp, MoveHandCamera
 from grasp_msgs.msg import GraspValuation, ObjectObservation, SideView, TrialPhase
@@ -65,8 +65,6 @@ class Supervisor(Node):
                                 'that did not hold; 0: never'),
             hand_on=p('hand_on', 'stable', 'what an episode that misses its goal hands on: last, stable (the last grasp '
                       'that held when the last one did not) or best'))
-        if self.algorithm.hand_on not in HAND_ON:
-            raise ValueError(f"parameter hand_on: '{self.algorithm.hand_on}' is not one of {', '.join(HAND_ON)}")
         self.search_view = p('search_view', [0.52, 0.0, 0.45], 'm: x, y, height to look for the object')
         self.view_height = p('view_height', 0.40, 'm above the table for observations')
         self.second_view_area = p('second_view_area', 3.0e-5,

@@ -238,9 +238,14 @@ class CellSim:
             # a stop, the hand still pressing) must not be stopped by it
             force = np.linalg.norm(self.hand_contact_force())
             if force > self.config.reflex_force + self._reflex_base:
-                q = self.arm_positions()
-                self.trajectory = JointTrajectory(self.time, q, [0.0], [q])
+                self.stop()
                 self.reflexes.append((self.time, float(force)))
+
+    def stop(self):
+        """Hold the arm where it is (what an empty trajectory means to
+        joint_trajectory_controller)."""
+        q = self.arm_positions()
+        self.trajectory = JointTrajectory(self.time, q, [0.0], [q])
 
     def hand_contact_force(self):
         """The sum of the contact forces on the hand and fingers (N, world frame): what

@@ -249,10 +249,11 @@ class GraspExecutor(Node):
                 time_from_start=Duration(seconds=float(t)).to_msg()))
         self.trajectory_pub.publish(msg)
         sent = self.now()
+        span = float(np.max(np.abs(np.asarray(goal_q) - start)))
 
         def arrived():
             if guard is not None:
-                guard(self.now() - sent, duration, float(np.max(np.abs(np.asarray(goal_q) - start))))
+                guard(self.now() - sent, duration, span)
             q = self.joints()
             return self.now() >= sent + duration and np.max(np.abs(q - goal_q)) < self.tolerance
         try:

@@ -74,8 +74,7 @@ class PlainTrial:
         times, positions, velocities = minimum_jerk(start, goal, duration, self.points)
         self.sim.follow(self.sim.config.arm_joints, times, positions, velocities)
         if not self._run(duration + self.settle_time, guard):
-            q = self.sim.arm_positions()
-            self.sim.follow(self.sim.config.arm_joints, [0.0], [q])
+            self.sim.stop()
             return False
         return True
 

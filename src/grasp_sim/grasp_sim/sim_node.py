@@ -267,7 +267,7 @@ class SimNode(Node):
     def _on_trajectory(self, msg):
         if not msg.points:
             with self.lock:          # an empty trajectory stops the arm where it is
-                self.sim.follow(self.config.arm_joints, [0.0], [self.sim.arm_positions()])
+                self.sim.stop()
             return
         try:
             times = [from_time(p.time_from_start) for p in msg.points]

@@ -79,10 +79,7 @@ class TreeLibrary:
         prepared = tree_distance.prepare(tree)
         if not name or not learner_id:
             raise ValueError('object name and learner id must not be empty')
-        if len(prepared) > self._sorted.shape[1]:
-            grown = np.zeros((len(self._sorted), 2 * len(prepared)))
-            grown[:, :self._sorted.shape[1]] = self._sorted
-            self._sorted = grown
+        self._widen(len(prepared), 2 * len(prepared))
         row = np.zeros(self._sorted.shape[1])
         row[:len(prepared)] = prepared.sorted_lengths
         to_pivots = np.array([self.distance(prepared, p) for p in self._pivots])
@@ -102,6 +99,14 @@ class TreeLibrary:
         if not self._pivots and self._pivot_count and len(self.trees) >= self._pivot_from:
             self._choose_pivots()
         return prepared
+
+    def _widen(self, needed, columns):
+        """Zero-pad the sorted-lengths rows to ``columns`` when they hold fewer than
+        ``needed``."""
+        if needed > self._sorted.shape[1]:
+            grown = np.zeros((len(self._sorted), columns))
+            grown[:, :self._sorted.shape[1]] = self._sorted
+            self._sorted = grown
 
     def _grow(self, row, to_pivots):
         n = len(self.trees)
@@ -167,10 +172,7 @@ class TreeLibrary:
         n = len(self.trees)
         # columns past the largest stored tree are zero: only as many as needed
         width = max(self._widest, len(query))
-        if width > self._sorted.shape[1]:
-            grown = np.zeros((len(self._sorted), width))
-            grown[:, :self._sorted.shape[1]] = self._sorted
-            self._sorted = grown
+        self._widen(width, width)
         q = np.zeros(width)
         q[:len(query)] = query.sorted_lengths
         if tree_distance._ted is not None and n:
