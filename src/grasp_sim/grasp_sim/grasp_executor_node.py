@@ -134,9 +134,10 @@ class GraspExecutor(Node):
         """A check for the coming descent, called with the time into the motion and its
         planned duration: raises Abort(CONTACT) once a wrist force sample since the last
         check is ``contact_force`` away from the free hand's (its mean over the last
-        ``contact_window``), or once the arm stands still in the middle of the motion (its
-        driver stopped it: a Panda's collision reflex; the force peak may fall between
-        two samples). None (with a warning) when no wrench arrives."""
+        ``contact_window``), or once the arm stands still in the middle of the motion or,
+        after the plan has ended, short of its goal (its driver stopped it: a Panda's
+        collision reflex; the force peak may fall between two samples). None (with a
+        warning) when no wrench arrives."""
         if self.contact_force <= 0:
             return None
         with self._joint_lock:
@@ -148,7 +149,7 @@ class GraspExecutor(Node):
         free = np.mean([f for t, f in history if t >= history[-1][0] - self.contact_window], axis=0)
         checked = [history[-1][0]]
 
-        def check(elapsed, duration, span):
+        def check(elapsed, duration, span, goal_q):
             with self._joint_lock:
                 new = [f for t, f in self._wrench_history if t > checked[0]]
                 if self._wrench_history:
@@ -157,13 +158,19 @@ class GraspExecutor(Node):
             pushed = max((float(np.linalg.norm(f - free)) for f in new), default=0.0)
             if pushed > self.contact_force:
                 raise Abort(ExecuteGrasp.Result.CONTACT, f'descend: contact ({pushed:.0f} N on the wrist)')
-            if 0.4 * duration < elapsed < 0.8 * duration and len(joints) >= 2:
+            # standing still: in the middle of the motion (planned: about span * window /
+            # duration over the window), or once the plan has ended, short of its goal
+            middle = 0.4 * duration < elapsed < 0.8 * duration
+            ended = elapsed > duration + self.contact_window
+            if (middle or ended) and len(joints) >= 2 and joints[-1][0] - joints[0][0] >= self.contact_window:
                 now = joints[-1][0]
                 window = [q for t, q in joints if t >= now - self.contact_window]
-                # planned: about span * window / duration over the window, here
-                if joints[-1][0] - joints[0][0] >= self.contact_window and len(window) >= 2 and \
-                        float(np.max(np.abs(window[-1] - window[0]))) < 0.05 * span * self.contact_window / duration:
-                    raise Abort(ExecuteGrasp.Result.CONTACT, 'descend: the arm stopped half-way (its collision reflex)')
+                still = len(window) >= 2 and \
+                    float(np.max(np.abs(window[-1] - window[0]))) < 0.05 * span * self.contact_window / duration
+                short = float(np.max(np.abs(window[-1] - goal_q))) > self.tolerance
+                if still and (middle or short):
+                    raise Abort(ExecuteGrasp.Result.CONTACT, 'descend: the arm stopped short of the goal '
+                                '(its collision reflex)')
         return check
 
     def wait_for_joints(self, timeout=10.0):
@@ -236,8 +243,8 @@ class GraspExecutor(Node):
         self._wait(lambda: self.now() >= end, duration + 1.0, goal_handle, what)
 
     def move_joints(self, goal_q, goal_handle, what, guard=None):
-        """Follow a planned motion to ``goal_q``; ``guard(elapsed, duration, span)`` (span:
-        the largest joint change planned) is called while it runs and may raise Abort,
+        """Follow a planned motion to ``goal_q``; ``guard(elapsed, duration, span, goal_q)``
+        (span: the largest joint change planned) is called while it runs and may raise Abort,
         which stops the arm where it is."""
         start = self.joints()
         duration = grasp_plan.motion_duration(start, goal_q, self.max_speed, self.min_motion_time)
@@ -253,7 +260,7 @@ class GraspExecutor(Node):
 
         def arrived():
             if guard is not None:
-                guard(self.now() - sent, duration, span)
+                guard(self.now() - sent, duration, span, goal_q)
             q = self.joints()
             return self.now() >= sent + duration and np.max(np.abs(q - goal_q)) < self.tolerance
         try:
