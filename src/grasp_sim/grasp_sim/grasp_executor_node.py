@@ -131,7 +131,7 @@ class GraspExecutor(Node):
                 self._wrench_history.append((stamp_seconds(msg.header.stamp), force))
 
     def contact_guard(self):
-        """A check for the coming descent, called with the time into the motion and its
+        """A check for the coming descent, called with the motion's start time and its
         planned duration: raises Abort(CONTACT) once a wrist force sample since the last
         check is ``contact_force`` away from the free hand's (its mean over the last
         ``contact_window``), or once the arm stands still in the middle of the motion or,
@@ -148,8 +148,9 @@ class GraspExecutor(Node):
             return None
         free = np.mean([f for t, f in history if t >= history[-1][0] - self.contact_window], axis=0)
         checked = [history[-1][0]]
+        motion = [None]
 
-        def check(elapsed, duration, span, goal_q):
+        def check(sent, duration, start_q, goal_q):
             with self._joint_lock:
                 new = [f for t, f in self._wrench_history if t > checked[0]]
                 if self._wrench_history:
@@ -158,19 +159,12 @@ class GraspExecutor(Node):
             pushed = max((float(np.linalg.norm(f - free)) for f in new), default=0.0)
             if pushed > self.contact_force:
                 raise Abort(ExecuteGrasp.Result.CONTACT, f'descend: contact ({pushed:.0f} N on the wrist)')
-            # standing still: in the middle of the motion (planned: about span * window /
-            # duration over the window), or once the plan has ended, short of its goal
-            middle = 0.4 * duration < elapsed < 0.8 * duration
-            ended = elapsed > duration + self.contact_window
-            if (middle or ended) and len(joints) >= 2 and joints[-1][0] - joints[0][0] >= self.contact_window:
-                now = joints[-1][0]
-                window = [q for t, q in joints if t >= now - self.contact_window]
-                still = len(window) >= 2 and \
-                    float(np.max(np.abs(window[-1] - window[0]))) < 0.05 * span * self.contact_window / duration
-                short = float(np.max(np.abs(window[-1] - goal_q))) > self.tolerance
-                if still and (middle or short):
-                    raise Abort(ExecuteGrasp.Result.CONTACT, 'descend: the arm stopped short of the goal '
-                                '(its collision reflex)')
+            if motion[0] is None:
+                motion[0] = grasp_plan.MotionWatch(sent, duration, start_q, goal_q, self.contact_window,
+                                                   self.tolerance)
+            if motion[0].stopped_short(joints):
+                raise Abort(ExecuteGrasp.Result.CONTACT, 'descend: the arm stopped short of the goal '
+                            '(its collision reflex)')
         return check
 
     def wait_for_joints(self, timeout=10.0):
@@ -243,8 +237,8 @@ class GraspExecutor(Node):
         self._wait(lambda: self.now() >= end, duration + 1.0, goal_handle, what)
 
     def move_joints(self, goal_q, goal_handle, what, guard=None):
-        """Follow a planned motion to ``goal_q``; ``guard(elapsed, duration, span, goal_q)``
-        (span: the largest joint change planned) is called while it runs and may raise Abort,
+        """Follow a planned motion to ``goal_q``; ``guard(sent, duration, start_q, goal_q)``
+        (sent: the sim time the plan was sent) is called while it runs and may raise Abort,
         which stops the arm where it is."""
         start = self.joints()
         duration = grasp_plan.motion_duration(start, goal_q, self.max_speed, self.min_motion_time)
@@ -256,11 +250,10 @@ class GraspExecutor(Node):
                 time_from_start=Duration(seconds=float(t)).to_msg()))
         self.trajectory_pub.publish(msg)
         sent = self.now()
-        span = float(np.max(np.abs(np.asarray(goal_q) - start)))
 
         def arrived():
             if guard is not None:
-                guard(self.now() - sent, duration, span, goal_q)
+                guard(sent, duration, start, goal_q)
             q = self.joints()
             return self.now() >= sent + duration and np.max(np.abs(q - goal_q)) < self.tolerance
         try:

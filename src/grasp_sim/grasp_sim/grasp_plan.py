@@ -123,3 +123,47 @@ def motion_duration(start, goal, max_speed, min_time):
     (the peak of a minimum-jerk profile is 1.875 times the mean)."""
     distance = float(np.max(np.abs(np.asarray(goal) - np.asarray(start))))
     return max(min_time, 1.875 * distance / max_speed)
+
+
+class MotionWatch:
+    """Watches the joint states of one planned motion (from ``start_q`` at sim time
+    ``sent`` to ``goal_q`` in ``duration`` s) for the arm standing still where it should
+    move: over the last ``window`` s, in the middle of the motion, or after the plan has
+    ended, farther than ``tolerance`` (rad) from the goal. A driver that stops the arm
+    (a Panda's collision reflex) shows this way even when no force sample caught the
+    contact.
+
+    All by the joint states' own stamps, with the motion's start taken where the arm was
+    first seen moving: on a busy machine joint states and the trajectory arrive late, and
+    a stale window, or a plan that began late, would look still.
+    """
+
+    def __init__(self, sent, duration, start_q, goal_q, window, tolerance):
+        self.sent, self.duration, self.window, self.tolerance = sent, duration, window, tolerance
+        self.start_q, self.goal_q = np.asarray(start_q, float), np.asarray(goal_q, float)
+        self.span = float(np.max(np.abs(self.goal_q - self.start_q)))
+        self.moved = None               # stamp of the first joint state off the start
+        self._scanned = -math.inf
+
+    def stopped_short(self, joints):
+        """``joints``: the recent joint states ``[(stamp s, q)]``, oldest first."""
+        if len(joints) < 2 or self.span <= 0:
+            return False
+        if self.moved is None:
+            for t, q in joints:
+                if t > self._scanned and t >= self.sent and np.max(np.abs(q - self.start_q)) > 0.01 * self.span:
+                    self.moved = t
+                    break
+            self._scanned = joints[-1][0]
+        newest = joints[-1][0]
+        if joints[0][0] > newest - self.window:
+            return False                # not a whole window of states yet
+        window = [q for t, q in joints if t >= newest - self.window]
+        begun = self.sent if self.moved is None else self.moved
+        middle = self.moved is not None and 0.35 * self.duration < newest - begun < 0.75 * self.duration
+        ended = newest - begun > self.duration + 3 * self.window
+        if len(window) < 2 or not (middle or ended):
+            return False
+        # planned in the middle: about span * window / duration over the window
+        still = float(np.max(np.abs(window[-1] - window[0]))) < 0.05 * self.span * self.window / self.duration
+        return still and (middle or float(np.max(np.abs(window[-1] - self.goal_q))) > self.tolerance)
