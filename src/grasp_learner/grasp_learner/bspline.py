@@ -13,6 +13,7 @@ with respect to c is the vector of those basis products, so a TD step is
 """
 
 import dataclasses
+import math
 
 import numpy as np
 
@@ -95,6 +96,18 @@ class BSplineApproximator:
             values = (values[:, None] * local[None, :]).ravel()
         total = values.sum()
         return indices, values / total if total > 0 else values
+
+    def mirror(self, flipped):
+        """The weight permutation that mirrors Q in the dimensions ``flipped`` together
+        (x_j -> -x_j for each; each must span a range symmetric about 0): on uniform knots
+        basis function i of such a dimension mirrors to basis function count - 1 - i."""
+        index = np.arange(len(self.weights)).reshape(self.shape)
+        for j in flipped:
+            d = self.dimensions[j]
+            if not math.isclose(d.low, -d.high):
+                raise ValueError(f'dimension {j} [{d.low}, {d.high}] is not symmetric about 0: it cannot mirror')
+            index = np.flip(index, axis=j)
+        return index.ravel().copy()
 
     def value(self, x):
         indices, values = self.basis(x)

@@ -26,12 +26,19 @@ DEFAULTS = {
         'dimensions': [[0.0, 0.08, 2, 2]] + [[0.0, math.pi, 2, 2]] * 4 + [[-math.pi / 2, math.pi / 2, 6, 2]],
         'actions': [[a] for a in np.linspace(-math.pi / 2, math.pi / 2, 13)],
         'sarsa': {'alpha': 0.5, 'gamma': 0.9, 'lam': 0.7, 'epsilon': 0.1, 'trace': 'replacing', 'step': 'normalized'},
+        'mirror': [],
     },
     POSITION: {
-        # D (m), T (N m, signed), x, y (m: along the least-inertia axis, across it)
-        'dimensions': [[0.0, 0.06, 3, 2], [-0.03, 0.03, 6, 2], [-0.03, 0.03, 6, 2], [-0.03, 0.03, 6, 2]],
+        # D (m), T (N m, signed), x, y (m: along the least-inertia axis, across it). T's knots
+        # 5 mN m apart: a hold torque of +-2..7 mN m (a ledge held 1-3 cm off its centre of
+        # mass) must weigh on different basis functions by its sign; beyond +-10 mN m (a
+        # heavy part) T is clipped, its sign kept
+        'dimensions': [[0.0, 0.06, 3, 2], [-0.01, 0.01, 4, 2], [-0.03, 0.03, 6, 2], [-0.03, 0.03, 6, 2]],
         'actions': [[x, 0.0] for x in np.linspace(-0.03, 0.03, 7)],     # on the x knots
         'sarsa': {'alpha': 0.5, 'gamma': 0.9, 'lam': 0.7, 'epsilon': 0.1, 'trace': 'replacing', 'step': 'normalized'},
+        # the least-inertia axis has no direction: the object frame turned by pi flips T,
+        # x and y together and changes nothing else, so Q is symmetric under that flip
+        'mirror': [1, 2, 3],
     },
 }
 
@@ -60,8 +67,10 @@ class PersistentLearner:
         self.config = config
         dimensions = [Dimension(*d) for d in config['dimensions']]
         q = BSplineApproximator(dimensions, weights)
+        flipped = config.get('mirror', [])          # learners stored before it: none
         self.sarsa = SarsaLearner(q, config['actions'], SarsaParameters(**config['sarsa']),
-                                  seed=seed + self.steps, traces=traces)
+                                  seed=seed + self.steps, traces=traces,
+                                  mirror=q.mirror(flipped) if flipped else None)
         self.compose = compose_rotations if kind == ORIENTATION else compose_translations
         if saved is None:
             self.save()
@@ -84,11 +93,12 @@ class PersistentLearner:
         state, _ = self._check(state)
         return self.sarsa.select(state, greedy)
 
-    def learn(self, state, action, reward, next_state=None, next_action=None, terminal=False):
+    def learn(self, state, action, reward, next_state=None, next_action=None, terminal=False,
+              episode_start=False):
         state, action = self._check(state, action)
         if not terminal:
             next_state, next_action = self._check(next_state, next_action)
-        delta = self.sarsa.learn(state, action, reward, next_state, next_action, terminal)
+        delta = self.sarsa.learn(state, action, reward, next_state, next_action, terminal, episode_start)
         self.steps += 1
         self.save()
         return delta

@@ -69,7 +69,7 @@ class LearnerNode(Node):
             learner = self._learner(request.learner_id, create=False)
             response.td_error = learner.learn(list(request.state), list(request.action), request.reward,
                                               list(request.next_state) or None, list(request.next_action) or None,
-                                              request.terminal)
+                                              request.terminal, request.episode_start)
             response.success, response.message = True, f'step {learner.steps} committed'
         except (KeyError, ValueError) as error:
             response.success, response.message = False, str(error)

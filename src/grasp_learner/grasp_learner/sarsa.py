@@ -56,8 +56,12 @@ def wrap_rotation(angle, half_range=math.pi / 2):
 
 class SarsaLearner:
 
-    def __init__(self, approximator, actions, parameters=None, seed=0, traces=None):
+    def __init__(self, approximator, actions, parameters=None, seed=0, traces=None, mirror=None):
+        """``mirror``: a weight permutation (``BSplineApproximator.mirror``) under which Q
+        is known to be symmetric; every update is then made symmetric too (a step learned
+        in one state-action also teaches its mirror image)."""
         self.q = approximator
+        self.mirror = None if mirror is None else np.asarray(mirror, dtype=np.int64)
         self.actions = np.atleast_2d(np.asarray(actions, dtype=float))
         if self.actions.shape[0] == 1 and self.actions.shape[1] > 1 and len(self.q.dimensions) - 1 == 1:
             self.actions = self.actions.T
@@ -87,11 +91,16 @@ class SarsaLearner:
             return action, self.q_value(state, action)
         return self.greedy(state)
 
-    def learn(self, state, action, reward, next_state=None, next_action=None, terminal=False):
-        """One Sarsa step; returns the TD error. A terminal step clears the traces."""
+    def learn(self, state, action, reward, next_state=None, next_action=None, terminal=False,
+              episode_start=False):
+        """One Sarsa step; returns the TD error. A terminal step clears the traces after
+        it, an ``episode_start`` one before it (an episode that hit its step limit left
+        them)."""
         p = self.parameters
         if not math.isfinite(reward):
             raise ValueError('reward must be finite')
+        if episode_start:
+            self.traces[:] = 0.0
         x = self._x(state, action)
         indices, phi = self.q.basis(x)
         target = reward
@@ -104,7 +113,10 @@ class SarsaLearner:
             self.traces[indices] = np.maximum(self.traces[indices], g)
         else:
             self.traces[indices] += g
-        self.q.weights += p.alpha * delta * self.traces
+        step = p.alpha * delta * self.traces
+        if self.mirror is not None:
+            step = 0.5 * (step + step[self.mirror])
+        self.q.weights += step
         if terminal:
             self.traces[:] = 0.0
         return float(delta)

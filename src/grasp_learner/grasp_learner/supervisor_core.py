@@ -110,6 +110,8 @@ class AlgorithmParameters:
     start_on_part: bool = True          # first grasp on the medial axis when the centre of area is off the part
     position_unstable: int = 0          # a position episode ends after this many grips in a row that did
                                         # not hold (a local problem, the orientation learner's); 0: never
+    optimal_after_orientation: bool = True  # Algorithm 1's final test also after the orientation episode: a
+                                        # locally optimal grip that held with |T| under the threshold ends it
 
     def __post_init__(self):
         if self.hand_on not in HAND_ON:
@@ -128,6 +130,7 @@ class LearningOutcome:
     position_penalties: list = dataclasses.field(default_factory=list)
     orientation_steps_per_episode: list = dataclasses.field(default_factory=list)
     stable_grasp: tuple = None          # (grasp, hold torque) of the last trial that held stably
+    optimal: bool = False               # the last trial was optimal by both criteria (local and global)
 
 
 def _remember(out, params, best, grasp, penalty, stable):
@@ -160,7 +163,7 @@ def learn_grasp(cell, observation, learner_id, params, grasp=None):
     - ``features(grasp, obs)``: the vision's grasp features (``length``, ``theta1..4``,
       ``distance``) of an :class:`ObjectGrasp` on the object seen in ``obs``;
     - ``select(kind, learner_id, state)`` -> action; ``learn(kind, learner_id, state,
-      action, reward, next_state, next_action, terminal)``; ``learn_trail(kind,
+      action, reward, next_state, next_action, terminal, episode_start=)``; ``learn_trail(kind,
       learner_id, first_state, actions, final_reward)``;
     - ``trial(grasp, obs, kind, episode, step)`` -> ``(valuation, obs_after, torque)``
       with the valuation's ``stable``, ``orientation_penalty``, ``position_penalty`` and
@@ -172,7 +175,9 @@ def learn_grasp(cell, observation, learner_id, params, grasp=None):
     Orientation episodes run until the grip is locally optimal (stable, the object did not
     move) or ``orientation_steps``; position episodes until globally optimal (stable, hold
     torque under the threshold) or ``position_steps``; alternating until optimal or
-    ``steps_max``. A goal reached in several steps is also learned as an accumulating trail.
+    ``steps_max``. With ``optimal_after_orientation`` the final test (a grip optimal by
+    both criteria) is also made after the orientation episode, so that a grasp found
+    optimal there is not moved away from. A goal reached in several steps is also learned as an accumulating trail.
     """
     if grasp is None:
         grasp = cell.initial_grasp(observation) if params.start_on_part and hasattr(cell, 'initial_grasp') \
@@ -181,6 +186,9 @@ def learn_grasp(cell, observation, learner_id, params, grasp=None):
     while out.steps < params.steps_max and not cell.cancelled():
         out.episodes += 1
         orientation_episode(cell, out, params, min(params.orientation_steps, params.steps_max - out.steps))
+        if params.optimal_after_orientation and out.optimal:
+            out.success = True
+            break
         if position_episode(cell, out, learner_id, params,
                             min(params.position_steps, params.steps_max - out.steps)):
             out.success = True
@@ -207,10 +215,12 @@ def orientation_episode(cell, out, params, max_steps):
         out.orientation_penalties.append(penalty)
         stable = bool(valuation.stable)
         local = stable and penalty > -params.orientation_tolerance
+        out.optimal = local and abs(valuation.hold_torque) < params.torque_threshold
         best = _remember(out, params, best, out.grasp, penalty, stable)
         next_state = orientation_state(cell.features(out.grasp, out.observation))
         next_action = list(cell.select('orientation', '', next_state))
-        cell.learn('orientation', '', state, action, penalty, next_state, next_action, local)
+        cell.learn('orientation', '', state, action, penalty, next_state, next_action, local,
+                   episode_start=len(trail) == 1)
         cell.report(out, 'orientation', penalty)
         if local:
             if len(trail) > 1:
@@ -245,7 +255,8 @@ def position_episode(cell, out, learner_id, params, max_steps):
         best = _remember(out, params, best, out.grasp, penalty, stable)
         next_state = [cell.features(out.grasp, out.observation).distance, out.hold_torque]
         next_action = list(cell.select('position', learner_id, next_state))
-        cell.learn('position', learner_id, state, action, penalty, next_state, next_action, optimal)
+        cell.learn('position', learner_id, state, action, penalty, next_state, next_action, optimal,
+                   episode_start=len(trail) == 1)
         cell.report(out, 'position', penalty)
         if optimal:
             if len(trail) > 1:

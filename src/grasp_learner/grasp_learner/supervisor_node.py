@@ -63,6 +63,9 @@ class Supervisor(Node):
                             'off the silhouette'),
             position_unstable=p('position_unstable', 0, 'a position episode ends after this many grips in a row '
                                 'that did not hold; 0: never'),
+            optimal_after_orientation=p('optimal_after_orientation', True, "Algorithm 1's final test also after "
+                                        'the orientation episode (a locally optimal grip that held with |T| under '
+                                        'the threshold ends the goal)'),
             hand_on=p('hand_on', 'stable', 'what an episode that misses its goal hands on: last, stable (the last grasp '
                       'that held when the last one did not) or best'))
         self.search_view = p('search_view', [0.52, 0.0, 0.45], 'm: x, y, height to look for the object')
@@ -381,10 +384,11 @@ class Supervisor(Node):
         return self._call(self.selects[kind], SelectAction.Request(learner_id=learner_id, state=state),
                           f'{kind} select').action
 
-    def learn(self, kind, learner_id, state, action, reward, next_state, next_action, terminal):
+    def learn(self, kind, learner_id, state, action, reward, next_state, next_action, terminal,
+              episode_start=False):
         self._call(self.learns[kind], LearnTransition.Request(
             learner_id=learner_id, state=state, action=action, reward=reward, next_state=next_state,
-            next_action=next_action, terminal=terminal), f'{kind} learn')
+            next_action=next_action, terminal=terminal, episode_start=episode_start), f'{kind} learn')
 
     def learn_trail(self, kind, learner_id, first_state, actions, final_reward):
         request = LearnTrail.Request(learner_id=learner_id, first_state=[float(v) for v in first_state],

@@ -64,3 +64,14 @@ def test_inputs_outside_the_box_are_clipped_and_bad_inputs_rejected():
         q.value([float('nan')])
     with pytest.raises(ValueError):
         Dimension(1.0, 0.0, 2)
+
+
+@pytest.mark.parametrize('order', [2, 3])
+def test_the_mirror_permutation_mirrors_q_in_the_flipped_dimensions(order):
+    dims = [Dimension(0.0, 0.06, 3, order), Dimension(-0.01, 0.01, 4, order), Dimension(-0.03, 0.03, 6, order)]
+    q = BSplineApproximator(dims, np.random.default_rng(3).normal(size=int(np.prod([d.count for d in dims]))))
+    mirrored = BSplineApproximator(dims, q.weights[q.mirror([1, 2])])
+    for x in np.random.default_rng(4).uniform([0.0, -0.012, -0.03], [0.06, 0.012, 0.03], size=(50, 3)):
+        assert mirrored.value(x) == pytest.approx(q.value([x[0], -x[1], -x[2]]), abs=1e-12)
+    with pytest.raises(ValueError, match='not symmetric about 0'):
+        q.mirror([0])

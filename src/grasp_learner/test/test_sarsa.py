@@ -50,6 +50,28 @@ def test_terminal_step_target_is_the_reward_and_traces_clear():
     assert not learner.traces.any()
 
 
+def test_an_episode_start_clears_what_an_episode_cut_short_left_in_the_traces():
+    learner = corridor_learner('replacing')
+    learner.learn([2.0], [1.0], -1.0, [3.0], [1.0])          # cut short: the traces stay
+    left = learner.traces.copy()
+    assert left.any()
+    learner.learn([7.0], [-1.0], -1.0, [6.0], [-1.0], episode_start=True)
+    indices, phi = learner.q.basis([7.0, -1.0])
+    assert set(np.flatnonzero(learner.traces)) == set(indices[phi > 0])
+    # the new episode's TD error did not move the old episode's state-action
+    assert learner.q_value([2.0], [1.0]) == pytest.approx(-0.3)
+
+
+def test_a_mirrored_learner_learns_each_step_for_its_mirror_image_too():
+    q = BSplineApproximator([Dimension(-1.0, 1.0, 4, 2), Dimension(-1.0, 1.0, 2, 2)])
+    learner = SarsaLearner(q, [[-1.0], [0.0], [1.0]], SarsaParameters(epsilon=0.0), mirror=q.mirror([0, 1]))
+    learner.learn([0.3], [1.0], -1.0, [0.1], [-1.0])
+    learner.learn([0.1], [-1.0], -0.2, terminal=True)
+    for s, a in (([0.3], [1.0]), ([0.1], [-1.0]), ([0.7], [0.0])):
+        assert learner.q_value(s, a) == pytest.approx(learner.q_value([-s[0]], [-a[0]]), abs=1e-12)
+    assert learner.q_value([-0.3], [-1.0]) < 0.0        # never visited, learned from its mirror image
+
+
 def test_wrap_and_compose_rotations():
     assert wrap_rotation(math.radians(100)) == pytest.approx(math.radians(-80))
     assert compose_rotations([math.radians(60)], [math.radians(50)])[0] == pytest.approx(math.radians(-70))

@@ -76,8 +76,9 @@ class ScriptedCell:
     """Algorithm 1's cell with scripted valuations: rotations by the given actions, the
     penalties in order."""
 
-    def __init__(self, actions, penalties, stable):
+    def __init__(self, actions, penalties, stable, torques=None):
         self.actions, self.penalties, self.stable = list(actions), list(penalties), list(stable)
+        self.torques = None if torques is None else list(torques)
         self.learned = []
 
     def features(self, grasp, obs):
@@ -91,12 +92,13 @@ class ScriptedCell:
         from types import SimpleNamespace
         self.actions.pop(0)
         penalty, stable = self.penalties.pop(0), self.stable.pop(0)
+        torque = 0.01 * (1 + len(self.penalties)) if self.torques is None else self.torques.pop(0)
         v = SimpleNamespace(stable=stable, orientation_penalty=penalty, position_penalty=penalty,
-                            hold_torque=0.01 * (1 + len(self.penalties)))
+                            hold_torque=torque)
         return v, obs, v.hold_torque
 
-    def learn(self, *args):
-        self.learned.append(args)
+    def learn(self, *args, episode_start=False):
+        self.learned.append(args + (episode_start,))
 
     def learn_trail(self, *args):
         pass
@@ -126,6 +128,7 @@ def test_an_episode_that_misses_hands_on_what_hand_on_says(hand_on, penalties, s
     out = LearningOutcome(grasp=ObjectGrasp(), observation=None)
     steps, reached = orientation_episode(cell, out, AlgorithmParameters(hand_on=hand_on), 3)
     assert (steps, reached) == (3, False) and len(cell.learned) == 3
+    assert [learned[-1] for learned in cell.learned] == [True, False, False]      # episode_start
     assert out.grasp.yaw == pytest.approx(math.pi / 2 + turned * 0.2)
 
 
@@ -143,3 +146,21 @@ def test_a_position_episode_whose_grips_do_not_hold_goes_back_to_the_orientation
     out = LearningOutcome(grasp=ObjectGrasp(), observation=None)
     reached = position_episode(cell, out, 'p', AlgorithmParameters(position_unstable=limit), 5)
     assert not reached and out.steps == steps and len(cell.learned) == steps
+    assert [learned[-1] for learned in cell.learned] == [True] + [False] * (steps - 1)
+
+
+@pytest.mark.parametrize('after_orientation, steps, kinds', [(True, 2, ['orientation'] * 2),
+                                                             (False, 3, ['orientation'] * 2 + ['position'])])
+def test_a_grip_optimal_by_both_criteria_after_the_orientation_episode_ends_the_goal(after_orientation, steps,
+                                                                                     kinds):
+    from grasp_learner.supervisor_core import AlgorithmParameters, learn_grasp
+    # the second rotation: locally optimal (-0.1), held, 1 mN m: optimal by both criteria;
+    # without the test after the orientation episode the position learner moves it (held, 1 mN m)
+    cell = ScriptedCell([0.3, 0.3, 0.3], [-1.0, -0.1, -0.1], [True, True, True], [0.004, 0.001, 0.001])
+    kinds_seen = []
+    trial = cell.trial
+    cell.trial = lambda grasp, obs, kind, episode, step: (kinds_seen.append(kind), trial(grasp, obs, kind,
+                                                                                         episode, step))[1]
+    out = learn_grasp(cell, None, 'p', AlgorithmParameters(steps_max=6, optimal_after_orientation=after_orientation),
+                      grasp=ObjectGrasp())
+    assert out.success and out.steps == steps and kinds_seen == kinds
