@@ -22,8 +22,11 @@ POSITION = 'position'
 
 DEFAULTS = {
     ORIENTATION: {
-        # L (m), Theta1..4 (rad, directed: [0, pi)), phi (rad)
-        'dimensions': [[0.0, 0.08, 2, 2]] + [[0.0, math.pi, 2, 2]] * 4 + [[-math.pi / 2, math.pi / 2, 6, 2]],
+        # L (m), Theta1..4 (rad, directed: [0, pi)), phi (rad). phi quadratic over three
+        # intervals of 60 deg: what one rotation teaches reaches its neighbours, so that
+        # the 13 rotations are not 13 separate things to try (linear splines on 30 deg
+        # knots: 2-3 times the trials in the learn sequence, Results)
+        'dimensions': [[0.0, 0.08, 2, 2]] + [[0.0, math.pi, 2, 2]] * 4 + [[-math.pi / 2, math.pi / 2, 3, 3]],
         'actions': [[a] for a in np.linspace(-math.pi / 2, math.pi / 2, 13)],
         'sarsa': {'alpha': 0.5, 'gamma': 0.9, 'lam': 0.7, 'epsilon': 0.1, 'trace': 'replacing', 'step': 'normalized'},
         'mirror': [],
@@ -32,9 +35,10 @@ DEFAULTS = {
         # D (m), T (N m, signed), x, y (m: along the least-inertia axis, across it). T's knots
         # 5 mN m apart: a hold torque of +-2..7 mN m (a ledge held 1-3 cm off its centre of
         # mass) must weigh on different basis functions by its sign; beyond +-10 mN m (a
-        # heavy part) T is clipped, its sign kept
-        'dimensions': [[0.0, 0.06, 3, 2], [-0.01, 0.01, 4, 2], [-0.03, 0.03, 6, 2], [-0.03, 0.03, 6, 2]],
-        'actions': [[x, 0.0] for x in np.linspace(-0.03, 0.03, 7)],     # on the x knots
+        # heavy part) T is clipped, its sign kept. x quadratic over two intervals of 30 mm:
+        # a move learned good or bad says so of the moves next to it
+        'dimensions': [[0.0, 0.06, 3, 2], [-0.01, 0.01, 4, 2], [-0.03, 0.03, 2, 3], [-0.03, 0.03, 6, 2]],
+        'actions': [[x, 0.0] for x in np.linspace(-0.03, 0.03, 7)],
         'sarsa': {'alpha': 0.5, 'gamma': 0.9, 'lam': 0.7, 'epsilon': 0.1, 'trace': 'replacing', 'step': 'normalized'},
         # the least-inertia axis has no direction: the object frame turned by pi flips T,
         # x and y together and changes nothing else, so Q is symmetric under that flip
