@@ -112,6 +112,9 @@ class AlgorithmParameters:
                                         # not hold (a local problem, the orientation learner's); 0: never
     optimal_after_orientation: bool = True  # Algorithm 1's final test also after the orientation episode: a
                                         # locally optimal grip that held with |T| under the threshold ends it
+    optimal_needs_both: bool = True     # the final test needs the local criterion too: a grip that held with
+                                        # |T| under the threshold but moved the object (it pivoted in the
+                                        # fingers and hung) is not the optimal grasp; False: the global alone
 
     def __post_init__(self):
         if self.hand_on not in HAND_ON:
@@ -175,9 +178,12 @@ def learn_grasp(cell, observation, learner_id, params, grasp=None):
     Orientation episodes run until the grip is locally optimal (stable, the object did not
     move) or ``orientation_steps``; position episodes until globally optimal (stable, hold
     torque under the threshold) or ``position_steps``; alternating until optimal or
-    ``steps_max``. With ``optimal_after_orientation`` the final test (a grip optimal by
-    both criteria) is also made after the orientation episode, so that a grasp found
-    optimal there is not moved away from. A goal reached in several steps is also learned as an accumulating trail.
+    ``steps_max``. The final test (``optimal_needs_both``): a grip optimal by both
+    criteria, stable with the hold torque under the threshold and the object not moved;
+    a position episode that reached its goal with an object that moved (it pivoted in the
+    fingers: the torque of a hanging object is small) hands over to the orientation
+    learner again. With ``optimal_after_orientation`` the final test is also made after
+    the orientation episode, so that a grasp found optimal there is not moved away from. A goal reached in several steps is also learned as an accumulating trail.
     """
     if grasp is None:
         grasp = cell.initial_grasp(observation) if params.start_on_part and hasattr(cell, 'initial_grasp') \
@@ -190,7 +196,8 @@ def learn_grasp(cell, observation, learner_id, params, grasp=None):
             out.success = True
             break
         if position_episode(cell, out, learner_id, params,
-                            min(params.position_steps, params.steps_max - out.steps)):
+                            min(params.position_steps, params.steps_max - out.steps)) \
+                and (out.optimal or not params.optimal_needs_both):
             out.success = True
             break
     return out
@@ -252,6 +259,7 @@ def position_episode(cell, out, learner_id, params, max_steps):
         out.position_penalties.append(penalty)
         stable = bool(valuation.stable)
         optimal = stable and abs(valuation.hold_torque) < params.torque_threshold
+        out.optimal = optimal and float(valuation.orientation_penalty) > -params.orientation_tolerance
         best = _remember(out, params, best, out.grasp, penalty, stable)
         next_state = [cell.features(out.grasp, out.observation).distance, out.hold_torque]
         next_action = list(cell.select('position', learner_id, next_state))

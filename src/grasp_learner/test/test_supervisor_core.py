@@ -164,3 +164,14 @@ def test_a_grip_optimal_by_both_criteria_after_the_orientation_episode_ends_the_
     out = learn_grasp(cell, None, 'p', AlgorithmParameters(steps_max=6, optimal_after_orientation=after_orientation),
                       grasp=ObjectGrasp())
     assert out.success and out.steps == steps and kinds_seen == kinds
+
+
+@pytest.mark.parametrize('needs_both, steps', [(True, 4), (False, 2)])
+def test_a_grip_under_the_torque_threshold_that_moved_the_object_is_not_the_optimal_grasp(needs_both, steps):
+    from grasp_learner.supervisor_core import AlgorithmParameters, learn_grasp
+    # orientation (moved), position: held at 1 mN m but the object moved (-1.0: it pivoted and
+    # hung); orientation (not moved, 4 mN m), position: held at 1 mN m, not moved
+    cell = ScriptedCell([0.3] * 5, [-1.0, -1.0, -0.1, -0.1], [True] * 4, [0.004, 0.001, 0.004, 0.001])
+    params = AlgorithmParameters(steps_max=4, orientation_steps=1, position_steps=1, optimal_needs_both=needs_both)
+    out = learn_grasp(cell, None, 'p', params, grasp=ObjectGrasp())
+    assert out.success and out.steps == steps
