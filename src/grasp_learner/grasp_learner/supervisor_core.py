@@ -112,9 +112,10 @@ class AlgorithmParameters:
                                         # not hold (a local problem, the orientation learner's); 0: never
     optimal_after_orientation: bool = True  # Algorithm 1's final test also after the orientation episode: a
                                         # locally optimal grip that held with |T| under the threshold ends it
-    optimal_needs_both: bool = True     # the final test needs the local criterion too: a grip that held with
+    optimal_needs_both: bool = False    # the final test needs the local criterion too: a grip that held with
                                         # |T| under the threshold but moved the object (it pivoted in the
                                         # fingers and hung) is not the optimal grasp; False: the global alone
+                                        # (the paper's position test; measured: True missed 21 of 48, Results)
 
     def __post_init__(self):
         if self.hand_on not in HAND_ON:
@@ -178,11 +179,11 @@ def learn_grasp(cell, observation, learner_id, params, grasp=None):
     Orientation episodes run until the grip is locally optimal (stable, the object did not
     move) or ``orientation_steps``; position episodes until globally optimal (stable, hold
     torque under the threshold) or ``position_steps``; alternating until optimal or
-    ``steps_max``. The final test (``optimal_needs_both``): a grip optimal by both
-    criteria, stable with the hold torque under the threshold and the object not moved;
-    a position episode that reached its goal with an object that moved (it pivoted in the
-    fingers: the torque of a hanging object is small) hands over to the orientation
-    learner again. With ``optimal_after_orientation`` the final test is also made after
+    ``steps_max``. The final test: the position episode's goal (stable, the hold torque
+    under the threshold), or with ``optimal_needs_both`` a grip optimal by both criteria
+    (the object not moved either): a position episode that reached its goal with an
+    object that moved (it pivoted in the fingers: the torque of a hanging object is
+    small) then hands over to the orientation learner again. With ``optimal_after_orientation`` the final test is also made after
     the orientation episode, so that a grasp found optimal there is not moved away from. A goal reached in several steps is also learned as an accumulating trail.
     """
     if grasp is None:
