@@ -154,6 +154,16 @@ def _hand_on(out, params, best, last_stable):
         out.grasp, out.hold_torque = out.stable_grasp
 
 
+def _locally_optimal(valuation, params):
+    """The local criterion: the grip held and the object did not move."""
+    return bool(valuation.stable) and float(valuation.orientation_penalty) > -params.orientation_tolerance
+
+
+def _globally_optimal(valuation, params):
+    """The global criterion: the grip held with the hold torque under the threshold."""
+    return bool(valuation.stable) and abs(valuation.hold_torque) < params.torque_threshold
+
+
 def orientation_state(features):
     return [features.length, features.theta1, features.theta2, features.theta3, features.theta4]
 
@@ -222,8 +232,8 @@ def orientation_episode(cell, out, params, max_steps):
         penalty = float(valuation.orientation_penalty)
         out.orientation_penalties.append(penalty)
         stable = bool(valuation.stable)
-        local = stable and penalty > -params.orientation_tolerance
-        out.optimal = local and abs(valuation.hold_torque) < params.torque_threshold
+        local = _locally_optimal(valuation, params)
+        out.optimal = local and _globally_optimal(valuation, params)
         best = _remember(out, params, best, out.grasp, penalty, stable)
         next_state = orientation_state(cell.features(out.grasp, out.observation))
         next_action = list(cell.select('orientation', '', next_state))
@@ -259,8 +269,8 @@ def position_episode(cell, out, learner_id, params, max_steps):
         penalty = float(valuation.position_penalty)
         out.position_penalties.append(penalty)
         stable = bool(valuation.stable)
-        optimal = stable and abs(valuation.hold_torque) < params.torque_threshold
-        out.optimal = optimal and float(valuation.orientation_penalty) > -params.orientation_tolerance
+        optimal = _globally_optimal(valuation, params)
+        out.optimal = optimal and _locally_optimal(valuation, params)
         best = _remember(out, params, best, out.grasp, penalty, stable)
         next_state = [cell.features(out.grasp, out.observation).distance, out.hold_torque]
         next_action = list(cell.select('position', learner_id, next_state))

@@ -79,7 +79,7 @@ class ScriptedCell:
     def __init__(self, actions, penalties, stable, torques=None):
         self.actions, self.penalties, self.stable = list(actions), list(penalties), list(stable)
         self.torques = None if torques is None else list(torques)
-        self.learned = []
+        self.learned, self.kinds = [], []
 
     def features(self, grasp, obs):
         from types import SimpleNamespace
@@ -90,6 +90,7 @@ class ScriptedCell:
 
     def trial(self, grasp, obs, kind, episode, step):
         from types import SimpleNamespace
+        self.kinds.append(kind)
         self.actions.pop(0)
         penalty, stable = self.penalties.pop(0), self.stable.pop(0)
         torque = 0.01 * (1 + len(self.penalties)) if self.torques is None else self.torques.pop(0)
@@ -157,13 +158,9 @@ def test_a_grip_optimal_by_both_criteria_after_the_orientation_episode_ends_the_
     # the second rotation: locally optimal (-0.1), held, 1 mN m: optimal by both criteria;
     # without the test after the orientation episode the position learner moves it (held, 1 mN m)
     cell = ScriptedCell([0.3, 0.3, 0.3], [-1.0, -0.1, -0.1], [True, True, True], [0.004, 0.001, 0.001])
-    kinds_seen = []
-    trial = cell.trial
-    cell.trial = lambda grasp, obs, kind, episode, step: (kinds_seen.append(kind), trial(grasp, obs, kind,
-                                                                                         episode, step))[1]
     out = learn_grasp(cell, None, 'p', AlgorithmParameters(steps_max=6, optimal_after_orientation=after_orientation),
                       grasp=ObjectGrasp())
-    assert out.success and out.steps == steps and kinds_seen == kinds
+    assert out.success and out.steps == steps and cell.kinds == kinds
 
 
 @pytest.mark.parametrize('needs_both, steps', [(True, 4), (False, 2)])
