@@ -21,7 +21,7 @@ from ament_index_python.packages import get_package_share_directory
 from grasp_learner import valuation as valuation_core
 from grasp_learner.learner_core import ORIENTATION, POSITION, PersistentLearner
 from grasp_learner.store import Store
-from grasp_learner.supervisor_core import (AlgorithmParameters, initial_grasp, learn_grasp, object_torque, observe,
+from grasp_learner.supervisor_core import (AlgorithmParameters, initial_grasp, learn_grasp, position_torque, observe,
                                            position_learner_for)
 from grasp_similarity.library import TreeLibrary
 from grasp_sim.arm_kinematics import ArmKinematics, KinematicsError
@@ -224,7 +224,7 @@ class PlainCell:
         v = valuation_core.valuate(record.times, record.force, record.torque, phases,
                                    ((obs.centroid.x, obs.centroid.y), obs.axis_angle),
                                    None if after is None else ((after.centroid.x, after.centroid.y), after.axis_angle))
-        torque = object_torque(v.hold_torque, record.executed_yaw, obs.axis_angle)
+        torque = position_torque(v.hold_torque, record.executed_yaw, obs.axis_angle + grasp.direction)
         if self.grade_trials:
             # a trial stopped on the descent never held anything: no side view, grade 0
             self.trial_log.append(dict(kind=kind, x=x, y=y, yaw=yaw, stable=v.stable, torque=torque,

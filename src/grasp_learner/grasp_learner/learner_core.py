@@ -31,7 +31,8 @@ DEFAULTS = {
         'mirror': [],
     },
     POSITION: {
-        # D (m), T (N m, signed), x, y (m: along the least-inertia axis, across it). T's knots
+        # D (m), T (N m, signed), x, y (m: along the part at the grasp point, across it: the
+        # least-inertia axis or, on an L's leg, the leg; supervisor_core.ObjectGrasp). T's knots
         # 5 mN m apart: a hold torque of +-2..7 mN m (a ledge held 1-3 cm off its centre of
         # mass) must weigh on different basis functions by its sign; beyond +-10 mN m (a
         # heavy part) T is clipped, its sign kept. x quadratic over two intervals of 30 mm:
@@ -40,7 +41,8 @@ DEFAULTS = {
         'actions': [[x, 0.0] for x in np.linspace(-0.03, 0.03, 7)],
         'sarsa': {'alpha': 0.5, 'gamma': 0.9, 'lam': 0.7, 'epsilon': 0.1, 'trace': 'replacing', 'step': 'normalized'},
         # the least-inertia axis has no direction: the object frame turned by pi flips T,
-        # x and y together and changes nothing else, so Q is symmetric under that flip
+        # x and y together (x runs at a fixed angle to the axis) and changes nothing else,
+        # so Q is symmetric under that flip
         'mirror': [1, 2, 3],
     },
 }

@@ -20,6 +20,9 @@ class ObjectGrasp:
     u: float = 0.0                  # m along the axis from the centre of area
     v: float = 0.0                  # m across it
     yaw: float = math.pi / 2        # rad, grasp line relative to the axis
+    direction: float = 0.0          # rad, relative to the axis: the part's run at the grasp
+                                    # point, along which the position learner moves it (the
+                                    # axis itself, or the medial-axis branch: an L's leg)
 
     def in_table(self, centre, axis):
         """``(x, y, yaw)`` in the table frame for the object at ``centre`` with ``axis``."""
@@ -30,19 +33,33 @@ class ObjectGrasp:
     def rotated(self, phi):
         """The orientation learner's action: rotate the line, wrapped into +-90 deg of the
         axis normal (a parallel gripper's line has a period of 180 deg)."""
-        return ObjectGrasp(self.u, self.v, math.pi / 2 + wrap_rotation(self.yaw - math.pi / 2 + phi))
+        return dataclasses.replace(self, yaw=math.pi / 2 + wrap_rotation(self.yaw - math.pi / 2 + phi))
 
     def translated(self, dx, dy, limit):
-        """The position learner's action: move the grasp point by (dx, dy) in the object's
-        frame (dx along the least-inertia axis, dy across it), within +-limit."""
-        return ObjectGrasp(max(-limit, min(limit, self.u + dx)), max(-limit, min(limit, self.v + dy)),
-                           self.yaw)
+        """The position learner's action: move the grasp point by ``dx`` along the part
+        (``direction``: the least-inertia axis, or the medial-axis branch the grasp was
+        put on, an L's leg) and ``dy`` across it, within +-limit of the centre of area (in
+        u and v). A move along the axis from a point on an L's leg (the axis runs 45 deg
+        to both legs) would soon leave the leg."""
+        c, s = math.cos(self.direction), math.sin(self.direction)
+        du, dv = c * dx - s * dy, s * dx + c * dy
+        # a move that would leave the box stops on its edge, on its own line (a move back
+        # then returns to where it came from; clipping u and v apart would bend it)
+        t = 1.0
+        for position, step in ((self.u, du), (self.v, dv)):
+            if abs(position + step) > limit and step != 0.0:
+                t = min(t, max(0.0, (math.copysign(limit, step) - position) / step))
+        u, v = self.u + t * du, self.v + t * dv
+        return dataclasses.replace(self, u=max(-limit, min(limit, u)), v=max(-limit, min(limit, v)))
 
 
 def initial_grasp(centre, axis, contour, positions, parent):
     """Algorithm 1's initial grasp point: the centre of area, or, where that lies off the
     silhouette (an L, a ring), the nearest point of the medial axis, so that the first
-    grasps land on the part; the line across the axis.
+    grasps land on the part. The line runs across the least-inertia axis at the centre of
+    area, and across the medial-axis branch at a point on it: an L's least-inertia axis
+    runs 45 deg to both legs, and a line across it closes on a leg obliquely, turning the
+    L in the fingers (measured: 30-45 deg) or landing a finger on the other leg.
 
     ``contour``: the silhouette's vertices ``(x, y)``; ``positions`` and ``parent``: the
     medial-axis tree's nodes (table frame) and preorder parents."""
@@ -50,7 +67,7 @@ def initial_grasp(centre, axis, contour, positions, parent):
     if len(points) < 3 or Contour(points).contains(centre) or len(positions) < 2:
         return ObjectGrasp()
     c = np.asarray(centre, dtype=float)
-    best, nearest = math.inf, None
+    best, nearest, branch = math.inf, None, None
     for node in range(1, len(parent)):
         a, b = np.asarray(positions[parent[node]], float), np.asarray(positions[node], float)
         d = b - a
@@ -58,9 +75,36 @@ def initial_grasp(centre, axis, contour, positions, parent):
         q = a + t * d
         distance = float(np.linalg.norm(q - c))
         if distance < best:
-            best, nearest = distance, q
+            best, nearest, branch = distance, q, d
+    nearest, branch = _across_the_part(Contour(points), nearest, branch)
     u, v = to_object_frame(centre, axis, nearest)
-    return ObjectGrasp(float(u), float(v))
+    along = wrap_rotation(math.atan2(branch[1], branch[0]) - axis)
+    return ObjectGrasp(float(u), float(v), math.pi / 2 + wrap_rotation(along), along)
+
+
+def _across_the_part(boundary, point, branch):
+    """Centre a point of the medial-axis tree on the part, and turn its branch to the
+    part's run there, from the silhouette: the tree's branches are straight segments
+    between nodes, and an L's junction node lies off both legs' centre lines (measured:
+    4-5 mm, the true medial axis bends there), so a point on a leg 25 mm from it lay 3 mm
+    off the leg's centre line and the line 2 deg off square, and the closing fingers
+    pushed the L 4-6 mm. The part's run is taken square to the mean of the contour's
+    internal normals where the line across the branch meets it, and the point put
+    half-way between those two crossings."""
+    point = np.asarray(point, float)
+    for _ in range(2):
+        across = np.array([-branch[1], branch[0]]) / max(float(np.linalg.norm(branch)), 1e-12)
+        ends = [boundary.ray(point, side * across) for side in (1.0, -1.0)]
+        if not boundary.contains(point) or any(e is None for e in ends):
+            break
+        normals = [boundary.internal_normal(arc) for _, arc in ends]
+        if any(n is None for n in normals) or float(normals[0] @ normals[1]) > -0.9:
+            break                       # no parallel sides there (a corner, a round end)
+        width = normals[1] - normals[0]             # from the first crossing inwards, twice
+        branch = np.array([width[1], -width[0]]) if float(np.dot([width[1], -width[0]], branch)) >= 0 \
+            else np.array([-width[1], width[0]])
+        point = (ends[0][0] + ends[1][0]) / 2
+    return point, branch
 
 
 def to_object_frame(centre, axis, point):
@@ -70,16 +114,18 @@ def to_object_frame(centre, axis, point):
     return c * dx + s * dy, -s * dx + c * dy
 
 
-def object_torque(sensor_torque, executed_yaw, axis):
-    """The hold torque in the object's frame: positive when the centre of mass lies on the
-    +u side (along ``axis``) of the grasp line.
+def position_torque(sensor_torque, executed_yaw, x_yaw):
+    """The hold torque in the position learner's frame: positive when the centre of mass
+    lies on the +x side of the grasp line, +x pointing at table yaw ``x_yaw`` (the grasp's
+    ``direction`` in the table: see :meth:`ObjectGrasp.translated`).
 
     The wrist sensor's y axis is the hand's closing direction; the executor may turn the
     hand by pi (the same grasp for a parallel gripper), which flips the sensor's sign. The
-    position learner's actions are translations in the object's frame, so its state must be
-    too: the reading is projected with the angle between closing direction and axis.
+    position learner's actions are translations along x, so its state must be too: the
+    reading is projected with the angle between closing direction and x (a line along x
+    cannot feel an offset along it).
     """
-    return sensor_torque * math.sin(executed_yaw - axis)
+    return sensor_torque * math.sin(executed_yaw - x_yaw)
 
 
 def continue_axis(axis, previous):
@@ -113,9 +159,9 @@ class AlgorithmParameters:
     optimal_after_orientation: bool = True  # Algorithm 1's final test also after the orientation episode: a
                                         # locally optimal grip that held with |T| under the threshold ends it
     optimal_needs_both: bool = False    # the final test needs the local criterion too: a grip that held with
-                                        # |T| under the threshold but moved the object (it pivoted in the
-                                        # fingers and hung) is not the optimal grasp; False: the global alone
-                                        # (the paper's position test; measured: True missed 21 of 48, Results)
+                                        # |T| under the threshold but moved the object (the fingers closed on
+                                        # it obliquely or off-centre and turned or pushed it) is not the optimal
+                                        # grasp; False: the global alone (the paper's position test; Results)
 
     def __post_init__(self):
         if self.hand_on not in HAND_ON:
@@ -129,7 +175,7 @@ class LearningOutcome:
     steps: int = 0
     episodes: int = 0
     success: bool = False
-    hold_torque: float = 0.0            # N m, object frame, of the last trial
+    hold_torque: float = 0.0            # N m, position learner's frame (position_torque), of the last trial
     orientation_penalties: list = dataclasses.field(default_factory=list)
     position_penalties: list = dataclasses.field(default_factory=list)
     orientation_steps_per_episode: list = dataclasses.field(default_factory=list)
@@ -181,7 +227,8 @@ def learn_grasp(cell, observation, learner_id, params, grasp=None):
       learner_id, first_state, actions, final_reward)``;
     - ``trial(grasp, obs, kind, episode, step)`` -> ``(valuation, obs_after, torque)``
       with the valuation's ``stable``, ``orientation_penalty``, ``position_penalty`` and
-      ``hold_torque`` (sensor frame) and ``torque`` in the object's frame;
+      ``hold_torque`` (sensor frame) and ``torque`` in the position learner's frame
+      (:func:`position_torque`);
     - ``report(outcome, kind, penalty)`` after every step; ``cancelled()`` -> bool;
     - optionally ``initial_grasp(obs)`` -> the first :class:`ObjectGrasp` (see
       :func:`initial_grasp`; used with ``params.start_on_part``), else the centre of area.
@@ -192,9 +239,10 @@ def learn_grasp(cell, observation, learner_id, params, grasp=None):
     ``steps_max``. The final test: the position episode's goal (stable, the hold torque
     under the threshold), or with ``optimal_needs_both`` a grip optimal by both criteria
     (the object not moved either): a position episode that reached its goal with an
-    object that moved (it pivoted in the fingers: the torque of a hanging object is
-    small) then hands over to the orientation learner again. With ``optimal_after_orientation`` the final test is also made after
-    the orientation episode, so that a grasp found optimal there is not moved away from. A goal reached in several steps is also learned as an accumulating trail.
+    object that moved (the closing fingers turned or pushed it) then hands over to the
+    orientation learner again. With ``optimal_after_orientation`` the final test is also
+    made after the orientation episode, so that a grasp found optimal there is not moved
+    away from. A goal reached in several steps is also learned as an accumulating trail.
     """
     if grasp is None:
         grasp = cell.initial_grasp(observation) if params.start_on_part and hasattr(cell, 'initial_grasp') \

@@ -32,7 +32,7 @@ from grasp_learner.learner_node import default_store_path
 from grasp_learner.store import Store
 from grasp_learner.strategies import STRATEGIES, SUCCESS_GRADE
 from grasp_learner.supervisor_core import (AlgorithmParameters, ObjectGrasp, initial_grasp, learn_grasp,
-                                           object_torque, observe, position_learner_for, to_object_frame)
+                                           position_torque, observe, position_learner_for, to_object_frame)
 from grasp_msgs.action import ExecuteGrasp, LearnGrasp, MoveHandCamera
 from grasp_msgs.msg import GraspValuation, ObjectObservation, SideView, TrialPhase
 from grasp_msgs.srv import (ComputeGraspFeatures, CreateLearner, KamonChoose, KamonLearn, LearnTrail,
@@ -251,16 +251,17 @@ class Supervisor(Node):
             if not self._cond.wait_for(lambda: trial_id in self._valuations, self.timeout):
                 raise Failure(f'no valuation of {trial_id}')
             valuation = self._valuations.pop(trial_id)
-        torque = object_torque(valuation.hold_torque, result.executed_yaw, obs.axis_angle)
+        torque = position_torque(valuation.hold_torque, result.executed_yaw,
+                                 obs.axis_angle + grasp.direction)
         self.last_grade = -1.0 if held else 0.0
         if views:
             self.last_grade = side_view_grade(min(v.min_height for v in views), grasp_height, valuation.stable,
                                               self.finger_reach)
         self.store.add_trial(trial_id, object_name, learner, {
             'episode': episode, 'step': step, 'grasp': {'x': x, 'y': y, 'yaw': yaw},
-            'object_grasp': {'u': grasp.u, 'v': grasp.v, 'yaw': grasp.yaw},
+            'object_grasp': {'u': grasp.u, 'v': grasp.v, 'yaw': grasp.yaw, 'direction': grasp.direction},
             'executor_result': int(result.result_code), 'lifted': valuation.lifted,
-            'stable': valuation.stable, 'hold_torque': valuation.hold_torque, 'object_torque': torque,
+            'stable': valuation.stable, 'hold_torque': valuation.hold_torque, 'position_torque': torque,
             'executed_yaw': result.executed_yaw,
             'theta_diff': valuation.theta_diff, 'd_diff': valuation.d_diff,
             'orientation_penalty': valuation.orientation_penalty,

@@ -7,18 +7,44 @@ import pytest
 
 from grasp_learner.learner_core import ORIENTATION, PersistentLearner
 from grasp_learner.store import Store
-from grasp_learner.supervisor_core import ObjectGrasp, continue_axis, object_torque, to_object_frame
+from grasp_learner.supervisor_core import ObjectGrasp, continue_axis, position_torque, to_object_frame
 
 
-def test_object_torque_is_the_same_whichever_way_the_hand_turned():
-    # the centre of mass on the +u side; the executor closed along yaw or yaw + pi, and the
-    # sensor's y axis (closing direction) and with it the reading flipped
+def test_position_torque_is_the_same_whichever_way_the_hand_turned():
+    # the centre of mass on the +x side (x: along the axis, yaw 0.3); the executor closed
+    # along yaw or yaw + pi, and the sensor's y axis (closing direction) and with it the
+    # reading flipped
     axis = 0.3
     reading = -0.0065                           # N m, hand closing along axis - pi/2
-    assert object_torque(reading, axis - math.pi / 2, axis) == pytest.approx(0.0065)
-    assert object_torque(-reading, axis + math.pi / 2, axis) == pytest.approx(0.0065)
-    # a grasp line along the axis cannot feel an offset along it
-    assert object_torque(reading, axis, axis) == pytest.approx(0.0, abs=1e-12)
+    assert position_torque(reading, axis - math.pi / 2, axis) == pytest.approx(0.0065)
+    assert position_torque(-reading, axis + math.pi / 2, axis) == pytest.approx(0.0065)
+    # a grasp line along x cannot feel an offset along it
+    assert position_torque(reading, axis, axis) == pytest.approx(0.0, abs=1e-12)
+
+
+def test_position_moves_run_along_the_part():
+    # on the axis (direction 0): x is along the axis, y across it (the u, v of the object frame)
+    moved = ObjectGrasp(0.01, 0.0, math.pi / 2).translated(0.02, 0.005, 0.06)
+    assert (moved.u, moved.v, moved.yaw, moved.direction) == pytest.approx((0.03, 0.005, math.pi / 2, 0.0))
+    # on an L's leg, 45 deg to the axis, the line across it: x moves along the leg,
+    # perpendicular to the line, whatever the line's rotation
+    grasp = ObjectGrasp(0.0, -0.02, 3 * math.pi / 4, math.pi / 4)
+    for g in (grasp, grasp.rotated(0.3)):
+        moved = g.translated(0.01, 0.0, 0.06)
+        step = np.subtract(moved.in_table((0.5, 0.1), 0.4)[:2], g.in_table((0.5, 0.1), 0.4)[:2])
+        leg = 0.4 + math.pi / 4
+        assert step == pytest.approx((0.01 * math.cos(leg), 0.01 * math.sin(leg)))
+        assert (moved.yaw, moved.direction) == (g.yaw, g.direction)
+    assert grasp.rotated(0.3).direction == grasp.direction
+    assert ObjectGrasp(0.05, 0.0).translated(0.03, 0.0, 0.06).u == pytest.approx(0.06)
+
+    # a move that meets the limit stops on its own line, so the move back returns
+    def off_line(a, b):             # distance of b from the line of x moves through a
+        return np.subtract((b.u, b.v), (a.u, a.v)) @ (-math.sin(a.direction), math.cos(a.direction))
+    far = grasp.translated(0.09, 0.0, 0.06)
+    assert max(abs(far.u), abs(far.v)) == pytest.approx(0.06)
+    assert off_line(grasp, far) == pytest.approx(0.0, abs=1e-12)
+    assert off_line(grasp, far.translated(-0.09, 0.0, 0.06)) == pytest.approx(0.0, abs=1e-12)
 
 
 def test_the_axis_continues_instead_of_flipping():
@@ -44,9 +70,27 @@ def test_the_first_grasp_lands_on_the_part():
     # away (leg B's axis is 30 mm away); in the object's frame, the axis along x
     grasp = initial_grasp((-0.02, 0.028), 0.0, outline, nodes, parent)
     assert (grasp.u, grasp.v, grasp.yaw) == pytest.approx((0.0, -0.028, math.pi / 2))
-    # the same with the axis along y: u and v swap roles
+    # the same with the axis along y: u and v swap roles; the line still crosses leg A
     grasp = initial_grasp((-0.02, 0.028), math.pi / 2, outline, nodes, parent)
     assert (grasp.u, grasp.v) == pytest.approx((-0.028, 0.0))
+    assert math.cos(grasp.yaw + math.pi / 2) == pytest.approx(0.0, abs=1e-9)
+    # an axis 45 deg to the legs (an L's least-inertia axis): the line crosses leg A, not the axis
+    grasp = initial_grasp((-0.02, 0.028), math.pi / 4, outline, nodes, parent)
+    x, y, yaw = grasp.in_table((-0.02, 0.028), math.pi / 4)
+    assert (x, y) == pytest.approx((-0.02, 0.0))
+    assert math.cos(yaw) == pytest.approx(0.0, abs=1e-9)
+    assert abs(grasp.yaw - math.pi / 2) <= math.pi / 2
+    # and the position learner's moves run along leg A
+    assert math.sin(math.pi / 4 + grasp.direction) == pytest.approx(0.0, abs=1e-9)
+    # a tree whose junction node lies off the legs' centre lines (the true medial axis bends
+    # near an L's corner; the tree's branches are straight): the point is centred on leg A
+    # between its edges and the line squared to them, from the outline
+    bent = [(-0.046, 0.004), (0.05, 0.0), (-0.05, 0.1)]
+    grasp = initial_grasp((-0.02, 0.028), math.pi / 4, outline, bent, parent)
+    x, y, yaw = grasp.in_table((-0.02, 0.028), math.pi / 4)
+    assert y == pytest.approx(0.0, abs=1e-9) and x == pytest.approx(-0.02, abs=0.002)
+    assert math.cos(yaw) == pytest.approx(0.0, abs=1e-9)
+    assert math.sin(math.pi / 4 + grasp.direction) == pytest.approx(0.0, abs=1e-9)
     # a centre of area on the part: it stays the first grasp
     assert initial_grasp((0.0, 0.0), 0.3, outline, nodes, parent) == ObjectGrasp()
     # no tree: nothing better to go by
