@@ -10,7 +10,8 @@ reproducible. Learner settings can be overridden to compare representations
 (``--orientation-phi`` and ``--position-x``: intervals,order of the action dimension).
 
 Run: ./cell experiment learn_sequence [--seeds 1 2 3 4] [--jobs 2]
-``--needs-both``: Algorithm 1's final test needs both criteria (``optimal_needs_both``).
+``--global-only``: Algorithm 1's final test is the global criterion alone (``optimal_needs_both:
+false``; by default it needs both, as the cell's supervisor does).
 
 Writes OUT/learn_sequence.csv (one row per presentation; default OUT: /tmp/learn_sequence).
 """
@@ -49,7 +50,7 @@ def run(job):
     rows = []
     with tempfile.TemporaryDirectory(prefix='learn-sequence-') as directory:
         cell = PlainCell(os.path.join(directory, 'cell.db'), seed=seed, learner_configs=learner_configs(args),
-                         algorithm=AlgorithmParameters(optimal_needs_both=args.needs_both))
+                         algorithm=AlgorithmParameters(optimal_needs_both=not args.global_only))
         rng = np.random.default_rng(seed)
         c = cell.sim.config
         try:
@@ -89,8 +90,8 @@ def main():
     parser.add_argument('--steps', type=int, default=12, help='steps_max per presentation')
     parser.add_argument('--orientation-phi', default='', help="intervals,order of phi (default: the learner's)")
     parser.add_argument('--position-x', default='', help="intervals,order of x (default: the learner's)")
-    parser.add_argument('--needs-both', action='store_true',
-                        help='the final test needs both criteria (optimal_needs_both: true)')
+    parser.add_argument('--global-only', action='store_true',
+                        help='the final test is the global criterion alone (optimal_needs_both: false)')
     parser.add_argument('--jobs', type=int, default=2)
     parser.add_argument('--out', default='/tmp/learn_sequence')
     args = parser.parse_args()

@@ -17,7 +17,7 @@
     grasp_limit: 0.06               # m
     start_on_part: true             # first grasp on the medial axis when the centre of area is off the part
     optimal_after_orientation: true # Algorithm 1's final test also after the orientation episode
-    optimal_needs_both: false       # true: the final test also needs the object not moved (Results)
+    optimal_needs_both: true        # the final test also needs the object not moved; false: |T| alone (Results)
     hand_on: stable                 # what an episode that misses its goal hands on: last, stable
                                     # (the last grasp that held, when the last did not) or best
     call_timeout: 120.0             # s (wall)

@@ -158,7 +158,7 @@ class AlgorithmParameters:
                                         # not hold (a local problem, the orientation learner's); 0: never
     optimal_after_orientation: bool = True  # Algorithm 1's final test also after the orientation episode: a
                                         # locally optimal grip that held with |T| under the threshold ends it
-    optimal_needs_both: bool = False    # the final test needs the local criterion too: a grip that held with
+    optimal_needs_both: bool = True     # the final test needs the local criterion too: a grip that held with
                                         # |T| under the threshold but moved the object (the fingers closed on
                                         # it obliquely or off-centre and turned or pushed it) is not the optimal
                                         # grasp; False: the global alone (the paper's position test; Results)

@@ -66,7 +66,7 @@ class Supervisor(Node):
             optimal_after_orientation=p('optimal_after_orientation', True, "Algorithm 1's final test also after "
                                         'the orientation episode (a locally optimal grip that held with |T| under '
                                         'the threshold ends the goal)'),
-            optimal_needs_both=p('optimal_needs_both', False, 'the final test needs the local criterion too (the '
+            optimal_needs_both=p('optimal_needs_both', True, 'the final test needs the local criterion too (the '
                                  'object did not move), not only a stable grip with |T| under the threshold'),
             hand_on=p('hand_on', 'stable', 'what an episode that misses its goal hands on: last, stable (the last grasp '
                       'that held when the last one did not) or best'))
