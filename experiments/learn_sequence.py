@@ -42,6 +42,9 @@ def learner_configs(args):
             dimensions = [list(d) for d in DEFAULTS[kind]['dimensions']]
             dimensions[dimension][2:4] = [intervals, order]
             configs[kind] = {'dimensions': dimensions}
+    for kind, value in ((ORIENTATION, args.orientation_initial_q), (POSITION, args.position_initial_q)):
+        if value is not None:
+            configs.setdefault(kind, {})['initial_q'] = value
     return configs
 
 
@@ -90,6 +93,8 @@ def main():
     parser.add_argument('--steps', type=int, default=12, help='steps_max per presentation')
     parser.add_argument('--orientation-phi', default='', help="intervals,order of phi (default: the learner's)")
     parser.add_argument('--position-x', default='', help="intervals,order of x (default: the learner's)")
+    parser.add_argument('--orientation-initial-q', type=float, default=None, help="a new orientation learner's Q")
+    parser.add_argument('--position-initial-q', type=float, default=None, help="a new position learner's Q")
     parser.add_argument('--global-only', action='store_true',
                         help='the final test is the global criterion alone (optimal_needs_both: false)')
     parser.add_argument('--jobs', type=int, default=2)

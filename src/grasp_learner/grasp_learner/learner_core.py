@@ -29,6 +29,11 @@ DEFAULTS = {
         'actions': [[a] for a in np.linspace(-math.pi / 2, math.pi / 2, 13)],
         'sarsa': {'alpha': 0.5, 'gamma': 0.9, 'lam': 0.7, 'epsilon': 0.1, 'trace': 'replacing', 'step': 'normalized'},
         'mirror': [],
+        # Q of a new learner, flat: below a grip that reached the goal (penalties -0.3..0),
+        # above a failed one (-3), so that the learner keeps to the first action it saw
+        # reach the goal instead of trying every untried one first (Q = 0 lies above every
+        # penalty). Measured in the learn sequence: 147 trials against 181 (Results)
+        'initial_q': -1.0,
     },
     POSITION: {
         # D (m), T (N m, signed), x, y (m: along the part at the grasp point, across it: the
@@ -44,6 +49,7 @@ DEFAULTS = {
         # x and y together (x runs at a fixed angle to the axis) and changes nothing else,
         # so Q is symmetric under that flip
         'mirror': [1, 2, 3],
+        'initial_q': -1.0,
     },
 }
 
@@ -72,6 +78,8 @@ class PersistentLearner:
         self.config = config
         dimensions = [Dimension(*d) for d in config['dimensions']]
         q = BSplineApproximator(dimensions, weights)
+        if weights is None:             # a new learner: Q starts flat at initial_q (0, optimistic, for
+            q.weights[:] = config.get('initial_q', 0.0)    # learners stored before the setting)
         flipped = config.get('mirror', [])          # learners stored before it: none
         self.sarsa = SarsaLearner(q, config['actions'], SarsaParameters(**config['sarsa']),
                                   seed=seed + self.steps, traces=traces,

@@ -90,3 +90,24 @@ def test_processes_opening_a_fresh_store_together_all_succeed(tmp_path):
         for process in processes:
             process.join()
     assert outcomes == ['ok'] * 32
+
+
+def test_a_new_learner_starts_flat_at_initial_q_and_keeps_to_what_reached_the_goal(tmp_path):
+    store = Store(str(tmp_path / 'cell.db'))
+    learner = PersistentLearner(store, 'orientation', ORIENTATION, seed=1)
+    state = [0.022, 1.5, 1.5, 1.5, 1.5]
+    assert learner.config['initial_q'] == -1.0
+    values = [learner.sarsa.q_value(state, a) for a in learner.config['actions']]
+    assert values == pytest.approx([-1.0] * len(values))
+    # one rotation that reached the goal at a small penalty: greedy keeps to it (with Q
+    # starting at 0, above every penalty, it would try the 12 untried rotations first)
+    chosen = learner.config['actions'][6]
+    learner.learn(state, chosen, -0.02, terminal=True)
+    assert learner.select(state, greedy=True)[0] == pytest.approx(chosen)
+    # a learner created with initial_q 0 starts at 0; the store keeps what it started with
+    optimistic = PersistentLearner(store, 'optimistic', POSITION, config={'initial_q': 0.0})
+    assert optimistic.sarsa.q_value([0.01, 0.0], [0.0, 0.0]) == pytest.approx(0.0)
+    again = PersistentLearner(store, 'orientation', ORIENTATION)
+    assert np.array_equal(again.sarsa.q.weights, learner.sarsa.q.weights)
+    with pytest.raises(ValueError, match="unknown learner setting 'initial'"):
+        PersistentLearner(store, 'bad', POSITION, config={'initial': -1.0})
