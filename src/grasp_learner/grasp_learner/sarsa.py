@@ -100,7 +100,7 @@ class SarsaLearner:
         if not math.isfinite(reward):
             raise ValueError('reward must be finite')
         if episode_start:
-            self.traces[:] = 0.0
+            self.end_episode()
         x = self._x(state, action)
         indices, phi = self.q.basis(x)
         target = reward

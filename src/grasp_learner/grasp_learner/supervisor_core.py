@@ -64,7 +64,10 @@ def initial_grasp(centre, axis, contour, positions, parent):
     ``contour``: the silhouette's vertices ``(x, y)``; ``positions`` and ``parent``: the
     medial-axis tree's nodes (table frame) and preorder parents."""
     points = np.asarray(contour, dtype=float).reshape(-1, 2)
-    if len(points) < 3 or Contour(points).contains(centre) or len(positions) < 2:
+    if len(points) < 3 or len(positions) < 2:
+        return ObjectGrasp()
+    boundary = Contour(points)
+    if boundary.contains(centre):
         return ObjectGrasp()
     c = np.asarray(centre, dtype=float)
     best, nearest, branch = math.inf, None, None
@@ -76,7 +79,7 @@ def initial_grasp(centre, axis, contour, positions, parent):
         distance = float(np.linalg.norm(q - c))
         if distance < best:
             best, nearest, branch = distance, q, d
-    nearest, branch = _across_the_part(Contour(points), nearest, branch)
+    nearest, branch = _across_the_part(boundary, nearest, branch)
     u, v = to_object_frame(centre, axis, nearest)
     along = wrap_rotation(math.atan2(branch[1], branch[0]) - axis)
     return ObjectGrasp(float(u), float(v), math.pi / 2 + wrap_rotation(along), along)

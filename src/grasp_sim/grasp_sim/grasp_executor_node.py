@@ -131,8 +131,8 @@ class GraspExecutor(Node):
                 self._wrench_history.append((stamp_seconds(msg.header.stamp), force))
 
     def contact_guard(self):
-        """A check for the coming descent, called with the motion's start time and its
-        planned duration: raises Abort(CONTACT) once a wrist force sample since the last
+        """A check for the coming descent, called with the motion's ``MotionWatch``:
+        raises Abort(CONTACT) once a wrist force sample since the last
         check is ``contact_force`` away from the free hand's (its mean over the last
         ``contact_window``), or once the arm stands still in the middle of the motion or,
         after the plan has ended, short of its goal (its driver stopped it: a Panda's
@@ -148,9 +148,8 @@ class GraspExecutor(Node):
             return None
         free = np.mean([f for t, f in history if t >= history[-1][0] - self.contact_window], axis=0)
         checked = [history[-1][0]]
-        motion = [None]
 
-        def check(sent, duration, start_q, goal_q):
+        def check(motion):
             with self._joint_lock:
                 new = [f for t, f in self._wrench_history if t > checked[0]]
                 if self._wrench_history:
@@ -159,10 +158,7 @@ class GraspExecutor(Node):
             pushed = max((float(np.linalg.norm(f - free)) for f in new), default=0.0)
             if pushed > self.contact_force:
                 raise Abort(ExecuteGrasp.Result.CONTACT, f'descend: contact ({pushed:.0f} N on the wrist)')
-            if motion[0] is None:
-                motion[0] = grasp_plan.MotionWatch(sent, duration, start_q, goal_q, self.contact_window,
-                                                   self.tolerance)
-            if motion[0].stopped_short(joints):
+            if motion.stopped_short(joints):
                 raise Abort(ExecuteGrasp.Result.CONTACT, 'descend: the arm stopped short of the goal '
                             '(its collision reflex)')
         return check
@@ -237,9 +233,9 @@ class GraspExecutor(Node):
         self._wait(lambda: self.now() >= end, duration + 1.0, goal_handle, what)
 
     def move_joints(self, goal_q, goal_handle, what, guard=None):
-        """Follow a planned motion to ``goal_q``; ``guard(sent, duration, start_q, goal_q)``
-        (sent: the sim time the plan was sent) is called while it runs and may raise Abort,
-        which stops the arm where it is."""
+        """Follow a planned motion to ``goal_q``; ``guard(watch)`` (the motion's
+        :class:`grasp_plan.MotionWatch`) is called while it runs and may raise Abort, which
+        stops the arm where it is."""
         start = self.joints()
         duration = grasp_plan.motion_duration(start, goal_q, self.max_speed, self.min_motion_time)
         times, positions, velocities = minimum_jerk(start, goal_q, duration, self.points)
@@ -250,10 +246,12 @@ class GraspExecutor(Node):
                 time_from_start=Duration(seconds=float(t)).to_msg()))
         self.trajectory_pub.publish(msg)
         sent = self.now()
+        watch = None if guard is None else grasp_plan.MotionWatch(sent, duration, start, goal_q,
+                                                                  self.contact_window, self.tolerance)
 
         def arrived():
             if guard is not None:
-                guard(sent, duration, start, goal_q)
+                guard(watch)
             q = self.joints()
             return self.now() >= sent + duration and np.max(np.abs(q - goal_q)) < self.tolerance
         try:
