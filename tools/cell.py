@@ -106,6 +106,11 @@ def cmd_eval(args):
     return evaluation.main(args.args)
 
 
+def cmd_objects(args):
+    from grasp_sim import world_files
+    return world_files.main(args.args)
+
+
 def main(argv):
     command, rest = (argv[0], argv[1:]) if argv else ('help', [])
     if command == 'test':
@@ -116,6 +121,8 @@ def main(argv):
         return cmd_bench(argparse.Namespace(args=rest))
     if command == 'eval':
         return cmd_eval(argparse.Namespace(args=rest))
+    if command == 'objects':
+        return cmd_objects(argparse.Namespace(args=rest))
     if command == 'experiment':
         return cmd_bench(argparse.Namespace(args=rest), 'experiments', 'experiment')
     if command == 'up':

@@ -197,6 +197,10 @@ def object_urdf(obj):
              'izz="{:.6g}"/>'.format(inertia[0, 0], inertia[0, 1], inertia[0, 2],
                                      inertia[1, 1], inertia[1, 2], inertia[2, 2]),
              '    </inertial>']
+    # friction in the file too, so that the URDF spawned by path behaves as by name
+    lateral, spinning = obj.friction()
+    lines += ['    <contact>', f'      <lateral_friction value="{lateral:.6g}"/>',
+              f'      <spinning_friction value="{spinning:.6g}"/>', '    </contact>']
     for k, p in enumerate(obj.primitives):
         if p.kind == 'box':
             geometry = '<box size="{:.6g} {:.6g} {:.6g}"/>'.format(*p.size)
