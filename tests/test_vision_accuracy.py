@@ -170,3 +170,35 @@ def test_the_axis_points_to_the_same_end_of_the_object_whatever_its_pose():
         if name == 'ledge_bolt':        # the bolt stands at +x of the object's frame
             assert abs(directions[0]) < math.radians(2.0)
     viewer.sim.close()
+
+
+def test_a_ledge_under_tall_parts_is_seen_whole(tmp_path):
+    """Two cubes standing on a 4-hole ledge cover most of the view: the silhouette is the
+    whole part, not one cube or the other from one look to the next."""
+    from grasp_sim import catalog
+    data = {'materials': {'plastic': {'density': 1050.0, 'lateral_friction': 0.4, 'spinning_friction': 0.001}},
+            'ledge': {'pitch': 0.025, 'width': 0.022, 'thickness': 0.010, 'hole': 0.012},
+            'objects': {'ledge_cubes': {'parts': [
+                {'type': 'ledge', 'holes': 4, 'material': 'plastic'},
+                {'type': 'box', 'size': [0.025, 0.025, 0.025], 'xyz': [-0.0125, 0, 0.0225], 'material': 'plastic'},
+                {'type': 'box', 'size': [0.025, 0.025, 0.025], 'xyz': [0.0375, 0, 0.0225], 'material': 'plastic'}]}}}
+    obj = catalog.parse(data)['ledge_cubes']
+    path = tmp_path / 'ledge_cubes.urdf'
+    path.write_text(catalog.object_urdf(obj))
+    viewer = Viewer(seed=3)
+    viewer.sim.object_dirs.append(str(tmp_path))
+    try:
+        viewer.sim.spawn(str(path), (0.52, 0.02, 0.4))
+        for _ in range(100):
+            viewer.sim.step()
+        # centred over the part as the supervisor looks, at three yaws
+        views = [viewer.look(0.52, 0.02), viewer.look(0.522, 0.021, 0.5), viewer.look(0.52, 0.02, -1.0)]
+        for seen in views:
+            assert seen.status == silhouette.STATUS_OK
+            # the ledge's footprint, 100 x 22 mm (its holes filled), not a 25 mm cube
+            assert seen.major_length == pytest.approx(0.100, abs=0.003)
+            assert seen.area == pytest.approx(0.100 * 0.022, rel=0.1)
+        centres = np.array([s.centroid for s in views])
+        assert np.ptp(centres, axis=0).max() < 0.001
+    finally:
+        viewer.sim.close()

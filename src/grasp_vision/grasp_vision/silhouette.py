@@ -36,6 +36,8 @@ class SilhouetteParameters:
     contour_tolerance: float = 0.0005   # m, straight-segment simplification
     open_px: int = 3                    # opening kernel against speckle noise
     direction_tolerance: float = 0.001  # m: offsets that give the axis its direction
+    base_fraction: float = 0.15         # of the object's pixels: the lowest 2 mm height band this full is
+                                        # its low parts' top (depth; side walls seen in perspective are thinner)
 
 
 @dataclasses.dataclass
@@ -195,9 +197,12 @@ def _metric(result, score, threshold, component, camera, params, from_depth):
             cell_height[match] = h
     inside = cv2.dilate(component.astype(np.uint8), np.ones((3, 3), np.uint8))
     near = cv2.remap(inside, map_u, map_v, cv2.INTER_NEAREST, borderValue=0) > 0
-    # half-way between table (0) and object: an unbiased edge
-    level = 0.5 * float(np.median(score[component]))
-    level = max(level, threshold if not from_depth else 0.5 * threshold)
+    # half-way between table (0) and object: an unbiased edge. With depth, half the height
+    # of the object's low parts, not of its median: where tall parts cover most of the
+    # view (two cubes on a ledge), half their height would leave the ledge out, and the
+    # silhouette would be one cube or the other from one look to the next
+    base = _base_height(score[component], params) if from_depth else float(np.median(score[component]))
+    level = max(0.5 * base, threshold if not from_depth else 0.5 * threshold)
     field = np.where(near & cv2.dilate(consistent.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool),
                      sampled, 0.0)
     grid = ndimage.binary_fill_holes(field > level)
@@ -235,6 +240,18 @@ def _metric(result, score, threshold, component, camera, params, from_depth):
     result.contour = simplified
     if from_depth:
         _occlusion(result, score32, cell_height, camera, params, xs, ys, gx, gy)
+
+
+def _base_height(heights, params, band=0.002):
+    """The top height of the object's lowest parts: the middle of the lowest ``band``-wide
+    height band holding ``base_fraction`` of its pixels (a ledge under two cubes: the
+    ledge), or the median height when no band holds that much."""
+    edges = np.arange(params.height_threshold, float(heights.max()) + band, band)
+    if len(edges) < 2:
+        return float(np.median(heights))
+    counts, _ = np.histogram(heights, edges)
+    full = np.flatnonzero(counts >= params.base_fraction * len(heights))
+    return float(0.5 * (edges[full[0]] + edges[full[0] + 1])) if len(full) else float(np.median(heights))
 
 
 def _occlusion(result, score32, cell_height, camera, params, xs, ys, gx, gy):
