@@ -39,7 +39,9 @@ class SelfValuation(Node):
             d_scale=p('d_scale', d.d_scale, '1/m weighting D_diff against Theta_diff'),
             p_const=p('p_const', d.p_const, 'orientation penalty of a failed grip'),
             torque_scale=p('torque_scale', d.torque_scale, 'N m per unit of position penalty'),
-            position_const=p('position_const', d.position_const, 'position penalty of a failed grip'))
+            position_const=p('position_const', d.position_const, 'position penalty of a failed grip'),
+            isotropic_ratio=p('isotropic_ratio', d.isotropic_ratio, 'minor / major extent above which the '
+                              'least-inertia axis is undefined and Theta_diff is not counted'))
         self.wrench = collections.deque(maxlen=int(p('buffer_seconds', 120.0, 's of wrench kept') * 250))
         self.observations = collections.deque(maxlen=50)
         self.trials = {}
@@ -84,7 +86,8 @@ class SelfValuation(Node):
         before = trial.get('before')
 
         def pose(o):
-            return None if o is None else ((o.centroid.x, o.centroid.y), o.axis_angle)
+            return None if o is None else ((o.centroid.x, o.centroid.y), o.axis_angle,
+                                           o.minor_length / o.major_length if o.major_length > 0 else 1.0)
         v = valuation.valuate(data[:, 0], data[:, 1:4], data[:, 4:7], trial['phases'],
                               pose(before), pose(after), self.params)
         msg = GraspValuation(trial_id=trial_id, lifted=v.lifted, stable=v.stable, slipped=v.slipped,

@@ -35,6 +35,7 @@ class ValuationParameters:
     p_const: float = 3.0               # larger than any Theta_diff + d_scale * D_diff
     torque_scale: float = 0.01         # N m
     position_const: float = 3.0
+    isotropic_ratio: float = 0.85      # minor / major extent above which the least-inertia axis is undefined
 
 
 @dataclasses.dataclass
@@ -53,7 +54,11 @@ class Valuation:
 
 def valuate(times, forces, torques, phases, before=None, after=None, params=None):
     """Value one trial. ``phases`` maps phase numbers to start times; ``before`` and
-    ``after`` are ``(centre_xy, axis_angle)`` of the object before and after, or None."""
+    ``after`` are ``(centre_xy, axis_angle)`` of the object before and after, or None,
+    optionally with a third element, the silhouette's minor / major extent: where either
+    exceeds ``isotropic_ratio`` (a disc, a square), the least-inertia axis is not defined
+    by the shape, it turns with noise from one image to the next, and Theta_diff is not
+    counted (a grip that did not move a standing cylinder would be valued 'moved')."""
     p = params or ValuationParameters()
     times, forces, torques = np.asarray(times, float), np.asarray(forces, float), np.asarray(torques, float)
     v = Valuation()
@@ -81,7 +86,8 @@ def valuate(times, forces, torques, phases, before=None, after=None, params=None
     v.stable = v.lifted and not v.slipped
     v.hold_torque = float(torques[hold, 1].mean() - free_torque[1])
     if before is not None and after is not None:
-        v.theta_diff = theta_diff(before[1], after[1])
+        round_shape = any(len(o) > 2 and o[2] > p.isotropic_ratio for o in (before, after))
+        v.theta_diff = 0.0 if round_shape else theta_diff(before[1], after[1])
         v.d_diff = d_diff(before[0], after[0])
     seen = before is not None and after is not None
     v.orientation_penalty = -(v.theta_diff + p.d_scale * v.d_diff) if v.stable and seen else -p.p_const

@@ -49,3 +49,13 @@ def test_an_aborted_trial_gets_the_constant_penalties():
     t, f, tq = stream()
     v = valuate(t, f, tq, {MOVE_ABOVE: 0.0, DESCEND: 2.0})
     assert v.orientation_penalty == -ValuationParameters().p_const and 'hold' in v.message
+
+
+def test_a_round_silhouette_has_no_axis_to_turn():
+    t, f, tq = stream()
+    # the axis 'turned' by 1.2 rad between two images of a disc (minor / major 0.98): only
+    # the displacement counts; the same turn of an elongated part (0.3) is a real turn
+    disc = valuate(t, f, tq, PHASES, ((0.5, 0.0), 0.1, 0.98), ((0.501, 0.0), 1.3, 0.97))
+    bar = valuate(t, f, tq, PHASES, ((0.5, 0.0), 0.1, 0.3), ((0.501, 0.0), 1.3, 0.3))
+    assert disc.theta_diff == 0.0 and disc.orientation_penalty == pytest.approx(-0.1)
+    assert bar.theta_diff == pytest.approx(1.2) and bar.orientation_penalty == pytest.approx(-1.3)
