@@ -3,29 +3,42 @@
 Strategies (the supervisor's ``strategy`` parameter names them the same):
 
 - ``zhang``: Zhang & Roessler's two learners (Algorithm 1, one learn_grasp goal of at
-  most ``--steps-max`` trials per presentation, the similarity library choosing the
-  position learner); the grade reported is that of the goal's last trial, the grasp the
-  learners settled on;
-- ``kamon``: Kamon, Flash & Edelman's scheme (knowledge base + S3 through the ranges
-  filter and NN), one trial per presentation, learning from its grade;
+  most ``--budget`` trials per presentation, the similarity library choosing the position
+  learner, a known object starting from its learned grasp); it reports the goal's best
+  grasp by its own valuation;
+- ``hybrid``: Kamon's scheme proposes the first grasp of an object it has not learned
+  (knowledge base + S3 through the ranges filter and NN, learning from that trial's
+  grade), which is tried as it is, and Zhang's learners refine it from the wrist sensor
+  within the same budget;
+- ``kamon``: Kamon, Flash & Edelman's scheme, one trial per presentation, learning from
+  its grade;
 - ``heuristic``: S3 alone, no learning (Kamon's no-learning baseline);
 - ``centroid``: close across the centre of area, perpendicular to the least-inertia axis.
 
-Like Kamon's experiment 2, each iteration presents every object once (random order, a
-random pose; both the same for every strategy). Every trial runs in the pybullet cell
-in-process (``plain_cell.PlainCell``: the same simulator, vision and valuation code as
-the node graph) and is graded from the side camera (Kamon's grade:
-``grasp_vision.side_view.side_view_grade``, 0..100; success at 80) and the wrist wrench
-(stable, hold torque in the object frame). The simulator's ground truth is not used.
+The protocol: each presentation puts an object at a random pose (the same poses and
+order for every strategy); the strategy makes at most ``--budget`` trials (or stops by
+its own valuation); then the grasp it reports is executed once more from the same
+presentation pose and graded: that is the presentation's final result. Trials are graded
+from the side camera (Kamon's grade, 0..100, success at 80) with the wrist wrench saying
+whether the object is held. The simulator's ground truth is read by the evaluation alone
+(never by a strategy): whether the object really was held, how far the true centre of
+mass lies from the reported grasp line, and where the self-valuation misjudged.
 
-Writes OUT/trials.csv (one row per presentation), OUT/report.md and OUT/grades.png.
+Objects: ``--split train|test`` (the procedural object world: ``./cell objects
+generate``), or ``--objects`` (catalog names or URDF paths). ``--seeds``: each seed is a
+fresh store for every strategy and its own poses.
+
+Writes OUT/trials.csv (one row per trial), OUT/presentations.csv (one per
+presentation), OUT/summary.json, OUT/report.md and OUT/success.png.
 """
 
 import argparse
 import csv
+import json
 import math
 import multiprocessing
 import os
+import subprocess
 import sys
 import tempfile
 import time
@@ -37,8 +50,8 @@ from grasp_learner.strategies import STRATEGIES, SUCCESS_GRADE, ImageSearch, cho
 from grasp_learner.supervisor_core import HAND_ON, AlgorithmParameters
 
 DEFAULT_OBJECTS = ['ledge_3', 'ledge_5', 'ledge_bolt', 'l_shape', 'steel_bar', 'steel_bar_block']
-TORQUE_THRESHOLD = 0.002          # N m: Zhang's globally optimal grip (AlgorithmParameters)
 ROOT = os.environ.get('CELL_ROOT', os.getcwd())      # ./cell sets it to the repository
+LEARNING = ('zhang', 'hybrid')
 
 
 def pose_for(cell, seed, iteration, k):
@@ -47,109 +60,157 @@ def pose_for(cell, seed, iteration, k):
     return (float(rng.uniform(*c.spawn_x)), float(rng.uniform(*c.spawn_y)), float(rng.uniform(-math.pi, math.pi)))
 
 
-def run_strategy(job):
-    """All iterations of one strategy in its own cell and store; the rows."""
-    strategy, args = job
+def run_job(job):
+    """All presentations of one strategy and seed in its own cell and store; the rows."""
+    strategy, seed, args = job
     rows = []
     with tempfile.TemporaryDirectory(prefix=f'eval-{strategy}-') as directory:
-        cell = PlainCell(os.path.join(directory, 'cell.db'), seed=args.seed, object_dirs=args.object_dirs,
+        cell = PlainCell(os.path.join(directory, 'cell.db'), seed=seed, object_dirs=args.object_dirs,
                          settings=TrialSettings(gripper_force=args.gripper_force),
-                         algorithm=AlgorithmParameters(hand_on=args.hand_on, start_on_part=args.start_at == 'part',
-                                                       position_unstable=args.position_unstable))
+                         algorithm=AlgorithmParameters(hand_on=args.hand_on, start_on_part=args.start_at == 'part'))
         cell.grade_trials = True
-        scheme = scheme_for(strategy, cell.store.load_knowledge('kamon'), rng=np.random.default_rng(args.seed)) \
-            if strategy in ('kamon', 'heuristic') else None
+        scheme = scheme_for('heuristic' if strategy == 'heuristic' else 'kamon', None,
+                            rng=np.random.default_rng(seed)) if strategy in ('kamon', 'heuristic', 'hybrid') else None
         try:
             for iteration in range(args.iterations):
-                order = np.random.default_rng([args.seed, iteration]).permutation(len(args.objects))
+                order = np.random.default_rng([seed, iteration]).permutation(len(args.objects))
                 for k in order:
-                    rows.append(present(cell, scheme, strategy, args, iteration, int(k)))
-                    print(f'  {strategy:9s} iteration {iteration + 1:2d} {rows[-1]["object"]:14s} '
-                          f'grade {rows[-1]["grade"]:5.1f} in {rows[-1]["trials"]} trial(s) {rows[-1]["note"]}',
-                          flush=True)
+                    row = present(cell, scheme, strategy, args, seed, iteration, int(k))
+                    rows.append(row)
+                    print(f'  {strategy:9s} seed {seed} #{iteration + 1} {row["object"]:24s} '
+                          f'final {row["final_grade"]:5.1f} after {row["trials"]} trial(s) {row["note"]}', flush=True)
         finally:
             cell.close()
     return rows
 
 
-def present(cell, scheme, strategy, args, iteration, k):
+def present(cell, scheme, strategy, args, seed, iteration, k):
+    """One presentation: the strategy's trials, then its reported grasp once more."""
     name = args.objects[k]
-    cell.present(name, pose_for(cell, args.seed, iteration, k))
+    label = os.path.basename(name).removesuffix('.urdf')
+    pose = pose_for(cell, seed, iteration, k)
+    cell.present(name, pose)
     start = len(cell.trial_log)
-    row = dict(strategy=strategy, iteration=iteration + 1, object=os.path.basename(name).removesuffix('.urdf'),
-               trials=0, grade=0.0, success=False, stable=False, hold_torque=float('nan'), optimal=False,
-               steps=0, source='', note='')
-    candidate = None
+    row = dict(strategy=strategy, seed=seed, iteration=iteration + 1, object=label,
+               family=args.families.get(label, 'catalog'), trials=0, note='', known=False, similarity='')
+    grasp = None
     try:
         obs = cell.first_look()
-        if strategy == 'zhang':
-            out = cell.learn_grasp(row['object'], args.steps_max, similarity=True)
-            row['steps'] = out.steps
-            row['note'] = f'similarity case {"ABC"[out.match.decision]}' if out.match and out.match.found else ''
+        if strategy in LEARNING:
+            grasp, note, match = learn(cell, scheme, strategy, label, obs, args.budget)
+            row['note'] = note
+            if match is not None and match.found:
+                row.update(similarity='ABC'[match.decision], similar_object=match.object_name,
+                           similar_family=args.families.get(match.object_name, 'catalog'))
         else:
             s = obs.silhouette
             search = ImageSearch(s.contour, s.centroid, s.axis_angle, s.major_length, cell.settings.max_opening)
             grasp, candidate = choose_grasp(strategy, search, scheme)
             if grasp is None:
                 row['note'] = 'not graspable: no candidate passed'
-                return row
-            row['source'] = candidate.source if candidate else ''
-            cell.trial(grasp, obs, strategy, 1, 1)
+            else:
+                cell.trial(grasp, obs, strategy, 1, 1)
+                if strategy == 'kamon' and candidate is not None:
+                    scheme.learn(candidate, cell.trial_log[-1]['grade'])
     except RuntimeError as error:       # the object left the view, or a pose out of reach
         row['note'] = str(error)[:80]
+    except Exception as error:          # a bug must not lose the run: the presentation is noted as failed
+        row['note'] = f'{type(error).__name__}: {error}'[:80]
     trials = cell.trial_log[start:]
-    if strategy == 'kamon' and candidate is not None and trials:    # graded, even if the look after failed
-        scheme.learn(candidate, trials[-1]['grade'])
-        cell.store.save_knowledge('kamon', scheme.knowledge.to_dict())
     row['trials'] = len(trials)
-    if trials:
-        last = trials[-1]
-        row.update(grade=last['grade'], success=last['grade'] >= SUCCESS_GRADE, stable=last['stable'],
-                   hold_torque=abs(last['torque']),
-                   optimal=bool(last['stable'] and abs(last['torque']) < TORQUE_THRESHOLD))
-        row['first_success_trial'] = next((n + 1 for n, t in enumerate(trials) if t['grade'] >= SUCCESS_GRADE), 0)
-    return row
+    successes = [n + 1 for n, t in enumerate(trials) if is_success(t)]
+    row['success_within_budget'] = bool(successes)
+    row['first_success_trial'] = successes[0] if successes else 0
+    row.update(final(cell, grasp, pose))
+    log = cell.trial_log[start:]            # the strategy's trials and the final one
+    for n, t in enumerate(log):
+        t.update(strategy=strategy, seed=seed, iteration=iteration + 1, object=label, family=row['family'],
+                 trial=n + 1)
+    cell.trial_log[start:] = []
+    return dict(row, trial_log=log)
 
 
-# ------------------------------------------------------------------ the report
+def learn(cell, scheme, strategy, label, obs, budget):
+    """zhang / hybrid: one Algorithm 1 goal of at most ``budget`` trials; (grasp, note)."""
+    grasp, try_first, candidate = None, False, None
+    if strategy == 'hybrid' and cell.store.load_grasp(label) is None:
+        s = obs.silhouette
+        search = ImageSearch(s.contour, s.centroid, s.axis_angle, s.major_length, cell.settings.max_opening)
+        grasp, candidate = choose_grasp('kamon', search, scheme)
+        try_first = grasp is not None
+    start = len(cell.trial_log)
+    try:
+        out = cell.learn_grasp(label, budget, grasp=grasp, similarity=True, try_first=try_first, obs=obs)
+    finally:
+        if candidate is not None and len(cell.trial_log) > start:     # Kamon learns its proposal's grade
+            scheme.learn(candidate, cell.trial_log[start]['grade'])
+    note = f'similarity case {"ABC"[out.match.decision]} ({out.match.object_name})' if out.match and out.match.found else ''
+    return out.grasp, ('known; ' if out.known else '') + note, out.match
+
+
+def is_success(trial):
+    """A trial graded a success with the object truly held (ground truth)."""
+    return trial['grade'] >= SUCCESS_GRADE and trial['held_truth']
+
+
+def final(cell, grasp, pose):
+    """The reported grasp executed once more from the presentation pose, graded."""
+    result = dict(final_grade=0.0, final_success=False, final_held=False, com_line_mm=float('nan'))
+    if grasp is None:
+        return result
+    cell.place_at(pose)
+    try:
+        obs = cell.first_look()
+        x, y, yaw = grasp.in_table((obs.centroid.x, obs.centroid.y), obs.axis_angle)
+        com = cell.truth()['center_of_mass']
+        # the grasp line runs through (x, y) along the closing direction yaw
+        result['com_line_mm'] = 1000 * abs(-(com[0] - x) * math.sin(yaw) + (com[1] - y) * math.cos(yaw))
+        before = len(cell.trial_log)
+        try:
+            cell.trial(grasp, obs, 'final', 0, 0)
+        finally:
+            if len(cell.trial_log) > before:
+                t = cell.trial_log[-1]
+                result.update(final_grade=t['grade'], final_success=is_success(t), final_held=t['held_truth'])
+    except Exception as error:          # noted; the final grade stays 0
+        result['final_note'] = f'{type(error).__name__}: {error}'[:80]
+    return result
+
+
+# ------------------------------------------------------------------ the figures
 def summarize(rows, strategies):
+    """Per strategy: the protocol's figures (see the module docstring)."""
     table = {}
     for s in strategies:
         mine = [r for r in rows if r['strategy'] == s]
-        grades = np.array([r['grade'] for r in mine])
-        last_iteration = max(r['iteration'] for r in mine)
-        torques = np.array([r['hold_torque'] for r in mine if r['stable']])
-        first = trials_to_first_success(mine)
-        table[s] = dict(mean_grade=grades.mean(), last_grade=np.mean([r['grade'] for r in mine
-                                                                      if r['iteration'] == last_iteration]),
-                        success=np.mean([r['success'] for r in mine]), trials=np.mean([r['trials'] for r in mine]),
-                        first_success=first, optimal=np.mean([r['optimal'] for r in mine]),
-                        torque=float(np.median(torques)) if len(torques) else float('nan'),
-                        steps=np.mean([r['steps'] for r in mine if r['optimal']]) if s == 'zhang' and any(
-                            r['optimal'] for r in mine) else float('nan'))
+        if not mine:
+            continue
+        firsts = [r['first_success_trial'] for r in mine if r['first_success_trial']]
+        com = [r['com_line_mm'] for r in mine if math.isfinite(r['com_line_mm'])]
+        table[s] = dict(presentations=len(mine),
+                        success_within_5=float(np.mean([r['success_within_budget'] for r in mine])),
+                        final_success=float(np.mean([r['final_success'] for r in mine])),
+                        final_grade_mean=float(np.mean([r['final_grade'] for r in mine])),
+                        trials_per_presentation=float(np.mean([r['trials'] for r in mine])),
+                        trials_to_first_success=float(np.mean(firsts)) if firsts else float('nan'),
+                        never_successful=int(sum(1 for r in mine if not r['first_success_trial'])),
+                        com_line_mm_median=float(np.median(com)) if com else float('nan'))
     return table
 
 
-def trials_to_first_success(rows):
-    """Mean over objects of the trials spent until the first trial graded a success
-    (objects never successful count all their trials plus one)."""
-    counts = []
-    for name in sorted({r['object'] for r in rows}):
-        spent, found = 0, False
-        for r in sorted((r for r in rows if r['object'] == name), key=lambda r: r['iteration']):
-            if r.get('first_success_trial'):
-                spent += r['first_success_trial']
-                found = True
-                break
-            spent += r['trials']
-        counts.append(spent if found else spent + 1)
-    return float(np.mean(counts))
+def by_group(rows, strategies, key):
+    """final_success per strategy and value of ``key`` (family, or presentation number)."""
+    values = sorted({r[key] for r in rows})
+    return {s: {str(v): float(np.mean([r['final_success'] for r in rows if r['strategy'] == s and r[key] == v]))
+                for v in values if any(r['strategy'] == s and r[key] == v for r in rows)} for s in strategies}
 
 
-def pairwise(rows, strategies):
+def pairwise(rows, strategies, field='final_grade'):
+    """Wilcoxon signed-rank tests of ``field`` on the same presentations (seed,
+    iteration, object), zero differences split: (a, b, n, mean a - b, a better, b better, p)."""
     from scipy.stats import wilcoxon
-    key = lambda r: (r['iteration'], r['object'])  # noqa: E731
-    by = {s: {key(r): r['grade'] for r in rows if r['strategy'] == s} for s in strategies}
+    key = lambda r: (r['seed'], r['iteration'], r['object'])  # noqa: E731
+    by = {s: {key(r): float(r[field]) for r in rows if r['strategy'] == s} for s in strategies}
     result = []
     for i, a in enumerate(strategies):
         for b in strategies[i + 1:]:
@@ -159,8 +220,62 @@ def pairwise(rows, strategies):
                 p = float(wilcoxon(diff, zero_method='zsplit').pvalue) if np.any(diff) else 1.0
             except ValueError:
                 p = float('nan')
-            result.append((a, b, len(common), float(diff.mean()), int((diff > 0).sum()), int((diff < 0).sum()), p))
+            result.append((a, b, len(common), float(diff.mean()) if len(diff) else float('nan'),
+                           int((diff > 0).sum()), int((diff < 0).sum()), p))
     return result
+
+
+def valuation_errors(trials, d_scale=100.0, tolerance=0.3):
+    """Where the self-valuation misjudged, per family, against the ground truth: trials
+    valued stable that were not held, held ones valued not stable, and the local
+    criterion (the object did not move: Theta_diff + d_scale * D_diff under the tolerance,
+    the valuation's and Algorithm 1's defaults) as the camera judged it against the same
+    sum from the object's true place before and after the trial."""
+    table = {}
+    for f in sorted({t['family'] for t in trials}):
+        mine = [t for t in trials if t['family'] == f and t['kind'] != 'final']
+        if not mine:
+            continue
+        truly = [math.radians(t['turned_truth_deg']) + d_scale * t['moved_truth_mm'] / 1000 <= tolerance
+                 for t in mine]
+        table[f] = dict(trials=len(mine),
+                        stable_not_held=sum(1 for t in mine if t['stable'] and not t['held_truth']),
+                        held_not_stable=sum(1 for t in mine if t['held_truth'] and not t['stable']),
+                        unmoved_valued_moved=sum(1 for t, u in zip(mine, truly) if t['stable'] and u and not t['local']),
+                        moved_valued_unmoved=sum(1 for t, u in zip(mine, truly) if t['stable'] and not u and t['local']),
+                        truly_unmoved=int(sum(truly)))
+    return table
+
+
+def similarity_decisions(rows):
+    """Per family: how often the similarity library answered case A or B with an object of
+    the same family or of another, and how often C (a fresh learner), over the learning
+    strategies' presentations of objects not seen before in their run."""
+    table = {}
+    for r in rows:
+        if r['strategy'] not in LEARNING or 'known' in r['note']:
+            continue
+        e = table.setdefault(r['family'], dict(A_same=0, A_other=0, B_same=0, B_other=0, C=0, final_success_other=[],
+                                               final_success_same=[]))
+        case = r.get('similarity') or 'C'
+        if case == 'C':
+            e['C'] += 1
+            continue
+        same = r.get('similar_family') == r['family']
+        e[f'{case}_{"same" if same else "other"}'] += 1
+        e['final_success_same' if same else 'final_success_other'].append(r['final_success'])
+    for e in table.values():
+        for k in ('final_success_same', 'final_success_other'):
+            e[k] = float(np.mean(e[k])) if e[k] else float('nan')
+    return table
+
+
+def commit():
+    try:
+        return subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], cwd=ROOT, capture_output=True, text=True,
+                              timeout=10).stdout.strip() or 'unknown'
+    except (OSError, subprocess.SubprocessError):
+        return 'unknown'
 
 
 def write_report(rows, args, strategies, seconds):
@@ -168,107 +283,170 @@ def write_report(rows, args, strategies, seconds):
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
     os.makedirs(args.out, exist_ok=True)
-    fields = ['strategy', 'iteration', 'object', 'trials', 'grade', 'success', 'stable', 'hold_torque', 'optimal',
-              'steps', 'first_success_trial', 'source', 'note']
-    with open(os.path.join(args.out, 'trials.csv'), 'w', newline='') as f:
-        w = csv.DictWriter(f, fields, extrasaction='ignore')
+    trials = [t for r in rows for t in r['trial_log']]
+    presentation_fields = ['strategy', 'seed', 'iteration', 'object', 'family', 'trials', 'success_within_budget',
+                           'first_success_trial', 'final_grade', 'final_success', 'final_held', 'com_line_mm',
+                           'similarity', 'similar_object', 'similar_family', 'note']
+    with open(os.path.join(args.out, 'presentations.csv'), 'w', newline='') as f:
+        w = csv.DictWriter(f, presentation_fields, extrasaction='ignore')
         w.writeheader()
-        for r in rows:
-            w.writerow({**r, 'first_success_trial': r.get('first_success_trial', '')})
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
-    iterations = range(1, args.iterations + 1)
-    baseline = np.mean([r['grade'] for r in rows if r['strategy'] == 'heuristic']) if 'heuristic' in strategies \
-        else None
-    for s in strategies:
-        mine = [r for r in rows if r['strategy'] == s]
-        axes[0].plot(iterations, [np.mean([r['grade'] for r in mine if r['iteration'] == i]) for i in iterations],
-                     marker='o', label=s)
-        axes[1].plot(iterations, [np.mean([r['success'] for r in mine if r['iteration'] == i]) for i in iterations],
-                     marker='o', label=s)
-    if baseline is not None:
-        axes[0].axhline(baseline, color='gray', linestyle='--', label='baseline (heuristic, no learning)')
-    axes[0].set(xlabel='iteration (one presentation of every object)', ylabel='average grade', ylim=(-5, 105))
-    axes[1].set(xlabel='iteration', ylabel=f'success rate (grade >= {SUCCESS_GRADE:.0f})', ylim=(-0.05, 1.05))
-    axes[0].legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(os.path.join(args.out, 'grades.png'), dpi=110)
+        w.writerows(rows)
+    trial_fields = ['strategy', 'seed', 'iteration', 'object', 'family', 'trial', 'kind', 'grade', 'stable',
+                    'local', 'held_truth', 'torque', 'moved_truth_mm', 'turned_truth_deg', 'aborted']
+    with open(os.path.join(args.out, 'trials.csv'), 'w', newline='') as f:
+        w = csv.DictWriter(f, trial_fields, extrasaction='ignore')
+        w.writeheader()
+        w.writerows(trials)
     table = summarize(rows, strategies)
-    command = ('./cell eval' + (f' --objects {" ".join(args.objects)}' if args.objects != DEFAULT_OBJECTS else '')
-               + f' --iterations {args.iterations} --seed {args.seed} --steps-max {args.steps_max}'
-               + f' --gripper-force {args.gripper_force:g}' + (f' --hand-on {args.hand_on}' if args.hand_on != 'stable' else '')
-               + (' --start-at centre' if args.start_at == 'centre' else '')
-               + (f' --position-unstable {args.position_unstable}' if args.position_unstable else ''))
-    lines = ['# Every strategy on the same objects, poses and seed', '',
-             f'Command: `{command}` ({seconds / 60:.1f} min). Objects: {", ".join(sorted({r["object"] for r in rows}))}; '
-             f'{args.iterations} iterations, each presenting every object once at a random pose (the same poses '
-             f'for every strategy); gripper force {args.gripper_force:g} N. Grade: the side camera\'s minimal height of the held object against a firm '
-             f'grip (0-100, success at {SUCCESS_GRADE:.0f}), 0 when the wrist wrench says the object is not held. '
-             '`zhang` runs one learn_grasp goal per presentation and is graded on its last trial; the others '
-             'make one trial per presentation.', '',
-             '![grades](grades.png)', '',
-             '| strategy | mean grade | grade, last iteration | success rate | trials per presentation | '
-             'trials to first success | optimal (stable, abs(T) < 2 mN m) | median abs(T) when stable | '
-             'steps to the optimal grasp |', '|---|---|---|---|---|---|---|---|---|']
+    by_presentation = by_group(rows, strategies, 'iteration')
+    by_family = by_group(rows, strategies, 'family')
+    tests = pairwise(rows, strategies)
+    errors = valuation_errors(trials)
+    command = ('./cell eval' + (f' --split {args.split}' if args.split else
+                                f' --objects {" ".join(args.labels)}' if args.objects != DEFAULT_OBJECTS else '')
+               + f' --iterations {args.iterations} --seeds {" ".join(map(str, args.seeds))} --budget {args.budget}'
+               + f' --strategies {" ".join(strategies)}')
+    summary = dict(command=command, commit=commit(), minutes=round(seconds / 60, 1), budget=args.budget,
+                   objects=len(args.objects), seeds=args.seeds, iterations=args.iterations, strategies=table,
+                   final_success_by_presentation=by_presentation, final_success_by_family=by_family,
+                   wilcoxon_final_grade=[dict(a=a, b=b, n=n, mean_difference=m, a_better=x, b_better=y, p=p)
+                                         for a, b, n, m, x, y, p in tests],
+                   valuation_errors=errors, similarity_decisions=similarity_decisions(rows))
+    with open(os.path.join(args.out, 'summary.json'), 'w') as f:
+        json.dump(summary, f, indent=1, default=float)
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4))
+    for s in strategies:
+        points = sorted((int(k), v) for k, v in by_presentation.get(s, {}).items())
+        axes[0].plot([p for p, _ in points], [v for _, v in points], marker='o', label=s)
+    axes[0].set(xlabel='presentation of each object', ylabel='final success rate', ylim=(-0.05, 1.05),
+                title='does it learn?')
+    axes[0].legend(fontsize=8)
+    families = sorted({r['family'] for r in rows})
+    width = 0.8 / max(1, len(strategies))
+    for i, s in enumerate(strategies):
+        axes[1].bar(np.arange(len(families)) + i * width, [by_family.get(s, {}).get(f, 0.0) for f in families],
+                    width, label=s)
+    axes[1].set_xticks(np.arange(len(families)) + 0.4 - width / 2, families, rotation=30, fontsize=8)
+    axes[1].set(ylabel='final success rate', ylim=(0, 1.05), title='per family')
+    fig.tight_layout()
+    fig.savefig(os.path.join(args.out, 'success.png'), dpi=110)
+    plt.close(fig)
+    lines = ['# Every strategy on the same objects, poses and seeds', '',
+             f'Command: `{command}` (commit {summary["commit"]}, {seconds / 60:.1f} min). {len(args.objects)} objects, '
+             f'{args.iterations} presentations of each per seed, seeds {", ".join(map(str, args.seeds))}; at most '
+             f'{args.budget} trials per presentation, then the reported grasp executed once more from the same pose '
+             f'(final). Success: side-camera grade >= {SUCCESS_GRADE:.0f} with the object truly held.', '',
+             '![success](success.png)', '',
+             '| strategy | presentations | success within budget | final success | final grade | trials per '
+             'presentation | trials to first success | never successful | CoM to grasp line, median |',
+             '|---|---|---|---|---|---|---|---|---|']
     for s, t in table.items():
-        lines.append(f'| {s} | {t["mean_grade"]:.1f} | {t["last_grade"]:.1f} | {t["success"]:.2f} | '
-                     f'{t["trials"]:.1f} | {t["first_success"]:.1f} | {t["optimal"]:.2f} | '
-                     f'{t["torque"] * 1000:.1f} mN m | {"" if math.isnan(t["steps"]) else format(t["steps"], ".1f")} |')
-    lines += ['', 'Pairwise: grade differences on the same presentation (iteration, object); Wilcoxon signed-rank '
-              'test (zero differences split).', '',
-              '| A | B | presentations | mean grade A - B | A better | B better | p |', '|---|---|---|---|---|---|---|']
-    for a, b, n, mean, better, worse, p in pairwise(rows, strategies):
-        lines.append(f'| {a} | {b} | {n} | {mean:+.1f} | {better} | {worse} | {p:.3f} |')
-    notes = [r for r in rows if r['note'] and not r['note'].startswith('similarity')]
+        lines.append(f'| {s} | {t["presentations"]} | {t["success_within_5"]:.2f} | {t["final_success"]:.2f} | '
+                     f'{t["final_grade_mean"]:.1f} | {t["trials_per_presentation"]:.1f} | '
+                     f'{t["trials_to_first_success"]:.2f} | {t["never_successful"]} | '
+                     f'{t["com_line_mm_median"]:.1f} mm |')
+    lines += ['', 'Final success by presentation number:', '',
+              '| strategy | ' + ' | '.join(f'#{i}' for i in range(1, args.iterations + 1)) + ' |',
+              '|---|' + '---|' * args.iterations]
+    for s in table:
+        lines.append(f'| {s} | ' + ' | '.join(f'{by_presentation[s].get(str(i), float("nan")):.2f}'
+                                             for i in range(1, args.iterations + 1)) + ' |')
+    lines += ['', 'Final success by family:', '', '| strategy | ' + ' | '.join(families) + ' |',
+              '|---|' + '---|' * len(families)]
+    for s in table:
+        lines.append(f'| {s} | ' + ' | '.join(f'{by_family[s].get(f, float("nan")):.2f}' for f in families) + ' |')
+    lines += ['', 'Pairwise: final grades on the same presentations; Wilcoxon signed-rank test (zero differences '
+              'split).', '', '| A | B | presentations | mean grade A - B | A better | B better | p |',
+              '|---|---|---|---|---|---|---|']
+    for a, b, n, mean, better, worse, p in tests:
+        lines.append(f'| {a} | {b} | {n} | {mean:+.1f} | {better} | {worse} | {p:.3g} |')
+    lines += ['', 'Self-valuation against the ground truth (all strategies\' trials but the final ones):', '',
+              '| family | trials | valued stable, not held | held, valued not stable | truly not moved | '
+              'not moved, valued moved | moved, valued not moved |', '|---|---|---|---|---|---|---|']
+    for f, e in errors.items():
+        lines.append(f'| {f} | {e["trials"]} | {e["stable_not_held"]} | {e["held_not_stable"]} | '
+                     f'{e["truly_unmoved"]} | {e["unmoved_valued_moved"]} | {e["moved_valued_unmoved"]} |')
+    lines += ['', "Similarity decisions on first presentations (learning strategies): the library's nearest "
+              'object of the same family or of another; final success after a hand-over from each.', '',
+              '| family | A same | A other | B same | B other | C | final success, same | final success, other |',
+              '|---|---|---|---|---|---|---|---|']
+    for f, e in summary['similarity_decisions'].items():
+        lines.append(f'| {f} | {e["A_same"]} | {e["A_other"]} | {e["B_same"]} | {e["B_other"]} | {e["C"]} | '
+                     f'{e["final_success_same"]:.2f} | {e["final_success_other"]:.2f} |')
+    notes = [r for r in rows if r['note'] and not r['note'].startswith(('similarity', 'known'))]
     if notes:
         lines += ['', 'Presentations that ended early:', '']
-        lines += [f'- {r["strategy"]}, iteration {r["iteration"]}, {r["object"]}: {r["note"]}' for r in notes]
+        lines += [f'- {r["strategy"]}, seed {r["seed"]}, #{r["iteration"]}, {r["object"]}: {r["note"]}'
+                  for r in notes[:40]]
     text = '\n'.join(lines) + '\n'
     with open(os.path.join(args.out, 'report.md'), 'w') as f:
         f.write(text)
     return text
 
 
+def objects_of(args, parser):
+    """Resolve ``--split`` / ``--objects`` into object names (URDF paths), object
+    directories and families."""
+    args.families, args.object_dirs = {}, []
+    if args.split:
+        from grasp_sim import world_files
+        try:
+            manifest = world_files.ensure_split(args.world, args.split, log=lambda m: print(f'cell: {m}'))
+        except (FileNotFoundError, ValueError) as error:
+            parser.error(str(error))
+        if args.limit:
+            manifest = manifest[:args.limit]
+        args.objects = [r['urdf'] for r in manifest]
+        args.families = {r['name']: r['family'] for r in manifest}
+    for name in args.objects:
+        if name.endswith('.urdf'):
+            if not os.path.isfile(name):
+                parser.error(f'no URDF file {name}')
+            directory = os.path.dirname(os.path.abspath(name))
+            if directory not in args.object_dirs:
+                args.object_dirs.append(directory)
+    args.objects = [os.path.abspath(n) if n.endswith('.urdf') else n for n in args.objects]
+    args.labels = [os.path.basename(n).removesuffix('.urdf') for n in args.objects]
+
+
 def main(argv=None):
+    from grasp_sim.world_files import DEFAULT_DIR
     parser = argparse.ArgumentParser(prog='./cell eval', description=__doc__.split('\n\n')[0])
+    parser.add_argument('--split', choices=['train', 'test'], help='the object world split (./cell objects)')
+    parser.add_argument('--world', default=DEFAULT_DIR, help='the object world directory (default: %(default)s)')
+    parser.add_argument('--limit', type=int, default=0, help='only the first N objects of the split')
     parser.add_argument('--objects', nargs='+', default=DEFAULT_OBJECTS,
                         help='catalog names or URDF files (default: %(default)s)')
     parser.add_argument('--strategies', nargs='+', default=list(STRATEGIES), choices=STRATEGIES)
-    parser.add_argument('--iterations', type=int, default=6)
-    parser.add_argument('--steps-max', type=int, default=8, help="zhang: trials per learn_grasp goal")
-    parser.add_argument('--seed', type=int, default=0)
+    parser.add_argument('--iterations', '--presentations', type=int, default=3, dest='iterations',
+                        help='presentations of every object per seed')
+    parser.add_argument('--budget', type=int, default=5, help='trials per presentation at most')
+    parser.add_argument('--seeds', type=int, nargs='+', default=[0])
     parser.add_argument('--gripper-force', type=float, default=20.0, help="N (the cell's default: %(default)s)")
     parser.add_argument('--hand-on', choices=HAND_ON, default='stable',
                         help="zhang: what an episode that misses its goal hands on (last, stable, best)")
     parser.add_argument('--start-at', choices=['part', 'centre'], default='part',
                         help="zhang: the first grasp on the medial axis when the centre of area is off the part, "
                              "or always at the centre of area")
-    parser.add_argument('--position-unstable', type=int, default=AlgorithmParameters.position_unstable,
-                        help='zhang: a position episode ends after this many grips in a row that did not hold (0: never)')
     parser.add_argument('--jobs', type=int, default=2)
     parser.add_argument('--out', default=os.path.join(ROOT, 'docs', 'results', 'eval'))
     args = parser.parse_args(argv)
-    if args.iterations < 1 or args.steps_max < 1:
-        parser.error('--iterations and --steps-max must be at least 1')
+    if args.iterations < 1 or args.budget < 1:
+        parser.error('--iterations and --budget must be at least 1')
     if not 0 < args.gripper_force <= 70:
         parser.error('--gripper-force must be in (0, 70] N (the Panda hand)')
-    args.object_dirs = []
-    for name in args.objects:
-        if name.endswith('.urdf'):
-            if not os.path.isfile(name):
-                parser.error(f'no URDF file {name}')
-            args.object_dirs.append(os.path.dirname(os.path.abspath(name)))
-    args.objects = [os.path.abspath(n) if n.endswith('.urdf') else n for n in args.objects]
+    objects_of(args, parser)
     started = time.monotonic()
-    jobs = [(s, args) for s in sorted(args.strategies, key=lambda s: s != 'zhang')]   # the longest first
+    jobs = [(s, seed, args) for s in sorted(args.strategies, key=lambda s: s not in LEARNING) for seed in args.seeds]
     if args.jobs > 1:
         with multiprocessing.get_context('spawn').Pool(args.jobs) as pool:
-            results = pool.map(run_strategy, jobs, chunksize=1)
+            results = pool.map(run_job, jobs, chunksize=1)
     else:
-        results = [run_strategy(j) for j in jobs]
+        results = [run_job(j) for j in jobs]
     rows = [r for part in results for r in part]
     strategies = [s for s in STRATEGIES if s in args.strategies]
     print(write_report(rows, args, strategies, time.monotonic() - started))
-    print(f'wrote {args.out}/report.md, trials.csv and grades.png')
+    print(f'wrote {args.out}/report.md, summary.json, presentations.csv, trials.csv and success.png')
     return 0
 
 

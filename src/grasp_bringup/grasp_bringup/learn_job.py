@@ -179,6 +179,7 @@ def main(argv):
                            if result.similar_object else 'C (library empty)')
                 rows.append({
                     'object': name, 'presentation': presentation, 'trials': result.trials,
+                    'best_trial': result.best_trial, 'known': result.known_object,
                     'similarity': similar, 'position_learner': result.position_learner_id,
                     'success': result.success, 'grade': result.grade, 'hold_torque_mNm': result.hold_torque * 1000,
                     'grasp_to_centre_of_area_mm': math.hypot(g.x - centre['x'], g.y - centre['y']) * 1000,
@@ -206,11 +207,12 @@ def main(argv):
         rclpy.try_shutdown()
         cell.request_stop('learn job finished')
         thread.join()
-    print(f"\n{'object':13s} {'#':>2s} {'trials':>6s} {'optimal':>7s} {'grade':>5s} {'|T| mNm':>8s} "
+    print('\nThe grasp of each row is the goal\'s best by the cell\'s own valuation (trial "best").')
+    print(f"{'object':13s} {'#':>2s} {'trials':>6s} {'best':>4s} {'optimal':>7s} {'grade':>5s} {'|T| mNm':>8s} "
           f"{'to CoA mm':>9s} {'to CoM mm':>9s} {'CoM-line':>8s} {'wall s':>7s}  similarity case -> position learner")
     for r in rows:
         grade = f"{r['grade']:5.0f}" if r['grade'] >= 0 else '    -'
-        print(f"{r['object']:13s} {r['presentation']:2d} {r['trials']:6d} {str(r['success']):>7s} {grade} "
+        print(f"{r['object']:13s} {r['presentation']:2d} {r['trials']:6d} {r['best_trial']:4d} {str(r['success']):>7s} {grade} "
               f"{abs(r['hold_torque_mNm']):8.2f} {r['grasp_to_centre_of_area_mm']:9.1f} "
               f"{r['grasp_to_centre_of_mass_mm']:9.1f} {r['centre_of_mass_to_line_mm']:8.1f} {r['wall_s']:7.1f}  "
               f"{r['similarity']} -> "

@@ -21,8 +21,8 @@ from ament_index_python.packages import get_package_share_directory
 from grasp_learner import valuation as valuation_core
 from grasp_learner.learner_core import ORIENTATION, POSITION, PersistentLearner
 from grasp_learner.store import Store
-from grasp_learner.supervisor_core import (AlgorithmParameters, initial_grasp, learn_grasp, position_torque, observe,
-                                           position_learner_for)
+from grasp_learner.supervisor_core import (AlgorithmParameters, grasp_from_record, initial_grasp, learn_grasp,
+                                           learned_grasp_record, observe, position_learner_for, position_torque)
 from grasp_similarity.library import TreeLibrary
 from grasp_sim.arm_kinematics import ArmKinematics, KinematicsError
 from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig
@@ -64,6 +64,12 @@ class Observation:
         self.has_view_point = seen.view_point is not None
         vp = seen.view_point if self.has_view_point else (0.0, 0.0)
         self.view_point = types.SimpleNamespace(x=float(vp[0]), y=float(vp[1]))
+
+    def pose(self):
+        """``(centre, axis, minor / major extent)`` as the valuation takes it."""
+        s = self.silhouette
+        return ((self.centroid.x, self.centroid.y), self.axis_angle,
+                s.minor_length / s.major_length if s.major_length > 0 else 1.0)
 
     @functools.cached_property
     def tree(self):
@@ -116,6 +122,13 @@ class PlainCell:
         c = self.sim.config
         pose = None if rng is None else (float(rng.uniform(*c.spawn_x)), float(rng.uniform(*c.spawn_y)),
                                          float(rng.uniform(-math.pi, math.pi)))
+        self.sim.place(self.object_id, pose)
+        for _ in range(100):
+            self.sim.step()
+        self.view_offset = (0.0, 0.0)
+
+    def place_at(self, pose):
+        """Put the object back at ``(x, y, yaw)`` and let it settle."""
         self.sim.place(self.object_id, pose)
         for _ in range(100):
             self.sim.step()
@@ -221,16 +234,16 @@ class PlainCell:
             after = self.observe(obs)
         except RuntimeError as error:   # the trial is still valued and logged, then the error goes on
             lost = error
-        v = valuation_core.valuate(record.times, record.force, record.torque, phases,
-                                   ((obs.centroid.x, obs.centroid.y), obs.axis_angle),
-                                   None if after is None else ((after.centroid.x, after.centroid.y), after.axis_angle))
+        v = valuation_core.valuate(record.times, record.force, record.torque, phases, obs.pose(),
+                                   None if after is None else after.pose())
         torque = position_torque(v.hold_torque, record.executed_yaw, obs.axis_angle + grasp.direction)
         if self.grade_trials:
             # a trial stopped on the descent never held anything: no side view, grade 0
             self.trial_log.append(dict(kind=kind, x=x, y=y, yaw=yaw, stable=v.stable, torque=torque,
+                                       local=v.stable and v.orientation_penalty > -self.algorithm.orientation_tolerance,
                                        min_height=side.get('min_height', float('nan')), aborted=record.aborted,
                                        grade=side_view_grade(side['min_height'], grasp_height, v.stable)
-                                       if side else 0.0))
+                                       if side else 0.0, **_truth_of(record)))
         if lost is not None:
             raise lost
         return v, after, torque
@@ -253,24 +266,57 @@ class PlainCell:
         return False
 
     # ------------------------------------------------------------ Algorithm 1
-    def learn_grasp(self, learner_id, steps_max=None, grasp=None, similarity=False):
-        """Algorithm 1 on the object on the table. With ``similarity``, ``learner_id`` is
-        the object's name and the library picks the position learner (returned as
-        ``outcome.learner_id``, with ``outcome.match``), and stores the object after."""
+    def learn_grasp(self, learner_id, steps_max=None, grasp=None, similarity=False, try_first=False, obs=None):
+        """Algorithm 1 on the object on the table (seen in ``obs``, or looked at first).
+        With ``similarity``, ``learner_id`` is the object's name and the library picks the
+        position learner (returned as ``outcome.learner_id``, with ``outcome.match``), and
+        stores the object after.
+
+        The goal starts from ``grasp`` if given (tried as it is first with ``try_first``),
+        else from the object's learned grasp when it has one (``start_from_learned``: tried
+        first), else from the initial grasp; the goal's best grasp that held becomes the
+        object's learned grasp."""
         params = dataclasses.replace(self.algorithm, steps_max=steps_max or self.algorithm.steps_max)
-        obs = self.first_look()
+        obs = obs or self.first_look()
         name, match = learner_id, None
         if similarity:
             learner_id, match = self.choose_position_learner(name, obs)
-        out = learn_grasp(self, obs, learner_id, params, grasp)
-        out.learner_id, out.match = learner_id, match
+        known = self.store.load_grasp(name) if params.start_from_learned and grasp is None else None
+        if known is not None:
+            grasp, try_first = grasp_from_record(known), True
+        out = learn_grasp(self, obs, learner_id, params, grasp, try_first=try_first)
+        out.learner_id, out.match, out.known = learner_id, match, known is not None
+        record = learned_grasp_record(out.best)
+        if record is not None:
+            self.store.save_grasp(name, record)
         if similarity:
             self.remember(name, obs, learner_id)
         return out
 
+    def grasp_learned(self, name, obs=None):
+        """Grasp object ``name`` once with what was learned, without exploring: its learned
+        grasp, or the initial grasp when it has none; ``(valuation, grasp, known)``."""
+        obs = obs or self.first_look()
+        known = self.store.load_grasp(name)
+        grasp = grasp_from_record(known) if known else self.initial_grasp(obs)
+        valuation, _, _ = self.trial(grasp, obs, 'learned', 0, 0)
+        return valuation, grasp, known is not None
+
     def close(self):
         self.store.close()
         self.sim.close()
+
+
+def _truth_of(record):
+    """Ground truth of a trial, for the evaluation only: whether the object hung in the
+    fingers clear of the table at the end of the hold, and how far it moved and turned on
+    the table between the trial's start and end."""
+    held = record.held_state
+    start, end = record.object_position[0], record.object_position[-1]
+    turn = 2 * math.degrees(math.acos(min(1.0, abs(float(np.dot(record.object_orientation[0],
+                                                                record.object_orientation[-1]))))))
+    return dict(held_truth=bool(held and held['touching_gripper'] and not held['touching_table']),
+                moved_truth_mm=1000 * float(np.hypot(*(end[:2] - start[:2]))), turned_truth_deg=turn)
 
 
 def grasp_error(cell, out):

@@ -1,53 +1,70 @@
 """The evaluation's figures from hand-made rows, and one short run of it in the cell."""
 
 import csv
-import math
+import json
 
 import pytest
 
 from grasp_bringup import evaluation
 
 
-def row(strategy, iteration, name, grade, trials=1, first=None, stable=True, torque=0.001):
-    r = dict(strategy=strategy, iteration=iteration, object=name, trials=trials, grade=grade,
-             success=grade >= 80, stable=stable, hold_torque=torque, optimal=stable and torque < 0.002, steps=trials)
-    if first is not None:
-        r['first_success_trial'] = first
-    return r
+def row(strategy, iteration, name, final_grade, trials=1, first=0, seed=0, com=1.0, family='straight'):
+    return dict(strategy=strategy, seed=seed, iteration=iteration, object=name, family=family, trials=trials,
+                first_success_trial=first, success_within_budget=bool(first), final_grade=final_grade,
+                final_success=final_grade >= 80, final_held=final_grade > 0, com_line_mm=com, trial_log=[])
 
 
-def test_trials_to_first_success_by_hand():
-    rows = [row('kamon', 1, 'a', 0, 1, 0), row('kamon', 2, 'a', 100, 1, 1),     # 2 trials for a
-            row('kamon', 1, 'b', 100, 1, 1),                                     # 1 for b
-            row('kamon', 1, 'c', 0, 3, 0), row('kamon', 2, 'c', 0, 3, 0)]        # never: 6 + 1
-    assert evaluation.trials_to_first_success(rows) == pytest.approx((2 + 1 + 7) / 3)
+def test_summary_by_hand():
+    rows = [row('zhang', 1, 'a', 100, 3, 2, com=2.0), row('zhang', 2, 'a', 100, 1, 1, com=1.0),
+            row('zhang', 1, 'b', 0, 5, 0, com=float('nan')), row('zhang', 2, 'b', 100, 5, 4, com=4.0)]
+    t = evaluation.summarize(rows, ['zhang'])['zhang']
+    assert t['presentations'] == 4 and t['success_within_5'] == 0.75 and t['final_success'] == 0.75
+    assert t['final_grade_mean'] == 75.0 and t['trials_per_presentation'] == 3.5
+    assert t['trials_to_first_success'] == pytest.approx((2 + 1 + 4) / 3) and t['never_successful'] == 1
+    assert t['com_line_mm_median'] == 2.0                  # NaN (no final look) left out
+    by = evaluation.by_group(rows, ['zhang'], 'iteration')
+    assert by == {'zhang': {'1': 0.5, '2': 1.0}}
 
 
-def test_summary_and_pairwise_by_hand():
-    rows = [row('kamon', 1, 'a', 100), row('kamon', 2, 'a', 100), row('centroid', 1, 'a', 0, stable=False),
-            row('centroid', 2, 'a', 100, torque=0.004)]
-    table = evaluation.summarize(rows, ['kamon', 'centroid'])
-    assert table['kamon']['mean_grade'] == 100 and table['centroid']['mean_grade'] == 50
-    assert table['centroid']['success'] == 0.5 and table['centroid']['optimal'] == 0.0
-    assert table['centroid']['torque'] == pytest.approx(0.004)             # only stable trials count
+def test_pairwise_on_the_same_presentations_by_hand():
+    rows = [row('kamon', i, n, 100, seed=s) for s in (0, 1) for i in (1, 2) for n in 'abc'] + \
+        [row('centroid', i, n, 0 if n in 'ab' else 100, seed=s) for s in (0, 1) for i in (1, 2) for n in 'abc']
     (a, b, n, mean, better, worse, p), = evaluation.pairwise(rows, ['kamon', 'centroid'])
-    assert (a, b, n, mean, better, worse) == ('kamon', 'centroid', 2, 50.0, 1, 0)
-    assert 0 < p <= 1
+    assert (a, b, n, better, worse) == ('kamon', 'centroid', 12, 8, 0)
+    assert mean == pytest.approx(100 * 8 / 12) and 0 < p < 0.01
+
+
+def test_valuation_errors_against_the_truth():
+    t = dict(family='box', kind='orientation', stable=True, held_truth=True, local=True, moved_truth_mm=0.5,
+             turned_truth_deg=0.5)
+    trials = [t, dict(t, held_truth=False), dict(t, local=False), dict(t, moved_truth_mm=8.0),
+              dict(t, kind='final', held_truth=False)]
+    e = evaluation.valuation_errors(trials)['box']
+    assert e == dict(trials=4, stable_not_held=1, held_not_stable=0, unmoved_valued_moved=1,
+                     moved_valued_unmoved=1, truly_unmoved=3)
 
 
 def test_a_short_evaluation_writes_its_report(tmp_path):
-    code = evaluation.main(['--objects', 'ledge_5', '--strategies', 'kamon', 'centroid', '--iterations', '2',
-                            '--jobs', '1', '--out', str(tmp_path)])
+    code = evaluation.main(['--objects', 'ledge_5', '--strategies', 'zhang', 'centroid', '--iterations', '2',
+                            '--budget', '3', '--jobs', '1', '--out', str(tmp_path)])
     assert code == 0
-    with open(tmp_path / 'trials.csv') as f:
+    with open(tmp_path / 'presentations.csv') as f:
         rows = list(csv.DictReader(f))
     assert sorted((r['strategy'], r['iteration']) for r in rows) == [
-        ('centroid', '1'), ('centroid', '2'), ('kamon', '1'), ('kamon', '2')]
+        ('centroid', '1'), ('centroid', '2'), ('zhang', '1'), ('zhang', '2')]
     for r in rows:
-        assert r['trials'] == '1' and 0 <= float(r['grade']) <= 100
-        assert math.isnan(float(r['hold_torque'])) or float(r['hold_torque']) >= 0
+        assert 1 <= int(r['trials']) <= (3 if r['strategy'] == 'zhang' else 1)
+        assert 0 <= float(r['final_grade']) <= 100
+    with open(tmp_path / 'trials.csv') as f:
+        trials = list(csv.DictReader(f))
+    # every trial, the final re-executions included, one row each
+    assert len(trials) == sum(int(r['trials']) for r in rows) + len(rows)
+    summary = json.loads((tmp_path / 'summary.json').read_text())
+    assert set(summary['strategies']) == {'zhang', 'centroid'}
+    assert summary['strategies']['zhang']['presentations'] == 2
+    assert summary['wilcoxon_final_grade'][0]['a'] == 'zhang'
     report = (tmp_path / 'report.md').read_text()
-    assert '| kamon |' in report and '| centroid |' in report and (tmp_path / 'grades.png').stat().st_size > 0
+    assert '| zhang |' in report and '| centroid |' in report and (tmp_path / 'success.png').stat().st_size > 0
 
 
 def test_bad_arguments_are_refused(tmp_path, capsys):
@@ -78,5 +95,9 @@ def test_any_urdf_can_be_evaluated(tmp_path):
                             '--out', str(tmp_path / 'out')])
     assert code == 0
     with open(tmp_path / 'out' / 'trials.csv') as f:
-        (r,) = list(csv.DictReader(f))
-    assert r['object'] == 'user_bar' and r['trials'] == '1', r
+        r, final = list(csv.DictReader(f))
+    assert final['kind'] == 'final'
+    assert r['object'] == 'user_bar' and r['trial'] == '1' and final['trial'] == '2', r
+    with open(tmp_path / 'out' / 'presentations.csv') as f:
+        (p,) = list(csv.DictReader(f))
+    assert p['family'] == 'catalog' and p['final_held'] in ('True', 'False')

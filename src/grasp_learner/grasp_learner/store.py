@@ -35,6 +35,11 @@ CREATE TABLE IF NOT EXISTS objects (
     learner_id TEXT NOT NULL,
     updated REAL NOT NULL
 );
+CREATE TABLE IF NOT EXISTS grasps (
+    object_name TEXT PRIMARY KEY,
+    grasp TEXT NOT NULL,
+    updated REAL NOT NULL
+);
 CREATE TABLE IF NOT EXISTS knowledge (
     name TEXT PRIMARY KEY,
     data TEXT NOT NULL,
@@ -153,6 +158,36 @@ class Store:
             except (ValueError, KeyError, TypeError):
                 raise StoreError(f"object '{name}' has a malformed tree in the store") from None
         return result
+
+    # ------------------------------------------------------------ learned grasps
+    GRASP_FIELDS = ('u', 'v', 'yaw', 'direction', 'hold_torque', 'orientation_penalty')
+
+    def save_grasp(self, object_name, grasp):
+        """Store (or replace) an object's learned grasp: a dict of finite numbers ``u``, ``v``
+        (m, object frame), ``yaw``, ``direction`` (rad, to the axis), ``hold_torque`` (N m)
+        and ``orientation_penalty``, and ``stable``."""
+        try:
+            values = {k: float(grasp[k]) for k in self.GRASP_FIELDS}
+        except (KeyError, TypeError, ValueError) as error:
+            raise ValueError(f'a learned grasp needs {", ".join(self.GRASP_FIELDS)} ({error})') from None
+        if not object_name or not all(np.isfinite(list(values.values()))):
+            raise ValueError('a learned grasp needs an object name and finite values')
+        values['stable'] = bool(grasp.get('stable', False))
+        with self._lock:
+            self._db.execute('INSERT INTO grasps VALUES (?, ?, ?) ON CONFLICT(object_name) DO UPDATE SET '
+                             'grasp = excluded.grasp, updated = excluded.updated',
+                             (object_name, json.dumps(values, allow_nan=False), time.time()))
+
+    def load_grasp(self, object_name):
+        """The learned grasp of ``object_name`` (see save_grasp), or None."""
+        with self._lock:
+            row = self._db.execute('SELECT grasp FROM grasps WHERE object_name = ?', (object_name,)).fetchone()
+        if row is None:
+            return None
+        try:
+            return json.loads(row[0])
+        except ValueError:
+            raise StoreError(f"learned grasp of '{object_name}' is malformed in the store") from None
 
     # ------------------------------------------------------------ Kamon's knowledge base
     def save_knowledge(self, name, data):

@@ -5,7 +5,8 @@
 - ``centroid``: close across the centre of area, perpendicular to the least-inertia
   axis (what a user would try first).
 
-``zhang`` (the two learners, Algorithm 1) is supervisor_core.learn_grasp.
+``zhang`` (the two learners, Algorithm 1) is supervisor_core.learn_grasp; ``hybrid`` is
+Algorithm 1 started from Kamon's proposal (``kamon`` here), tried as it is first.
 """
 
 import dataclasses
@@ -17,7 +18,7 @@ from grasp_learner import kamon
 from grasp_learner.supervisor_core import ObjectGrasp, to_object_frame
 from grasp_vision import contour_search
 
-STRATEGIES = ('zhang', 'kamon', 'heuristic', 'centroid')
+STRATEGIES = ('zhang', 'hybrid', 'kamon', 'heuristic', 'centroid')
 SUCCESS_GRADE = 80.0
 
 

@@ -165,6 +165,7 @@ class AlgorithmParameters:
                                         # |T| under the threshold but moved the object (the fingers closed on
                                         # it obliquely or off-centre and turned or pushed it) is not the optimal
                                         # grasp; False: the global alone (the paper's position test; Results)
+    start_from_learned: bool = True     # a known object's goal starts from its learned grasp, tried as it is first
 
     def __post_init__(self):
         if self.hand_on not in HAND_ON:
@@ -178,12 +179,47 @@ class LearningOutcome:
     steps: int = 0
     episodes: int = 0
     success: bool = False
-    hold_torque: float = 0.0            # N m, position learner's frame (position_torque), of the last trial
+    hold_torque: float = 0.0            # N m, position learner's frame (position_torque); at the end: the best's
     orientation_penalties: list = dataclasses.field(default_factory=list)
     position_penalties: list = dataclasses.field(default_factory=list)
     orientation_steps_per_episode: list = dataclasses.field(default_factory=list)
     stable_grasp: tuple = None          # (grasp, hold torque) of the last trial that held stably
     optimal: bool = False               # the last trial was optimal by both criteria (local and global)
+    best: 'TrialScore' = None           # the goal's best trial by the cell's own valuation (grasp_score)
+    last_grasp: ObjectGrasp = None      # the grasp of the goal's last trial
+
+
+@dataclasses.dataclass
+class TrialScore:
+    """One trial as the cell valued it, and its rank (:func:`grasp_score`)."""
+    grasp: ObjectGrasp
+    score: tuple
+    stable: bool
+    hold_torque: float                  # N m, position learner's frame
+    orientation_penalty: float
+    step: int                           # 1-based trial number within the goal
+    optimal: bool                       # by both criteria
+
+
+def grasp_score(valuation, torque, params):
+    """Rank of a trial by the cell's own valuation, higher is better: a grip that held
+    (lifted, no slip) above one that did not; then one that did not move the object (the
+    local criterion: a grip that turned or pushed the part may hang with a small torque
+    about a pivot it made); then the least hold torque |T| (the centre of mass nearest the
+    grasp line); then the least movement (orientation penalty)."""
+    if not valuation.stable:
+        return (0, 0, -math.inf, -math.inf)
+    penalty = float(valuation.orientation_penalty)
+    return (1, int(penalty > -params.orientation_tolerance), -abs(float(torque)), penalty)
+
+
+def _score(out, params, valuation):
+    """After a trial: keep it as the goal's best when it ranks above the best so far."""
+    out.last_grasp = out.grasp
+    score = grasp_score(valuation, out.hold_torque, params)
+    if out.best is None or score > out.best.score:
+        out.best = TrialScore(out.grasp, score, bool(valuation.stable), float(out.hold_torque),
+                              float(valuation.orientation_penalty), out.steps, out.optimal)
 
 
 def _remember(out, params, best, grasp, penalty, stable):
@@ -217,7 +253,7 @@ def orientation_state(features):
     return [features.length, features.theta1, features.theta2, features.theta3, features.theta4]
 
 
-def learn_grasp(cell, observation, learner_id, params, grasp=None):
+def learn_grasp(cell, observation, learner_id, params, grasp=None, try_first=False):
     """Zhang & Roessler's Algorithm 1 on one object.
 
     ``cell`` provides the sensors, the executor and the learners (the supervisor node
@@ -246,11 +282,22 @@ def learn_grasp(cell, observation, learner_id, params, grasp=None):
     orientation learner again. With ``optimal_after_orientation`` the final test is also
     made after the orientation episode, so that a grasp found optimal there is not moved
     away from. A goal reached in several steps is also learned as an accumulating trail.
+
+    With ``try_first`` the start ``grasp`` (a known object's learned grasp, or another
+    scheme's proposal) is tried as it is before the learners act on it, and the goal ends
+    there when that trial is optimal by both criteria; no learner learns from that trial.
+
+    The outcome's ``grasp`` and ``hold_torque`` are those of the goal's best trial by the
+    cell's own valuation (:func:`grasp_score`), not of its last (``last_grasp``).
     """
     if grasp is None:
         grasp = cell.initial_grasp(observation) if params.start_on_part and hasattr(cell, 'initial_grasp') \
             else ObjectGrasp()
     out = LearningOutcome(grasp=grasp, observation=observation)
+    if try_first and params.steps_max > 0 and not cell.cancelled():
+        if first_trial(cell, out, params):
+            out.success = True
+            return _finish(out)
     while out.steps < params.steps_max and not cell.cancelled():
         out.episodes += 1
         orientation_episode(cell, out, params, min(params.orientation_steps, params.steps_max - out.steps))
@@ -262,7 +309,24 @@ def learn_grasp(cell, observation, learner_id, params, grasp=None):
                 and (out.optimal or not params.optimal_needs_both):
             out.success = True
             break
+    return _finish(out)
+
+
+def _finish(out):
+    """The goal's answer is its best trial's grasp."""
+    if out.best is not None:
+        out.grasp, out.hold_torque = out.best.grasp, out.best.hold_torque
     return out
+
+
+def first_trial(cell, out, params):
+    """The start grasp tried as it is (see learn_grasp's ``try_first``); True when optimal."""
+    valuation, out.observation, out.hold_torque = cell.trial(out.grasp, out.observation, 'start', 0, out.steps)
+    out.steps += 1
+    out.optimal = _locally_optimal(valuation, params) and _globally_optimal(valuation, params)
+    _score(out, params, valuation)
+    cell.report(out, 'start', float(valuation.position_penalty))
+    return out.optimal
 
 
 def orientation_episode(cell, out, params, max_steps):
@@ -285,6 +349,7 @@ def orientation_episode(cell, out, params, max_steps):
         stable = bool(valuation.stable)
         local = _locally_optimal(valuation, params)
         out.optimal = local and _globally_optimal(valuation, params)
+        _score(out, params, valuation)
         best = _remember(out, params, best, out.grasp, penalty, stable)
         next_state = orientation_state(cell.features(out.grasp, out.observation))
         next_action = list(cell.select('orientation', '', next_state))
@@ -322,6 +387,7 @@ def position_episode(cell, out, learner_id, params, max_steps):
         stable = bool(valuation.stable)
         optimal = _globally_optimal(valuation, params)
         out.optimal = optimal and _locally_optimal(valuation, params)
+        _score(out, params, valuation)
         best = _remember(out, params, best, out.grasp, penalty, stable)
         next_state = [cell.features(out.grasp, out.observation).distance, out.hold_torque]
         next_action = list(cell.select('position', learner_id, next_state))
@@ -361,6 +427,21 @@ def observe(look, obs, view_offset, second_view_area):
         seen = look(seen.view_point.x, seen.view_point.y, axis)
         seen.axis_angle = continue_axis(seen.axis_angle, axis)
     return seen, view_offset
+
+
+def learned_grasp_record(best):
+    """A goal's best trial as the store keeps it (Store.save_grasp), or None when no
+    trial held: a grasp that held nothing is not worth starting from."""
+    if best is None or not best.stable:
+        return None
+    g = best.grasp
+    return dict(u=g.u, v=g.v, yaw=g.yaw, direction=g.direction, hold_torque=best.hold_torque,
+                orientation_penalty=best.orientation_penalty, stable=True)
+
+
+def grasp_from_record(record):
+    """The :class:`ObjectGrasp` of a stored learned grasp."""
+    return ObjectGrasp(float(record['u']), float(record['v']), float(record['yaw']), float(record['direction']))
 
 
 CASE_A, CASE_B, CASE_C = 0, 1, 2        # grasp_msgs/QuerySimilarObject

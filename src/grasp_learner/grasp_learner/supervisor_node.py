@@ -31,8 +31,9 @@ from std_srvs.srv import Trigger
 from grasp_learner.learner_node import default_store_path
 from grasp_learner.store import Store
 from grasp_learner.strategies import STRATEGIES, SUCCESS_GRADE
-from grasp_learner.supervisor_core import (AlgorithmParameters, ObjectGrasp, initial_grasp, learn_grasp,
-                                           position_torque, observe, position_learner_for, to_object_frame)
+from grasp_learner.supervisor_core import (AlgorithmParameters, ObjectGrasp, grasp_from_record, initial_grasp,
+                                           learn_grasp, learned_grasp_record, observe, position_learner_for,
+                                           position_torque, to_object_frame)
 from grasp_msgs.action import ExecuteGrasp, LearnGrasp, MoveHandCamera
 from grasp_msgs.msg import GraspValuation, ObjectObservation, SideView, TrialPhase
 from grasp_msgs.srv import (ComputeGraspFeatures, CreateLearner, KamonChoose, KamonLearn, LearnTrail,
@@ -69,7 +70,9 @@ class Supervisor(Node):
             optimal_needs_both=p('optimal_needs_both', True, 'the final test needs the local criterion too (the '
                                  'object did not move), not only a stable grip with |T| under the threshold'),
             hand_on=p('hand_on', 'stable', 'what an episode that misses its goal hands on: last, stable (the last grasp '
-                      'that held when the last one did not) or best'))
+                      'that held when the last one did not) or best'),
+            start_from_learned=p('start_from_learned', True, "a known object's goal starts from its learned grasp "
+                                 '(the best of its last goal), tried as it is first'))
         self.search_view = p('search_view', [0.52, 0.0, 0.45], 'm: x, y, height to look for the object')
         self.view_height = p('view_height', 0.40, 'm above the table for observations')
         self.second_view_area = p('second_view_area', 3.0e-5,
@@ -82,8 +85,8 @@ class Supervisor(Node):
         self.timeout = p('call_timeout', 120.0, 's of wall time for one call')
         self.use_similarity = p('use_similarity', True, 'pick the position learner by tree distance '
                                 '(object_similarity); false: one fresh learner per object name')
-        self.strategy = p('strategy', 'zhang', 'zhang (the two learners), kamon, heuristic or centroid '
-                          '(one trial each); a goal may name its own')
+        self.strategy = p('strategy', 'zhang', "zhang (the two learners), hybrid (Kamon's proposal refined by "
+                          'them), kamon, heuristic or centroid (one trial each); a goal may name its own')
         if self.strategy not in STRATEGIES:
             raise ValueError(f"strategy must be one of {', '.join(STRATEGIES)}, not '{self.strategy}'")
         self.finger_reach = p('finger_reach', 0.012, 'm: the fingertips end this far below the tool frame')
@@ -122,6 +125,7 @@ class Supervisor(Node):
         self._busy = threading.Lock()
         self._trial = 0
         self.last_grade = -1.0
+        self._grade_next = False        # grade the next Algorithm 1 trial (hybrid: Kamon's proposal)
         ActionServer(self, LearnGrasp, 'learn_grasp', self._execute, callback_group=group,
                      goal_callback=lambda _g: GoalResponse.REJECT if self._busy.locked() else GoalResponse.ACCEPT,
                      cancel_callback=lambda _g: CancelResponse.ACCEPT)
@@ -294,11 +298,26 @@ class Supervisor(Node):
         self._object_name = name
         result.grade = -1.0
         obs = self.observe(self.look(*self.search_view[:2], 0.0))
-        if strategy != 'zhang':
+        known = self.store.load_grasp(name) if (params.start_from_learned or goal.use_learned) else None
+        if goal.use_learned:
+            return self._use_learned(name, obs, known, result)
+        if strategy not in ('zhang', 'hybrid'):
             return self._one_trial(strategy, name, obs, result)
         learner_id = self.choose_position_learner(name, obs, result)
         result.position_learner_id = learner_id
-        out = learn_grasp(self, obs, learner_id, params)
+        start, chosen = None, None
+        if known is not None:
+            start = grasp_from_record(known)
+        elif strategy == 'hybrid':
+            chosen, start = self._kamon_grasp(obs, heuristic_only=False)
+            self._grade_next = start is not None
+        self.last_grade = -1.0
+        out = learn_grasp(self, obs, learner_id, params, start, try_first=start is not None)
+        if chosen is not None and chosen.found and self.last_grade >= 0:
+            self._kamon_learns(name, chosen, self.last_grade)
+        record = learned_grasp_record(out.best)
+        if record is not None:
+            self.store.save_grasp(name, record)
         if self.use_similarity:
             try:
                 stored = self._call(self.store_object, StoreObject.Request(object_name=name, tree=obs.tree,
@@ -312,34 +331,54 @@ class Supervisor(Node):
         result.grasp.header.frame_id = 'table'
         result.grasp.x, result.grasp.y, result.grasp.yaw = x, y, yaw
         result.steps = result.trials = out.steps
+        result.best_trial = out.best.step if out.best is not None else 0
+        result.known_object = known is not None
         result.success, result.hold_torque = out.success, out.hold_torque
         result.orientation_penalties = out.orientation_penalties
         result.position_penalties = out.position_penalties
         result.message = 'optimal grasp found' if out.success else f'no optimal grasp in {out.steps} steps'
 
+    def _kamon_grasp(self, obs, heuristic_only):
+        """Kamon's candidate on the observation: ``(answer, ObjectGrasp or None)``."""
+        request = KamonChoose.Request(observation=obs, max_opening=float(self.max_opening),
+                                      heuristic_only=heuristic_only)
+        chosen = self._call(self.kamon_choose, request, 'kamon_learner/choose')
+        if not chosen.found:
+            return chosen, None
+        g = chosen.grasp
+        u, v = to_object_frame((obs.centroid.x, obs.centroid.y), obs.axis_angle, (g.x, g.y))
+        return chosen, ObjectGrasp(u, v, g.yaw - obs.axis_angle)
+
+    def _kamon_learns(self, name, chosen, grade):
+        learned = self._call(self.kamon_learn, KamonLearn.Request(location=chosen.location, quality=chosen.quality,
+                                                                  grade=float(grade)), 'kamon_learner/learn')
+        self.get_logger().info(f'{name}: kamon candidate graded {grade:.0f} ({chosen.source}); {learned.message}')
+
+    def _use_learned(self, name, obs, known, result):
+        """One trial with what was learned (the goal's ``use_learned``), graded, no learning."""
+        grasp = grasp_from_record(known) if known is not None else self.initial_grasp(obs)
+        result.known_object = known is not None
+        self._report_one_trial('learned', name, obs, grasp, result)
+
     def _one_trial(self, strategy, name, obs, result):
         """One trial of a one-trial strategy, graded from the side camera; for ``kamon``
         the kamon_learner node learns from the grade (and commits its knowledge base)."""
+        chosen = None
         if strategy == 'centroid':
             grasp = ObjectGrasp()
         else:
-            request = KamonChoose.Request(observation=obs, max_opening=float(self.max_opening),
-                                          heuristic_only=strategy == 'heuristic')
-            chosen = self._call(self.kamon_choose, request, 'kamon_learner/choose')
-            if not chosen.found:
+            chosen, grasp = self._kamon_grasp(obs, heuristic_only=strategy == 'heuristic')
+            if grasp is None:
                 result.success, result.message = False, chosen.message
                 return
-            g = chosen.grasp
-            u, v = to_object_frame((obs.centroid.x, obs.centroid.y), obs.axis_angle, (g.x, g.y))
-            grasp = ObjectGrasp(u, v, g.yaw - obs.axis_angle)
+        self._report_one_trial(strategy, name, obs, grasp, result)
+        if strategy == 'kamon' and self.last_grade >= 0:
+            self._kamon_learns(name, chosen, self.last_grade)
+
+    def _report_one_trial(self, strategy, name, obs, grasp, result):
         _valuation, after, torque = self.run_trial(grasp, obs, name, strategy, 1, 1, graded=True)
         result.grade = self.last_grade
-        if strategy == 'kamon' and self.last_grade >= 0:
-            learned = self._call(self.kamon_learn, KamonLearn.Request(location=chosen.location, quality=chosen.quality,
-                                                                      grade=float(self.last_grade)),
-                                 'kamon_learner/learn')
-            self.get_logger().info(f'{name}: kamon trial graded {self.last_grade:.0f} ({chosen.source}); '
-                                   f'{learned.message}')
+        result.best_trial = 1
         x, y, yaw = grasp.in_table((obs.centroid.x, obs.centroid.y), obs.axis_angle)
         result.grasp.header.frame_id = 'table'
         result.grasp.x, result.grasp.y, result.grasp.yaw = x, y, yaw
@@ -400,7 +439,8 @@ class Supervisor(Node):
         self._call(self.trails[kind], request, f'{kind} learn_trail')
 
     def trial(self, grasp, obs, kind, episode, step):
-        return self.run_trial(grasp, obs, self._object_name, kind, episode, step)
+        graded, self._grade_next = self._grade_next, False
+        return self.run_trial(grasp, obs, self._object_name, kind, episode, step, graded=graded)
 
     def report(self, out, kind, penalty):
         f = self._feedback

@@ -111,3 +111,23 @@ def test_a_new_learner_starts_flat_at_initial_q_and_keeps_to_what_reached_the_go
     assert np.array_equal(again.sarsa.q.weights, learner.sarsa.q.weights)
     with pytest.raises(ValueError, match="unknown learner setting 'initial'"):
         PersistentLearner(store, 'bad', POSITION, config={'initial': -1.0})
+
+
+def test_learned_grasps_round_trip_and_refuse_what_is_not_finite(tmp_path):
+    import math
+
+    import pytest
+
+    from grasp_learner.supervisor_core import ObjectGrasp, TrialScore, grasp_from_record, learned_grasp_record
+    store = Store(str(tmp_path / 'cell.db'))
+    best = TrialScore(ObjectGrasp(0.01, -0.002, 1.7, 0.1), (1, 1, -0.001, -0.05), True, 0.001, -0.05, 3, True)
+    store.save_grasp('ledge_3', learned_grasp_record(best))
+    again = Store(str(tmp_path / 'cell.db'))
+    assert grasp_from_record(again.load_grasp('ledge_3')) == ObjectGrasp(0.01, -0.002, 1.7, 0.1)
+    assert again.load_grasp('nothing') is None
+    with pytest.raises(ValueError, match='finite'):
+        store.save_grasp('x', dict(learned_grasp_record(best), u=math.nan))
+    with pytest.raises(ValueError, match='needs u'):
+        store.save_grasp('x', {'u': 0.0})
+    dropped = TrialScore(ObjectGrasp(), (0, 0, -math.inf, -math.inf), False, 0.0, -3.0, 1, False)
+    assert learned_grasp_record(dropped) is None

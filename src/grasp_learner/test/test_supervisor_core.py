@@ -216,3 +216,42 @@ def test_a_grip_under_the_torque_threshold_that_moved_the_object_is_not_the_opti
     params = AlgorithmParameters(steps_max=4, orientation_steps=1, position_steps=1, optimal_needs_both=needs_both)
     out = learn_grasp(cell, None, 'p', params, grasp=ObjectGrasp())
     assert out.success and out.steps == steps
+
+
+def test_the_goal_answers_with_its_best_trial_not_its_last():
+    from grasp_learner.supervisor_core import AlgorithmParameters, learn_grasp
+    # orientation: the second rotation is locally optimal (held, not moved, 3 mN m); position:
+    # held at 2.5 mN m, then dropped (not stable), then held but moved the object at 0.5 mN m
+    cell = ScriptedCell([0.3] * 6, [-1.0, -0.1, -0.1, -3.0, -1.5], [True, True, True, False, True],
+                        [0.004, 0.003, 0.0025, 0.0, 0.0005])
+    params = AlgorithmParameters(steps_max=5, orientation_steps=2, position_steps=3)
+    out = learn_grasp(cell, None, 'p', params, grasp=ObjectGrasp())
+    assert not out.success and out.steps == 5
+    # the third trial: held, did not move it, least |T| among those
+    assert out.best.step == 3 and out.hold_torque == pytest.approx(0.0025)
+    assert (out.grasp.u, out.grasp.yaw) == pytest.approx((0.01, math.pi / 2 + 0.6))
+    assert (out.last_grasp.u, out.last_grasp.yaw) == pytest.approx((0.03, math.pi / 2 + 0.6))
+
+
+def test_grasp_score_ranks_held_then_unmoved_then_torque():
+    from types import SimpleNamespace as V
+
+    from grasp_learner.supervisor_core import AlgorithmParameters, grasp_score
+    p = AlgorithmParameters()
+    dropped = grasp_score(V(stable=False, orientation_penalty=-3.0), 0.0, p)
+    moved = grasp_score(V(stable=True, orientation_penalty=-0.8), 0.0001, p)
+    unmoved_heavy = grasp_score(V(stable=True, orientation_penalty=-0.1), 0.004, p)
+    unmoved_light = grasp_score(V(stable=True, orientation_penalty=-0.2), -0.001, p)
+    assert dropped < moved < unmoved_heavy < unmoved_light
+
+
+@pytest.mark.parametrize('penalty, torque, steps, learned', [(-0.1, 0.001, 1, 0), (-0.1, 0.004, 2, 1)])
+def test_a_known_grasp_is_tried_as_it_is_first(penalty, torque, steps, learned):
+    from grasp_learner.supervisor_core import AlgorithmParameters, learn_grasp
+    # the start grasp (u = 10 mm) optimal: one trial, nothing learned; else the learners go on
+    cell = ScriptedCell([0.0, 0.3, 0.3], [penalty, -0.1], [True, True], [torque, 0.001])
+    start = ObjectGrasp(0.01, 0.0)
+    out = learn_grasp(cell, None, 'p', AlgorithmParameters(steps_max=4), grasp=start, try_first=True)
+    assert out.success and out.steps == steps and len(cell.learned) == learned
+    assert cell.kinds[0] == 'start'
+    assert out.grasp.u == pytest.approx(0.01)
