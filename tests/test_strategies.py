@@ -104,3 +104,29 @@ def test_the_kamon_node_rejects_bad_requests_and_keeps_what_it_learned(tmp_path,
         thread.join(30.0)
     knowledge = KnowledgeBase.from_dict(Store(store_path).load_knowledge('kamon'))
     assert knowledge.trials == 1 and len(knowledge.examples) == 1
+
+
+def test_hybrid_learns_and_a_learned_grasp_is_used_without_exploring(tmp_path):
+    # a hybrid goal: Kamon's proposal tried first (graded, learned by kamon_learner), refined
+    # by Algorithm 1; the goal's best grasp becomes ledge_5's learned grasp
+    job = learn(tmp_path, '--objects', 'ledge_5', '--presentations', '1', '--steps', '3', '--strategy', 'hybrid')
+    assert job.returncode == 0, job.stdout[-3000:]
+    with open(tmp_path / 'learn.csv') as f:
+        (first,) = list(csv.DictReader(f))
+    assert 1 <= int(first['best_trial']) <= int(first['trials']) <= 3 and first['known'] == 'False'
+    store = Store(str(tmp_path / 'cell.db'))
+    records = store.trials('ledge_5')
+    assert records[0]['learner'] == 'start' and 0 <= records[0]['grade'] <= 100
+    assert KnowledgeBase.from_dict(store.load_knowledge('kamon')).trials == 1
+    learned = store.load_grasp('ledge_5')
+    store.close()
+    assert learned is not None and learned['stable']
+    # use_learned: one trial of that grasp, nothing explored
+    job = learn(tmp_path, '--objects', 'ledge_5', '--presentations', '1', '--use-learned', '--keep-store')
+    assert job.returncode == 0, job.stdout[-3000:]
+    with open(tmp_path / 'learn.csv') as f:
+        (used,) = list(csv.DictReader(f))
+    assert used['trials'] == '1' and used['known'] == 'True' and 0 <= float(used['grade']) <= 100
+    store = Store(str(tmp_path / 'cell.db'))
+    assert [t['learner'] for t in store.trials('ledge_5')][-1] == 'learned'
+    store.close()

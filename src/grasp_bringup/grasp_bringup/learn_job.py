@@ -67,8 +67,8 @@ class CellStopped(Exception):
     """The cell stopped (a node died) while the job waited on it."""
 
 
-def learn_object(node, client, name, steps_max, outcome, strategy=''):
-    goal = LearnGrasp.Goal(object_name=name, steps_max=steps_max, strategy=strategy)
+def learn_object(node, client, name, steps_max, outcome, strategy='', use_learned=False):
+    goal = LearnGrasp.Goal(object_name=name, steps_max=steps_max, strategy=strategy, use_learned=use_learned)
     sent = client.send_goal_async(goal, feedback_callback=lambda f: progress(name, f.feedback, steps_max))
     if not spin_until(node, lambda: sent.done() or 'result' in outcome, 60.0):
         raise RuntimeError('learn_grasp goal not answered')
@@ -115,8 +115,10 @@ def main(argv):
     parser.add_argument('--objects', nargs='+', default=DEFAULT_OBJECTS, help='catalog objects to train on')
     parser.add_argument('--presentations', type=int, default=2, help='times each object is presented')
     parser.add_argument('--steps', type=int, default=12, help='steps_max per presentation')
-    parser.add_argument('--strategy', default='', choices=['', 'zhang', 'kamon', 'heuristic', 'centroid'],
+    parser.add_argument('--strategy', default='', choices=['', 'zhang', 'hybrid', 'kamon', 'heuristic', 'centroid'],
                         help="the supervisor's strategy for these goals (default: its parameter, zhang)")
+    parser.add_argument('--use-learned', action='store_true',
+                        help='grasp each object once with what was learned (its learned grasp), without exploring')
     parser.add_argument('--out', default=os.path.join(os.environ.get('CELL_ROOT', '.'), 'var', 'learn'))
     parser.add_argument('--store', default='', help='SQLite store (default: OUT/cell.db, made fresh)')
     parser.add_argument('--keep-store', action='store_true', help='continue learning in an existing store')
@@ -167,7 +169,7 @@ def main(argv):
                     print(f'cell: {spawned.message}', file=sys.stderr)
                     return 2
                 t0 = time.monotonic()
-                result = learn_object(node, client, name, args.steps, outcome, args.strategy)
+                result = learn_object(node, client, name, args.steps, outcome, args.strategy, args.use_learned)
                 state = call(node, truth, GetObjectState.Request(object_id=spawned.object_id))
                 com = state.center_of_mass
                 from grasp_learner.store import Store

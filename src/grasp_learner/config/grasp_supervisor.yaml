@@ -1,6 +1,7 @@
 /**:
   ros__parameters:
-    strategy: zhang                 # zhang (the two learners), kamon, heuristic or centroid (one trial each)
+    strategy: zhang                 # zhang (the two learners), hybrid (Kamon's proposal refined by them),
+                                    # kamon, heuristic or centroid (one trial each)
     steps_max: 30
     orientation_steps: 4
     position_steps: 6
@@ -20,6 +21,7 @@
     optimal_needs_both: true        # the final test also needs the object not moved; false: |T| alone (Results)
     hand_on: stable                 # what an episode that misses its goal hands on: last, stable
                                     # (the last grasp that held, when the last did not) or best
+    start_from_learned: true        # a known object's goal starts from its learned grasp, tried first
     call_timeout: 120.0             # s (wall)
     use_similarity: true            # position learner by tree distance (object_similarity)
     finger_reach: 0.012             # m: fingertips below the tool frame (the side-view grade's reference)

@@ -8,4 +8,5 @@
     p_const: 3.0
     torque_scale: 0.01        # N m
     position_const: 3.0
+    isotropic_ratio: 0.85     # minor / major extent above which Theta_diff is not counted (no axis)
     buffer_seconds: 120.0
