@@ -8,8 +8,9 @@ Strategies (the supervisor's ``strategy`` parameter names them the same):
   grasp by its own valuation;
 - ``hybrid``: Kamon's scheme proposes the first grasp of an object it has not learned
   (knowledge base + S3 through the ranges filter and NN, learning from that trial's
-  grade), which is tried as it is, and Zhang's learners refine it from the wrist sensor
-  within the same budget;
+  grade), which is tried as it is, and Zhang's learners refine it within the same
+  budget, with the side camera's grade deciding stability too (``valuation.with_side_view``:
+  the wrench does not see a part that tilts in the fingers);
 - ``kamon``: Kamon, Flash & Edelman's scheme, one trial per presentation, learning from
   its grade;
 - ``heuristic``: S3 alone, no learning (Kamon's no-learning baseline);
@@ -69,6 +70,7 @@ def run_job(job):
                          settings=TrialSettings(gripper_force=args.gripper_force),
                          algorithm=AlgorithmParameters(hand_on=args.hand_on, start_on_part=args.start_at == 'part'))
         cell.grade_trials = True
+        cell.side_view_stability = strategy == 'hybrid'
         scheme = scheme_for('heuristic' if strategy == 'heuristic' else 'kamon', None,
                             rng=np.random.default_rng(seed)) if strategy in ('kamon', 'heuristic', 'hybrid') else None
         try:

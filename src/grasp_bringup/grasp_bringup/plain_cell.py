@@ -102,6 +102,7 @@ class PlainCell:
         self.view_offset = (0.0, 0.0)
         self.on_step = None             # callback(outcome, kind, penalty)
         self.grade_trials = False       # grade every trial from the side camera (Kamon)
+        self.side_view_stability = False  # and let that grade decide stability too (hybrid; needs grade_trials)
         self.trial_log = []             # one dict per trial while grade_trials
 
     # ------------------------------------------------------------ the object
@@ -237,13 +238,15 @@ class PlainCell:
         v = valuation_core.valuate(record.times, record.force, record.torque, phases, obs.pose(),
                                    None if after is None else after.pose())
         torque = position_torque(v.hold_torque, record.executed_yaw, obs.axis_angle + grasp.direction)
+        grade = side_view_grade(side['min_height'], grasp_height, v.stable) if side else 0.0
         if self.grade_trials:
             # a trial stopped on the descent never held anything: no side view, grade 0
             self.trial_log.append(dict(kind=kind, x=x, y=y, yaw=yaw, stable=v.stable, torque=torque,
                                        local=v.stable and v.orientation_penalty > -self.algorithm.orientation_tolerance,
                                        min_height=side.get('min_height', float('nan')), aborted=record.aborted,
-                                       grade=side_view_grade(side['min_height'], grasp_height, v.stable)
-                                       if side else 0.0, **_truth_of(record)))
+                                       grade=grade, **_truth_of(record)))
+            if self.side_view_stability:
+                v = valuation_core.with_side_view(v, grade)
         if lost is not None:
             raise lost
         return v, after, torque

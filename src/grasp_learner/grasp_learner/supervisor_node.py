@@ -30,6 +30,7 @@ from std_srvs.srv import Trigger
 
 from grasp_learner.learner_node import default_store_path
 from grasp_learner.store import Store
+from grasp_learner.valuation import Valuation, with_side_view
 from grasp_learner.strategies import STRATEGIES, SUCCESS_GRADE
 from grasp_learner.supervisor_core import (AlgorithmParameters, ObjectGrasp, grasp_from_record, initial_grasp,
                                            learn_grasp, learned_grasp_record, observe, position_learner_for,
@@ -126,6 +127,7 @@ class Supervisor(Node):
         self._trial = 0
         self.last_grade = -1.0
         self._grade_next = False        # grade the next Algorithm 1 trial (hybrid: Kamon's proposal)
+        self._strategy, self._start_grade = self.strategy, -1.0
         ActionServer(self, LearnGrasp, 'learn_grasp', self._execute, callback_group=group,
                      goal_callback=lambda _g: GoalResponse.REJECT if self._busy.locked() else GoalResponse.ACCEPT,
                      cancel_callback=lambda _g: CancelResponse.ACCEPT)
@@ -295,7 +297,7 @@ class Supervisor(Node):
         params = dataclasses.replace(self.algorithm, steps_max=goal.steps_max or self.algorithm.steps_max)
         self._view_offset = (0.0, 0.0)
         self._goal_handle, self._feedback = goal_handle, LearnGrasp.Feedback()
-        self._object_name = name
+        self._object_name, self._strategy = name, strategy
         result.grade = -1.0
         obs = self.observe(self.look(*self.search_view[:2], 0.0))
         known = self.store.load_grasp(name) if (params.start_from_learned or goal.use_learned) else None
@@ -311,10 +313,10 @@ class Supervisor(Node):
         elif strategy == 'hybrid':
             chosen, start = self._kamon_grasp(obs, heuristic_only=False)
             self._grade_next = start is not None
-        self.last_grade = -1.0
+        self.last_grade = self._start_grade = -1.0
         out = learn_grasp(self, obs, learner_id, params, start, try_first=start is not None)
-        if chosen is not None and chosen.found and self.last_grade >= 0:
-            self._kamon_learns(name, chosen, self.last_grade)
+        if chosen is not None and chosen.found and self._start_grade >= 0:
+            self._kamon_learns(name, chosen, self._start_grade)
         record = learned_grasp_record(out.best)
         if record is not None:
             self.store.save_grasp(name, record)
@@ -439,8 +441,18 @@ class Supervisor(Node):
         self._call(self.trails[kind], request, f'{kind} learn_trail')
 
     def trial(self, grasp, obs, kind, episode, step):
-        graded, self._grade_next = self._grade_next, False
-        return self.run_trial(grasp, obs, self._object_name, kind, episode, step, graded=graded)
+        hybrid = self._strategy == 'hybrid'
+        graded, self._grade_next = self._grade_next or hybrid, False
+        valuation, after, torque = self.run_trial(grasp, obs, self._object_name, kind, episode, step, graded=graded)
+        if kind == 'start':
+            self._start_grade = self.last_grade
+        if hybrid and self.last_grade >= 0:     # the side camera's word on stability too
+            gated = with_side_view(Valuation(stable=valuation.stable, orientation_penalty=valuation.orientation_penalty,
+                                             position_penalty=valuation.position_penalty), self.last_grade,
+                                   SUCCESS_GRADE)
+            valuation.stable = gated.stable
+            valuation.orientation_penalty, valuation.position_penalty = gated.orientation_penalty, gated.position_penalty
+        return valuation, after, torque
 
     def report(self, out, kind, penalty):
         f = self._feedback

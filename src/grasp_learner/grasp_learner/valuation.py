@@ -96,3 +96,17 @@ def valuate(times, forces, torques, phases, before=None, after=None, params=None
     v.position_penalty = max(v.position_penalty, -p.position_const)
     v.message = 'stable' if v.stable else ('slipped' if v.slipped else 'not lifted')
     return v
+
+
+def with_side_view(v, grade, success_grade=80.0, params=None):
+    """The valuation with the side camera's word on stability (the ``hybrid`` strategy):
+    a grip the wrist calls stable whose part the side camera sees hanging lower than a
+    firm grip holds it (Kamon's grade under ``success_grade``: it tilted or turned in the
+    fingers, which the wrench does not show, as a part that hangs about the grasp line
+    pulls with little torque) is not stable; its penalties become the constants."""
+    p = params or ValuationParameters()
+    if not v.stable or grade >= success_grade:
+        return v
+    return dataclasses.replace(v, stable=False, orientation_penalty=-p.p_const, position_penalty=-p.position_const,
+                               message=f'held, but hanging (side view grade {grade:.0f})')
+
