@@ -11,7 +11,7 @@ from grasp_bringup import evaluation
 def row(strategy, iteration, name, final_grade, trials=1, first=0, seed=0, com=1.0, family='straight'):
     return dict(strategy=strategy, seed=seed, iteration=iteration, object=name, family=family, trials=trials,
                 first_success_trial=first, success_within_budget=bool(first), final_grade=final_grade,
-                final_success=final_grade >= 80, final_held=final_grade > 0, com_line_mm=com, trial_log=[])
+                final_success=final_grade >= 80, final_held=final_grade > 0, com_line_mm=com, trial_log=[], note='')
 
 
 def test_summary_by_hand():
@@ -101,3 +101,15 @@ def test_any_urdf_can_be_evaluated(tmp_path):
     with open(tmp_path / 'out' / 'presentations.csv') as f:
         (p,) = list(csv.DictReader(f))
     assert p['family'] == 'catalog' and p['final_held'] in ('True', 'False')
+
+
+def test_similarity_decisions_per_family_by_hand():
+    rows = [dict(row('zhang', 1, 'a', 100), similarity='A', similar_family='straight'),
+            dict(row('zhang', 1, 'b', 0), similarity='A', similar_family='box'),
+            dict(row('zhang', 1, 'c', 100), similarity='B', similar_family='box'),
+            dict(row('zhang', 1, 'd', 100), similarity='', similar_family=''),
+            dict(row('zhang', 2, 'a', 100), similarity='A', similar_family='straight', note='known; similarity A'),
+            dict(row('kamon', 1, 'a', 100), similarity='A', similar_family='box')]
+    e = evaluation.similarity_decisions(rows)['straight']
+    assert (e['A_same'], e['A_other'], e['B_same'], e['B_other'], e['C']) == (1, 1, 0, 1, 1)
+    assert e['final_success_same'] == 1.0 and e['final_success_other'] == 0.5
