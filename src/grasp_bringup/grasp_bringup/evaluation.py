@@ -95,7 +95,7 @@ def present(cell, scheme, strategy, args, seed, iteration, k):
     start = len(cell.trial_log)
     row = dict(strategy=strategy, seed=seed, iteration=iteration + 1, object=label,
                family=args.families.get(label, 'catalog'), trials=0, note='', known=False, similarity='')
-    grasp = None
+    grasp, candidate = None, None
     try:
         obs = cell.first_look()
         if strategy in LEARNING:
@@ -112,13 +112,13 @@ def present(cell, scheme, strategy, args, seed, iteration, k):
                 row['note'] = 'not graspable: no candidate passed'
             else:
                 cell.trial(grasp, obs, strategy, 1, 1)
-                if strategy == 'kamon' and candidate is not None:
-                    scheme.learn(candidate, cell.trial_log[-1]['grade'])
     except RuntimeError as error:       # the object left the view, or a pose out of reach
         row['note'] = str(error)[:80]
     except Exception as error:          # a bug must not lose the run: the presentation is noted as failed
         row['note'] = f'{type(error).__name__}: {error}'[:80]
     trials = cell.trial_log[start:]
+    if strategy == 'kamon' and candidate is not None and trials:    # graded, even if the look after failed
+        scheme.learn(candidate, trials[0]['grade'])
     row['trials'] = len(trials)
     successes = [n + 1 for n, t in enumerate(trials) if is_success(t)]
     row['success_within_budget'] = bool(successes)
