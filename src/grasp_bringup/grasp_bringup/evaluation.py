@@ -207,6 +207,20 @@ def by_group(rows, strategies, key):
                 for v in values if any(r['strategy'] == s and r[key] == v for r in rows)} for s in strategies}
 
 
+def com_line_by_family(rows, strategies):
+    """Median distance (mm) of the true centre of mass from the reported grasp line, per
+    strategy and family (presentations with a final look)."""
+    result = {}
+    for s in strategies:
+        result[s] = {}
+        for f in sorted({r['family'] for r in rows}):
+            values = [r['com_line_mm'] for r in rows if r['strategy'] == s and r['family'] == f
+                      and math.isfinite(r['com_line_mm'])]
+            if values:
+                result[s][f] = float(np.median(values))
+    return result
+
+
 def pairwise(rows, strategies, field='final_grade'):
     """Wilcoxon signed-rank tests of ``field`` on the same presentations (seed,
     iteration, object), zero differences split: (a, b, n, mean a - b, a better, b better, p)."""
@@ -313,6 +327,7 @@ def write_report(rows, args, strategies, seconds):
                    final_success_by_presentation=by_presentation, final_success_by_family=by_family,
                    wilcoxon_final_grade=[dict(a=a, b=b, n=n, mean_difference=m, a_better=x, b_better=y, p=p)
                                          for a, b, n, m, x, y, p in tests],
+                   com_line_mm_median_by_family=com_line_by_family(rows, strategies),
                    valuation_errors=errors, similarity_decisions=similarity_decisions(rows))
     with open(os.path.join(args.out, 'summary.json'), 'w') as f:
         json.dump(summary, f, indent=1, default=float)
@@ -357,6 +372,11 @@ def write_report(rows, args, strategies, seconds):
               '|---|' + '---|' * len(families)]
     for s in table:
         lines.append(f'| {s} | ' + ' | '.join(f'{by_family[s].get(f, float("nan")):.2f}' for f in families) + ' |')
+    lines += ['', 'True centre of mass to the reported grasp line, median (mm), by family:', '',
+              '| strategy | ' + ' | '.join(families) + ' |', '|---|' + '---|' * len(families)]
+    for s in table:
+        mm = summary['com_line_mm_median_by_family'][s]
+        lines.append(f'| {s} | ' + ' | '.join(f'{mm.get(f, float("nan")):.1f}' for f in families) + ' |')
     lines += ['', 'Pairwise: final grades on the same presentations; Wilcoxon signed-rank test (zero differences '
               'split).', '', '| A | B | presentations | mean grade A - B | A better | B better | p |',
               '|---|---|---|---|---|---|---|']

@@ -113,3 +113,9 @@ def test_similarity_decisions_per_family_by_hand():
     e = evaluation.similarity_decisions(rows)['straight']
     assert (e['A_same'], e['A_other'], e['B_same'], e['B_other'], e['C']) == (1, 1, 0, 1, 1)
     assert e['final_success_same'] == 1.0 and e['final_success_other'] == 0.5
+
+
+def test_centre_of_mass_to_line_by_family_by_hand():
+    rows = [row('zhang', 1, 'a', 100, com=2.0), row('zhang', 2, 'a', 100, com=4.0, family='box'),
+            row('zhang', 1, 'b', 100, com=6.0), row('zhang', 2, 'b', 0, com=float('nan'))]
+    assert evaluation.com_line_by_family(rows, ['zhang']) == {'zhang': {'box': 4.0, 'straight': 4.0}}
