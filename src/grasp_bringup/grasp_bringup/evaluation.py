@@ -322,7 +322,7 @@ def write_report(rows, args, strategies, seconds):
                                 f' --objects {" ".join(args.labels)}' if args.objects != DEFAULT_OBJECTS else '')
                + f' --iterations {args.iterations} --seeds {" ".join(map(str, args.seeds))} --budget {args.budget}'
                + f' --strategies {" ".join(strategies)}')
-    summary = dict(command=command, commit=commit(), minutes=round(seconds / 60, 1), budget=args.budget,
+    summary = dict(command=command, commit=args.commit, minutes=round(seconds / 60, 1), budget=args.budget,
                    objects=len(args.objects), seeds=args.seeds, iterations=args.iterations, strategies=table,
                    final_success_by_presentation=by_presentation, final_success_by_family=by_family,
                    wilcoxon_final_grade=[dict(a=a, b=b, n=n, mean_difference=m, a_better=x, b_better=y, p=p)
@@ -458,6 +458,7 @@ def main(argv=None):
     if not 0 < args.gripper_force <= 70:
         parser.error('--gripper-force must be in (0, 70] N (the Panda hand)')
     objects_of(args, parser)
+    args.commit = commit()              # the code that runs, not what HEAD is when the report is written
     started = time.monotonic()
     jobs = [(s, seed, args) for s in sorted(args.strategies, key=lambda s: s not in LEARNING) for seed in args.seeds]
     if args.jobs > 1:
