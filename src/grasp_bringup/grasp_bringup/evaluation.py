@@ -48,7 +48,7 @@ import numpy as np
 
 from grasp_bringup.plain_cell import PlainCell, TrialSettings
 from grasp_learner.strategies import STRATEGIES, SUCCESS_GRADE, ImageSearch, choose_grasp, scheme_for
-from grasp_learner.supervisor_core import HAND_ON, AlgorithmParameters
+from grasp_learner.supervisor_core import HAND_ON, AlgorithmParameters, distance_from_line
 
 DEFAULT_OBJECTS = ['ledge_3', 'ledge_5', 'ledge_bolt', 'l_shape', 'steel_bar', 'steel_bar_block']
 ROOT = os.environ.get('CELL_ROOT', os.getcwd())      # ./cell sets it to the repository
@@ -94,7 +94,7 @@ def present(cell, scheme, strategy, args, seed, iteration, k):
     cell.present(name, pose)
     start = len(cell.trial_log)
     row = dict(strategy=strategy, seed=seed, iteration=iteration + 1, object=label,
-               family=args.families.get(label, 'catalog'), trials=0, note='', known=False, similarity='')
+               family=args.families.get(label, 'catalog'), trials=0, note='', similarity='')
     grasp, candidate = None, None
     try:
         obs = cell.first_look()
@@ -165,8 +165,7 @@ def final(cell, grasp, pose):
         obs = cell.first_look()
         x, y, yaw = grasp.in_table((obs.centroid.x, obs.centroid.y), obs.axis_angle)
         com = cell.truth()['center_of_mass']
-        # the grasp line runs through (x, y) along the closing direction yaw
-        result['com_line_mm'] = 1000 * abs(-(com[0] - x) * math.sin(yaw) + (com[1] - y) * math.cos(yaw))
+        result['com_line_mm'] = 1000 * distance_from_line(com, x, y, yaw)
         before = len(cell.trial_log)
         try:
             cell.trial(grasp, obs, 'final', 0, 0)

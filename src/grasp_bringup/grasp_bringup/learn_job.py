@@ -22,6 +22,7 @@ from rclpy.action import ActionClient
 from rclpy.qos import DurabilityPolicy, QoSProfile
 
 from grasp_bringup import cell_description, runner
+from grasp_learner.supervisor_core import distance_from_line
 from grasp_msgs.action import LearnGrasp
 from grasp_msgs.msg import CellStatus
 from grasp_msgs.srv import GetObjectState, RemoveObject, SpawnObject
@@ -187,8 +188,7 @@ def main(argv):
                     'grasp_to_centre_of_area_mm': math.hypot(g.x - centre['x'], g.y - centre['y']) * 1000,
                     'grasp_to_centre_of_mass_mm': math.hypot(g.x - com.x, g.y - com.y) * 1000,
                     # what the hold torque depends on: the centre of mass's distance from the grasp line
-                    'centre_of_mass_to_line_mm': abs(-(com.x - g.x) * math.sin(g.yaw) + (com.y - g.y) * math.cos(g.yaw))
-                    * 1000,
+                    'centre_of_mass_to_line_mm': 1000 * distance_from_line((com.x, com.y), g.x, g.y, g.yaw),
                     'wall_s': time.monotonic() - t0, 'message': result.message,
                     'orientation_penalties': list(result.orientation_penalties),
                     'position_penalties': list(result.position_penalties)})

@@ -117,6 +117,12 @@ def to_object_frame(centre, axis, point):
     return c * dx + s * dy, -s * dx + c * dy
 
 
+def distance_from_line(point, x, y, yaw):
+    """Distance (m) of a table point from the grasp line through ``(x, y)`` along the
+    closing direction ``yaw``: what the hold torque about that line depends on."""
+    return abs(-(point[0] - x) * math.sin(yaw) + (point[1] - y) * math.cos(yaw))
+
+
 def position_torque(sensor_torque, executed_yaw, x_yaw):
     """The hold torque in the position learner's frame: positive when the centre of mass
     lies on the +x side of the grasp line, +x pointing at table yaw ``x_yaw`` (the grasp's

@@ -255,3 +255,10 @@ def test_a_known_grasp_is_tried_as_it_is_first(penalty, torque, steps, learned):
     assert out.success and out.steps == steps and len(cell.learned) == learned
     assert cell.kinds[0] == 'start'
     assert out.grasp.u == pytest.approx(0.01)
+
+
+def test_distance_from_the_grasp_line_by_hand():
+    from grasp_learner.supervisor_core import distance_from_line
+    # a line through (0.5, 0) closing along y (yaw pi/2): a point 20 mm along x is 20 mm off it
+    assert distance_from_line((0.52, 0.3), 0.5, 0.0, math.pi / 2) == pytest.approx(0.02)
+    assert distance_from_line((0.5, -0.1), 0.5, 0.0, math.pi / 2) == pytest.approx(0.0, abs=1e-12)
