@@ -42,13 +42,19 @@ def action(node, client, goal):
     return result.result().result
 
 
-def ros_trials(count):
+def ros_trials(count, real_time_factor=None):
     import tempfile
     import yaml
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, 'cell.yaml')
+        sim = dict(SIM_NODE)
+        if real_time_factor is not None:
+            override = os.path.join(tmp, 'sim_override.yaml')
+            with open(override, 'w') as out:
+                yaml.safe_dump({'/**': {'ros__parameters': {'real_time_factor': real_time_factor}}}, out)
+            sim['parameters'] = sim['parameters'] + [override]
         with open(path, 'w') as out:
-            yaml.safe_dump({'nodes': [SIM_NODE, EXECUTOR_NODE]}, out)
+            yaml.safe_dump({'nodes': [sim, EXECUTOR_NODE]}, out)
         cell = runner.Cell(cell_description.load(path), output=open(os.devnull, 'wb'))
         thread = threading.Thread(target=cell.run, daemon=True)
         thread.start()
@@ -114,9 +120,11 @@ def plain_trials(count):
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument('--trials', type=int, default=5)
+    parser.add_argument('--real-time-factor', type=float, default=None,
+                        help="the simulator's pacing (sim s per wall s; 0: as fast as it can); default: sim.yaml's")
     args = parser.parse_args()
     plain, sim_seconds = plain_trials(args.trials)
-    graph, _ = ros_trials(args.trials)
+    graph, _ = ros_trials(args.trials, args.real_time_factor)
     print(f'grasp trials (view, grasp, view) on ledge_3, {args.trials} each:')
     print(f'  plain pybullet process : {plain:6.3f} trials/s')
     print(f'  through the ROS graph  : {graph:6.3f} trials/s')

@@ -21,10 +21,12 @@ def main():
     parser = argparse.ArgumentParser(prog='./cell bench learning_loop')
     parser.add_argument('--objects', nargs='+', default=['ledge_5', 'l_shape'])
     parser.add_argument('--steps', type=int, default=8)
+    parser.add_argument('--cell', default='', help='cell description (default: the learn job\'s)')
     args = parser.parse_args()
     with tempfile.TemporaryDirectory(prefix='learning-loop-') as out:
         started = time.monotonic()
-        code = learn_job.main(['--objects', *args.objects, '--steps', str(args.steps), '--out', out])
+        cell = ['--cell', args.cell] if args.cell else []
+        code = learn_job.main(['--objects', *args.objects, '--steps', str(args.steps), '--out', out, *cell])
         total = time.monotonic() - started
         if code != 0:
             print(f'learning_loop: the learn job failed with {code}', file=sys.stderr)
