@@ -61,7 +61,7 @@ def test_every_node_that_reads_the_clock_has_sim_time_and_no_other():
             wrong.append(f'{spec.name}: use_sim_time {spec.use_sim_time}, but its code '
                          f'{"reads" if needs else "never reads"} the clock')
     assert not wrong, '; '.join(wrong)
-    assert sum(spec.use_sim_time for spec in cell.nodes) >= 2      # executor and valuation
+    assert any(spec.use_sim_time for spec in cell.nodes if spec.name == 'grasp_executor')
 
 
 def test_the_check_sees_a_clock_read(tmp_path):

@@ -90,7 +90,8 @@ def test_a_commanded_grasp_lifts_the_ledge_and_the_wrench_steps_by_its_weight(ce
     w = np.array(wrenches)
     free = w[(w[:, 0] > phases[TrialPhase.DESCEND] - 0.15) & (w[:, 0] < phases[TrialPhase.DESCEND]), 1]
     hold = w[(w[:, 0] > phases[TrialPhase.HOLD] + 0.3) & (w[:, 0] < phases[TrialPhase.LOWER]), 1]
-    assert len(free) > 10 and len(hold) > 100          # >= 100 Hz of sim time
+    window = phases[TrialPhase.LOWER] - phases[TrialPhase.HOLD] - 0.3
+    assert len(free) >= 0.9 * 100 * 0.15 and len(hold) >= 0.9 * 100 * window     # ft_rate 100 Hz of sim time
     assert hold.mean() - free.mean() == pytest.approx(lifted.mass * 9.81, rel=0.10)
     remove(ros_node, object_id)
 

@@ -1,6 +1,6 @@
 # The default cell: what `./cell up` and `./cell learn` start.
-# use_sim_time: true for the nodes that read the clock (the executor's waits and phase
-# stamps, the valuation's stamp); the others never read it (the monitor reports on wall
+# use_sim_time: true for the nodes that read the clock (the executor's waits, timeouts
+# and phase stamps); the others never read it (the monitor reports on wall
 # time and watches /clock itself) and run on wall time, so that they do not take every
 # /clock message (about 300 us of CPU each in rclpy; tests/test_cell_clock.py keeps this
 # list true to the code).
@@ -30,6 +30,7 @@ nodes:
     package: grasp_learner
     executable: self_valuation
     parameters: [package://grasp_learner/config/self_valuation.yaml]
+    use_sim_time: false          # never reads the clock (stamps with its data's stamps)
   - name: orientation_learner
     package: grasp_learner
     executable: orientation_learner

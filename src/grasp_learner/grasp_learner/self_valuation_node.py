@@ -62,6 +62,7 @@ class SelfValuation(Node):
     def _on_phase(self, msg):
         trial = self.trials.setdefault(msg.trial_id, {'phases': {}, 'start_stamp': msg.header.stamp})
         trial['phases'][msg.phase] = seconds(msg.header.stamp)
+        trial['last_stamp'] = msg.header.stamp
         if msg.phase == TrialPhase.MOVE_ABOVE:
             usable = [o for o in self.observations if o.status in USABLE
                       and seconds(o.header.stamp) <= seconds(msg.header.stamp)]
@@ -95,7 +96,9 @@ class SelfValuation(Node):
                              theta_diff=v.theta_diff, d_diff=v.d_diff,
                              orientation_penalty=v.orientation_penalty,
                              position_penalty=v.position_penalty, grade=-1.0)
-        msg.header.stamp = self.get_clock().now().to_msg()
+        # stamped with the newest data it values (the view after, or the phase that ended the
+        # trial): the node reads no clock, so it needs no /clock
+        msg.header.stamp = after.header.stamp if after is not None else trial['last_stamp']
         self.publisher.publish(msg)
         self.get_logger().info(f'{trial_id}: {v.message}, step {v.lift_force_step:.4f} N, '
                                f'T {v.hold_torque * 1000:.2f} mN m, penalties {v.orientation_penalty:.3f} / '

@@ -7,7 +7,7 @@
                                        # (2 cores: faster and sensor consumers drop samples)
     table_frame: table
     clock_rate: 100.0                  # Hz of sim time (every sim-time node takes each /clock)
-    ft_rate: 240.0                     # Hz of sim time
+    ft_rate: 100.0                     # Hz of sim time (a 100 Hz controller manager's broadcaster)
     joint_state_rate: 100.0
     reflex_force: 30.0                 # N: a moving arm stops when the contact forces on hand
                                        # and fingers sum to more (the arm's collision reflex); 0: off

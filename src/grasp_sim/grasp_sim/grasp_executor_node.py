@@ -27,8 +27,9 @@ from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.duration import Duration
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor, SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.time_source import TimeSource
 from sensor_msgs.msg import CameraInfo, JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
@@ -87,9 +88,24 @@ class GraspExecutor(Node):
         self._wrench_history = collections.deque(maxlen=200)      # (stamp s, force N in the sensor frame)
         self._busy = threading.Lock()
         callbacks = ReentrantCallbackGroup()
-        self.create_subscription(JointState, 'joint_states', self._on_joints, 20, callback_group=callbacks)
-        self.create_subscription(WrenchStamped, 'force_torque_sensor_broadcaster/wrench', self._on_wrench, 50,
-                                 callback_group=callbacks)
+        # The high-rate streams (joint states, wrench, /clock: 100 Hz of sim time each) go to a node of
+        # their own that a SingleThreadedExecutor spins (main()): rclpy's MultiThreadedExecutor,
+        # which the blocking actions need, costs about twice the CPU per message. It subscribes
+        # to this node's resolved (remapped) names and reads no clock.
+        self.intake = rclpy.create_node(f'{self.get_name()}_intake', namespace=self.get_namespace(),
+                                        context=self.context, use_global_arguments=False,
+                                        start_parameter_services=False)
+        self.intake.create_subscription(JointState, self.resolve_topic_name('joint_states'), self._on_joints, 20)
+        self.intake.create_subscription(WrenchStamped, self.resolve_topic_name('force_torque_sensor_broadcaster/wrench'),
+                                        self._on_wrench, 50)
+        # /clock too (100 Hz of sim time): the intake's time source sets this node's clock.
+        # rclpy offers no public way to move a node's /clock subscription; its own one is
+        # switched off here (the clock stays on sim time through the intake's).
+        sim_time = self.get_parameter('use_sim_time').value
+        self._time_source.ros_time_is_active = False
+        self.clock_source = TimeSource(node=self.intake)
+        self.clock_source.ros_time_is_active = bool(sim_time)
+        self.clock_source.attach_clock(self.get_clock())
         self.create_subscription(CameraInfo, 'hand_camera/camera_info', self._on_camera_info, 5,
                                  callback_group=callbacks)
         self.create_subscription(CameraInfo, 'side_camera/camera_info', self._on_side_camera_info, 5,
@@ -429,12 +445,17 @@ def main(args=None):
     node = GraspExecutor()
     executor = MultiThreadedExecutor(num_threads=4)
     executor.add_node(node)
+    intake = SingleThreadedExecutor()
+    intake.add_node(node.intake)
+    threading.Thread(target=intake.spin, daemon=True).start()
     try:
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
         executor.shutdown(timeout_sec=1.0)
+        intake.shutdown(timeout_sec=1.0)
+        node.intake.destroy_node()
         node.destroy_node()
         rclpy.try_shutdown()
 
