@@ -4,7 +4,7 @@ Run: ./cell bench profile_loop [--objects NAME ...] [--steps N] [--window S] [--
 Runs the learn job's cell (as ``learning_loop`` does) and, once the first trial is
 committed, samples every node process with py-spy for ``--window`` seconds of wall
 time: the supervisor with idle frames (its wall time: where a trial waits), every other
-node on CPU only. Writes, per node, the collapsed stacks (``NODE.txt``, flamegraph
+node where it holds the GIL (its Python CPU). Writes, per node, the collapsed stacks (``NODE.txt``, flamegraph
 input) and prints
 
 - per node: CPU seconds per committed trial (from /proc, over the window),
@@ -123,8 +123,9 @@ def profile(args, out, store, started_event, results):
     for name, pid in pids.items():
         argv = [spy, 'record', '--pid', str(pid), '--duration', str(int(args.window)), '--rate', '50',
                 '--format', 'raw', '--output', os.path.join(out, f'{name}.txt'), '--nonblocking', '--threads']
-        if name == 'grasp_supervisor':
-            argv.append('--idle')
+        # the supervisor's wall time (idle frames too); elsewhere the samples of threads that
+        # hold the GIL: Python's CPU (py-spy cannot tell idle threads here)
+        argv.append('--idle' if name == 'grasp_supervisor' else '--gil')
         recorders.append(subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
     for recorder in recorders:
         recorder.wait()
