@@ -102,14 +102,14 @@ def plain_trials(count):
     driver = PlainTrial(sim, kinematics, object_id)
     mount = CameraMount(sim.config.hand_camera_xyz, sim.config.hand_camera_rpy)
     view = kinematics.inverse(*mount.tool_pose_for_view(POSE[0], POSE[1], 0.40, 0.0), sim.arm_positions())
-    driver._move(view)
+    driver.move(view)
     start = time.monotonic()
     for _ in range(count):
         sim.place(object_id, POSE)
-        driver._move(view)
+        driver.move(view)
         sim.render_hand_camera()
         driver.run(POSE[0], POSE[1], math.pi / 2)
-        driver._move(view)
+        driver.move(view)
         sim.render_hand_camera()
     elapsed = time.monotonic() - start
     sim_seconds = sim.time

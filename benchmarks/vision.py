@@ -36,7 +36,7 @@ def images(width, height, count):
     for k in range(count):
         object_id = sim.spawn(OBJECTS[k % len(OBJECTS)])
         x, y, _ = sim.place(object_id)
-        driver._move(kinematics.inverse(*mount.tool_pose_for_view(x, y, 0.40, 0.0), sim.arm_positions()))
+        driver.move(kinematics.inverse(*mount.tool_pose_for_view(x, y, 0.40, 0.0), sim.arm_positions()))
         image = sim.render_hand_camera()
         out.append((image.rgb, image.depth, PinholeCamera(fx, fy, cx, cy, width, height,
                                                           image.camera_position, image.camera_rotation)))

@@ -35,7 +35,7 @@ class Viewer:
 
     def look(self, x, y, yaw=0.0, height=0.40):
         # as the executor's move_hand_camera: the view turned by pi if yaw is out of reach
-        self.driver._move(solve_view(self.kinematics, self.mount, x, y, height, yaw, self.sim.arm_positions()))
+        self.driver.move(solve_view(self.kinematics, self.mount, x, y, height, yaw, self.sim.arm_positions()))
         image = self.sim.render_hand_camera()
         fx, fy, cx, cy = self.sim.config.hand_camera.intrinsics()
         c = self.sim.config.hand_camera

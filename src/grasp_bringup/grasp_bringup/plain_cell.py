@@ -147,7 +147,7 @@ class PlainCell:
                            self.sim.arm_positions())
         except KinematicsError as error:
             raise RuntimeError(f'camera view unreachable: {error}') from None
-        self.driver._move(q)
+        self.driver.move(q)
         missed = float(np.max(np.abs(self.sim.arm_positions() - np.asarray(q))))
         if missed > 0.02:       # the arm's reflex stopped it on the way: no image from a wrong pose
             raise RuntimeError(f'camera move stopped {missed:.2f} rad short (the arm met something)')

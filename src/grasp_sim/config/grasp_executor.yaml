@@ -5,10 +5,15 @@
     base_link: panda_link0            # the arm's base = the table frame
     tip_link: panda_grasptarget       # tool frame between the finger pads
     table_frame: table
-    max_joint_speed: 1.0              # rad/s peak
-    min_motion_time: 0.5              # s
+    # the motions' timing (grasp_sim.grasp_plan.Timing: the in-process trial's too)
+    max_joint_speed: 2.0              # rad/s peak (a Panda's joints allow 2.2-2.6)
+    max_joint_acceleration: 7.5       # rad/s^2 peak (a Panda's slowest joint: 7.5); 0: no limit
+    min_motion_time: 0.5              # s: approach, lift and lower take at least this
     goal_tolerance: 0.01              # rad
-    settle_time: 0.3                  # s (as the in-process trial): the free hand's tare follows it
+    settle_speed: 0.05                # rad/s: after a motion the arm counts as settled below this
+    settle_timeout: 0.5               # s: the longest wait for it
+    still_before_descent: 0.2         # s the hand stands still above the grasp: the free hand's
+                                      # force (contact guard, the valuation's 0.15 s tare)
     motion_timeout_margin: 2.0        # s
     gripper_timeout: 5.0              # s
     wall_timeout: 120.0               # s of wall time (a stalled /clock)

@@ -133,6 +133,31 @@ class SpawnedObject:
     inertial_orientation: tuple
 
 
+class GripperWatch:
+    """When a gripper goal is done, by the rule of the gripper's controller (the simulator's
+    GripperCommand action, and the in-process trial): the gap within 1 mm of the target
+    (reached), or the fingers still for 0.05 s (after a 0.1 s start) with the effort above
+    0.8 of the force limit (stalled on a part), or still for 0.05 s after 0.5 s, or
+    ``timeout`` s (sim time) gone."""
+
+    def __init__(self, target, start_time, timeout):
+        self.target, self.start_time, self.deadline = target, start_time, start_time + timeout
+        self.still_since = None
+
+    def update(self, now, gap, speed, effort, limit):
+        """None while the goal runs; then ``(gap, effort, stalled, reached)``."""
+        reached = abs(gap - self.target) < 0.001
+        if abs(speed) <= 0.002 and now - self.start_time > 0.1:    # the fingers need a moment to start
+            self.still_since = now if self.still_since is None else self.still_since
+        else:
+            self.still_since = None
+        still = self.still_since is not None and now - self.still_since > 0.05
+        stalled = still and not reached and effort > 0.8 * limit
+        if reached or stalled or (still and now - self.start_time > 0.5) or now > self.deadline:
+            return gap, effort, stalled, reached
+        return None
+
+
 class CellSim:
     """One pybullet world; every method runs in the caller's thread (guard it with a lock)."""
 

@@ -64,10 +64,18 @@ class GraspExecutor(Node):
         self.kinematics = ArmKinematics(urdf, p('base_link', 'panda_link0', 'arm base (= table frame)'),
                                         p('tip_link', 'panda_grasptarget', 'tool frame between the pads'))
         self.table_frame = p('table_frame', 'table', 'frame of grasp goals')
-        self.max_speed = p('max_joint_speed', 1.0, 'rad/s, peak joint speed of planned motions')
-        self.min_motion_time = p('min_motion_time', 0.5, 's')
-        self.tolerance = p('goal_tolerance', 0.01, 'rad, joint error at which a motion is done')
-        self.settle_time = p('settle_time', 0.3, 's of sim time to wait after a motion')
+        d = grasp_plan.Timing()
+        self.timing = grasp_plan.Timing(
+            max_joint_speed=p('max_joint_speed', d.max_joint_speed, 'rad/s, peak joint speed of planned motions'),
+            max_joint_acceleration=p('max_joint_acceleration', d.max_joint_acceleration,
+                                     'rad/s^2, peak joint acceleration of planned motions; 0: no limit'),
+            min_motion_time=p('min_motion_time', d.min_motion_time, 's a planned motion takes at least'),
+            goal_tolerance=p('goal_tolerance', d.goal_tolerance, 'rad, joint error at which a motion is done'),
+            settle_speed=p('settle_speed', d.settle_speed, 'rad/s below which the arm counts as settled'),
+            settle_timeout=p('settle_timeout', d.settle_timeout, 's of sim time to wait for it after a motion'),
+            still_before_descent=p('still_before_descent', d.still_before_descent,
+                                   's of sim time the hand stands still above the grasp (the free-hand tare)'))
+        self.tolerance = self.timing.goal_tolerance
         self.timeout_margin = p('motion_timeout_margin', 2.0, 's beyond the planned duration')
         self.gripper_timeout = p('gripper_timeout', 5.0, 's for a gripper goal')
         self.wall_timeout = p('wall_timeout', 120.0, 's of wall time a wait may take (stalled clock)')
@@ -248,12 +256,19 @@ class GraspExecutor(Node):
         end = self.now() + duration
         self._wait(lambda: self.now() >= end, duration + 1.0, goal_handle, what)
 
-    def move_joints(self, goal_q, goal_handle, what, guard=None):
-        """Follow a planned motion to ``goal_q``; ``guard(watch)`` (the motion's
-        :class:`grasp_plan.MotionWatch`) is called while it runs and may raise Abort, which
-        stops the arm where it is."""
+    def _joint_speed(self):
+        with self._joint_lock:
+            return grasp_plan.joint_speed(list(self._joint_history)[-2:])
+
+    def move_joints(self, goal_q, goal_handle, what, guard=None, still=0.0):
+        """Follow a planned motion to ``goal_q`` (none when the arm already stands there),
+        then wait until it has settled and, with ``still``, until it has stood for that
+        long; ``guard(watch)`` (the motion's :class:`grasp_plan.MotionWatch`) is called
+        while it moves and may raise Abort, which stops the arm where it is."""
         start = self.joints()
-        duration = grasp_plan.motion_duration(start, goal_q, self.max_speed, self.min_motion_time)
+        if self.timing.arrived(start, goal_q) and self._joint_speed() < self.timing.settle_speed and still <= 0:
+            return                      # already there
+        duration = self.timing.duration(start, goal_q)
         times, positions, velocities = minimum_jerk(start, goal_q, duration, self.points)
         msg = JointTrajectory(joint_names=list(self.kinematics.joint_names))
         for t, q, v in zip(times, positions, velocities):
@@ -275,7 +290,12 @@ class GraspExecutor(Node):
         except Abort as abort:
             self.trajectory_pub.publish(JointTrajectory(joint_names=list(self.kinematics.joint_names)))
             raise Abort(abort.code or ExecuteGrasp.Result.TRAJECTORY_TIMEOUT, str(abort)) from None
-        self._sleep(self.settle_time, goal_handle, what)
+        # settled: below settle_speed (by the joint states' own stamps), at most settle_timeout
+        ended = self.now()
+        self._wait(lambda: self._joint_speed() < self.timing.settle_speed or self.now() >= ended + self.timing.settle_timeout,
+                   self.timing.settle_timeout + 1.0, goal_handle, f'{what} (settling)')
+        if still > 0:
+            self._sleep(max(0.0, still - (self.now() - ended)), goal_handle, f'{what} (standing still)')
 
     def command_gripper(self, position, effort, goal_handle, what):
         if not self.gripper.wait_for_server(timeout_sec=2.0):
@@ -359,7 +379,7 @@ class GraspExecutor(Node):
                 phase = lambda ph: self._phase(goal.trial_id, ph, goal_handle, ExecuteGrasp.Feedback, stamps)
                 phase(P.MOVE_ABOVE)
                 self.command_gripper(opening, self.open_effort, goal_handle, 'opening')
-                self.move_joints(above, goal_handle, 'move above')
+                self.move_joints(above, goal_handle, 'move above', still=self.timing.still_before_descent)
                 phase(P.DESCEND)
                 self.move_joints(at, goal_handle, 'descend', guard=self.contact_guard())
                 phase(P.CLOSE)

@@ -118,11 +118,48 @@ def plan_grasp(kinematics, x, y, yaw, approach_height, grasp_height, lift_height
     return best[1:]
 
 
-def motion_duration(start, goal, max_speed, min_time):
+def motion_duration(start, goal, max_speed, min_time, max_acceleration=0.0):
     """Duration of a minimum-jerk motion whose peak joint speed stays under ``max_speed``
-    (the peak of a minimum-jerk profile is 1.875 times the mean)."""
+    (rad/s; the peak of a minimum-jerk profile is 1.875 times the mean) and, when
+    ``max_acceleration`` > 0, whose peak joint acceleration stays under it (rad/s²; the
+    peak is 5.774 distance / duration²)."""
     distance = float(np.max(np.abs(np.asarray(goal) - np.asarray(start))))
-    return max(min_time, 1.875 * distance / max_speed)
+    duration = max(min_time, 1.875 * distance / max_speed)
+    if max_acceleration > 0:
+        duration = max(duration, math.sqrt(5.774 * distance / max_acceleration))
+    return duration
+
+
+@dataclasses.dataclass
+class Timing:
+    """How long a trial's motions take and when the arm counts as settled after one; the
+    executor and the in-process trial share it. SI units, radians."""
+
+    max_joint_speed: float = 2.0          # rad/s, peak (a Panda's joints allow 2.2-2.6)
+    max_joint_acceleration: float = 7.5   # rad/s², peak (a Panda's slowest joint: 7.5)
+    min_motion_time: float = 0.5          # s: approach, lift and lower take at least this
+    goal_tolerance: float = 0.01          # rad: a motion has arrived within this
+    settle_speed: float = 0.05            # rad/s: after a motion the arm is settled below this
+    settle_timeout: float = 0.5           # s: the longest wait for it
+    still_before_descent: float = 0.2     # s the hand stands still above the grasp: the free
+                                          # hand's force (the contact guard's and the
+                                          # valuation's tare, 0.15 s) comes from a still hand
+
+    def duration(self, start, goal):
+        return motion_duration(start, goal, self.max_joint_speed, self.min_motion_time,
+                               self.max_joint_acceleration)
+
+    def arrived(self, q, goal):
+        return float(np.max(np.abs(np.asarray(q) - np.asarray(goal)))) < self.goal_tolerance
+
+
+def joint_speed(joints):
+    """Peak joint speed (rad/s) between the last two joint states ``[(stamp s, q)]`` (any
+    driver's joint_states: velocities need not be filled); inf with fewer than two."""
+    if len(joints) < 2 or joints[-1][0] <= joints[-2][0]:
+        return math.inf
+    (t0, q0), (t1, q1) = joints[-2], joints[-1]
+    return float(np.max(np.abs(np.asarray(q1) - np.asarray(q0)))) / (t1 - t0)
 
 
 class MotionWatch:

@@ -10,6 +10,7 @@ import dataclasses
 import numpy as np
 
 from grasp_sim import grasp_plan
+from grasp_sim.cell_sim import GripperWatch
 from grasp_sim.trajectory import minimum_jerk
 
 PHASES = ('move_above', 'descend', 'close', 'lift', 'hold', 'lower', 'open', 'retreat', 'done')
@@ -36,47 +37,64 @@ class TrialRecord:
 
 
 class PlainTrial:
-    """Drives a :class:`CellSim` through grasp trials, stepping it directly."""
+    """Drives a :class:`CellSim` through grasp trials, stepping it directly, with the
+    executor's timing (:class:`grasp_plan.Timing`) and the gripper's own end-of-goal rule
+    (:class:`cell_sim.GripperWatch`)."""
 
-    def __init__(self, sim, kinematics, object_id=None, max_joint_speed=1.0, min_motion_time=0.5,
-                 settle_time=0.3, points=10, contact_force=10.0, contact_window=0.1):
+    def __init__(self, sim, kinematics, object_id=None, timing=None, points=10, contact_force=10.0,
+                 contact_window=0.1, gripper_timeout=5.0):
         self.sim = sim
         self.kinematics = kinematics
         self.object_id = object_id
-        self.max_joint_speed = max_joint_speed
-        self.min_motion_time = min_motion_time
-        self.settle_time = settle_time
+        self.timing = timing or grasp_plan.Timing()
         self.points = points
         self.contact_force = contact_force      # N, the executor's descent guard (0: none)
         self.contact_window = contact_window    # s
+        self.gripper_timeout = gripper_timeout  # s
         self._rows = []
+
+    def _step(self):
+        self.sim.step()
+        force, torque = self.sim.wrench()
+        if self.object_id is not None:
+            state = self.sim.object_state(self.object_id)
+            position, orientation = state['position'], state['orientation']
+        else:
+            position, orientation = np.zeros(3), np.array([0, 0, 0, 1.0])
+        self._rows.append((self.sim.time, force, torque, self.sim.arm_positions(), position, orientation))
+        return force
 
     def _run(self, duration, guard=None):
         """Step for ``duration``; False when ``guard(force)`` stopped it early."""
         for _ in range(int(round(duration / self.sim.config.time_step))):
-            self.sim.step()
-            force, torque = self.sim.wrench()
-            if self.object_id is not None:
-                state = self.sim.object_state(self.object_id)
-                position, orientation = state['position'], state['orientation']
-            else:
-                position, orientation = np.zeros(3), np.array([0, 0, 0, 1.0])
-            self._rows.append((self.sim.time, force, torque, self.sim.arm_positions(), position, orientation))
+            force = self._step()
             if guard is not None and guard(force):
                 return False
         return True
 
-    def _move(self, goal, guard=None):
-        """A planned motion to ``goal``; False when ``guard`` stopped it (the arm then
-        holds where it is)."""
+    def _joint_speed(self):
+        return float(np.max(np.abs(self.sim.joint_state()[2][:len(self.sim.config.arm_joints)])))
+
+    def move(self, goal, guard=None, still=0.0):
+        """A planned motion to ``goal``, then until the arm is settled (below
+        ``timing.settle_speed``, at most ``timing.settle_timeout``) and for at least
+        ``still`` s; none when the arm already stands there. False when ``guard`` stopped
+        it (the arm then holds where it is)."""
+        t = self.timing
         start = self.sim.arm_positions()
-        duration = grasp_plan.motion_duration(start, goal, self.max_joint_speed, self.min_motion_time)
+        if t.arrived(start, goal) and self._joint_speed() < t.settle_speed and still <= 0:
+            return True
+        duration = t.duration(start, goal)
         times, positions, velocities = minimum_jerk(start, goal, duration, self.points)
         self.sim.follow(self.sim.config.arm_joints, times, positions, velocities)
-        if not self._run(duration + self.settle_time, guard):
+        if not self._run(duration, guard):
             self.sim.stop()
             return False
-        return True
+        ended = self.sim.time
+        while self.sim.time - ended < t.settle_timeout and not (
+                t.arrived(self.sim.arm_positions(), goal) and self._joint_speed() < t.settle_speed):
+            self._step()
+        return self._run(max(0.0, still - (self.sim.time - ended)), guard)
 
     def _contact_guard(self):
         """The executor's descent guard: the wrist force moved ``contact_force`` from the
@@ -87,44 +105,51 @@ class PlainTrial:
         free = np.mean(recent, axis=0)
         return lambda force: float(np.linalg.norm(force - free)) > self.contact_force
 
-    def _gripper(self, gap, force, duration=1.0):
-        self.sim.command_gripper(gap, force)
-        self._run(duration)
+    def _gripper(self, gap, force):
+        """Command the fingers and step until the gripper's controller counts the goal done;
+        the closed gap."""
+        target = self.sim.command_gripper(gap, force)
+        watch = GripperWatch(target, self.sim.time, self.gripper_timeout)
+        while True:
+            self._step()
+            done = watch.update(self.sim.time, *self.sim.gripper_state(), self.sim.gripper_force_limit)
+            if done is not None:
+                return done[0]
 
     def run(self, x, y, yaw, approach_height=0.10, grasp_height=0.012, gripper_force=20.0,
             lift_height=0.10, hold_time=1.0, opening=0.08, on_hold=None):
-        """One trial; ``on_hold(sim)`` is called at the end of the hold (e.g. to render)."""
+        """One trial, phase by phase as ``grasp_executor`` runs it; ``on_hold(sim)`` is
+        called at the end of the hold (e.g. to render)."""
         self._rows = []
         executed_yaw, above, at, lifted = grasp_plan.plan_grasp(self.kinematics, x, y, yaw, approach_height,
                                                      grasp_height, lift_height, self.sim.arm_positions())
         starts = {}
         starts['move_above'] = self.sim.time
-        self._gripper(opening, 20.0, 0.2)
-        self._move(above)
+        self._gripper(opening, 20.0)
+        self.move(above, still=self.timing.still_before_descent)
         starts['descend'] = self.sim.time
-        if not self._move(at, self._contact_guard()):
+        if not self.move(at, self._contact_guard()):
             # as the executor does: stop, open, back off to the pose above; no grasp
-            self._gripper(opening, 20.0, 0.2)
-            self._move(above)
+            self._gripper(opening, 20.0)
+            self.move(above)
             starts['done'] = self.sim.time
             return self._record(starts, {}, self.sim.gripper_state()[0], executed_yaw,
                                 'descend: contact on the wrist')
         starts['close'] = self.sim.time
-        self._gripper(0.0, gripper_force)
-        closed_gap = self.sim.gripper_state()[0]
+        closed_gap = self._gripper(0.0, gripper_force)
         starts['lift'] = self.sim.time
-        self._move(lifted)
+        self.move(lifted)
         starts['hold'] = self.sim.time
         self._run(hold_time)
         if on_hold is not None:
             on_hold(self.sim)
         held = self.sim.object_state(self.object_id) if self.object_id is not None else {}
         starts['lower'] = self.sim.time
-        self._move(at)
+        self.move(at)
         starts['open'] = self.sim.time
-        self._gripper(opening, 20.0, 0.5)
+        self._gripper(opening, 20.0)
         starts['retreat'] = self.sim.time
-        self._move(above)
+        self.move(above)
         starts['done'] = self.sim.time
         return self._record(starts, held, closed_gap, executed_yaw)
 

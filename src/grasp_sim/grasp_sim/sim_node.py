@@ -33,7 +33,7 @@ from trajectory_msgs.msg import JointTrajectory
 from grasp_msgs.action import GripperCommand
 from grasp_msgs.srv import GetObjectState, ListObjects, RemoveObject, ResetObject, SpawnObject
 from grasp_sim import cell_sim
-from grasp_sim.cell_sim import CameraConfig, CellSim, SimConfig, SimError
+from grasp_sim.cell_sim import CameraConfig, CellSim, GripperWatch, SimConfig, SimError
 
 
 def to_time(t):
@@ -75,14 +75,11 @@ class SimLock:
 
 
 class GripperGoal:
-    """A gripper goal in progress, decided in the physics loop."""
+    """A gripper goal in progress, decided in the physics loop (``cell_sim.GripperWatch``)."""
 
     def __init__(self, target, max_effort, start_time, timeout):
-        self.target = target
+        self.watch = GripperWatch(target, start_time, timeout)
         self.max_effort = max_effort
-        self.start_time = start_time
-        self.deadline = start_time + timeout
-        self.still_since = None
         self.done = threading.Event()
         self.result = None
         self.canceled = False
@@ -332,18 +329,9 @@ class SimNode(Node):
         goal = self._gripper_goal
         if goal is None:
             return
-        gap, speed, effort = self.sim.gripper_state()
-        reached = abs(gap - goal.target) < 0.001
-        moving = abs(speed) > 0.002
-        if not moving and now - goal.start_time > 0.1:      # the fingers need a moment to start
-            goal.still_since = now if goal.still_since is None else goal.still_since
-        else:
-            goal.still_since = None
-        still = goal.still_since is not None and now - goal.still_since > 0.05
-        limit = self.sim.gripper_force_limit
-        stalled = still and not reached and effort > 0.8 * limit
-        if reached or stalled or (still and now - goal.start_time > 0.5) or now > goal.deadline:
-            goal.result = self._gripper_result(gap, effort, stalled, reached)
+        done = goal.watch.update(now, *self.sim.gripper_state(), self.sim.gripper_force_limit)
+        if done is not None:
+            goal.result = self._gripper_result(*done)
             self._gripper_goal = None
             goal.done.set()
 

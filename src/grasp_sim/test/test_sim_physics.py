@@ -115,10 +115,10 @@ def test_the_arm_reflex_stops_a_descent_nothing_else_guards(kinematics):
     sim.spawn('ledge_7', (0.5, 0.0, 0.0))
     driver = PlainTrial(sim, kinematics, contact_force=0.0)
     _, above, at, _ = grasp_plan.plan_grasp(kinematics, 0.5, 0.0, 0.0, 0.10, 0.002, 0.10, sim.arm_positions())
-    driver._move(above)
-    driver._move(at)
+    driver.move(above)
+    driver.move(at)
     assert len(sim.reflexes) == 1 and np.linalg.norm(sim.hand_contact_force()) > 1.0    # stopped, pressing
-    assert driver._move(above)
+    assert driver.move(above)
     assert len(sim.reflexes) == 1
     assert sim.arm_positions() == pytest.approx(above, abs=0.01)
     sim.close()
@@ -158,7 +158,7 @@ def test_hand_camera_intrinsics_match_the_rendering(kinematics):
     from grasp_sim.grasp_plan import CameraMount
     position, rotation = CameraMount(sim.config.hand_camera_xyz, sim.config.hand_camera_rpy) \
         .tool_pose_for_view(0.5, 0.0, 0.40, 0.0)
-    trial._move(kinematics.inverse(position, rotation, sim.arm_positions()))
+    trial.move(kinematics.inverse(position, rotation, sim.arm_positions()))
     image = sim.render_hand_camera()
     top = sim.object_state(object_id)['position'] + [0, 0, 0.025]
     camera = sim.config.hand_camera
