@@ -47,6 +47,26 @@ class PinholeCamera:
         v, u = np.mgrid[0:self.height, 0:self.width]
         return self.position + self.rays(u, v) * depth[..., None]
 
+    def heights_from_depth(self, depth):
+        """The table-frame height z of every pixel of a depth image (m along optical z):
+        the z of :meth:`points_from_depth`, without building the 3D points."""
+        u = (np.arange(self.width) - self.cx) / self.fx
+        v = (np.arange(self.height) - self.cy) / self.fy
+        r = self.rotation[2]          # the table z of the optical axes
+        return self.position[2] + (r[0] * u[None, :] + r[1] * v[:, None] + r[2]) * depth
+
+    def plane_projector(self, x, y):
+        """``at(z) -> (u, v)``: :meth:`project` of the points ``(x, y, z)`` for one grid of
+        ``(x, y)`` at many heights ``z`` (the projection is affine in z before the divide)."""
+        base = (np.stack([x, y, np.zeros_like(x)], axis=-1) - self.position) @ self.rotation
+        r = self.rotation[2]
+
+        def at(z):
+            depth = base[..., 2] + z * r[2]
+            return (self.cx + self.fx * (base[..., 0] + z * r[0]) / depth,
+                    self.cy + self.fy * (base[..., 1] + z * r[1]) / depth)
+        return at
+
     def project(self, points):
         """Pixel coordinates (u, v) of table-frame points."""
         local = (np.asarray(points, dtype=float) - self.position) @ self.rotation

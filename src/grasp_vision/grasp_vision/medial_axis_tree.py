@@ -21,6 +21,8 @@ import numpy as np
 from scipy import ndimage
 from skimage.morphology import skeletonize
 
+from grasp_vision.silhouette import fill_holes
+
 _NEIGHBOURS = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)]
 
 
@@ -68,10 +70,10 @@ def validate(parent, length):
 def _skeleton_graph(skeleton):
     """Nodes (end points, junctions) and branches (pixel paths) of a 1-px skeleton."""
     pixels = set(zip(*np.nonzero(skeleton)))
-
-    def neighbours(p):
-        return [(p[0] + dr, p[1] + dc) for dr, dc in _NEIGHBOURS if (p[0] + dr, p[1] + dc) in pixels]
-    degree = {p: len(neighbours(p)) for p in pixels}
+    adjacent = {p: [(p[0] + dr, p[1] + dc) for dr, dc in _NEIGHBOURS if (p[0] + dr, p[1] + dc) in pixels]
+                for p in pixels}
+    neighbours = adjacent.__getitem__
+    degree = {p: len(q) for p, q in adjacent.items()}
     nodes = {p for p, d in degree.items() if d != 2}
     if not nodes and pixels:                   # a closed loop: cut it anywhere
         nodes = {min(pixels)}
@@ -107,7 +109,7 @@ def skeleton_branches(grid, resolution, smoothing=0.001, spur_ratio=1.6, min_spu
     """Pruned skeleton of a top-view mask: list of pixel paths and the distance map."""
     sigma = smoothing / resolution
     smooth = ndimage.gaussian_filter(grid.astype(float), sigma) > 0.5
-    smooth = ndimage.binary_fill_holes(smooth)
+    smooth = fill_holes(smooth)
     distance = ndimage.distance_transform_edt(smooth) * resolution
     skeleton = skeletonize(smooth)
     size = math.sqrt(max(grid.sum(), 1)) * resolution

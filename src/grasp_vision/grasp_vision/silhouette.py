@@ -113,8 +113,7 @@ def score_image(rgb, depth, camera, params):
     if params.method == 'depth' and depth is None:
         raise ValueError('method depth needs a depth image')
     if use_depth:
-        points = camera.points_from_depth(np.where(np.isfinite(depth), depth, 0.0))
-        height = points[..., 2] - params.table_height
+        height = camera.heights_from_depth(np.where(np.isfinite(depth), depth, 0.0)) - params.table_height
         height[~np.isfinite(depth) | (depth <= 0)] = 0.0
         return height.astype(np.float32), params.height_threshold, True
     border = np.concatenate([rgb[0], rgb[-1], rgb[:, 0], rgb[:, -1]]).astype(np.float32)
@@ -142,9 +141,10 @@ def extract(rgb, depth, camera, params=None):
     if count <= 1 or stats[1:, cv2.CC_STAT_AREA].max() < params.min_area_px:
         return Silhouette(STATUS_NO_OBJECT, 'no object in the image')
     label = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
-    component = ndimage.binary_fill_holes(labels == label)
     u0, v0, w, h = (int(stats[label, k]) for k in (cv2.CC_STAT_LEFT, cv2.CC_STAT_TOP,
                                                    cv2.CC_STAT_WIDTH, cv2.CC_STAT_HEIGHT))
+    component = np.zeros(labels.shape, bool)       # its holes lie inside its bounding box
+    component[v0:v0 + h, u0:u0 + w] = fill_holes(labels[v0:v0 + h, u0:u0 + w] == label)
     cut = u0 == 0 or v0 == 0 or u0 + w >= camera.width or v0 + h >= camera.height
     result = Silhouette(STATUS_CUT_BY_BORDER if cut else STATUS_OK,
                         'object cut by the image border' if cut else 'ok', mask_px=component)
@@ -177,7 +177,8 @@ def _metric(result, score, threshold, component, camera, params, from_depth):
     ys = y0 + r * np.arange(int(math.ceil((y1 - y0) / r)) + 1)
     gx, gy = np.meshgrid(xs, ys)
     score32 = score.astype(np.float32)
-    u, v = camera.project(np.stack([gx, gy, np.full_like(gx, result.top_height)], axis=-1))
+    project = camera.plane_projector(gx, gy)
+    u, v = project(result.top_height)
     map_u, map_v = u.astype(np.float32), v.astype(np.float32)
     sampled = cv2.remap(score32, map_u, map_v, cv2.INTER_LINEAR, borderValue=0)
     consistent = np.ones(gx.shape, bool)
@@ -189,7 +190,7 @@ def _metric(result, score, threshold, component, camera, params, from_depth):
         consistent[:] = False
         top = float(np.percentile(score[component], 99))
         for h in np.arange(params.height_threshold, top + 0.002, 0.002):
-            hu, hv = camera.project(np.stack([gx, gy, np.full_like(gx, params.table_height + h)], axis=-1))
+            hu, hv = project(params.table_height + h)
             seen = cv2.remap(score32, hu.astype(np.float32), hv.astype(np.float32), cv2.INTER_NEAREST,
                              borderValue=0)
             match = np.abs(seen - h) < 0.0025
@@ -205,7 +206,7 @@ def _metric(result, score, threshold, component, camera, params, from_depth):
     level = max(0.5 * base, threshold if not from_depth else 0.5 * threshold)
     field = np.where(near & cv2.dilate(consistent.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool),
                      sampled, 0.0)
-    grid = ndimage.binary_fill_holes(field > level)
+    grid = fill_holes(field > level)
     labels, n = ndimage.label(grid)
     if n > 1:
         sizes = ndimage.sum(grid, labels, range(1, n + 1))
@@ -239,7 +240,16 @@ def _metric(result, score, threshold, component, camera, params, from_depth):
         simplified = simplified[:-1]
     result.contour = simplified
     if from_depth:
-        _occlusion(result, score32, cell_height, camera, params, xs, ys, gx, gy)
+        _occlusion(result, score32, cell_height, project, params, xs, ys)
+
+
+def fill_holes(mask):
+    """``mask`` with its holes filled: what ``scipy.ndimage.binary_fill_holes`` gives (the
+    background is what a 4-connected path reaches from outside), by one flood fill."""
+    padded = np.pad(mask.astype(np.uint8), 1)
+    flood = padded.copy()
+    cv2.floodFill(flood, None, (0, 0), 1, flags=4)
+    return ((flood == 0) | (padded == 1))[1:-1, 1:-1]
 
 
 def _base_height(heights, params, band=0.002):
@@ -254,14 +264,14 @@ def _base_height(heights, params, band=0.002):
     return float(0.5 * (edges[full[0]] + edges[full[0] + 1])) if len(full) else float(np.median(heights))
 
 
-def _occlusion(result, score32, cell_height, camera, params, xs, ys, gx, gy):
+def _occlusion(result, score32, cell_height, project, params, xs, ys):
     """Cells next to the silhouette whose table point is hidden by something higher.
 
     From a single view, a part taller than the rest (a bolt standing on a ledge) hides the
     object's surface behind it: those cells are neither object nor table. Their area is
     reported with the point above the tall parts, from where a second look sees them.
     """
-    tu, tv = camera.project(np.stack([gx, gy, np.full_like(gx, params.table_height)], axis=-1))
+    tu, tv = project(params.table_height)
     seen = cv2.remap(score32, tu.astype(np.float32), tv.astype(np.float32), cv2.INTER_NEAREST, borderValue=0)
     near = cv2.dilate(result.grid.astype(np.uint8), np.ones((7, 7), np.uint8)).astype(bool)
     # hidden by parts above the silhouette plane (an object's own side walls do not count)
