@@ -22,6 +22,7 @@ def main():
     parser.add_argument('--objects', nargs='+', default=['ledge_5', 'l_shape'])
     parser.add_argument('--steps', type=int, default=8)
     parser.add_argument('--cell', default='', help='cell description (default: the learn job\'s)')
+    parser.add_argument('--print-span', action='store_true', help='also print the first and last commit times')
     args = parser.parse_args()
     with tempfile.TemporaryDirectory(prefix='learning-loop-') as out:
         started = time.monotonic()
@@ -38,6 +39,8 @@ def main():
     print(f'  between committed trials: median {np.median(gaps):.2f} s, p90 {np.percentile(gaps, 90):.2f} s '
           f'({1 / np.median(gaps):.3f} trials/s)')
     print(f'  including bring-up and shut-down of the cell: {total:.0f} s, {len(created) / total:.3f} trials/s')
+    if args.print_span:
+        print(f'  committed trials: {len(created)} from {created[0]:.3f} to {created[-1]:.3f}')
     return 0
 
 

@@ -1,5 +1,5 @@
 """Where the learning loop's wall time goes, node by node and phase by phase.
-Run: ./cell bench profile_loop [--objects NAME ...] [--steps N] [--window S] [--out DIR]
+Run: ./cell bench profile_loop [--objects NAME ...] [--steps N] [--window S] [--cell YAML] [--out DIR]
 
 Runs the learn job's cell (as ``learning_loop`` does) and, once the first trial is
 committed, samples every node process with py-spy for ``--window`` seconds of wall
@@ -127,17 +127,22 @@ def profile(args, out, store, started_event, results):
         # hold the GIL: Python's CPU (py-spy cannot tell idle threads here)
         argv.append('--idle' if name == 'grasp_supervisor' else '--gil')
         recorders.append(subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
-    for recorder in recorders:
-        recorder.wait()
-    results.update(pids=pids, trials=committed(store) - trials_before, wall=time.monotonic() - wall_before,
-                   cpu={name: cpu_seconds(pid) - before[name] for name, pid in pids.items()})
+    # until the window ends or the job does: the last readings while every node still ran
+    cpu, trials, wall = dict(before), trials_before, wall_before
+    while any(recorder.poll() is None for recorder in recorders):
+        now = {name: cpu_seconds(pid) for name, pid in pids.items()}
+        if all(v == v for v in now.values()):           # no NaN: every node alive
+            cpu, trials, wall = now, committed(store), time.monotonic()
+        time.sleep(0.5)
+    results.update(pids=pids, trials=trials - trials_before, wall=wall - wall_before,
+                   cpu={name: cpu[name] - before[name] for name in pids})
 
 
 def main():
     parser = argparse.ArgumentParser(prog='./cell bench profile_loop')
-    parser.add_argument('--objects', nargs='+', default=['ledge_5', 'l_shape'])
+    parser.add_argument('--objects', nargs='+', default=['ledge_5', 'l_shape', 'ledge_3', 't_shape'])
     parser.add_argument('--steps', type=int, default=8)
-    parser.add_argument('--window', type=float, default=40.0, help='s of wall time sampled')
+    parser.add_argument('--window', type=float, default=30.0, help='s of wall time sampled')
     parser.add_argument('--cell', default='', help="cell description (default: the learn job's)")
     parser.add_argument('--out', default='', help='directory for the collapsed stacks (default: a temporary one)')
     args = parser.parse_args()

@@ -3,8 +3,8 @@
   ros__parameters:
     seed: 0
     time_step: 0.0020833333333333333   # s (480 Hz)
-    real_time_factor: 2.0              # sim s per wall s; 0: as fast as possible
-                                       # (2 cores: faster and sensor consumers drop samples)
+    real_time_factor: 0.0              # sim s per wall s; 0: as fast as possible (every
+                                       # reaction of the cell is in sim time)
     table_frame: table
     clock_rate: 100.0                  # Hz of sim time (every sim-time node takes each /clock)
     ft_rate: 100.0                     # Hz of sim time (a 100 Hz controller manager's broadcaster)

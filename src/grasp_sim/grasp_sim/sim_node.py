@@ -212,6 +212,10 @@ class SimNode(Node):
                         while cam['triggers']:
                             cam['triggers'].popleft().set()
             self.lock.yield_to_waiters()
+            # pybullet keeps the GIL while it steps: without a pause the ROS threads (services,
+            # the gripper action, publishers' callbacks) wait for Python's 5 ms switch interval
+            # at every turn, each costing tens of ms of sim time at full speed
+            time.sleep(0)
             if self.real_time_factor > 0:
                 ahead = (self.sim.time - sim_start) / self.real_time_factor - (time.monotonic() - wall_start)
                 if ahead > 0:
