@@ -14,6 +14,8 @@
     settle_timeout: 0.5               # s: the longest wait for it
     still_before_descent: 0.2         # s the hand stands still above the grasp: the free hand's
                                       # force (contact guard, the valuation's 0.15 s tare)
+    still_before_close: 0.3           # s at the grasp before the fingers close
+    still_before_hold: 0.3            # s after the lift before the hold: the part comes to rest
     motion_timeout_margin: 2.0        # s
     gripper_timeout: 5.0              # s
     wall_timeout: 120.0               # s of wall time (a stalled /clock)

@@ -74,7 +74,11 @@ class GraspExecutor(Node):
             settle_speed=p('settle_speed', d.settle_speed, 'rad/s below which the arm counts as settled'),
             settle_timeout=p('settle_timeout', d.settle_timeout, 's of sim time to wait for it after a motion'),
             still_before_descent=p('still_before_descent', d.still_before_descent,
-                                   's of sim time the hand stands still above the grasp (the free-hand tare)'))
+                                   's of sim time the hand stands still above the grasp (the free-hand tare)'),
+            still_before_close=p('still_before_close', d.still_before_close,
+                                 's of sim time at the grasp before the fingers close'),
+            still_before_hold=p('still_before_hold', d.still_before_hold,
+                                's of sim time after the lift before the hold (the part comes to rest)'))
         self.tolerance = self.timing.goal_tolerance
         self.timeout_margin = p('motion_timeout_margin', 2.0, 's beyond the planned duration')
         self.gripper_timeout = p('gripper_timeout', 5.0, 's for a gripper goal')
@@ -381,12 +385,13 @@ class GraspExecutor(Node):
                 self.command_gripper(opening, self.open_effort, goal_handle, 'opening')
                 self.move_joints(above, goal_handle, 'move above', still=self.timing.still_before_descent)
                 phase(P.DESCEND)
-                self.move_joints(at, goal_handle, 'descend', guard=self.contact_guard())
+                self.move_joints(at, goal_handle, 'descend', guard=self.contact_guard(),
+                                 still=self.timing.still_before_close)
                 phase(P.CLOSE)
                 closed = self.command_gripper(0.0, goal.gripper_force, goal_handle, 'close')
                 result.stalled, result.closed_position = closed.stalled, closed.position
                 phase(P.LIFT)
-                self.move_joints(lifted, goal_handle, 'lift')
+                self.move_joints(lifted, goal_handle, 'lift', still=self.timing.still_before_hold)
                 phase(P.HOLD)
                 self._sleep(goal.hold_time, goal_handle, 'hold')
                 phase(P.LOWER)

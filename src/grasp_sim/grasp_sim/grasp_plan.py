@@ -144,6 +144,10 @@ class Timing:
     still_before_descent: float = 0.2     # s the hand stands still above the grasp: the free
                                           # hand's force (the contact guard's and the
                                           # valuation's tare, 0.15 s) comes from a still hand
+    still_before_close: float = 0.3       # s at the grasp before the fingers close: the arm's
+                                          # last tracking sway must not push the part
+    still_before_hold: float = 0.3        # s after the lift before the hold: the part comes
+                                          # to rest in the fingers (the hold's torque is its mean)
 
     def duration(self, start, goal):
         return motion_duration(start, goal, self.max_joint_speed, self.min_motion_time,

@@ -128,7 +128,7 @@ class PlainTrial:
         self._gripper(opening, 20.0)
         self.move(above, still=self.timing.still_before_descent)
         starts['descend'] = self.sim.time
-        if not self.move(at, self._contact_guard()):
+        if not self.move(at, self._contact_guard(), still=self.timing.still_before_close):
             # as the executor does: stop, open, back off to the pose above; no grasp
             self._gripper(opening, 20.0)
             self.move(above)
@@ -138,7 +138,7 @@ class PlainTrial:
         starts['close'] = self.sim.time
         closed_gap = self._gripper(0.0, gripper_force)
         starts['lift'] = self.sim.time
-        self.move(lifted)
+        self.move(lifted, still=self.timing.still_before_hold)
         starts['hold'] = self.sim.time
         self._run(hold_time)
         if on_hold is not None:
