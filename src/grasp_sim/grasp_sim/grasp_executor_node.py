@@ -79,7 +79,6 @@ class GraspExecutor(Node):
                                  's of sim time at the grasp before the fingers close'),
             still_before_hold=p('still_before_hold', d.still_before_hold,
                                 's of sim time after the lift before the hold (the part comes to rest)'))
-        self.tolerance = self.timing.goal_tolerance
         self.timeout_margin = p('motion_timeout_margin', 2.0, 's beyond the planned duration')
         self.gripper_timeout = p('gripper_timeout', 5.0, 's for a gripper goal')
         self.wall_timeout = p('wall_timeout', 120.0, 's of wall time a wait may take (stalled clock)')
@@ -103,7 +102,7 @@ class GraspExecutor(Node):
         # The high-rate streams (joint states, wrench, /clock: 100 Hz of sim time each) go to a node of
         # their own that a SingleThreadedExecutor spins (main()): rclpy's MultiThreadedExecutor,
         # which the blocking actions need, costs about twice the CPU per message. It subscribes
-        # to this node's resolved (remapped) names and reads no clock.
+        # to this node's resolved (remapped) names and takes no parameters.
         self.intake = rclpy.create_node(f'{self.get_name()}_intake', namespace=self.get_namespace(),
                                         context=self.context, use_global_arguments=False,
                                         start_parameter_services=False)
@@ -282,13 +281,13 @@ class GraspExecutor(Node):
         self.trajectory_pub.publish(msg)
         sent = self.now()
         watch = None if guard is None else grasp_plan.MotionWatch(sent, duration, start, goal_q,
-                                                                  self.contact_window, self.tolerance)
+                                                                  self.contact_window, self.timing.goal_tolerance)
 
         def arrived():
             if guard is not None:
                 guard(watch)
             q = self.joints()
-            return self.now() >= sent + duration and np.max(np.abs(q - goal_q)) < self.tolerance
+            return self.now() >= sent + duration and self.timing.arrived(q, goal_q)
         try:
             self._wait(arrived, duration + self.timeout_margin, goal_handle, what)
         except Abort as abort:
