@@ -3,16 +3,16 @@
 import math
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from grasp_vision.camera_model import PinholeCamera
 
 
 def tilted_camera():
-    roll, pitch, yaw = math.pi + 0.1, -0.15, 0.7          # looking down, tilted and turned
-    rx = np.array([[1, 0, 0], [0, math.cos(roll), -math.sin(roll)], [0, math.sin(roll), math.cos(roll)]])
-    ry = np.array([[math.cos(pitch), 0, math.sin(pitch)], [0, 1, 0], [-math.sin(pitch), 0, math.cos(pitch)]])
-    rz = np.array([[math.cos(yaw), -math.sin(yaw), 0], [math.sin(yaw), math.cos(yaw), 0], [0, 0, 1]])
-    return PinholeCamera(290.0, 291.0, 161.5, 118.0, 320, 240, np.array([0.5, -0.1, 0.42]), rz @ ry @ rx)
+    # looking down, tilted and turned: every term of the rotation counts (synthetic.camera
+    # looks straight down)
+    rotation = Rotation.from_euler('xyz', [math.pi + 0.1, -0.15, 0.7]).as_matrix()
+    return PinholeCamera(290.0, 291.0, 161.5, 118.0, 320, 240, np.array([0.5, -0.1, 0.42]), rotation)
 
 
 def test_heights_from_depth_are_the_z_of_the_depth_points():
