@@ -22,10 +22,20 @@ def cell(tmp_path_factory, ros_node):
 
 
 def observe(node, observations):
+    # the vision node may still be starting (its imports take seconds on a loaded machine):
+    # an image published before it subscribes is lost, as on a real camera
+    assert spin_until(node, lambda: all(node.count_subscribers(t) >= 1 for t in (
+        'hand_camera/image_raw', 'hand_camera/depth/image_raw', 'hand_camera/pose'))
+        and node.count_publishers('vision/observation') >= 1, 60.0), 'the vision node did not come up'
     count = len(observations)
     trigger = node.create_client(Trigger, 'hand_camera/trigger')
-    assert call_service(node, trigger, Trigger.Request()).success
-    assert spin_until(node, lambda: len(observations) > count, 20.0)
+    # as the supervisor does: the graph shows the vision node's endpoints before every
+    # publisher has matched them, and an image sent before that is lost; trigger again
+    for _ in range(3):
+        assert call_service(node, trigger, Trigger.Request()).success
+        if spin_until(node, lambda: len(observations) > count, 10.0):
+            break
+    assert len(observations) > count, 'no observation after three triggers'
     return observations[-1]
 
 
