@@ -15,11 +15,12 @@ import time
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'tests'))
 
 import rclpy  # noqa: E402
+from ament_index_python.packages import get_package_share_directory  # noqa: E402
+from cell_testing import EXECUTOR_NODE, SIM_NODE, call_service, spin_until  # noqa: E402
 from rclpy.action import ActionClient  # noqa: E402
 from sensor_msgs.msg import Image  # noqa: E402
 from std_srvs.srv import Trigger  # noqa: E402
 
-from cell_testing import EXECUTOR_NODE, SIM_NODE, call_service, spin_until  # noqa: E402
 from grasp_bringup import cell_description, runner  # noqa: E402
 from grasp_msgs.action import ExecuteGrasp, MoveHandCamera  # noqa: E402
 from grasp_msgs.msg import GraspPose2D  # noqa: E402
@@ -28,7 +29,6 @@ from grasp_sim.arm_kinematics import ArmKinematics  # noqa: E402
 from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig  # noqa: E402
 from grasp_sim.grasp_plan import CameraMount  # noqa: E402
 from grasp_sim.plain_trial import PlainTrial  # noqa: E402
-from ament_index_python.packages import get_package_share_directory  # noqa: E402
 
 CATALOG = os.path.join(get_package_share_directory('grasp_sim'), 'objects', 'catalog.yaml')
 POSE = (0.5, 0.0, 0.0)
@@ -44,14 +44,18 @@ def action(node, client, goal):
 
 def ros_trials(count, real_time_factor=None):
     import tempfile
+
     import yaml
+
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, 'cell.yaml')
         sim = dict(SIM_NODE)
         if real_time_factor is not None:
             override = os.path.join(tmp, 'sim_override.yaml')
             with open(override, 'w') as out:
-                yaml.safe_dump({'/**': {'ros__parameters': {'real_time_factor': real_time_factor}}}, out)
+                yaml.safe_dump(
+                    {'/**': {'ros__parameters': {'real_time_factor': real_time_factor}}}, out
+                )
             sim['parameters'] = sim['parameters'] + [override]
         with open(path, 'w') as out:
             yaml.safe_dump({'nodes': [sim, EXECUTOR_NODE]}, out)
@@ -61,11 +65,18 @@ def ros_trials(count, real_time_factor=None):
         rclpy.init()
         node = rclpy.create_node('bench_grasp_trials')
         images = []
-        node.create_subscription(Image, 'hand_camera/image_raw', lambda m: images.append(m.header.stamp), 5)
+        node.create_subscription(
+            Image, 'hand_camera/image_raw', lambda m: images.append(m.header.stamp), 5
+        )
         spawn = node.create_client(SpawnObject, 'sim/spawn_object')
         reset = node.create_client(ResetObject, 'sim/reset_object')
-        object_id = call_service(node, spawn, SpawnObject.Request(
-            name='ledge_3', pose=GraspPose2D(x=POSE[0], y=POSE[1], yaw=POSE[2]))).object_id
+        object_id = call_service(
+            node,
+            spawn,
+            SpawnObject.Request(
+                name='ledge_3', pose=GraspPose2D(x=POSE[0], y=POSE[1], yaw=POSE[2])
+            ),
+        ).object_id
         trigger = node.create_client(Trigger, 'hand_camera/trigger')
         camera = ActionClient(node, MoveHandCamera, 'move_hand_camera')
         grasp = ActionClient(node, ExecuteGrasp, 'execute_grasp')
@@ -73,20 +84,31 @@ def ros_trials(count, real_time_factor=None):
         grasp.wait_for_server(timeout_sec=60)
         view = MoveHandCamera.Goal(height=0.40)
         view.view.x, view.view.y = POSE[0], POSE[1]
-        goal = ExecuteGrasp.Goal(trial_id='bench', approach_height=0.10, grasp_height=0.012,
-                                 gripper_force=20.0, lift_height=0.10, hold_time=1.0)
+        goal = ExecuteGrasp.Goal(
+            trial_id='bench',
+            approach_height=0.10,
+            grasp_height=0.012,
+            gripper_force=20.0,
+            lift_height=0.10,
+            hold_time=1.0,
+        )
         goal.grasp.x, goal.grasp.y, goal.grasp.yaw = POSE[0], POSE[1], math.pi / 2
-        action(node, camera, view)            # warm-up: first motion from home
+        action(node, camera, view)  # warm-up: first motion from home
         start = time.monotonic()
         for _ in range(count):
-            call_service(node, reset, ResetObject.Request(object_id=object_id, pose=GraspPose2D(
-                x=POSE[0], y=POSE[1], yaw=POSE[2])))
+            call_service(
+                node,
+                reset,
+                ResetObject.Request(
+                    object_id=object_id, pose=GraspPose2D(x=POSE[0], y=POSE[1], yaw=POSE[2])
+                ),
+            )
             for step in (view, goal, view):
                 result = action(node, camera if step is view else grasp, step)
                 if step is view:
                     seen = len(images)
                     call_service(node, trigger, Trigger.Request())
-                    spin_until(node, lambda: len(images) > seen, 10.0)
+                    spin_until(node, lambda seen=seen: len(images) > seen, 10.0)
         elapsed = time.monotonic() - start
         node.destroy_node()
         rclpy.try_shutdown()
@@ -101,7 +123,9 @@ def plain_trials(count):
     object_id = sim.spawn('ledge_3', POSE)
     driver = PlainTrial(sim, kinematics, object_id)
     mount = CameraMount(sim.config.hand_camera_xyz, sim.config.hand_camera_rpy)
-    view = kinematics.inverse(*mount.tool_pose_for_view(POSE[0], POSE[1], 0.40, 0.0), sim.arm_positions())
+    view = kinematics.inverse(
+        *mount.tool_pose_for_view(POSE[0], POSE[1], 0.40, 0.0), sim.arm_positions()
+    )
     driver.move(view)
     start = time.monotonic()
     for _ in range(count):
@@ -120,8 +144,13 @@ def plain_trials(count):
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument('--trials', type=int, default=5)
-    parser.add_argument('--real-time-factor', type=float, default=None,
-                        help="the simulator's pacing (sim s per wall s; 0: as fast as it can); default: sim.yaml's")
+    parser.add_argument(
+        '--real-time-factor',
+        type=float,
+        default=None,
+        help="the simulator's pacing (sim s per wall s; 0: as fast as it can); default: "
+        "sim.yaml's",
+    )
     args = parser.parse_args()
     plain, sim_seconds = plain_trials(args.trials)
     graph, _ = ros_trials(args.trials, args.real_time_factor)

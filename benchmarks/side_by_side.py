@@ -27,10 +27,20 @@ def run(cells, args):
         children = []
         for lease in leases:
             env = dict(os.environ, ROS_DOMAIN_ID=str(lease.domain_id))
-            argv = [sys.executable, os.path.join(HERE, 'learning_loop.py'), '--objects', *args.objects,
-                    '--steps', str(args.steps), '--print-span']
-            children.append(subprocess.Popen(argv, env=env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
-                                             text=True))
+            argv = [
+                sys.executable,
+                os.path.join(HERE, 'learning_loop.py'),
+                '--objects',
+                *args.objects,
+                '--steps',
+                str(args.steps),
+                '--print-span',
+            ]
+            children.append(
+                subprocess.Popen(
+                    argv, env=env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True
+                )
+            )
         spans = []
         for child in children:
             out, _ = child.communicate()
@@ -51,7 +61,10 @@ def main():
     parser.add_argument('--steps', type=int, default=8)
     args = parser.parse_args()
     base = None
-    print(f'cells side by side on {os.cpu_count()} cores, each the learn job on {", ".join(args.objects)}:')
+    print(
+        f'cells side by side on {os.cpu_count()} cores, each the learn job on '
+        f'{", ".join(args.objects)}:'
+    )
     for cells in args.cells:
         result = run(cells, args)
         if result is None:
@@ -62,8 +75,10 @@ def main():
             base = rate
         each = ', '.join(f'{n / (t1 - t0):.3f}' for n, t0, t1 in spans)
         ratio = f', {rate / base:.2f} x one cell' if base else ''
-        print(f'  N = {cells}: {trials} trials in {span:.0f} s: {rate:.3f} trials/s in all{ratio} '
-              f'(each cell: {each} trials/s)')
+        print(
+            f'  N = {cells}: {trials} trials in {span:.0f} s: {rate:.3f} trials/s in all{ratio} '
+            f'(each cell: {each} trials/s)'
+        )
     return 0
 
 

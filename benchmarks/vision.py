@@ -15,6 +15,7 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'tests'))
 
 from ament_index_python.packages import get_package_share_directory  # noqa: E402
+
 from grasp_sim.arm_kinematics import ArmKinematics  # noqa: E402
 from grasp_sim.cell_sim import PANDA_URDF, CameraConfig, CellSim, SimConfig  # noqa: E402
 from grasp_sim.grasp_plan import CameraMount  # noqa: E402
@@ -27,7 +28,11 @@ OBJECTS = ['ledge_3', 'ledge_7', 'l_shape', 't_shape', 'ledge_bolt']
 
 
 def images(width, height, count):
-    sim = CellSim(SimConfig(catalog_file=CATALOG, seed=1, hand_camera=CameraConfig(width=width, height=height)))
+    sim = CellSim(
+        SimConfig(
+            catalog_file=CATALOG, seed=1, hand_camera=CameraConfig(width=width, height=height)
+        )
+    )
     kinematics = ArmKinematics(PANDA_URDF, 'panda_link0', 'panda_grasptarget')
     driver = PlainTrial(sim, kinematics)
     mount = CameraMount(sim.config.hand_camera_xyz, sim.config.hand_camera_rpy)
@@ -36,10 +41,19 @@ def images(width, height, count):
     for k in range(count):
         object_id = sim.spawn(OBJECTS[k % len(OBJECTS)])
         x, y, _ = sim.place(object_id)
-        driver.move(kinematics.inverse(*mount.tool_pose_for_view(x, y, 0.40, 0.0), sim.arm_positions()))
+        driver.move(
+            kinematics.inverse(*mount.tool_pose_for_view(x, y, 0.40, 0.0), sim.arm_positions())
+        )
         image = sim.render_hand_camera()
-        out.append((image.rgb, image.depth, PinholeCamera(fx, fy, cx, cy, width, height,
-                                                          image.camera_position, image.camera_rotation)))
+        out.append(
+            (
+                image.rgb,
+                image.depth,
+                PinholeCamera(
+                    fx, fy, cx, cy, width, height, image.camera_position, image.camera_rotation
+                ),
+            )
+        )
         sim.remove(object_id)
     sim.close()
     return out
@@ -61,7 +75,10 @@ def main():
             tree.append(time.perf_counter() - middle)
         for name, times in (('observation', observe), ('medial-axis tree', tree)):
             t = np.array(times) * 1000
-            print(f'  {width}x{height} {name:17s}: median {np.median(t):6.1f} ms, max {t.max():6.1f} ms')
+            print(
+                f'  {width}x{height} {name:17s}: median {np.median(t):6.1f} ms, max '
+                f'{t.max():6.1f} ms'
+            )
 
 
 if __name__ == '__main__':

@@ -29,13 +29,30 @@ def run(sequence, steps, seed, report=print):
                 cell.present(name)
                 out = cell.learn_grasp(name, steps_max=steps, similarity=True)
                 m = out.match
-                nearest = f"'{m.object_name}' at {m.distance * 1000:5.1f} mm" if m.found else 'library empty'
+                nearest = (
+                    f"'{m.object_name}' at {m.distance * 1000:5.1f} mm"
+                    if m.found
+                    else 'library empty'
+                )
                 coa, com = grasp_error(cell, out)
-                rows.append((name, m.found and m.object_name, m.distance if m.found else None, m.decision,
-                             out.learner_id, out.success, out.steps))
-                report(f'  {name:14s} nearest {nearest:28s} case {CASE_NAMES[m.decision]:10s} -> position learner '
-                       f"'{out.learner_id}'; {out.steps} trials, optimal {out.success}, grasp {com * 1000:.1f} mm "
-                       'from the centre of mass')
+                rows.append(
+                    (
+                        name,
+                        m.found and m.object_name,
+                        m.distance if m.found else None,
+                        m.decision,
+                        out.learner_id,
+                        out.success,
+                        out.steps,
+                    )
+                )
+                report(
+                    f'  {name:14s} nearest {nearest:28s} case {CASE_NAMES[m.decision]:10s} -> '
+                    'position learner '
+                    f"'{out.learner_id}'; {out.steps} trials, optimal {out.success}, grasp "
+                    f'{com * 1000:.1f} mm '
+                    'from the centre of mass'
+                )
         finally:
             cell.close()
     return rows
@@ -47,7 +64,10 @@ def main():
     parser.add_argument('--seed', type=int, default=0)
     parser.add_argument('--objects', nargs='+', default=SEQUENCE)
     args = parser.parse_args()
-    print(f'Fig. 5 sequence (D_min 15 mm, D_max 75 mm, Zhang-Shasha distance), {args.steps} trials per object:')
+    print(
+        f'Fig. 5 sequence (D_min 15 mm, D_max 75 mm, Zhang-Shasha distance), {args.steps} trials '
+        'per object:'
+    )
     run(args.objects, args.steps, args.seed)
     return 0
 

@@ -23,7 +23,12 @@ import time
 import numpy as np
 
 from grasp_bringup.plain_cell import PlainCell
-from grasp_learner.supervisor_core import AlgorithmParameters, LearningOutcome, ObjectGrasp, orientation_episode
+from grasp_learner.supervisor_core import (
+    AlgorithmParameters,
+    LearningOutcome,
+    ObjectGrasp,
+    orientation_episode,
+)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -37,7 +42,7 @@ def episode(cell, rng, max_steps, tolerance):
     params = AlgorithmParameters(orientation_tolerance=tolerance)
     try:
         steps, reached = orientation_episode(cell, out, params, max_steps)
-    except RuntimeError:            # the object left the camera's view: the episode failed
+    except RuntimeError:  # the object left the camera's view: the episode failed
         steps, reached = max_steps, False
     return steps, reached
 
@@ -52,14 +57,22 @@ def run(job):
             if condition == 'trained':
                 cell.present(args.train_object)
                 train_rng = np.random.default_rng(1000 + seed)
-                trained = [episode(cell, train_rng, args.max_steps, args.tolerance)
-                           for _ in range(args.train_episodes)]
+                trained = [
+                    episode(cell, train_rng, args.max_steps, args.tolerance)
+                    for _ in range(args.train_episodes)
+                ]
             cell.present(args.test_object)
-            test_rng = np.random.default_rng(2000 + seed)     # the same for both conditions
-            tested = [episode(cell, test_rng, args.max_steps, args.tolerance) for _ in range(args.test_episodes)]
-            print(f'  seed {seed} {condition:7s}: training steps {[s for s, _ in trained]}, '
-                  f'test steps {[s for s, _ in tested]} ({cell.trials} trials, {time.monotonic() - started:.0f} s)',
-                  flush=True)
+            test_rng = np.random.default_rng(2000 + seed)  # the same for both conditions
+            tested = [
+                episode(cell, test_rng, args.max_steps, args.tolerance)
+                for _ in range(args.test_episodes)
+            ]
+            print(
+                f'  seed {seed} {condition:7s}: training steps {[s for s, _ in trained]}, '
+                f'test steps {[s for s, _ in tested]} ({cell.trials} trials, '
+                f'{time.monotonic() - started:.0f} s)',
+                flush=True,
+            )
             return seed, condition, trained, tested
         finally:
             cell.close()
@@ -72,19 +85,35 @@ def main():
     parser.add_argument('--test-object', default='ledge_bolt')
     parser.add_argument('--train-episodes', type=int, default=15)
     parser.add_argument('--test-episodes', type=int, default=8)
-    parser.add_argument('--max-steps', type=int, default=6, help='orientation steps per episode at most')
-    parser.add_argument('--tolerance', type=float, default=0.3, help='locally optimal: penalty above -this')
+    parser.add_argument(
+        '--max-steps', type=int, default=6, help='orientation steps per episode at most'
+    )
+    parser.add_argument(
+        '--tolerance', type=float, default=0.3, help='locally optimal: penalty above -this'
+    )
     parser.add_argument('--jobs', type=int, default=2)
     parser.add_argument('--out', default=os.path.join(ROOT, 'docs', 'results', 'fig9'))
     args = parser.parse_args()
-    jobs = [(seed, condition, args) for seed in range(args.seeds) for condition in ('trained', 'fresh')]
-    print(f'Fig. 9: orientation learner trained on {args.train_object} ({args.train_episodes} episodes) vs '
-          f'fresh, on {args.test_object} ({args.test_episodes} episodes), {args.seeds} seeds', flush=True)
+    jobs = [
+        (seed, condition, args) for seed in range(args.seeds) for condition in ('trained', 'fresh')
+    ]
+    print(
+        f'Fig. 9: orientation learner trained on {args.train_object} ({args.train_episodes} '
+        'episodes) vs '
+        f'fresh, on {args.test_object} ({args.test_episodes} episodes), {args.seeds} seeds',
+        flush=True,
+    )
     with multiprocessing.get_context('spawn').Pool(args.jobs) as pool:
         results = pool.map(run, jobs, chunksize=1)
     os.makedirs(args.out, exist_ok=True)
-    steps = {c: np.array([[s for s, _ in r[3]] for r in results if r[1] == c], float) for c in ('trained', 'fresh')}
-    reached = {c: np.array([[ok for _, ok in r[3]] for r in results if r[1] == c]) for c in ('trained', 'fresh')}
+    steps = {
+        c: np.array([[s for s, _ in r[3]] for r in results if r[1] == c], float)
+        for c in ('trained', 'fresh')
+    }
+    reached = {
+        c: np.array([[ok for _, ok in r[3]] for r in results if r[1] == c])
+        for c in ('trained', 'fresh')
+    }
     with open(os.path.join(args.out, 'fig9.csv'), 'w', newline='') as out:
         writer = csv.writer(out)
         writer.writerow(['seed', 'condition', 'phase', 'episode', 'steps', 'locally_optimal'])
@@ -92,12 +121,18 @@ def main():
             for phase, rows in (('train', trained), ('test', tested)):
                 for k, (s, ok) in enumerate(rows, 1):
                     writer.writerow([seed, condition, phase, k, s, ok])
-    print(f'\n{"test episode":>12s} ' + ' '.join(f'{k:>5d}' for k in range(1, args.test_episodes + 1)) + '   mean')
+    print(
+        f'\n{"test episode":>12s} '
+        + ' '.join(f'{k:>5d}' for k in range(1, args.test_episodes + 1))
+        + '   mean'
+    )
     for c in ('trained', 'fresh'):
         m = steps[c].mean(axis=0)
-        print(f'{c:>12s} ' + ' '.join(f'{v:5.2f}' for v in m) + f'   {steps[c].mean():.2f} '
-              f'(per-seed mean sd {steps[c].mean(axis=1).std(ddof=1):.2f}; '
-              f'{100 * reached[c].mean():.0f} % of episodes locally optimal)')
+        print(
+            f'{c:>12s} ' + ' '.join(f'{v:5.2f}' for v in m) + f'   {steps[c].mean():.2f} '
+            f'(per-seed mean sd {steps[c].mean(axis=1).std(ddof=1):.2f}; '
+            f'{100 * reached[c].mean():.0f} % of episodes locally optimal)'
+        )
     plot(steps, args)
     print(f'wrote {args.out}/fig9.csv and fig9.png')
     return 0
@@ -105,8 +140,10 @@ def main():
 
 def plot(steps, args):
     import matplotlib
+
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
+
     fig, ax = plt.subplots(figsize=(6, 4))
     episodes = np.arange(1, args.test_episodes + 1)
     for c, colour in (('trained', 'tab:blue'), ('fresh', 'tab:orange')):
@@ -114,8 +151,11 @@ def plot(steps, args):
         label = f'trained on {args.train_object}' if c == 'trained' else 'fresh learner'
         ax.plot(episodes, mean, marker='o', color=colour, label=label)
         ax.fill_between(episodes, mean - sd, mean + sd, color=colour, alpha=0.2)
-    ax.set(xlabel=f'episode on {args.test_object}', ylabel='orientation steps to a locally optimal grip',
-           title=f'Orientation learner generalization ({len(steps["fresh"])} seeds, mean ± sd)')
+    ax.set(
+        xlabel=f'episode on {args.test_object}',
+        ylabel='orientation steps to a locally optimal grip',
+        title=f'Orientation learner generalization ({len(steps["fresh"])} seeds, mean ± sd)',
+    )
     ax.grid(True, alpha=0.3)
     ax.legend()
     fig.tight_layout()

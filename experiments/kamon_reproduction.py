@@ -66,7 +66,7 @@ def strategies(objects, rng, per_object, scheme):
                 else:
                     f1, f2 = scheme.sample_s3()
                     points = obj.locate(f1, f2, 1 if rng.random() < 0.5 else -1)
-                if points is None:          # no defined boundary orientation: drawn again
+                if points is None:  # no defined boundary orientation: drawn again
                     continue
                 grades[name].append(obj.grade(points))
                 if name == 'S3':
@@ -100,10 +100,13 @@ def judge(scheme, qualities, grades, success_grade):
     good = grades >= success_grade
     for method in METHODS:
         passed = np.array([scheme.estimate(q, method)[0] for q in qualities])
-        rows[method] = dict(ruled_out=float(np.mean(~passed)), false_alarm=float(np.mean(good & ~passed)),
-                            miss=float(np.mean(~good & passed)),
-                            success=float(np.mean(good[passed])) if passed.any() else float('nan'),
-                            performed=int(passed.sum()))
+        rows[method] = dict(
+            ruled_out=float(np.mean(~passed)),
+            false_alarm=float(np.mean(good & ~passed)),
+            miss=float(np.mean(~good & passed)),
+            success=float(np.mean(good[passed])) if passed.any() else float('nan'),
+            performed=int(passed.sum()),
+        )
     return rows
 
 
@@ -114,54 +117,95 @@ def main():
     parser.add_argument('--per-object', type=int, default=100)
     parser.add_argument('--train-objects', type=int, default=15)
     parser.add_argument('--train-iterations', type=int, default=15)
-    parser.add_argument('--out', default=os.path.join(ROOT, 'docs', 'results', 'kamon_reproduction'))
+    parser.add_argument(
+        '--out', default=os.path.join(ROOT, 'docs', 'results', 'kamon_reproduction')
+    )
     args = parser.parse_args()
     params = kamon.SchemeParameters(estimator='ranges+nn')
     rng = np.random.default_rng(args.seed)
     test_objects = [Synthetic(mm.random_cone(rng)) for _ in range(args.objects)]
     train_objects = [Synthetic(mm.random_cone(rng)) for _ in range(args.train_objects)]
 
-    grades, s3_quality = strategies(test_objects, rng, args.per_object, kamon.Scheme(params=params, rng=rng))
+    grades, s3_quality = strategies(
+        test_objects, rng, args.per_object, kamon.Scheme(params=params, rng=rng)
+    )
     s3 = grades['S3']
     scheme, curve = learning_run(train_objects, rng, args.train_iterations, params)
     kb = scheme.knowledge
     rows = judge(scheme, s3_quality, s3, params.success_grade)
 
-    lines = ['# Kamon, Flash & Edelman 1998: the simulated experiments, reproduced', '',
-             f'Command: `./cell experiment kamon_reproduction --seed {args.seed}` '
-             f'({args.objects} test cones x {args.per_object} grasps per strategy; knowledge from '
-             f'{args.train_iterations} iterations on {args.train_objects} other cones). Grades by the mechanical '
-             'model (Appendix A; `grasp_learner/mechanical_model.py`).', '',
-             '## Heuristic strategies (their section III-A)', '',
-             '| strategy | mean grade | P(grade > 80) | paper: mean | paper: P(grade > 80) |', '|---|---|---|---|---|',
-             f'| S0 (two random boundary points) | {grades["S0"].mean():.1f} | {np.mean(grades["S0"] > 80):.2f} | 8 | 0.02 |',
-             f'| S3 (search from the centre of mass) | {s3.mean():.1f} | {np.mean(s3 > 80):.2f} | 70 | 0.57 |', '',
-             '## The knowledge of a learning run', '',
-             f'{kb.trials} trials (ranges filter + NN); {len(kb.examples)} examples stored, average grades '
-             f'{min((e.grade for e in kb.examples), default=0):.0f}-{max((e.grade for e in kb.examples), default=0):.0f} '
-             '(paper: 45 configurations graded 93-99). Mean grade per iteration: '
-             + ', '.join(f'{g:.0f}' for g in curve) + '.', '']
+    lines = [
+        '# Kamon, Flash & Edelman 1998: the simulated experiments, reproduced',
+        '',
+        f'Command: `./cell experiment kamon_reproduction --seed {args.seed}` '
+        f'({args.objects} test cones x {args.per_object} grasps per strategy; knowledge from '
+        f'{args.train_iterations} iterations on {args.train_objects} other cones). Grades by the '
+        'mechanical '
+        'model (Appendix A; `grasp_learner/mechanical_model.py`).',
+        '',
+        '## Heuristic strategies (their section III-A)',
+        '',
+        '| strategy | mean grade | P(grade > 80) | paper: mean | paper: P(grade > 80) |',
+        '|---|---|---|---|---|',
+        f'| S0 (two random boundary points) | {grades["S0"].mean():.1f} | '
+        f'{np.mean(grades["S0"] > 80):.2f} | 8 | 0.02 |',
+        f'| S3 (search from the centre of mass) | {s3.mean():.1f} | {np.mean(s3 > 80):.2f} | 70 '
+        '| 0.57 |',
+        '',
+        '## The knowledge of a learning run',
+        '',
+        f'{kb.trials} trials (ranges filter + NN); {len(kb.examples)} examples stored, average '
+        'grades '
+        f'{min((e.grade for e in kb.examples), default=0):.0f}-'
+        f'{max((e.grade for e in kb.examples), default=0):.0f} '
+        '(paper: 45 configurations graded 93-99). Mean grade per iteration: '
+        + ', '.join(f'{g:.0f}' for g in curve)
+        + '.',
+        '',
+    ]
     lo, hi = scheme.ranges.ranges(kb.examples, kb.trials)
-    lines += ['Acceptable ranges learned (paper\'s Table I is lost in the text): '
-              f'a1 {np.degrees(lo[0]):.1f}-{np.degrees(hi[0]):.1f} deg, a2 {np.degrees(lo[1]):.1f}-'
-              f'{np.degrees(hi[1]):.1f} deg, d {lo[2]:.3f}-{hi[2]:.3f}.', '',
-              f'## Judging {len(s3)} S3 grasps (Tables II-V; a grasp succeeds when graded >= {params.success_grade:.0f}; '
-              'rates are fractions of all grasps)', '',
-              '| method | ruled out | false alarm | miss | success rate of the performed | performed | paper |',
-              '|---|---|---|---|---|---|---|']
-    paper = {'none': 'success 0.57 (S3 alone)', 'ranges': 'ruled out 0.60, false alarm 0.21, miss 0.04',
-             'nn': 'Table III lost', 'rbf': 'Table IV lost', 'ranges+nn': 'Table V lost', 'ranges+rbf': 'Table V lost',
-             'ranges+nn+rbf': 'Table V lost; "ranges alone similar"'}
+    lines += [
+        "Acceptable ranges learned (paper's Table I is lost in the text): "
+        f'a1 {np.degrees(lo[0]):.1f}-{np.degrees(hi[0]):.1f} deg, a2 {np.degrees(lo[1]):.1f}-'
+        f'{np.degrees(hi[1]):.1f} deg, d {lo[2]:.3f}-{hi[2]:.3f}.',
+        '',
+        f'## Judging {len(s3)} S3 grasps (Tables II-V; a grasp succeeds when graded >= '
+        f'{params.success_grade:.0f}; '
+        'rates are fractions of all grasps)',
+        '',
+        '| method | ruled out | false alarm | miss | success rate of the performed | performed | '
+        'paper |',
+        '|---|---|---|---|---|---|---|',
+    ]
+    paper = {
+        'none': 'success 0.57 (S3 alone)',
+        'ranges': 'ruled out 0.60, false alarm 0.21, miss 0.04',
+        'nn': 'Table III lost',
+        'rbf': 'Table IV lost',
+        'ranges+nn': 'Table V lost',
+        'ranges+rbf': 'Table V lost',
+        'ranges+nn+rbf': 'Table V lost; "ranges alone similar"',
+    }
     for method, r in rows.items():
-        lines.append(f'| {method} | {r["ruled_out"]:.2f} | {r["false_alarm"]:.2f} | {r["miss"]:.2f} | '
-                     f'{r["success"]:.2f} | {r["performed"]} | {paper[method]} |')
+        lines.append(
+            f'| {method} | {r["ruled_out"]:.2f} | {r["false_alarm"]:.2f} | {r["miss"]:.2f} | '
+            f'{r["success"]:.2f} | {r["performed"]} | {paper[method]} |'
+        )
     good = s3 >= params.success_grade
-    lines += ['', 'The ranges filter with the same examples after fewer learned trials (its margins, '
-              '`(possible - example) exp(-0.1 n)`, shrink with n):', '',
-              '| n | ruled out | false alarm | miss |', '|---|---|---|---|']
+    lines += [
+        '',
+        'The ranges filter with the same examples after fewer learned trials (its margins, '
+        '`(possible - example) exp(-0.1 n)`, shrink with n):',
+        '',
+        '| n | ruled out | false alarm | miss |',
+        '|---|---|---|---|',
+    ]
     for n in (0, 5, 10, 20, kb.trials):
         passed = np.array([scheme.ranges.accepts(q, kb.examples, n) for q in s3_quality])
-        lines.append(f'| {n} | {np.mean(~passed):.2f} | {np.mean(good & ~passed):.2f} | {np.mean(~good & passed):.2f} |')
+        lines.append(
+            f'| {n} | {np.mean(~passed):.2f} | {np.mean(good & ~passed):.2f} | '
+            f'{np.mean(~good & passed):.2f} |'
+        )
     text = '\n'.join(lines) + '\n'
     print(text)
     os.makedirs(args.out, exist_ok=True)
@@ -170,9 +214,11 @@ def main():
     with open(os.path.join(args.out, 'judged.csv'), 'w', newline='') as f:
         w = csv.writer(f)
         w.writerow(['a1_rad', 'a2_rad', 'd', 'grade'] + [f'passed_{m}' for m in METHODS])
-        for q, g in zip(s3_quality, s3):
-            w.writerow([f'{q[0]:.5f}', f'{q[1]:.5f}', f'{q[2]:.5f}', f'{g:.2f}']
-                       + [int(scheme.estimate(q, m)[0]) for m in METHODS])
+        for q, g in zip(s3_quality, s3, strict=True):
+            w.writerow(
+                [f'{q[0]:.5f}', f'{q[1]:.5f}', f'{q[2]:.5f}', f'{g:.2f}']
+                + [int(scheme.estimate(q, m)[0]) for m in METHODS]
+            )
     print(f'wrote {args.out}/reproduction.md and judged.csv')
     return 0
 

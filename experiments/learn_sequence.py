@@ -36,13 +36,19 @@ OBJECTS = ['ledge_3', 'ledge_5', 'ledge_bolt', 'l_shape']
 
 def learner_configs(args):
     configs = {}
-    for kind, option, dimension in ((ORIENTATION, args.orientation_phi, 5), (POSITION, args.position_x, 2)):
+    for kind, option, dimension in (
+        (ORIENTATION, args.orientation_phi, 5),
+        (POSITION, args.position_x, 2),
+    ):
         if option:
             intervals, order = (int(v) for v in option.split(','))
             dimensions = [list(d) for d in DEFAULTS[kind]['dimensions']]
             dimensions[dimension][2:4] = [intervals, order]
             configs[kind] = {'dimensions': dimensions}
-    for kind, value in ((ORIENTATION, args.orientation_initial_q), (POSITION, args.position_initial_q)):
+    for kind, value in (
+        (ORIENTATION, args.orientation_initial_q),
+        (POSITION, args.position_initial_q),
+    ):
         if value is not None:
             configs.setdefault(kind, {})['initial_q'] = value
     return configs
@@ -52,34 +58,63 @@ def run(job):
     seed, args = job
     rows = []
     with tempfile.TemporaryDirectory(prefix='learn-sequence-') as directory:
-        cell = PlainCell(os.path.join(directory, 'cell.db'), seed=seed, learner_configs=learner_configs(args),
-                         algorithm=AlgorithmParameters(optimal_needs_both=not args.global_only))
+        cell = PlainCell(
+            os.path.join(directory, 'cell.db'),
+            seed=seed,
+            learner_configs=learner_configs(args),
+            algorithm=AlgorithmParameters(optimal_needs_both=not args.global_only),
+        )
         rng = np.random.default_rng(seed)
         c = cell.sim.config
         try:
             for presentation in range(1, args.rounds + 1):
                 for name in args.objects:
-                    pose = (float(rng.uniform(*c.spawn_x)), float(rng.uniform(*c.spawn_y)),
-                            float(rng.uniform(-math.pi, math.pi)))
+                    pose = (
+                        float(rng.uniform(*c.spawn_x)),
+                        float(rng.uniform(*c.spawn_y)),
+                        float(rng.uniform(-math.pi, math.pi)),
+                    )
                     cell.present(name, pose)
                     before, started = cell.trials, time.monotonic()
-                    row = dict(seed=seed, presentation=presentation, object=name, trials=0, optimal=False,
-                               both_criteria=False, hold_torque_mNm=float('nan'), grasp_to_centre_of_mass_mm=float('nan'),
-                               case='', message='')
+                    row = dict(
+                        seed=seed,
+                        presentation=presentation,
+                        object=name,
+                        trials=0,
+                        optimal=False,
+                        both_criteria=False,
+                        hold_torque_mNm=float('nan'),
+                        grasp_to_centre_of_mass_mm=float('nan'),
+                        case='',
+                        message='',
+                    )
                     try:
                         out = cell.learn_grasp(name, steps_max=args.steps, similarity=True)
                         to_area, to_mass = grasp_error(cell, out)
-                        row.update(optimal=out.success, both_criteria=out.optimal, hold_torque_mNm=1000 * out.hold_torque,
-                                   grasp_to_centre_of_mass_mm=1000 * to_mass,
-                                   case='ABC'[out.match.decision] if out.match and out.match.found else 'C')
-                    except RuntimeError as error:       # vision or a camera move failed
+                        row.update(
+                            optimal=out.success,
+                            both_criteria=out.optimal,
+                            hold_torque_mNm=1000 * out.hold_torque,
+                            grasp_to_centre_of_mass_mm=1000 * to_mass,
+                            case='ABC'[out.match.decision]
+                            if out.match and out.match.found
+                            else 'C',
+                        )
+                    except RuntimeError as error:  # vision or a camera move failed
                         row['message'] = str(error)
                     row['trials'] = cell.trials - before
                     rows.append(row)
-                    print(f'  seed {seed} {name:11s} #{presentation}: {"optimal" if row["optimal"] else "missed ":7s} '
-                          f'{"" if row["both_criteria"] or not row["optimal"] else "(the object moved) "}'
-                          f'in {row["trials"]:2d} trials ({time.monotonic() - started:.0f} s) {row["message"]}',
-                          flush=True)
+                    moved = (
+                        '' if row['both_criteria'] or not row['optimal'] else '(the object moved) '
+                    )
+                    print(
+                        f'  seed {seed} {name:11s} #{presentation}: '
+                        f'{"optimal" if row["optimal"] else "missed ":7s} '
+                        f'{moved}in {row["trials"]:2d} trials '
+                        f'({time.monotonic() - started:.0f} s) '
+                        f'{row["message"]}',
+                        flush=True,
+                    )
         finally:
             cell.close()
     return rows
@@ -91,17 +126,32 @@ def main():
     parser.add_argument('--objects', nargs='+', default=OBJECTS)
     parser.add_argument('--rounds', type=int, default=3, help='presentations of each object')
     parser.add_argument('--steps', type=int, default=12, help='steps_max per presentation')
-    parser.add_argument('--orientation-phi', default='', help="intervals,order of phi (default: the learner's)")
-    parser.add_argument('--position-x', default='', help="intervals,order of x (default: the learner's)")
-    parser.add_argument('--orientation-initial-q', type=float, default=None, help="a new orientation learner's Q")
-    parser.add_argument('--position-initial-q', type=float, default=None, help="a new position learner's Q")
-    parser.add_argument('--global-only', action='store_true',
-                        help='the final test is the global criterion alone (optimal_needs_both: false)')
+    parser.add_argument(
+        '--orientation-phi', default='', help="intervals,order of phi (default: the learner's)"
+    )
+    parser.add_argument(
+        '--position-x', default='', help="intervals,order of x (default: the learner's)"
+    )
+    parser.add_argument(
+        '--orientation-initial-q', type=float, default=None, help="a new orientation learner's Q"
+    )
+    parser.add_argument(
+        '--position-initial-q', type=float, default=None, help="a new position learner's Q"
+    )
+    parser.add_argument(
+        '--global-only',
+        action='store_true',
+        help='the final test is the global criterion alone (optimal_needs_both: false)',
+    )
     parser.add_argument('--jobs', type=int, default=2)
     parser.add_argument('--out', default='/tmp/learn_sequence')
     args = parser.parse_args()
-    print(f'learn sequence {args.objects} x {args.rounds}, at most {args.steps} steps, seeds {args.seeds}, '
-          f'learner overrides {learner_configs(args) or "none"}', flush=True)
+    print(
+        f'learn sequence {args.objects} x {args.rounds}, at most {args.steps} steps, seeds '
+        f'{args.seeds}, '
+        f'learner overrides {learner_configs(args) or "none"}',
+        flush=True,
+    )
     with multiprocessing.get_context('spawn').Pool(args.jobs) as pool:
         results = pool.map(run, [(seed, args) for seed in args.seeds], chunksize=1)
     rows = [row for seed_rows in results for row in seed_rows]
@@ -113,15 +163,25 @@ def main():
     print(f'\n{"seed":>4s} {"trials":>6s} {"missed":>6s}  last round all optimal')
     for seed_rows in results:
         last = [r for r in seed_rows if r['presentation'] == args.rounds]
-        print(f'{seed_rows[0]["seed"]:4d} {sum(r["trials"] for r in seed_rows):6d} '
-              f'{sum(not r["optimal"] for r in seed_rows):6d}  {all(r["optimal"] for r in last)}'
-              + ''.join(f'  ({r["object"]} #{r["presentation"]} missed)' for r in seed_rows if not r['optimal']))
+        print(
+            f'{seed_rows[0]["seed"]:4d} {sum(r["trials"] for r in seed_rows):6d} '
+            f'{sum(not r["optimal"] for r in seed_rows):6d}  {all(r["optimal"] for r in last)}'
+            + ''.join(
+                f'  ({r["object"]} #{r["presentation"]} missed)'
+                for r in seed_rows
+                if not r['optimal']
+            )
+        )
     missed = sum(not r['optimal'] for r in rows)
     moved = sum(r['optimal'] and not r['both_criteria'] for r in rows)
-    print(f'all: {sum(r["trials"] for r in rows)} trials, {missed} of {len(rows)} presentations missed '
-          f'({moved} more ended on a grip that moved the object), '
-          f'last round all optimal in {sum(all(r["optimal"] for r in s if r["presentation"] == args.rounds) for s in results)}'
-          f' of {len(results)} seeds')
+    print(
+        f'all: {sum(r["trials"] for r in rows)} trials, {missed} of {len(rows)} presentations '
+        'missed '
+        f'({moved} more ended on a grip that moved the object), '
+        f'last round all optimal in '
+        f'{sum(all(r["optimal"] for r in s if r["presentation"] == args.rounds) for s in results)}'
+        f' of {len(results)} seeds'
+    )
     print(f'wrote {args.out}/learn_sequence.csv')
     return 0
 

@@ -11,6 +11,7 @@ CELL = os.path.join(ROOT, 'cell')
 def spin_until(node, predicate, timeout):
     """Spin ``node`` until ``predicate()`` is true or ``timeout`` s of wall time passed."""
     import rclpy
+
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         if predicate():
@@ -29,26 +30,43 @@ def call_service(node, client, request, timeout=20.0):
 
 def run_cell_command(*args, timeout=120):
     """Run ``./cell ARGS`` and return the CompletedProcess (text, both streams)."""
-    return subprocess.run([CELL, *args], capture_output=True, text=True, timeout=timeout,
-                          stdin=subprocess.DEVNULL)
+    return subprocess.run(
+        [CELL, *args], capture_output=True, text=True, timeout=timeout, stdin=subprocess.DEVNULL
+    )
 
 
 def write_cell(tmp_path, nodes, namespace=''):
     """Write a cell description whose parameter files are the installed defaults."""
     import yaml
+
     path = tmp_path / 'cell.yaml'
     path.write_text(yaml.safe_dump({'namespace': namespace, 'nodes': nodes}))
     return str(path)
 
 
-SIM_NODE = {'name': 'sim', 'package': 'grasp_sim', 'executable': 'sim_node',
-            'parameters': ['package://grasp_sim/config/sim.yaml'], 'use_sim_time': False}
-MONITOR_NODE = {'name': 'cell_monitor', 'package': 'grasp_bringup', 'executable': 'cell_monitor',
-                'parameters': [os.path.join(ROOT, 'tests', 'data', 'cell_monitor_sim_only.yaml')]}
-PACED_SIM_NODE = dict(SIM_NODE, parameters=SIM_NODE['parameters'] + [
-    os.path.join(ROOT, 'tests', 'data', 'sim_paced.yaml')])
-EXECUTOR_NODE = {'name': 'grasp_executor', 'package': 'grasp_sim', 'executable': 'grasp_executor',
-                 'parameters': ['package://grasp_sim/config/grasp_executor.yaml']}
+SIM_NODE = {
+    'name': 'sim',
+    'package': 'grasp_sim',
+    'executable': 'sim_node',
+    'parameters': ['package://grasp_sim/config/sim.yaml'],
+    'use_sim_time': False,
+}
+MONITOR_NODE = {
+    'name': 'cell_monitor',
+    'package': 'grasp_bringup',
+    'executable': 'cell_monitor',
+    'parameters': [os.path.join(ROOT, 'tests', 'data', 'cell_monitor_sim_only.yaml')],
+}
+PACED_SIM_NODE = dict(
+    SIM_NODE,
+    parameters=SIM_NODE['parameters'] + [os.path.join(ROOT, 'tests', 'data', 'sim_paced.yaml')],
+)
+EXECUTOR_NODE = {
+    'name': 'grasp_executor',
+    'package': 'grasp_sim',
+    'executable': 'grasp_executor',
+    'parameters': ['package://grasp_sim/config/grasp_executor.yaml'],
+}
 
 
 def running_cell(directory, nodes, node=None):
@@ -58,10 +76,13 @@ def running_cell(directory, nodes, node=None):
     cell's is: a simulator of an earlier test's cell still shutting down (or its endpoints,
     until their lease ends) would otherwise answer services and mix its wrench stream in."""
     import threading
+
     from grasp_bringup import cell_description, runner
+
     if node is not None:
-        assert spin_until(node, lambda: node.count_publishers('/clock') == 0, 30.0), \
+        assert spin_until(node, lambda: node.count_publishers('/clock') == 0, 30.0), (
             'a simulator of an earlier test is still on this ROS domain'
+        )
     cell = runner.Cell(cell_description.load(write_cell(directory, nodes)))
     thread = threading.Thread(target=cell.run, daemon=True)
     thread.start()
@@ -92,11 +113,29 @@ def descendants(pid):
             result.append((child, command))
             todo.append(child)
     return result
-VISION_NODE = {'name': 'hand_camera_vision', 'package': 'grasp_vision', 'executable': 'hand_camera_vision',
-               'parameters': ['package://grasp_vision/config/hand_camera_vision.yaml']}
-ORIENTATION_NODE = {'name': 'orientation_learner', 'package': 'grasp_learner', 'executable': 'orientation_learner',
-                    'parameters': ['package://grasp_learner/config/learners.yaml']}
-POSITION_NODE = {'name': 'position_learner', 'package': 'grasp_learner', 'executable': 'position_learner',
-                 'parameters': ['package://grasp_learner/config/learners.yaml']}
-SIDE_VISION_NODE = {'name': 'side_camera_vision', 'package': 'grasp_vision', 'executable': 'side_camera_vision',
-                    'parameters': ['package://grasp_vision/config/side_camera_vision.yaml']}
+
+
+VISION_NODE = {
+    'name': 'hand_camera_vision',
+    'package': 'grasp_vision',
+    'executable': 'hand_camera_vision',
+    'parameters': ['package://grasp_vision/config/hand_camera_vision.yaml'],
+}
+ORIENTATION_NODE = {
+    'name': 'orientation_learner',
+    'package': 'grasp_learner',
+    'executable': 'orientation_learner',
+    'parameters': ['package://grasp_learner/config/learners.yaml'],
+}
+POSITION_NODE = {
+    'name': 'position_learner',
+    'package': 'grasp_learner',
+    'executable': 'position_learner',
+    'parameters': ['package://grasp_learner/config/learners.yaml'],
+}
+SIDE_VISION_NODE = {
+    'name': 'side_camera_vision',
+    'package': 'grasp_vision',
+    'executable': 'side_camera_vision',
+    'parameters': ['package://grasp_vision/config/side_camera_vision.yaml'],
+}

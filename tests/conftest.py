@@ -12,9 +12,9 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 def ros_node():
     """An rclpy node for talking to the graph under test."""
     import rclpy
+
     rclpy.init()
     node = rclpy.create_node(f'test_probe_{os.getpid()}')
     yield node
     node.destroy_node()
     rclpy.try_shutdown()
-

@@ -16,7 +16,7 @@ def footprint(obj, resolution=RESOLUTION):
     """Filled footprint of a CatalogObject: (mask, xs, ys) in the object frame."""
     extents = []
     for p in obj.primitives:
-        reach = (math.hypot(p.size[0], p.size[1]) / 2 if p.kind == 'box' else p.size[0])
+        reach = math.hypot(p.size[0], p.size[1]) / 2 if p.kind == 'box' else p.size[0]
         extents.append((p.xyz[0] - reach, p.xyz[0] + reach, p.xyz[1] - reach, p.xyz[1] + reach))
     e = np.array(extents)
     xs = np.arange(e[:, 0].min() - 0.001, e[:, 1].max() + 0.001, resolution)
@@ -30,7 +30,7 @@ def footprint(obj, resolution=RESOLUTION):
             local_y = p.rotation[0, 1] * dx + p.rotation[1, 1] * dy
             mask |= (np.abs(local_x) <= p.size[0] / 2) & (np.abs(local_y) <= p.size[1] / 2)
         else:
-            mask |= dx ** 2 + dy ** 2 <= p.size[0] ** 2
+            mask |= dx**2 + dy**2 <= p.size[0] ** 2
     return ndimage.binary_fill_holes(mask), xs, ys
 
 
@@ -51,7 +51,7 @@ class TrueSilhouette:
         mu20, mu02 = np.mean(centred[:, 0] ** 2), np.mean(centred[:, 1] ** 2)
         mu11 = np.mean(centred[:, 0] * centred[:, 1])
         self.axis_angle = 0.5 * math.atan2(2 * mu11, mu20 - mu02)
-        self.area = len(world) * RESOLUTION ** 2
+        self.area = len(world) * RESOLUTION**2
 
     def contains(self, points):
         local = (np.asarray(points) - self.offset) @ self.rotation

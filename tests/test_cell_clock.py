@@ -14,9 +14,13 @@ from grasp_bringup import cell_description
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CELL = os.path.join(ROOT, 'src', 'grasp_bringup', 'config', 'cell.yaml')
 # Calls that read the node's clock (a timer without an explicit clock runs on it).
-READS_CLOCK = re.compile(r'get_clock\(\)|self\.now\(\)|create_timer\((?![^)]*clock=)|create_rate\(')
+READS_CLOCK = re.compile(
+    r'get_clock\(\)|self\.now\(\)|create_timer\((?![^)]*clock=)|create_rate\('
+)
 # Nodes that read the clock on purpose on wall time, and why.
-WALL_TIME = {'cell_monitor': 'reports every period of wall time: a stopped /clock must not stop it'}
+WALL_TIME = {
+    'cell_monitor': 'reports every period of wall time: a stopped /clock must not stop it'
+}
 
 
 def entry_points():
@@ -58,8 +62,10 @@ def test_every_node_that_reads_the_clock_has_sim_time_and_no_other():
             continue
         needs = reads_clock(path) and spec.name not in WALL_TIME
         if needs != spec.use_sim_time:
-            wrong.append(f'{spec.name}: use_sim_time {spec.use_sim_time}, but its code '
-                         f'{"reads" if needs else "never reads"} the clock')
+            wrong.append(
+                f'{spec.name}: use_sim_time {spec.use_sim_time}, but its code '
+                f'{"reads" if needs else "never reads"} the clock'
+            )
     assert not wrong, '; '.join(wrong)
     assert any(spec.use_sim_time for spec in cell.nodes if spec.name == 'grasp_executor')
 
@@ -68,5 +74,8 @@ def test_the_check_sees_a_clock_read(tmp_path):
     module = tmp_path / 'node.py'
     module.write_text('class N:\n    def f(self):\n        return self.get_clock().now()\n')
     assert reads_clock(str(module))
-    module.write_text("class N:\n    def f(self):\n        self.create_timer(1.0, self.g, clock=Clock(clock_type=STEADY))\n")
+    module.write_text(
+        'class N:\n    def f(self):\n        self.create_timer(1.0, self.g, '
+        'clock=Clock(clock_type=STEADY))\n'
+    )
     assert not reads_clock(str(module))

@@ -7,10 +7,18 @@ import subprocess
 import threading
 
 import pytest
+from cell_testing import (
+    CELL,
+    MONITOR_NODE,
+    SIM_NODE,
+    call_service,
+    descendants,
+    run_cell_command,
+    spin_until,
+    write_cell,
+)
 from rclpy.qos import DurabilityPolicy, QoSProfile
 
-from cell_testing import (CELL, MONITOR_NODE, SIM_NODE, call_service, descendants,
-                          run_cell_command, spin_until, write_cell)
 from grasp_bringup import cell_description, isolation, runner
 from grasp_msgs.msg import CellStatus
 from grasp_msgs.srv import ListObjects, SpawnObject
@@ -54,8 +62,11 @@ def test_topic_and_service_cross_between_two_runner_processes(ros_node, tmp_path
         request = SpawnObject.Request(name='ledge_3', random_pose=True)
         response = call_service(ros_node, spawn, request)
         assert response.success, response.message
-        listing = call_service(ros_node, ros_node.create_client(ListObjects, 'sim/list_objects'),
-                               ListObjects.Request())
+        listing = call_service(
+            ros_node,
+            ros_node.create_client(ListObjects, 'sim/list_objects'),
+            ListObjects.Request(),
+        )
         assert response.object_id in listing.object_ids
     finally:
         cell.request_stop('test over')
@@ -66,8 +77,13 @@ def test_topic_and_service_cross_between_two_runner_processes(ros_node, tmp_path
 
 def test_up_stops_the_cell_and_names_the_node_that_died(ros_node, tmp_path):
     path = write_cell(tmp_path, [SIM_NODE, MONITOR_NODE])
-    up = subprocess.Popen([CELL, 'up', path], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                          text=True, stdin=subprocess.DEVNULL)
+    up = subprocess.Popen(
+        [CELL, 'up', path],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        stdin=subprocess.DEVNULL,
+    )
     try:
         latest = status_listener(ros_node)
         assert spin_until(ros_node, lambda: cell_ready(latest), 60.0), latest.get('msg')
@@ -80,14 +96,20 @@ def test_up_stops_the_cell_and_names_the_node_that_died(ros_node, tmp_path):
             up.kill()
     assert up.returncode == 1
     assert "node 'sim' exited with code -9; stopped the others" in err
-    assert '[cell_monitor]' in out          # logs are prefixed with the node name
+    assert '[cell_monitor]' in out  # logs are prefixed with the node name
     assert not [pid for pid, command in descendants(up.pid)]
 
 
-@pytest.mark.parametrize('args, message', [
-    (['run', 'no_such_package', 'x'], "cell: package 'no_such_package' not found"),
-    (['run', 'grasp_sim', 'no_such_exe'], "cell: no executable 'no_such_exe' in package 'grasp_sim'"),
-])
+@pytest.mark.parametrize(
+    'args, message',
+    [
+        (['run', 'no_such_package', 'x'], "cell: package 'no_such_package' not found"),
+        (
+            ['run', 'grasp_sim', 'no_such_exe'],
+            "cell: no executable 'no_such_exe' in package 'grasp_sim'",
+        ),
+    ],
+)
 def test_run_rejects_unknown_package_or_executable(args, message):
     result = run_cell_command(*args)
     assert result.returncode != 0
@@ -95,13 +117,19 @@ def test_run_rejects_unknown_package_or_executable(args, message):
     assert len(lines) == 1 and lines[0].startswith(message), result.stderr
 
 
-@pytest.mark.parametrize('text, message', [
-    ('nodes: [', 'is not valid YAML at line'),
-    ('nodes: []', "'nodes' must be a non-empty list"),
-    ('nodes:\n  - {name: sim, package: grasp_sim}', "'executable' must be a non-empty string"),
-    ('nodes:\n  - {name: sim, package: no_pkg, executable: x}', "package 'no_pkg' not found"),
-    ('nodes:\n  - {name: "bad name", package: grasp_sim, executable: sim_node}', 'not a valid ROS name'),
-])
+@pytest.mark.parametrize(
+    'text, message',
+    [
+        ('nodes: [', 'is not valid YAML at line'),
+        ('nodes: []', "'nodes' must be a non-empty list"),
+        ('nodes:\n  - {name: sim, package: grasp_sim}', "'executable' must be a non-empty string"),
+        ('nodes:\n  - {name: sim, package: no_pkg, executable: x}', "package 'no_pkg' not found"),
+        (
+            'nodes:\n  - {name: "bad name", package: grasp_sim, executable: sim_node}',
+            'not a valid ROS name',
+        ),
+    ],
+)
 def test_up_rejects_a_malformed_cell(tmp_path, text, message):
     path = tmp_path / 'bad.yaml'
     path.write_text(text)
@@ -119,24 +147,36 @@ def test_up_rejects_a_missing_cell_file(tmp_path):
 
 def test_nodes_die_with_a_killed_runner(ros_node, tmp_path):
     path = write_cell(tmp_path, [SIM_NODE, MONITOR_NODE])
-    up = subprocess.Popen([CELL, 'up', path], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                          stdin=subprocess.DEVNULL)
+    up = subprocess.Popen(
+        [CELL, 'up', path],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        stdin=subprocess.DEVNULL,
+    )
     latest = status_listener(ros_node)
     assert spin_until(ros_node, lambda: cell_ready(latest), 60.0)
     nodes = [pid for pid, command in descendants(up.pid) if 'lib/grasp_' in command]
     assert len(nodes) == 2
-    os.kill(up.pid, signal.SIGKILL)            # ./cell execs the runner: no chance to stop its nodes
+    os.kill(up.pid, signal.SIGKILL)  # ./cell execs the runner: no chance to stop its nodes
     up.wait(30)
 
     def gone():
-        return all(not os.path.exists(f'/proc/{pid}') or
-                   open(f'/proc/{pid}/stat').read().rsplit(')', 1)[1].split()[0] == 'Z' for pid in nodes)
+        return all(
+            not os.path.exists(f'/proc/{pid}')
+            or open(f'/proc/{pid}/stat').read().rsplit(')', 1)[1].split()[0] == 'Z'
+            for pid in nodes
+        )
+
     assert spin_until(ros_node, gone, 30.0)
 
 
 def test_setup_names_what_is_missing(tmp_path):
-    wrong = subprocess.run([CELL, 'setup'], capture_output=True, text=True,
-                           env=dict(os.environ, CELL_PYTHON='python3.11-missing'))
+    wrong = subprocess.run(
+        [CELL, 'setup'],
+        capture_output=True,
+        text=True,
+        env=dict(os.environ, CELL_PYTHON='python3.11-missing'),
+    )
     assert wrong.returncode == 2
     assert 'Python 3.11 not found' in wrong.stderr and 'python3.11-venv' in wrong.stderr
     # a PATH with everything but cmake
@@ -149,7 +189,8 @@ def test_setup_names_what_is_missing(tmp_path):
             target = bin_dir / name
             if name != 'cmake' and not target.exists():
                 target.symlink_to(os.path.join(directory, name))
-    no_cmake = subprocess.run([CELL, 'setup'], capture_output=True, text=True,
-                              env=dict(os.environ, PATH=str(bin_dir)))
+    no_cmake = subprocess.run(
+        [CELL, 'setup'], capture_output=True, text=True, env=dict(os.environ, PATH=str(bin_dir))
+    )
     assert no_cmake.returncode == 2
     assert "cmake not found; install Debian's cmake" in no_cmake.stderr

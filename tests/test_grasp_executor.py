@@ -7,13 +7,13 @@ import math
 
 import numpy as np
 import pytest
+from cell_testing import EXECUTOR_NODE, PACED_SIM_NODE, call_service, running_cell, spin_until
 from geometry_msgs.msg import PoseStamped, WrenchStamped
 from rclpy.action import ActionClient
 from sensor_msgs.msg import CameraInfo, JointState
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from cell_testing import EXECUTOR_NODE, PACED_SIM_NODE, call_service, running_cell, spin_until
 from grasp_msgs.action import ExecuteGrasp, GripperCommand, MoveHandCamera
 from grasp_msgs.msg import GraspPose2D, TrialPhase
 from grasp_msgs.srv import GetObjectState, ListObjects, RemoveObject, SpawnObject
@@ -21,7 +21,9 @@ from grasp_msgs.srv import GetObjectState, ListObjects, RemoveObject, SpawnObjec
 
 @pytest.fixture(scope='module')
 def cell(tmp_path_factory, ros_node):
-    yield from running_cell(tmp_path_factory.mktemp('cell'), [PACED_SIM_NODE, EXECUTOR_NODE], ros_node)
+    yield from running_cell(
+        tmp_path_factory.mktemp('cell'), [PACED_SIM_NODE, EXECUTOR_NODE], ros_node
+    )
 
 
 def stamp(t):
@@ -30,7 +32,9 @@ def stamp(t):
 
 def spawn(node, name, x=0.5, y=0.0, yaw=0.0):
     client = node.create_client(SpawnObject, 'sim/spawn_object')
-    response = call_service(node, client, SpawnObject.Request(name=name, pose=GraspPose2D(x=x, y=y, yaw=yaw)))
+    response = call_service(
+        node, client, SpawnObject.Request(name=name, pose=GraspPose2D(x=x, y=y, yaw=yaw))
+    )
     assert response.success, response.message
     return response.object_id
 
@@ -41,8 +45,14 @@ def remove(node, object_id):
 
 
 def grasp_goal(x=0.5, y=0.0, yaw=math.pi / 2, **fields):
-    goal = ExecuteGrasp.Goal(trial_id='test', approach_height=0.10, grasp_height=0.012,
-                             gripper_force=20.0, lift_height=0.10, hold_time=1.0)
+    goal = ExecuteGrasp.Goal(
+        trial_id='test',
+        approach_height=0.10,
+        grasp_height=0.012,
+        gripper_force=20.0,
+        lift_height=0.10,
+        hold_time=1.0,
+    )
     goal.grasp.header.frame_id, goal.grasp.x, goal.grasp.y, goal.grasp.yaw = 'table', x, y, yaw
     for key, value in fields.items():
         setattr(goal, key, value)
@@ -64,22 +74,32 @@ def test_a_commanded_grasp_lifts_the_ledge_and_the_wrench_steps_by_its_weight(ce
     object_id = spawn(ros_node, 'ledge_3')
     phases, wrenches, held = {}, [], {}
     state = ros_node.create_client(GetObjectState, 'sim/get_object_state')
-    assert state.wait_for_service(timeout_sec=30.0)    # a request sent before matching is lost
+    assert state.wait_for_service(timeout_sec=30.0)  # a request sent before matching is lost
 
     def on_phase(msg):
         phases[msg.phase] = stamp(msg.header.stamp)
         if msg.phase == TrialPhase.HOLD:
             future = state.call_async(GetObjectState.Request(object_id=object_id))
             future.add_done_callback(lambda f: held.update(state=f.result()))
+
     # subscriptions live as long as the module's node: destroying entities and creating
     # new ones on it once deadlocked rclpy's create_client
-    subs = [ros_node.create_subscription(TrialPhase, 'grasp_executor/phase', on_phase, 20),
-            ros_node.create_subscription(
-                WrenchStamped, 'force_torque_sensor_broadcaster/wrench',
-                lambda m: wrenches.append((stamp(m.header.stamp), m.wrench.force.z)), 10000)]
+    _subs = [
+        ros_node.create_subscription(TrialPhase, 'grasp_executor/phase', on_phase, 20),
+        ros_node.create_subscription(
+            WrenchStamped,
+            'force_torque_sensor_broadcaster/wrench',
+            lambda m: wrenches.append((stamp(m.header.stamp), m.wrench.force.z)),
+            10000,
+        ),
+    ]
     client = ActionClient(ros_node, ExecuteGrasp, 'execute_grasp')
     _, response = run_goal(ros_node, client, grasp_goal())
-    assert spin_until(ros_node, lambda: 'state' in held and TrialPhase.DONE in phases, 10.0), (held, phases, response.result)
+    assert spin_until(ros_node, lambda: 'state' in held and TrialPhase.DONE in phases, 10.0), (
+        held,
+        phases,
+        response.result,
+    )
     result = response.result
     assert result.result_code == ExecuteGrasp.Result.SUCCEEDED, result.message
     assert result.stalled and 0.015 < result.closed_position < 0.03
@@ -88,19 +108,26 @@ def test_a_commanded_grasp_lifts_the_ledge_and_the_wrench_steps_by_its_weight(ce
     lifted = held['state']
     assert lifted.pose.pose.position.z > 0.05 and not lifted.touching_table
     w = np.array(wrenches)
-    free = w[(w[:, 0] > phases[TrialPhase.DESCEND] - 0.15) & (w[:, 0] < phases[TrialPhase.DESCEND]), 1]
+    free = w[
+        (w[:, 0] > phases[TrialPhase.DESCEND] - 0.15) & (w[:, 0] < phases[TrialPhase.DESCEND]), 1
+    ]
     hold = w[(w[:, 0] > phases[TrialPhase.HOLD] + 0.3) & (w[:, 0] < phases[TrialPhase.LOWER]), 1]
     window = phases[TrialPhase.LOWER] - phases[TrialPhase.HOLD] - 0.3
-    assert len(free) >= 0.9 * 100 * 0.15 and len(hold) >= 0.9 * 100 * window     # ft_rate 100 Hz of sim time
+    assert (
+        len(free) >= 0.9 * 100 * 0.15 and len(hold) >= 0.9 * 100 * window
+    )  # ft_rate 100 Hz of sim time
     assert hold.mean() - free.mean() == pytest.approx(lifted.mass * 9.81, rel=0.10)
     remove(ros_node, object_id)
 
 
-@pytest.mark.parametrize('fields, code', [
-    ({'x': math.nan}, ExecuteGrasp.Result.INVALID_GOAL),
-    ({'grasp_height': 0.2}, ExecuteGrasp.Result.INVALID_GOAL),
-    ({'x': 1.5}, ExecuteGrasp.Result.UNREACHABLE),
-])
+@pytest.mark.parametrize(
+    'fields, code',
+    [
+        ({'x': math.nan}, ExecuteGrasp.Result.INVALID_GOAL),
+        ({'grasp_height': 0.2}, ExecuteGrasp.Result.INVALID_GOAL),
+        ({'x': 1.5}, ExecuteGrasp.Result.UNREACHABLE),
+    ],
+)
 def test_bad_and_unreachable_goals_abort_with_a_reason(cell, ros_node, fields, code):
     position = {k: fields.pop(k) for k in ('x', 'y') if k in fields}
     client = ActionClient(ros_node, ExecuteGrasp, 'execute_grasp')
@@ -117,6 +144,7 @@ def test_cancel_stops_a_trial(cell, ros_node):
         if feedback.feedback.phase == TrialPhase.DESCEND and 'sent' not in canceled:
             canceled['sent'] = True
             canceled['future'] = handle_box['handle'].cancel_goal_async()
+
     assert client.wait_for_server(timeout_sec=60.0)
     handle_box = {}
     sent = client.send_goal_async(grasp_goal(y=0.1), feedback_callback=on_feedback)
@@ -133,9 +161,12 @@ def test_a_blocked_descent_stops_on_contact_and_backs_off(cell, ros_node):
     # the 2 mm they are sent to; the wrist force stops the descent
     from grasp_sim.arm_kinematics import ArmKinematics
     from grasp_sim.cell_sim import PANDA_URDF
+
     object_id = spawn(ros_node, 'ledge_7', 0.45, -0.12, 0.0)
     client = ActionClient(ros_node, ExecuteGrasp, 'execute_grasp')
-    _, response = run_goal(ros_node, client, grasp_goal(x=0.45, y=-0.12, yaw=0.0, grasp_height=0.002))
+    _, response = run_goal(
+        ros_node, client, grasp_goal(x=0.45, y=-0.12, yaw=0.0, grasp_height=0.002)
+    )
     remove(ros_node, object_id)
     assert response.result.result_code == ExecuteGrasp.Result.CONTACT, response.result.message
     # the wrist force over the limit, or the arm stopped by its driver's reflex before a
@@ -143,12 +174,16 @@ def test_a_blocked_descent_stops_on_contact_and_backs_off(cell, ros_node):
     assert response.result.message.startswith(('descend: contact', 'descend: the arm stopped'))
     assert 'backed off to the pose above the grasp' in response.result.message
     joints = {}
-    ros_node.create_subscription(JointState, 'joint_states',  # kept, see above
-                                 lambda m: joints.update(q=dict(zip(m.name, m.position))), 5)
+    ros_node.create_subscription(
+        JointState,
+        'joint_states',  # kept, see above
+        lambda m: joints.update(q=dict(zip(m.name, m.position, strict=True))),
+        5,
+    )
     assert spin_until(ros_node, lambda: 'q' in joints, 10.0)
     kinematics = ArmKinematics(PANDA_URDF, 'panda_link0', 'panda_grasptarget')
     tool = kinematics.forward([joints['q'][name] for name in kinematics.joint_names])[0]
-    assert tool == pytest.approx([0.45, -0.12, 0.10], abs=0.005)        # back above, free to move
+    assert tool == pytest.approx([0.45, -0.12, 0.10], abs=0.005)  # back above, free to move
 
 
 def test_the_camera_pose_comes_with_every_hand_camera_image(cell, ros_node):
@@ -160,10 +195,17 @@ def test_the_camera_pose_comes_with_every_hand_camera_image(cell, ros_node):
     p = response.result.camera_pose.pose.position
     assert (p.x, p.y, p.z) == pytest.approx((0.5, 0.0, 0.40), abs=0.003)
     infos, poses = [], {}
-    subs = [ros_node.create_subscription(CameraInfo, 'hand_camera/camera_info',  # kept, see above
-                                         lambda m: infos.append(stamp(m.header.stamp)), 5),
-            ros_node.create_subscription(PoseStamped, 'hand_camera/pose',
-                                         lambda m: poses.update({stamp(m.header.stamp): m}), 5)]
+    _subs = [
+        ros_node.create_subscription(
+            CameraInfo,
+            'hand_camera/camera_info',  # kept, see above
+            lambda m: infos.append(stamp(m.header.stamp)),
+            5,
+        ),
+        ros_node.create_subscription(
+            PoseStamped, 'hand_camera/pose', lambda m: poses.update({stamp(m.header.stamp): m}), 5
+        ),
+    ]
     trigger = ros_node.create_client(Trigger, 'hand_camera/trigger')
     for _ in range(3):
         assert call_service(ros_node, trigger, Trigger.Request()).success
@@ -192,7 +234,9 @@ def test_bad_requests_are_rejected_and_the_nodes_keep_running(cell, ros_node):
     remover = ros_node.create_client(RemoveObject, 'sim/remove_object')
     assert not call_service(ros_node, remover, RemoveObject.Request(object_id='nothing')).success
     joints = {}
-    ros_node.create_subscription(JointState, 'joint_states', lambda m: joints.update(q=list(m.position)), 5)
+    ros_node.create_subscription(
+        JointState, 'joint_states', lambda m: joints.update(q=list(m.position)), 5
+    )
     assert spin_until(ros_node, lambda: 'q' in joints, 10.0)
     before = joints['q'][:7]
     bad = JointTrajectory(joint_names=[f'panda_joint{i}' for i in range(1, 8)])
@@ -204,7 +248,8 @@ def test_bad_requests_are_rejected_and_the_nodes_keep_running(cell, ros_node):
     spin_until(ros_node, lambda: False, 1.0)
     assert spin_until(ros_node, lambda: 'q' in joints, 10.0)
     assert np.allclose(joints['q'][:7], before, atol=1e-3)
-    listing = call_service(ros_node, ros_node.create_client(ListObjects, 'sim/list_objects'),
-                           ListObjects.Request())
+    listing = call_service(
+        ros_node, ros_node.create_client(ListObjects, 'sim/list_objects'), ListObjects.Request()
+    )
     assert 'ledge_3' in listing.catalog
     assert all(code is None for code in cell.exit_codes().values())

@@ -7,17 +7,22 @@ import subprocess
 import time
 
 import numpy as np
-
 from cell_testing import CELL, descendants
+
 from grasp_learner.store import Store
 
 LEARNERS = ('lib/grasp_learner/orientation_learner', 'lib/grasp_learner/position_learner')
 
 
 def learn(out, *extra):
-    return subprocess.Popen([CELL, 'learn', '--out', str(out), *extra],
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-                            text=True, start_new_session=True)
+    return subprocess.Popen(
+        [CELL, 'learn', '--out', str(out), *extra],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        stdin=subprocess.DEVNULL,
+        text=True,
+        start_new_session=True,
+    )
 
 
 def wait_for_trials(store_path, count, job, timeout=300.0):
@@ -34,7 +39,9 @@ def test_learners_killed_mid_session_lose_nothing_and_learning_goes_on(tmp_path)
     job = learn(tmp_path, '--objects', 'ledge_3', 'l_shape', '--presentations', '3')
     try:
         assert wait_for_trials(store_path, 3, job), job.communicate(timeout=60)[0][-3000:]
-        learners = [pid for pid, command in descendants(job.pid) if any(s in command for s in LEARNERS)]
+        learners = [
+            pid for pid, command in descendants(job.pid) if any(s in command for s in LEARNERS)
+        ]
         assert len(learners) == 2
         for pid in learners:
             os.kill(pid, signal.SIGKILL)
@@ -49,7 +56,10 @@ def test_learners_killed_mid_session_lose_nothing_and_learning_goes_on(tmp_path)
     before = store.trials()
     orientation = store.load_learner('orientation')
     position = {name: store.load_learner(name) for name in ('ledge_3', 'l_shape')}
-    learned = {'orientation': orientation[4], 'position': sum(p[4] for p in position.values() if p)}
+    learned = {
+        'orientation': orientation[4],
+        'position': sum(p[4] for p in position.values() if p),
+    }
     done = {k: sum(t['learner'] == k for t in before) for k in learned}
     # every trial is written before its transition is learned: at most the last one of
     # each learner is without its committed step
@@ -58,16 +68,21 @@ def test_learners_killed_mid_session_lose_nothing_and_learning_goes_on(tmp_path)
     # three trials: the first is an orientation step, the others either learner's
     assert learned['orientation'] >= 1 and learned['orientation'] + learned['position'] >= 2
 
-    job = learn(tmp_path, '--objects', 'ledge_5', '--presentations', '1', '--steps', '3', '--keep-store')
+    job = learn(
+        tmp_path, '--objects', 'ledge_5', '--presentations', '1', '--steps', '3', '--keep-store'
+    )
     output, _ = job.communicate(timeout=600)
     assert job.returncode == 0, output[-3000:]
     store = Store(store_path)
     after = store.trials()
-    assert after[:len(before)] == before                      # no committed trial lost
-    new = after[len(before):]
+    assert after[: len(before)] == before  # no committed trial lost
+    new = after[len(before) :]
     assert 1 <= len(new) <= 3
     steps = store.load_learner('orientation')[4]
     new_orientation = sum(t['learner'] == 'orientation' for t in new)
     assert steps == learned['orientation'] + new_orientation  # went on from the saved step
     # the weights went on from the saved ones: they changed, and only where trials taught
-    assert not np.array_equal(store.load_learner('orientation')[2], orientation[2]) or new_orientation == 0
+    assert (
+        not np.array_equal(store.load_learner('orientation')[2], orientation[2])
+        or new_orientation == 0
+    )

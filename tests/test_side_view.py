@@ -26,12 +26,16 @@ def hold_and_look(dx, force):
         image = s.render_side_camera()
         c = s.config.side_camera
         fx, fy, cx, cy = c.intrinsics()
-        camera = PinholeCamera(fx, fy, cx, cy, c.width, c.height, image.camera_position, image.camera_rotation)
-        tool = kinematics.forward(s.arm_positions())[0]      # the executor's FK, not sim state
+        camera = PinholeCamera(
+            fx, fy, cx, cy, c.width, c.height, image.camera_position, image.camera_rotation
+        )
+        tool = kinematics.forward(s.arm_positions())[0]  # the executor's FK, not sim state
         seen['view'] = held_object_min_height(image.depth, camera, tool)
         seen['truth'] = pb_lowest(s, object_id) - tool[2]
-    PlainTrial(sim, kinematics, object_id).run(0.5 + dx, 0.0, math.pi / 2, gripper_force=force, lift_height=0.2,
-                                               on_hold=look)
+
+    PlainTrial(sim, kinematics, object_id).run(
+        0.5 + dx, 0.0, math.pi / 2, gripper_force=force, lift_height=0.2, on_hold=look
+    )
     sim.close()
     return seen
 
@@ -41,7 +45,9 @@ def pb_lowest(sim, object_id):
     import itertools
 
     import numpy as np
+
     from grasp_sim.cell_sim import rotation_matrix
+
     state = sim.object_state(object_id)
     rotation = rotation_matrix(state['orientation'])
     lowest = math.inf
@@ -60,8 +66,11 @@ def test_a_firm_grip_and_a_swinging_one():
     swung = hold_and_look(-0.06, 5.0)
     firm_visible, firm_height = firm['view']
     swung_visible, swung_height = swung['view']
-    print(f"\nside view: firm grip {firm_height * 1000:.1f} mm (true lowest {firm['truth'] * 1000:.1f}), "
-          f"swung {swung_height * 1000:.1f} mm (true {swung['truth'] * 1000:.1f})")
+    print(
+        f'\nside view: firm grip {firm_height * 1000:.1f} mm (true lowest '
+        f'{firm["truth"] * 1000:.1f}), '
+        f'swung {swung_height * 1000:.1f} mm (true {swung["truth"] * 1000:.1f})'
+    )
     assert firm_height == pytest.approx(firm['truth'], abs=0.004)
     # hanging steeply, its very lowest corner faces away from the camera: 10 mm
     assert swung_visible and swung_height == pytest.approx(swung['truth'], abs=0.010)

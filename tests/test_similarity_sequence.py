@@ -5,9 +5,12 @@ B from that aggregate for its variant."""
 import os
 import sys
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), 'experiments'))
+sys.path.insert(
+    0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), 'experiments')
+)
 
 from fig5_similarity_sequence import SEQUENCE, run  # noqa: E402
+
 from grasp_similarity.library import CASE_B, CASE_C  # noqa: E402
 
 

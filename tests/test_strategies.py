@@ -6,18 +6,27 @@ import csv
 import subprocess
 
 from cell_testing import CELL
+
 from grasp_learner.kamon import KnowledgeBase
 from grasp_learner.store import Store
 
 
 def learn(out, *extra):
-    return subprocess.run([CELL, 'learn', '--out', str(out), *extra], stdout=subprocess.PIPE,
-                          stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, text=True, timeout=900)
+    return subprocess.run(
+        [CELL, 'learn', '--out', str(out), *extra],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        stdin=subprocess.DEVNULL,
+        text=True,
+        timeout=900,
+    )
 
 
 def test_kamon_learns_from_side_view_grades_and_keeps_its_knowledge(tmp_path):
     store_path = str(tmp_path / 'cell.db')
-    job = learn(tmp_path, '--objects', 'ledge_5', 'ledge_3', '--presentations', '1', '--strategy', 'kamon')
+    job = learn(
+        tmp_path, '--objects', 'ledge_5', 'ledge_3', '--presentations', '1', '--strategy', 'kamon'
+    )
     assert job.returncode == 0, job.stdout[-3000:]
     with open(tmp_path / 'learn.csv') as f:
         rows = list(csv.DictReader(f))
@@ -30,12 +39,21 @@ def test_kamon_learns_from_side_view_grades_and_keeps_its_knowledge(tmp_path):
     assert [t['grade'] for t in records] == grades
     knowledge = KnowledgeBase.from_dict(store.load_knowledge('kamon'))
     assert knowledge.trials == 2
-    if grades[0] >= 90:         # stored; only a later trial graded below 90 could delete it
+    if grades[0] >= 90:  # stored; only a later trial graded below 90 could delete it
         assert len(knowledge.examples) >= 1 or grades[1] < 90
     store.close()
 
     # a second session on the same store goes on from that knowledge
-    job = learn(tmp_path, '--objects', 'ledge_5', '--presentations', '1', '--strategy', 'kamon', '--keep-store')
+    job = learn(
+        tmp_path,
+        '--objects',
+        'ledge_5',
+        '--presentations',
+        '1',
+        '--strategy',
+        'kamon',
+        '--keep-store',
+    )
     assert job.returncode == 0, job.stdout[-3000:]
     store = Store(store_path)
     assert KnowledgeBase.from_dict(store.load_knowledge('kamon')).trials == 3
@@ -48,18 +66,30 @@ def test_an_unknown_strategy_is_refused(tmp_path):
     assert job.returncode == 2 and "invalid choice: 'magic'" in job.stdout
 
 
-KAMON_NODE = {'name': 'kamon_learner', 'package': 'grasp_learner', 'executable': 'kamon_learner',
-              'parameters': ['package://grasp_learner/config/kamon_learner.yaml'], 'use_sim_time': False}
+KAMON_NODE = {
+    'name': 'kamon_learner',
+    'package': 'grasp_learner',
+    'executable': 'kamon_learner',
+    'parameters': ['package://grasp_learner/config/kamon_learner.yaml'],
+    'use_sim_time': False,
+}
 
 
 def rectangle_observation():
     """A 100 x 40 mm silhouette seen at (0.5, 0) along x, as the vision reports it."""
     from geometry_msgs.msg import Point
+
     from grasp_msgs.msg import ObjectObservation
-    obs = ObjectObservation(status=ObjectObservation.STATUS_OK, axis_angle=0.0, major_length=0.1, minor_length=0.04)
+
+    obs = ObjectObservation(
+        status=ObjectObservation.STATUS_OK, axis_angle=0.0, major_length=0.1, minor_length=0.04
+    )
     obs.header.frame_id = 'table'
     obs.centroid.x, obs.centroid.y = 0.5, 0.0
-    obs.contour = [Point(x=0.5 + x, y=y) for x, y in ((-0.05, -0.02), (0.05, -0.02), (0.05, 0.02), (-0.05, 0.02))]
+    obs.contour = [
+        Point(x=0.5 + x, y=y)
+        for x, y in ((-0.05, -0.02), (0.05, -0.02), (0.05, 0.02), (-0.05, 0.02))
+    ]
     return obs
 
 
@@ -69,35 +99,59 @@ def test_the_kamon_node_rejects_bad_requests_and_keeps_what_it_learned(tmp_path,
     import threading
 
     from cell_testing import call_service, write_cell
+
     from grasp_bringup import cell_description, runner
     from grasp_msgs.srv import KamonChoose, KamonLearn
+
     store_path = str(tmp_path / 'cell.db')
-    cell = runner.Cell(cell_description.load(write_cell(tmp_path, [KAMON_NODE])),
-                       env=dict(os.environ, CELL_STORE=store_path))
+    cell = runner.Cell(
+        cell_description.load(write_cell(tmp_path, [KAMON_NODE])),
+        env=dict(os.environ, CELL_STORE=store_path),
+    )
     thread = threading.Thread(target=cell.run, daemon=True)
     thread.start()
     try:
         choose = ros_node.create_client(KamonChoose, 'kamon_learner/choose')
         learn = ros_node.create_client(KamonLearn, 'kamon_learner/learn')
         obs = rectangle_observation()
-        chosen = call_service(ros_node, choose, KamonChoose.Request(observation=obs, max_opening=0.08))
+        chosen = call_service(
+            ros_node, choose, KamonChoose.Request(observation=obs, max_opening=0.08)
+        )
         assert chosen.success and chosen.found and chosen.source == 'heuristic', chosen.message
         assert abs(chosen.grasp.x - 0.5) < 0.05 and len(chosen.quality) == 3
         # bad requests: a NaN grade, an empty contour, an unknown estimator
-        bad = call_service(ros_node, learn, KamonLearn.Request(location=chosen.location, quality=chosen.quality,
-                                                              grade=math.nan))
+        bad = call_service(
+            ros_node,
+            learn,
+            KamonLearn.Request(location=chosen.location, quality=chosen.quality, grade=math.nan),
+        )
         assert not bad.success and 'finite' in bad.message
         empty = rectangle_observation()
         empty.contour = []
-        assert 'contour' in call_service(ros_node, choose, KamonChoose.Request(observation=empty,
-                                                                               max_opening=0.08)).message
-        assert 'estimator' in call_service(ros_node, choose, KamonChoose.Request(
-            observation=obs, max_opening=0.08, estimator='magic')).message
-        learned = call_service(ros_node, learn, KamonLearn.Request(location=chosen.location, quality=chosen.quality,
-                                                                  grade=96.0))
+        assert (
+            'contour'
+            in call_service(
+                ros_node, choose, KamonChoose.Request(observation=empty, max_opening=0.08)
+            ).message
+        )
+        assert (
+            'estimator'
+            in call_service(
+                ros_node,
+                choose,
+                KamonChoose.Request(observation=obs, max_opening=0.08, estimator='magic'),
+            ).message
+        )
+        learned = call_service(
+            ros_node,
+            learn,
+            KamonLearn.Request(location=chosen.location, quality=chosen.quality, grade=96.0),
+        )
         assert learned.success and learned.stored and learned.trials == 1 and learned.examples == 1
         # the stored example comes first now, through the estimators
-        again = call_service(ros_node, choose, KamonChoose.Request(observation=obs, max_opening=0.08))
+        again = call_service(
+            ros_node, choose, KamonChoose.Request(observation=obs, max_opening=0.08)
+        )
         assert again.found and again.source == 'knowledge' and again.estimate == 96.0
     finally:
         cell.request_stop('test over')
@@ -109,7 +163,17 @@ def test_the_kamon_node_rejects_bad_requests_and_keeps_what_it_learned(tmp_path,
 def test_hybrid_learns_and_a_learned_grasp_is_used_without_exploring(tmp_path):
     # a hybrid goal: Kamon's proposal tried first (graded, learned by kamon_learner), refined
     # by Algorithm 1; the goal's best grasp becomes ledge_5's learned grasp
-    job = learn(tmp_path, '--objects', 'ledge_5', '--presentations', '1', '--steps', '3', '--strategy', 'hybrid')
+    job = learn(
+        tmp_path,
+        '--objects',
+        'ledge_5',
+        '--presentations',
+        '1',
+        '--steps',
+        '3',
+        '--strategy',
+        'hybrid',
+    )
     assert job.returncode == 0, job.stdout[-3000:]
     with open(tmp_path / 'learn.csv') as f:
         (first,) = list(csv.DictReader(f))
@@ -122,7 +186,9 @@ def test_hybrid_learns_and_a_learned_grasp_is_used_without_exploring(tmp_path):
     store.close()
     assert learned is not None and learned['stable']
     # use_learned: one trial of that grasp, nothing explored
-    job = learn(tmp_path, '--objects', 'ledge_5', '--presentations', '1', '--use-learned', '--keep-store')
+    job = learn(
+        tmp_path, '--objects', 'ledge_5', '--presentations', '1', '--use-learned', '--keep-store'
+    )
     assert job.returncode == 0, job.stdout[-3000:]
     with open(tmp_path / 'learn.csv') as f:
         (used,) = list(csv.DictReader(f))

@@ -4,12 +4,19 @@ pose the executor reports, grasp features on request, bad images rejected."""
 import math
 
 import pytest
+from cell_testing import (
+    EXECUTOR_NODE,
+    PACED_SIM_NODE,
+    SIDE_VISION_NODE,
+    VISION_NODE,
+    call_service,
+    running_cell,
+    spin_until,
+)
 from rclpy.action import ActionClient
 from sensor_msgs.msg import Image
 from std_srvs.srv import Trigger
 
-from cell_testing import (EXECUTOR_NODE, PACED_SIM_NODE, SIDE_VISION_NODE, VISION_NODE, call_service,
-                          running_cell, spin_until)
 from grasp_msgs.action import MoveHandCamera
 from grasp_msgs.msg import GraspPose2D, ObjectObservation, SideView
 from grasp_msgs.srv import ComputeGraspFeatures, GetObjectState, SpawnObject
@@ -17,16 +24,31 @@ from grasp_msgs.srv import ComputeGraspFeatures, GetObjectState, SpawnObject
 
 @pytest.fixture(scope='module')
 def cell(tmp_path_factory, ros_node):
-    yield from running_cell(tmp_path_factory.mktemp('cell'), [PACED_SIM_NODE, EXECUTOR_NODE, VISION_NODE,
-                                                                 SIDE_VISION_NODE], ros_node)
+    yield from running_cell(
+        tmp_path_factory.mktemp('cell'),
+        [PACED_SIM_NODE, EXECUTOR_NODE, VISION_NODE, SIDE_VISION_NODE],
+        ros_node,
+    )
 
 
 def observe(node, observations):
     # the vision node may still be starting (its imports take seconds on a loaded machine):
     # an image published before it subscribes is lost, as on a real camera
-    assert spin_until(node, lambda: all(node.count_subscribers(t) >= 1 for t in (
-        'hand_camera/image_raw', 'hand_camera/depth/image_raw', 'hand_camera/pose'))
-        and node.count_publishers('vision/observation') >= 1, 60.0), 'the vision node did not come up'
+    assert spin_until(
+        node,
+        lambda: (
+            all(
+                node.count_subscribers(t) >= 1
+                for t in (
+                    'hand_camera/image_raw',
+                    'hand_camera/depth/image_raw',
+                    'hand_camera/pose',
+                )
+            )
+            and node.count_publishers('vision/observation') >= 1
+        ),
+        60.0,
+    ), 'the vision node did not come up'
     count = len(observations)
     trigger = node.create_client(Trigger, 'hand_camera/trigger')
     # as the supervisor does: the graph shows the vision node's endpoints before every
@@ -43,8 +65,11 @@ def test_observation_and_features_of_a_ledge(cell, ros_node):
     observations = []
     ros_node.create_subscription(ObjectObservation, 'vision/observation', observations.append, 10)
     spawn = ros_node.create_client(SpawnObject, 'sim/spawn_object')
-    spawned = call_service(ros_node, spawn, SpawnObject.Request(name='ledge_5', pose=GraspPose2D(
-        x=0.52, y=0.03, yaw=0.4)))
+    spawned = call_service(
+        ros_node,
+        spawn,
+        SpawnObject.Request(name='ledge_5', pose=GraspPose2D(x=0.52, y=0.03, yaw=0.4)),
+    )
     assert spawned.success
     camera = ActionClient(ros_node, MoveHandCamera, 'move_hand_camera')
     assert camera.wait_for_server(timeout_sec=60.0)
@@ -56,8 +81,11 @@ def test_observation_and_features_of_a_ledge(cell, ros_node):
     assert spin_until(ros_node, result.done, 60.0) and result.result().result.success
     obs = observe(ros_node, observations)
     assert obs.status == ObjectObservation.STATUS_OK, obs.status_message
-    truth = call_service(ros_node, ros_node.create_client(GetObjectState, 'sim/get_object_state'),
-                         GetObjectState.Request(object_id=spawned.object_id))
+    truth = call_service(
+        ros_node,
+        ros_node.create_client(GetObjectState, 'sim/get_object_state'),
+        GetObjectState.Request(object_id=spawned.object_id),
+    )
     p = truth.pose.pose.position
     assert math.hypot(obs.centroid.x - p.x, obs.centroid.y - p.y) < 0.001
     assert abs(obs.axis_angle - 0.4) < math.radians(1.0)
@@ -65,7 +93,11 @@ def test_observation_and_features_of_a_ledge(cell, ros_node):
     assert obs.tree.parent[0] == -1 and len(obs.tree.parent) == len(obs.tree.branch_length) >= 2
     features = ros_node.create_client(ComputeGraspFeatures, 'vision/compute_grasp_features')
     request = ComputeGraspFeatures.Request(max_opening=0.08)
-    request.grasp.x, request.grasp.y, request.grasp.yaw = obs.centroid.x, obs.centroid.y, obs.axis_angle + math.pi / 2
+    request.grasp.x, request.grasp.y, request.grasp.yaw = (
+        obs.centroid.x,
+        obs.centroid.y,
+        obs.axis_angle + math.pi / 2,
+    )
     response = call_service(ros_node, features, request)
     assert response.success and response.features.fingers_cover
     assert response.features.length == pytest.approx(0.022, abs=0.002)
@@ -78,11 +110,14 @@ def test_bad_images_are_rejected_and_the_node_keeps_running(cell, ros_node):
     publisher = ros_node.create_publisher(Image, 'hand_camera/image_raw', 5)
     features = ros_node.create_client(ComputeGraspFeatures, 'vision/compute_grasp_features')
     bad = Image(height=480, width=640, encoding='mono16', step=1280, data=bytes(1280 * 480))
-    bad.header.stamp.sec = 1                       # a stamp no camera_info or pose will have
+    bad.header.stamp.sec = 1  # a stamp no camera_info or pose will have
     publisher.publish(bad)
-    obs = observe(ros_node, observations)           # a real image afterwards still works
-    assert obs.status in (ObjectObservation.STATUS_OK, ObjectObservation.STATUS_NO_OBJECT,
-                          ObjectObservation.STATUS_CUT_BY_BORDER)
+    obs = observe(ros_node, observations)  # a real image afterwards still works
+    assert obs.status in (
+        ObjectObservation.STATUS_OK,
+        ObjectObservation.STATUS_NO_OBJECT,
+        ObjectObservation.STATUS_CUT_BY_BORDER,
+    )
     request = ComputeGraspFeatures.Request(max_opening=0.08, use_observation=True)
     request.grasp.yaw = math.nan
     request.observation = obs
@@ -97,9 +132,9 @@ def test_the_side_view_of_an_empty_gripper(cell, ros_node):
     views = []
     ros_node.create_subscription(SideView, 'vision/side_view', views.append, 5)
     trigger = ros_node.create_client(Trigger, 'side_camera/trigger')
-    for _ in range(3):                      # the first image may go out before matching
+    for _ in range(3):  # the first image may go out before matching
         assert call_service(ros_node, trigger, Trigger.Request()).success
         if spin_until(ros_node, lambda: views, 5.0):
             break
     assert views and views[-1].header.frame_id == 'table'
-    assert not views[-1].object_visible     # nothing hangs below the open fingers
+    assert not views[-1].object_visible  # nothing hangs below the open fingers

@@ -23,7 +23,8 @@ def fail(message, code=2):
 def resolve_cell_file(path):
     if path.startswith('package://'):
         from ament_index_python.packages import get_package_share_directory
-        package, _, relative = path[len('package://'):].partition('/')
+
+        package, _, relative = path[len('package://') :].partition('/')
         return os.path.join(get_package_share_directory(package), relative)
     return path
 
@@ -67,14 +68,34 @@ def cmd_test(args):
         env = dict(os.environ)
         if 'ROS_DOMAIN_ID' not in os.environ:
             env['ROS_DOMAIN_ID'] = str(lease.domain_id)
-        print(f"cell: testing on ROS_DOMAIN_ID={env['ROS_DOMAIN_ID']}, interfaces "
-              f"{isolation.interfaces()}", file=sys.stderr)
-        chosen = [a for a in args.pytest_args if os.path.exists(os.path.join(ROOT, a.split('::')[0]))]
-        paths = [] if chosen else sorted(
-            os.path.join('src', p, 'test') for p in os.listdir(os.path.join(ROOT, 'src'))
-            if os.path.isdir(os.path.join(ROOT, 'src', p, 'test'))) + ['tests']
-        command = [sys.executable, '-m', 'pytest', '-p', 'no:cacheprovider',
-                   '--import-mode=importlib', *paths, *args.pytest_args]
+        print(
+            f'cell: testing on ROS_DOMAIN_ID={env["ROS_DOMAIN_ID"]}, interfaces '
+            f'{isolation.interfaces()}',
+            file=sys.stderr,
+        )
+        chosen = [
+            a for a in args.pytest_args if os.path.exists(os.path.join(ROOT, a.split('::')[0]))
+        ]
+        paths = (
+            []
+            if chosen
+            else sorted(
+                os.path.join('src', p, 'test')
+                for p in os.listdir(os.path.join(ROOT, 'src'))
+                if os.path.isdir(os.path.join(ROOT, 'src', p, 'test'))
+            )
+            + ['tests']
+        )
+        command = [
+            sys.executable,
+            '-m',
+            'pytest',
+            '-p',
+            'no:cacheprovider',
+            '--import-mode=importlib',
+            *paths,
+            *args.pytest_args,
+        ]
         return subprocess.run(command, cwd=ROOT, env=env).returncode
 
 
@@ -83,31 +104,38 @@ def cmd_bench(args, directory='benchmarks', what='bench'):
     on a domain of its own."""
     isolation.isolate_or_continue([sys.executable, *sys.orig_argv[1:]])
     if not args.args:
-        names = sorted(f[:-3] for f in os.listdir(os.path.join(ROOT, directory)) if f.endswith('.py'))
-        fail(f"usage: ./cell {what} NAME [ARGS]; NAME is one of {', '.join(names)}")
+        names = sorted(
+            f[:-3] for f in os.listdir(os.path.join(ROOT, directory)) if f.endswith('.py')
+        )
+        fail(f'usage: ./cell {what} NAME [ARGS]; NAME is one of {", ".join(names)}')
     script = os.path.join(ROOT, directory, args.args[0] + '.py')
     if not os.path.isfile(script):
         fail(f"no script '{args.args[0]}' in {directory}/")
     with isolation.DomainLease() as lease:
         env = dict(os.environ)
         env.setdefault('ROS_DOMAIN_ID', str(lease.domain_id))
-        return subprocess.run([sys.executable, script, *args.args[1:]], cwd=ROOT, env=env).returncode
+        return subprocess.run(
+            [sys.executable, script, *args.args[1:]], cwd=ROOT, env=env
+        ).returncode
 
 
 def cmd_learn(args):
     isolation.isolate_or_continue([sys.executable, *sys.orig_argv[1:]])
     from grasp_bringup import learn_job
+
     return learn_job.main(args.args)
 
 
 def cmd_eval(args):
     isolation.isolate_or_continue([sys.executable, *sys.orig_argv[1:]])
     from grasp_bringup import evaluation
+
     return evaluation.main(args.args)
 
 
 def cmd_objects(args):
     from grasp_sim import world_files
+
     return world_files.main(args.args)
 
 
@@ -128,16 +156,22 @@ def main(argv):
     if command == 'up':
         parser = argparse.ArgumentParser(prog='./cell up')
         parser.add_argument('cell', nargs='?', default=DEFAULT_CELL)
-        parser.add_argument('--isolated', action='store_true',
-                            help='run in a private network namespace (unreachable by other nodes)')
+        parser.add_argument(
+            '--isolated',
+            action='store_true',
+            help='run in a private network namespace (unreachable by other nodes)',
+        )
         return cmd_up(parser.parse_args(rest))
     if command == 'run':
         isolated = bool(rest) and rest[0] == '--isolated'
         rest = rest[1:] if isolated else rest
         if len(rest) < 2:
             fail('usage: ./cell run [--isolated] PKG EXE [ARGS...]')
-        return cmd_run(argparse.Namespace(isolated=isolated, package=rest[0],
-                                          executable=rest[1], args=rest[2:]))
+        return cmd_run(
+            argparse.Namespace(
+                isolated=isolated, package=rest[0], executable=rest[1], args=rest[2:]
+            )
+        )
     fail(f"unknown command '{command}'")
 
 

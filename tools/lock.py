@@ -15,15 +15,29 @@ import tempfile
 def main(requirements, lock):
     with tempfile.NamedTemporaryFile(suffix='.json') as report:
         subprocess.run(
-            [sys.executable, '-m', 'pip', 'install', '--quiet', '--dry-run',
-             '--ignore-installed', '--report', report.name, '-r', requirements],
-            check=True)
+            [
+                sys.executable,
+                '-m',
+                'pip',
+                'install',
+                '--quiet',
+                '--dry-run',
+                '--ignore-installed',
+                '--report',
+                report.name,
+                '-r',
+                requirements,
+            ],
+            check=True,
+        )
         resolved = json.load(open(report.name))['install']
-    pins = sorted({(item['metadata']['name'].lower(), item['metadata']['version'])
-                   for item in resolved})
+    pins = sorted(
+        {(item['metadata']['name'].lower(), item['metadata']['version']) for item in resolved}
+    )
     with open(lock, 'w') as out:
-        out.write('# The full pinned closure of requirements.txt on Python 3.11 '
-                  '(made by ./cell lock).\n')
+        out.write(
+            '# The full pinned closure of requirements.txt on Python 3.11 (made by ./cell lock).\n'
+        )
         for name, version in pins:
             out.write(f'{name}=={version}\n')
     print(f'lock: {len(pins)} distributions pinned in {lock}', file=sys.stderr)

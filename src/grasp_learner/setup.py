@@ -17,7 +17,8 @@ setup(
     zip_safe=True,
     maintainer='Grasp cell developers',
     maintainer_email='cell@example.org',
-    description='Self-valuation, the orientation and position learners (Sarsa over B-splines) and their store.',
+    description='Self-valuation, the orientation and position learners (Sarsa over B-splines) '
+    'and their store.',
     license='Apache-2.0',
     tests_require=['pytest'],
     entry_points={

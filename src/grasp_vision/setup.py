@@ -17,7 +17,8 @@ setup(
     zip_safe=True,
     maintainer='Grasp cell developers',
     maintainer_email='cell@example.org',
-    description='Hand-camera vision from pixels: silhouette, axes, grasp features, medial-axis tree.',
+    description='Hand-camera vision from pixels: silhouette, axes, grasp features, medial-axis '
+    'tree.',
     license='Apache-2.0',
     tests_require=['pytest'],
     entry_points={

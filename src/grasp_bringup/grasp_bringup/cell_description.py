@@ -26,8 +26,15 @@ import yaml
 
 _NAME = re.compile(r'^[A-Za-z_][A-Za-z0-9_]*$')
 _NAMESPACE = re.compile(r'^(/?[A-Za-z_][A-Za-z0-9_]*)*/?$')
-_NODE_KEYS = {'name', 'package', 'executable', 'parameters', 'use_sim_time',
-              'arguments', 'remappings'}
+_NODE_KEYS = {
+    'name',
+    'package',
+    'executable',
+    'parameters',
+    'use_sim_time',
+    'arguments',
+    'remappings',
+}
 _TOP_KEYS = {'namespace', 'use_sim_time', 'nodes'}
 
 
@@ -68,10 +75,10 @@ def _resolve_path(path, base_dir, where):
     if not isinstance(path, str) or not path:
         raise CellDescriptionError(f'{where}: parameter file must be a non-empty string')
     if path.startswith('package://'):
-        rest = path[len('package://'):]
+        rest = path[len('package://') :]
         package, _, relative = rest.partition('/')
-        from ament_index_python.packages import (PackageNotFoundError,
-                                                 get_package_share_directory)
+        from ament_index_python.packages import PackageNotFoundError, get_package_share_directory
+
         try:
             share = get_package_share_directory(package)
         except PackageNotFoundError:
@@ -107,15 +114,21 @@ def _node(entry, index, default_sim_time, base_dir):
         raise CellDescriptionError(f"{where}: 'arguments' must be a list of strings")
     remappings = entry.get('remappings', {})
     if not isinstance(remappings, dict) or not all(
-            isinstance(k, str) and isinstance(v, str) for k, v in remappings.items()):
+        isinstance(k, str) and isinstance(v, str) for k, v in remappings.items()
+    ):
         raise CellDescriptionError(f"{where}: 'remappings' must map names to names")
     use_sim_time = entry.get('use_sim_time', default_sim_time)
     if not isinstance(use_sim_time, bool):
         raise CellDescriptionError(f"{where}: 'use_sim_time' must be true or false")
     return NodeSpec(
-        name=entry['name'], package=entry['package'], executable=entry['executable'],
+        name=entry['name'],
+        package=entry['package'],
+        executable=entry['executable'],
         parameters=[_resolve_path(p, base_dir, where) for p in params],
-        use_sim_time=use_sim_time, arguments=arguments, remappings=remappings)
+        use_sim_time=use_sim_time,
+        arguments=arguments,
+        remappings=remappings,
+    )
 
 
 def parse(data, base_dir='.'):
@@ -141,8 +154,9 @@ def parse(data, base_dir='.'):
     duplicated = sorted({n for n in names if names.count(n) > 1})
     if duplicated:
         raise CellDescriptionError(f'node names used twice: {duplicated}')
-    return CellDescription(namespace=namespace.rstrip('/') if namespace != '/' else '',
-                           nodes=specs)
+    return CellDescription(
+        namespace=namespace.rstrip('/') if namespace != '/' else '', nodes=specs
+    )
 
 
 def load(path):

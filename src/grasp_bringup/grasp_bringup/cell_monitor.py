@@ -6,11 +6,11 @@ wall time (a stopped /clock must not stop the report), and asks the simulator's
 """
 
 import rclpy
+from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile
-from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rosgraph_msgs.msg import Clock as ClockMsg
 
 from grasp_msgs.msg import CellStatus
@@ -18,13 +18,16 @@ from grasp_msgs.srv import ListObjects
 
 
 class CellMonitor(Node):
-
     def __init__(self):
         super().__init__('cell_monitor')
-        self.declare_parameter('expected_nodes', ['sim'], ParameterDescriptor(
-            description='names of the nodes the cell should have'))
-        self.declare_parameter('period', 1.0, ParameterDescriptor(
-            description='s of wall time between reports'))
+        self.declare_parameter(
+            'expected_nodes',
+            ['sim'],
+            ParameterDescriptor(description='names of the nodes the cell should have'),
+        )
+        self.declare_parameter(
+            'period', 1.0, ParameterDescriptor(description='s of wall time between reports')
+        )
         self.add_on_set_parameters_callback(self._check_parameters)
         self._last_clock = None
         self._clock_at_last_report = None
@@ -32,15 +35,19 @@ class CellMonitor(Node):
         self._pending = None
         self.create_subscription(ClockMsg, '/clock', self._on_clock, 10)
         self._publisher = self.create_publisher(
-            CellStatus, 'cell/status',
-            QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL))
+            CellStatus,
+            'cell/status',
+            QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL),
+        )
         self._list_objects = self.create_client(ListObjects, 'sim/list_objects')
         period = self.get_parameter('period').value
-        self._timer = self.create_timer(period, self._report,
-                                        clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self._timer = self.create_timer(
+            period, self._report, clock=Clock(clock_type=ClockType.STEADY_TIME)
+        )
         self._last_missing = None
         self.get_logger().info(
-            f"watching for nodes {', '.join(self.get_parameter('expected_nodes').value)}")
+            f'watching for nodes {", ".join(self.get_parameter("expected_nodes").value)}'
+        )
 
     def _check_parameters(self, params):
         for param in params:
@@ -62,22 +69,24 @@ class CellMonitor(Node):
             self._pending = self._list_objects.call_async(ListObjects.Request())
             self._pending.add_done_callback(self._on_catalog)
         names = sorted(
-            (ns.rstrip('/') + '/' + name) for name, ns in self.get_node_names_and_namespaces())
+            (ns.rstrip('/') + '/' + name) for name, ns in self.get_node_names_and_namespaces()
+        )
         expected = self.get_parameter('expected_nodes').value
         alive = {n.rsplit('/', 1)[-1] for n in names}
         msg = CellStatus()
         msg.header.stamp = self.get_clock().now().to_msg()
         msg.nodes = names
         msg.missing = [n for n in expected if n not in alive]
-        msg.clock_running = (self._last_clock is not None
-                             and self._last_clock != self._clock_at_last_report)
+        msg.clock_running = (
+            self._last_clock is not None and self._last_clock != self._clock_at_last_report
+        )
         self._clock_at_last_report = self._last_clock
         msg.catalog = self._catalog
         self._publisher.publish(msg)
         if msg.missing != self._last_missing:
             self._last_missing = list(msg.missing)
             if msg.missing:
-                self.get_logger().info(f"waiting for {', '.join(msg.missing)}")
+                self.get_logger().info(f'waiting for {", ".join(msg.missing)}')
             else:
                 self.get_logger().info('every expected node is up')
 

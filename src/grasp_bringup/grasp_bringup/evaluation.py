@@ -47,18 +47,28 @@ import time
 import numpy as np
 
 from grasp_bringup.plain_cell import PlainCell, TrialSettings
-from grasp_learner.strategies import STRATEGIES, SUCCESS_GRADE, ImageSearch, choose_grasp, scheme_for
+from grasp_learner.strategies import (
+    STRATEGIES,
+    SUCCESS_GRADE,
+    ImageSearch,
+    choose_grasp,
+    scheme_for,
+)
 from grasp_learner.supervisor_core import HAND_ON, AlgorithmParameters, distance_from_line
 
 DEFAULT_OBJECTS = ['ledge_3', 'ledge_5', 'ledge_bolt', 'l_shape', 'steel_bar', 'steel_bar_block']
-ROOT = os.environ.get('CELL_ROOT', os.getcwd())      # ./cell sets it to the repository
+ROOT = os.environ.get('CELL_ROOT', os.getcwd())  # ./cell sets it to the repository
 LEARNING = ('zhang', 'hybrid')
 
 
 def pose_for(cell, seed, iteration, k):
     rng = np.random.default_rng([seed, iteration, k])
     c = cell.sim.config
-    return (float(rng.uniform(*c.spawn_x)), float(rng.uniform(*c.spawn_y)), float(rng.uniform(-math.pi, math.pi)))
+    return (
+        float(rng.uniform(*c.spawn_x)),
+        float(rng.uniform(*c.spawn_y)),
+        float(rng.uniform(-math.pi, math.pi)),
+    )
 
 
 def run_job(job):
@@ -66,21 +76,38 @@ def run_job(job):
     strategy, seed, args = job
     rows = []
     with tempfile.TemporaryDirectory(prefix=f'eval-{strategy}-') as directory:
-        cell = PlainCell(os.path.join(directory, 'cell.db'), seed=seed, object_dirs=args.object_dirs,
-                         settings=TrialSettings(gripper_force=args.gripper_force),
-                         algorithm=AlgorithmParameters(hand_on=args.hand_on, start_on_part=args.start_at == 'part'))
+        cell = PlainCell(
+            os.path.join(directory, 'cell.db'),
+            seed=seed,
+            object_dirs=args.object_dirs,
+            settings=TrialSettings(gripper_force=args.gripper_force),
+            algorithm=AlgorithmParameters(
+                hand_on=args.hand_on, start_on_part=args.start_at == 'part'
+            ),
+        )
         cell.grade_trials = True
         cell.side_view_stability = strategy == 'hybrid'
-        scheme = scheme_for('heuristic' if strategy == 'heuristic' else 'kamon', None,
-                            rng=np.random.default_rng(seed)) if strategy in ('kamon', 'heuristic', 'hybrid') else None
+        scheme = (
+            scheme_for(
+                'heuristic' if strategy == 'heuristic' else 'kamon',
+                None,
+                rng=np.random.default_rng(seed),
+            )
+            if strategy in ('kamon', 'heuristic', 'hybrid')
+            else None
+        )
         try:
             for iteration in range(args.iterations):
                 order = np.random.default_rng([seed, iteration]).permutation(len(args.objects))
                 for k in order:
                     row = present(cell, scheme, strategy, args, seed, iteration, int(k))
                     rows.append(row)
-                    print(f'  {strategy:9s} seed {seed} #{iteration + 1} {row["object"]:24s} '
-                          f'final {row["final_grade"]:5.1f} after {row["trials"]} trial(s) {row["note"]}', flush=True)
+                    print(
+                        f'  {strategy:9s} seed {seed} #{iteration + 1} {row["object"]:24s} '
+                        f'final {row["final_grade"]:5.1f} after {row["trials"]} trial(s) '
+                        f'{row["note"]}',
+                        flush=True,
+                    )
         finally:
             cell.close()
     return rows
@@ -93,8 +120,16 @@ def present(cell, scheme, strategy, args, seed, iteration, k):
     pose = pose_for(cell, seed, iteration, k)
     cell.present(name, pose)
     start = len(cell.trial_log)
-    row = dict(strategy=strategy, seed=seed, iteration=iteration + 1, object=label,
-               family=args.families.get(label, 'catalog'), trials=0, note='', similarity='')
+    row = dict(
+        strategy=strategy,
+        seed=seed,
+        iteration=iteration + 1,
+        object=label,
+        family=args.families.get(label, 'catalog'),
+        trials=0,
+        note='',
+        similarity='',
+    )
     grasp, candidate = None, None
     try:
         obs = cell.first_look()
@@ -102,32 +137,45 @@ def present(cell, scheme, strategy, args, seed, iteration, k):
             grasp, note, match = learn(cell, scheme, strategy, label, obs, args.budget)
             row['note'] = note
             if match is not None and match.found:
-                row.update(similarity='ABC'[match.decision], similar_object=match.object_name,
-                           similar_family=args.families.get(match.object_name, 'catalog'))
+                row.update(
+                    similarity='ABC'[match.decision],
+                    similar_object=match.object_name,
+                    similar_family=args.families.get(match.object_name, 'catalog'),
+                )
         else:
             s = obs.silhouette
-            search = ImageSearch(s.contour, s.centroid, s.axis_angle, s.major_length, cell.settings.max_opening)
+            search = ImageSearch(
+                s.contour, s.centroid, s.axis_angle, s.major_length, cell.settings.max_opening
+            )
             grasp, candidate = choose_grasp(strategy, search, scheme)
             if grasp is None:
                 row['note'] = 'not graspable: no candidate passed'
             else:
                 cell.trial(grasp, obs, strategy, 1, 1)
-    except RuntimeError as error:       # the object left the view, or a pose out of reach
+    except RuntimeError as error:  # the object left the view, or a pose out of reach
         row['note'] = str(error)[:80]
-    except Exception as error:          # a bug must not lose the run: the presentation is noted as failed
+    except Exception as error:  # a bug must not lose the run: the presentation is noted as failed
         row['note'] = f'{type(error).__name__}: {error}'[:80]
     trials = cell.trial_log[start:]
-    if strategy == 'kamon' and candidate is not None and trials:    # graded, even if the look after failed
+    if (
+        strategy == 'kamon' and candidate is not None and trials
+    ):  # graded, even if the look after failed
         scheme.learn(candidate, trials[0]['grade'])
     row['trials'] = len(trials)
     successes = [n + 1 for n, t in enumerate(trials) if is_success(t)]
     row['success_within_budget'] = bool(successes)
     row['first_success_trial'] = successes[0] if successes else 0
     row.update(final(cell, grasp, pose))
-    log = cell.trial_log[start:]            # the strategy's trials and the final one
+    log = cell.trial_log[start:]  # the strategy's trials and the final one
     for n, t in enumerate(log):
-        t.update(strategy=strategy, seed=seed, iteration=iteration + 1, object=label, family=row['family'],
-                 trial=n + 1)
+        t.update(
+            strategy=strategy,
+            seed=seed,
+            iteration=iteration + 1,
+            object=label,
+            family=row['family'],
+            trial=n + 1,
+        )
     cell.trial_log[start:] = []
     return dict(row, trial_log=log)
 
@@ -137,16 +185,26 @@ def learn(cell, scheme, strategy, label, obs, budget):
     grasp, try_first, candidate = None, False, None
     if strategy == 'hybrid' and cell.store.load_grasp(label) is None:
         s = obs.silhouette
-        search = ImageSearch(s.contour, s.centroid, s.axis_angle, s.major_length, cell.settings.max_opening)
+        search = ImageSearch(
+            s.contour, s.centroid, s.axis_angle, s.major_length, cell.settings.max_opening
+        )
         grasp, candidate = choose_grasp('kamon', search, scheme)
         try_first = grasp is not None
     start = len(cell.trial_log)
     try:
-        out = cell.learn_grasp(label, budget, grasp=grasp, similarity=True, try_first=try_first, obs=obs)
+        out = cell.learn_grasp(
+            label, budget, grasp=grasp, similarity=True, try_first=try_first, obs=obs
+        )
     finally:
-        if candidate is not None and len(cell.trial_log) > start:     # Kamon learns its proposal's grade
+        if (
+            candidate is not None and len(cell.trial_log) > start
+        ):  # Kamon learns its proposal's grade
             scheme.learn(candidate, cell.trial_log[start]['grade'])
-    note = f'similarity case {"ABC"[out.match.decision]} ({out.match.object_name})' if out.match and out.match.found else ''
+    note = (
+        f'similarity case {"ABC"[out.match.decision]} ({out.match.object_name})'
+        if out.match and out.match.found
+        else ''
+    )
     return out.grasp, ('known; ' if out.known else '') + note, out.match
 
 
@@ -172,8 +230,10 @@ def final(cell, grasp, pose):
         finally:
             if len(cell.trial_log) > before:
                 t = cell.trial_log[-1]
-                result.update(final_grade=t['grade'], final_success=is_success(t), final_held=t['held_truth'])
-    except Exception as error:          # noted; the final grade stays 0
+                result.update(
+                    final_grade=t['grade'], final_success=is_success(t), final_held=t['held_truth']
+                )
+    except Exception as error:  # noted; the final grade stays 0
         result['final_note'] = f'{type(error).__name__}: {error}'[:80]
     return result
 
@@ -188,22 +248,32 @@ def summarize(rows, strategies):
             continue
         firsts = [r['first_success_trial'] for r in mine if r['first_success_trial']]
         com = [r['com_line_mm'] for r in mine if math.isfinite(r['com_line_mm'])]
-        table[s] = dict(presentations=len(mine),
-                        success_within_5=float(np.mean([r['success_within_budget'] for r in mine])),
-                        final_success=float(np.mean([r['final_success'] for r in mine])),
-                        final_grade_mean=float(np.mean([r['final_grade'] for r in mine])),
-                        trials_per_presentation=float(np.mean([r['trials'] for r in mine])),
-                        trials_to_first_success=float(np.mean(firsts)) if firsts else float('nan'),
-                        never_successful=int(sum(1 for r in mine if not r['first_success_trial'])),
-                        com_line_mm_median=float(np.median(com)) if com else float('nan'))
+        table[s] = dict(
+            presentations=len(mine),
+            success_within_5=float(np.mean([r['success_within_budget'] for r in mine])),
+            final_success=float(np.mean([r['final_success'] for r in mine])),
+            final_grade_mean=float(np.mean([r['final_grade'] for r in mine])),
+            trials_per_presentation=float(np.mean([r['trials'] for r in mine])),
+            trials_to_first_success=float(np.mean(firsts)) if firsts else float('nan'),
+            never_successful=int(sum(1 for r in mine if not r['first_success_trial'])),
+            com_line_mm_median=float(np.median(com)) if com else float('nan'),
+        )
     return table
 
 
 def by_group(rows, strategies, key):
     """final_success per strategy and value of ``key`` (family, or presentation number)."""
     values = sorted({r[key] for r in rows})
-    return {s: {str(v): float(np.mean([r['final_success'] for r in rows if r['strategy'] == s and r[key] == v]))
-                for v in values if any(r['strategy'] == s and r[key] == v for r in rows)} for s in strategies}
+    return {
+        s: {
+            str(v): float(
+                np.mean([r['final_success'] for r in rows if r['strategy'] == s and r[key] == v])
+            )
+            for v in values
+            if any(r['strategy'] == s and r[key] == v for r in rows)
+        }
+        for s in strategies
+    }
 
 
 def com_line_by_family(rows, strategies):
@@ -213,8 +283,11 @@ def com_line_by_family(rows, strategies):
     for s in strategies:
         result[s] = {}
         for f in sorted({r['family'] for r in rows}):
-            values = [r['com_line_mm'] for r in rows if r['strategy'] == s and r['family'] == f
-                      and math.isfinite(r['com_line_mm'])]
+            values = [
+                r['com_line_mm']
+                for r in rows
+                if r['strategy'] == s and r['family'] == f and math.isfinite(r['com_line_mm'])
+            ]
             if values:
                 result[s][f] = float(np.median(values))
     return result
@@ -224,19 +297,29 @@ def pairwise(rows, strategies, field='final_grade'):
     """Wilcoxon signed-rank tests of ``field`` on the same presentations (seed,
     iteration, object), zero differences split: (a, b, n, mean a - b, a better, b better, p)."""
     from scipy.stats import wilcoxon
+
     key = lambda r: (r['seed'], r['iteration'], r['object'])  # noqa: E731
     by = {s: {key(r): float(r[field]) for r in rows if r['strategy'] == s} for s in strategies}
     result = []
     for i, a in enumerate(strategies):
-        for b in strategies[i + 1:]:
+        for b in strategies[i + 1 :]:
             common = sorted(set(by[a]) & set(by[b]))
             diff = np.array([by[a][k] - by[b][k] for k in common])
             try:
                 p = float(wilcoxon(diff, zero_method='zsplit').pvalue) if np.any(diff) else 1.0
             except ValueError:
                 p = float('nan')
-            result.append((a, b, len(common), float(diff.mean()) if len(diff) else float('nan'),
-                           int((diff > 0).sum()), int((diff < 0).sum()), p))
+            result.append(
+                (
+                    a,
+                    b,
+                    len(common),
+                    float(diff.mean()) if len(diff) else float('nan'),
+                    int((diff > 0).sum()),
+                    int((diff < 0).sum()),
+                    p,
+                )
+            )
     return result
 
 
@@ -251,14 +334,22 @@ def valuation_errors(trials, d_scale=100.0, tolerance=0.3):
         mine = [t for t in trials if t['family'] == f and t['kind'] != 'final']
         if not mine:
             continue
-        truly = [math.radians(t['turned_truth_deg']) + d_scale * t['moved_truth_mm'] / 1000 <= tolerance
-                 for t in mine]
-        table[f] = dict(trials=len(mine),
-                        stable_not_held=sum(1 for t in mine if t['stable'] and not t['held_truth']),
-                        held_not_stable=sum(1 for t in mine if t['held_truth'] and not t['stable']),
-                        unmoved_valued_moved=sum(1 for t, u in zip(mine, truly) if t['stable'] and u and not t['local']),
-                        moved_valued_unmoved=sum(1 for t, u in zip(mine, truly) if t['stable'] and not u and t['local']),
-                        truly_unmoved=int(sum(truly)))
+        truly = [
+            math.radians(t['turned_truth_deg']) + d_scale * t['moved_truth_mm'] / 1000 <= tolerance
+            for t in mine
+        ]
+        table[f] = dict(
+            trials=len(mine),
+            stable_not_held=sum(1 for t in mine if t['stable'] and not t['held_truth']),
+            held_not_stable=sum(1 for t in mine if t['held_truth'] and not t['stable']),
+            unmoved_valued_moved=sum(
+                1 for t, u in zip(mine, truly, strict=True) if t['stable'] and u and not t['local']
+            ),
+            moved_valued_unmoved=sum(
+                1 for t, u in zip(mine, truly, strict=True) if t['stable'] and not u and t['local']
+            ),
+            truly_unmoved=int(sum(truly)),
+        )
     return table
 
 
@@ -270,8 +361,18 @@ def similarity_decisions(rows):
     for r in rows:
         if r['strategy'] not in LEARNING or 'known' in r['note']:
             continue
-        e = table.setdefault(r['family'], dict(A_same=0, A_other=0, B_same=0, B_other=0, C=0, final_success_other=[],
-                                               final_success_same=[]))
+        e = table.setdefault(
+            r['family'],
+            dict(
+                A_same=0,
+                A_other=0,
+                B_same=0,
+                B_other=0,
+                C=0,
+                final_success_other=[],
+                final_success_same=[],
+            ),
+        )
         case = r.get('similarity') or 'C'
         if case == 'C':
             e['C'] += 1
@@ -287,27 +388,67 @@ def similarity_decisions(rows):
 
 def commit():
     try:
-        return subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], cwd=ROOT, capture_output=True, text=True,
-                              timeout=10).stdout.strip() or 'unknown'
+        return (
+            subprocess.run(
+                ['git', 'rev-parse', '--short', 'HEAD'],
+                cwd=ROOT,
+                capture_output=True,
+                text=True,
+                timeout=10,
+            ).stdout.strip()
+            or 'unknown'
+        )
     except (OSError, subprocess.SubprocessError):
         return 'unknown'
 
 
 def write_report(rows, args, strategies, seconds):
     import matplotlib
+
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
+
     os.makedirs(args.out, exist_ok=True)
     trials = [t for r in rows for t in r['trial_log']]
-    presentation_fields = ['strategy', 'seed', 'iteration', 'object', 'family', 'trials', 'success_within_budget',
-                           'first_success_trial', 'final_grade', 'final_success', 'final_held', 'com_line_mm',
-                           'similarity', 'similar_object', 'similar_family', 'note']
+    presentation_fields = [
+        'strategy',
+        'seed',
+        'iteration',
+        'object',
+        'family',
+        'trials',
+        'success_within_budget',
+        'first_success_trial',
+        'final_grade',
+        'final_success',
+        'final_held',
+        'com_line_mm',
+        'similarity',
+        'similar_object',
+        'similar_family',
+        'note',
+    ]
     with open(os.path.join(args.out, 'presentations.csv'), 'w', newline='') as f:
         w = csv.DictWriter(f, presentation_fields, extrasaction='ignore')
         w.writeheader()
         w.writerows(rows)
-    trial_fields = ['strategy', 'seed', 'iteration', 'object', 'family', 'trial', 'kind', 'grade', 'stable',
-                    'local', 'held_truth', 'torque', 'moved_truth_mm', 'turned_truth_deg', 'aborted']
+    trial_fields = [
+        'strategy',
+        'seed',
+        'iteration',
+        'object',
+        'family',
+        'trial',
+        'kind',
+        'grade',
+        'stable',
+        'local',
+        'held_truth',
+        'torque',
+        'moved_truth_mm',
+        'turned_truth_deg',
+        'aborted',
+    ]
     with open(os.path.join(args.out, 'trials.csv'), 'w', newline='') as f:
         w = csv.DictWriter(f, trial_fields, extrasaction='ignore')
         w.writeheader()
@@ -317,88 +458,180 @@ def write_report(rows, args, strategies, seconds):
     by_family = by_group(rows, strategies, 'family')
     tests = pairwise(rows, strategies)
     errors = valuation_errors(trials)
-    command = ('./cell eval' + (f' --split {args.split}' if args.split else
-                                f' --objects {" ".join(args.labels)}' if args.objects != DEFAULT_OBJECTS else '')
-               + f' --iterations {args.iterations} --seeds {" ".join(map(str, args.seeds))} --budget {args.budget}'
-               + f' --strategies {" ".join(strategies)}')
-    summary = dict(command=command, commit=args.commit, minutes=round(seconds / 60, 1), budget=args.budget,
-                   objects=len(args.objects), seeds=args.seeds, iterations=args.iterations, strategies=table,
-                   final_success_by_presentation=by_presentation, final_success_by_family=by_family,
-                   wilcoxon_final_grade=[dict(a=a, b=b, n=n, mean_difference=m, a_better=x, b_better=y, p=p)
-                                         for a, b, n, m, x, y, p in tests],
-                   com_line_mm_median_by_family=com_line_by_family(rows, strategies),
-                   valuation_errors=errors, similarity_decisions=similarity_decisions(rows))
+    command = (
+        './cell eval'
+        + (
+            f' --split {args.split}'
+            if args.split
+            else f' --objects {" ".join(args.labels)}'
+            if args.objects != DEFAULT_OBJECTS
+            else ''
+        )
+        + f' --iterations {args.iterations} --seeds {" ".join(map(str, args.seeds))} --budget '
+        f'{args.budget}' + f' --strategies {" ".join(strategies)}'
+    )
+    summary = dict(
+        command=command,
+        commit=args.commit,
+        minutes=round(seconds / 60, 1),
+        budget=args.budget,
+        objects=len(args.objects),
+        seeds=args.seeds,
+        iterations=args.iterations,
+        strategies=table,
+        final_success_by_presentation=by_presentation,
+        final_success_by_family=by_family,
+        wilcoxon_final_grade=[
+            dict(a=a, b=b, n=n, mean_difference=m, a_better=x, b_better=y, p=p)
+            for a, b, n, m, x, y, p in tests
+        ],
+        com_line_mm_median_by_family=com_line_by_family(rows, strategies),
+        valuation_errors=errors,
+        similarity_decisions=similarity_decisions(rows),
+    )
     with open(os.path.join(args.out, 'summary.json'), 'w') as f:
         json.dump(summary, f, indent=1, default=float)
     fig, axes = plt.subplots(1, 2, figsize=(12, 4))
     for s in strategies:
         points = sorted((int(k), v) for k, v in by_presentation.get(s, {}).items())
         axes[0].plot([p for p, _ in points], [v for _, v in points], marker='o', label=s)
-    axes[0].set(xlabel='presentation of each object', ylabel='final success rate', ylim=(-0.05, 1.05),
-                title='does it learn?')
+    axes[0].set(
+        xlabel='presentation of each object',
+        ylabel='final success rate',
+        ylim=(-0.05, 1.05),
+        title='does it learn?',
+    )
     axes[0].legend(fontsize=8)
     families = sorted({r['family'] for r in rows})
     width = 0.8 / max(1, len(strategies))
     for i, s in enumerate(strategies):
-        axes[1].bar(np.arange(len(families)) + i * width, [by_family.get(s, {}).get(f, 0.0) for f in families],
-                    width, label=s)
-    axes[1].set_xticks(np.arange(len(families)) + 0.4 - width / 2, families, rotation=30, fontsize=8)
+        axes[1].bar(
+            np.arange(len(families)) + i * width,
+            [by_family.get(s, {}).get(f, 0.0) for f in families],
+            width,
+            label=s,
+        )
+    axes[1].set_xticks(
+        np.arange(len(families)) + 0.4 - width / 2, families, rotation=30, fontsize=8
+    )
     axes[1].set(ylabel='final success rate', ylim=(0, 1.05), title='per family')
     fig.tight_layout()
     fig.savefig(os.path.join(args.out, 'success.png'), dpi=110)
     plt.close(fig)
-    lines = ['# Every strategy on the same objects, poses and seeds', '',
-             f'Command: `{command}` (commit {summary["commit"]}, {seconds / 60:.1f} min). {len(args.objects)} objects, '
-             f'{args.iterations} presentations of each per seed, seeds {", ".join(map(str, args.seeds))}; at most '
-             f'{args.budget} trials per presentation, then the reported grasp executed once more from the same pose '
-             f'(final). Success: side-camera grade >= {SUCCESS_GRADE:.0f} with the object truly held.', '',
-             '![success](success.png)', '',
-             '| strategy | presentations | success within budget | final success | final grade | trials per '
-             'presentation | trials to first success | never successful | CoM to grasp line, median |',
-             '|---|---|---|---|---|---|---|---|---|']
+    lines = [
+        '# Every strategy on the same objects, poses and seeds',
+        '',
+        f'Command: `{command}` (commit {summary["commit"]}, {seconds / 60:.1f} min). '
+        f'{len(args.objects)} objects, '
+        f'{args.iterations} presentations of each per seed, seeds '
+        f'{", ".join(map(str, args.seeds))}; at most '
+        f'{args.budget} trials per presentation, then the reported grasp executed once more from '
+        'the same pose '
+        f'(final). Success: side-camera grade >= {SUCCESS_GRADE:.0f} with the object truly held.',
+        '',
+        '![success](success.png)',
+        '',
+        '| strategy | presentations | success within budget | final success | final grade | '
+        'trials per '
+        'presentation | trials to first success | never successful | CoM to grasp line, median |',
+        '|---|---|---|---|---|---|---|---|---|',
+    ]
     for s, t in table.items():
-        lines.append(f'| {s} | {t["presentations"]} | {t["success_within_5"]:.2f} | {t["final_success"]:.2f} | '
-                     f'{t["final_grade_mean"]:.1f} | {t["trials_per_presentation"]:.1f} | '
-                     f'{t["trials_to_first_success"]:.2f} | {t["never_successful"]} | '
-                     f'{t["com_line_mm_median"]:.1f} mm |')
-    lines += ['', 'Final success by presentation number:', '',
-              '| strategy | ' + ' | '.join(f'#{i}' for i in range(1, args.iterations + 1)) + ' |',
-              '|---|' + '---|' * args.iterations]
+        lines.append(
+            f'| {s} | {t["presentations"]} | {t["success_within_5"]:.2f} | '
+            f'{t["final_success"]:.2f} | '
+            f'{t["final_grade_mean"]:.1f} | {t["trials_per_presentation"]:.1f} | '
+            f'{t["trials_to_first_success"]:.2f} | {t["never_successful"]} | '
+            f'{t["com_line_mm_median"]:.1f} mm |'
+        )
+    lines += [
+        '',
+        'Final success by presentation number:',
+        '',
+        '| strategy | ' + ' | '.join(f'#{i}' for i in range(1, args.iterations + 1)) + ' |',
+        '|---|' + '---|' * args.iterations,
+    ]
     for s in table:
-        lines.append(f'| {s} | ' + ' | '.join(f'{by_presentation[s].get(str(i), float("nan")):.2f}'
-                                             for i in range(1, args.iterations + 1)) + ' |')
-    lines += ['', 'Final success by family:', '', '| strategy | ' + ' | '.join(families) + ' |',
-              '|---|' + '---|' * len(families)]
+        lines.append(
+            f'| {s} | '
+            + ' | '.join(
+                f'{by_presentation[s].get(str(i), float("nan")):.2f}'
+                for i in range(1, args.iterations + 1)
+            )
+            + ' |'
+        )
+    lines += [
+        '',
+        'Final success by family:',
+        '',
+        '| strategy | ' + ' | '.join(families) + ' |',
+        '|---|' + '---|' * len(families),
+    ]
     for s in table:
-        lines.append(f'| {s} | ' + ' | '.join(f'{by_family[s].get(f, float("nan")):.2f}' for f in families) + ' |')
-    lines += ['', 'True centre of mass to the reported grasp line, median (mm), by family:', '',
-              '| strategy | ' + ' | '.join(families) + ' |', '|---|' + '---|' * len(families)]
+        lines.append(
+            f'| {s} | '
+            + ' | '.join(f'{by_family[s].get(f, float("nan")):.2f}' for f in families)
+            + ' |'
+        )
+    lines += [
+        '',
+        'True centre of mass to the reported grasp line, median (mm), by family:',
+        '',
+        '| strategy | ' + ' | '.join(families) + ' |',
+        '|---|' + '---|' * len(families),
+    ]
     for s in table:
         mm = summary['com_line_mm_median_by_family'][s]
-        lines.append(f'| {s} | ' + ' | '.join(f'{mm.get(f, float("nan")):.1f}' for f in families) + ' |')
-    lines += ['', 'Pairwise: final grades on the same presentations; Wilcoxon signed-rank test (zero differences '
-              'split).', '', '| A | B | presentations | mean grade A - B | A better | B better | p |',
-              '|---|---|---|---|---|---|---|']
+        lines.append(
+            f'| {s} | ' + ' | '.join(f'{mm.get(f, float("nan")):.1f}' for f in families) + ' |'
+        )
+    lines += [
+        '',
+        'Pairwise: final grades on the same presentations; Wilcoxon signed-rank test (zero '
+        'differences '
+        'split).',
+        '',
+        '| A | B | presentations | mean grade A - B | A better | B better | p |',
+        '|---|---|---|---|---|---|---|',
+    ]
     for a, b, n, mean, better, worse, p in tests:
         lines.append(f'| {a} | {b} | {n} | {mean:+.1f} | {better} | {worse} | {p:.3g} |')
-    lines += ['', 'Self-valuation against the ground truth (all strategies\' trials but the final ones):', '',
-              '| family | trials | valued stable, not held | held, valued not stable | truly not moved | '
-              'not moved, valued moved | moved, valued not moved |', '|---|---|---|---|---|---|---|']
+    lines += [
+        '',
+        "Self-valuation against the ground truth (all strategies' trials but the final ones):",
+        '',
+        '| family | trials | valued stable, not held | held, valued not stable | truly not moved '
+        '| '
+        'not moved, valued moved | moved, valued not moved |',
+        '|---|---|---|---|---|---|---|',
+    ]
     for f, e in errors.items():
-        lines.append(f'| {f} | {e["trials"]} | {e["stable_not_held"]} | {e["held_not_stable"]} | '
-                     f'{e["truly_unmoved"]} | {e["unmoved_valued_moved"]} | {e["moved_valued_unmoved"]} |')
-    lines += ['', "Similarity decisions on first presentations (learning strategies): the library's nearest "
-              'object of the same family or of another; final success after a hand-over from each.', '',
-              '| family | A same | A other | B same | B other | C | final success, same | final success, other |',
-              '|---|---|---|---|---|---|---|---|']
+        lines.append(
+            f'| {f} | {e["trials"]} | {e["stable_not_held"]} | {e["held_not_stable"]} | '
+            f'{e["truly_unmoved"]} | {e["unmoved_valued_moved"]} | {e["moved_valued_unmoved"]} |'
+        )
+    lines += [
+        '',
+        "Similarity decisions on first presentations (learning strategies): the library's nearest "
+        'object of the same family or of another; final success after a hand-over from each.',
+        '',
+        '| family | A same | A other | B same | B other | C | final success, same | final '
+        'success, other |',
+        '|---|---|---|---|---|---|---|---|',
+    ]
     for f, e in summary['similarity_decisions'].items():
-        lines.append(f'| {f} | {e["A_same"]} | {e["A_other"]} | {e["B_same"]} | {e["B_other"]} | {e["C"]} | '
-                     f'{e["final_success_same"]:.2f} | {e["final_success_other"]:.2f} |')
+        lines.append(
+            f'| {f} | {e["A_same"]} | {e["A_other"]} | {e["B_same"]} | {e["B_other"]} | {e["C"]} '
+            '| '
+            f'{e["final_success_same"]:.2f} | {e["final_success_other"]:.2f} |'
+        )
     notes = [r for r in rows if r['note'] and not r['note'].startswith(('similarity', 'known'))]
     if notes:
         lines += ['', 'Presentations that ended early:', '']
-        lines += [f'- {r["strategy"]}, seed {r["seed"]}, #{r["iteration"]}, {r["object"]}: {r["note"]}'
-                  for r in notes[:40]]
+        lines += [
+            f'- {r["strategy"]}, seed {r["seed"]}, #{r["iteration"]}, {r["object"]}: {r["note"]}'
+            for r in notes[:40]
+        ]
     text = '\n'.join(lines) + '\n'
     with open(os.path.join(args.out, 'report.md'), 'w') as f:
         f.write(text)
@@ -411,12 +644,15 @@ def objects_of(args, parser):
     args.families, args.object_dirs = {}, []
     if args.split:
         from grasp_sim import world_files
+
         try:
-            manifest = world_files.ensure_split(args.world, args.split, log=lambda m: print(f'cell: {m}'))
+            manifest = world_files.ensure_split(
+                args.world, args.split, log=lambda m: print(f'cell: {m}')
+            )
         except (FileNotFoundError, ValueError) as error:
             parser.error(str(error))
         if args.limit:
-            manifest = manifest[:args.limit]
+            manifest = manifest[: args.limit]
         args.objects = [r['urdf'] for r in manifest]
         args.families = {r['name']: r['family'] for r in manifest}
     for name in args.objects:
@@ -432,23 +668,50 @@ def objects_of(args, parser):
 
 def main(argv=None):
     from grasp_sim.world_files import DEFAULT_DIR
+
     parser = argparse.ArgumentParser(prog='./cell eval', description=__doc__.split('\n\n')[0])
-    parser.add_argument('--split', choices=['train', 'test'], help='the object world split (./cell objects)')
-    parser.add_argument('--world', default=DEFAULT_DIR, help='the object world directory (default: %(default)s)')
-    parser.add_argument('--limit', type=int, default=0, help='only the first N objects of the split')
-    parser.add_argument('--objects', nargs='+', default=DEFAULT_OBJECTS,
-                        help='catalog names or URDF files (default: %(default)s)')
+    parser.add_argument(
+        '--split', choices=['train', 'test'], help='the object world split (./cell objects)'
+    )
+    parser.add_argument(
+        '--world', default=DEFAULT_DIR, help='the object world directory (default: %(default)s)'
+    )
+    parser.add_argument(
+        '--limit', type=int, default=0, help='only the first N objects of the split'
+    )
+    parser.add_argument(
+        '--objects',
+        nargs='+',
+        default=DEFAULT_OBJECTS,
+        help='catalog names or URDF files (default: %(default)s)',
+    )
     parser.add_argument('--strategies', nargs='+', default=list(STRATEGIES), choices=STRATEGIES)
-    parser.add_argument('--iterations', '--presentations', type=int, default=3, dest='iterations',
-                        help='presentations of every object per seed')
+    parser.add_argument(
+        '--iterations',
+        '--presentations',
+        type=int,
+        default=3,
+        dest='iterations',
+        help='presentations of every object per seed',
+    )
     parser.add_argument('--budget', type=int, default=5, help='trials per presentation at most')
     parser.add_argument('--seeds', type=int, nargs='+', default=[0])
-    parser.add_argument('--gripper-force', type=float, default=20.0, help="N (the cell's default: %(default)s)")
-    parser.add_argument('--hand-on', choices=HAND_ON, default='stable',
-                        help="zhang: what an episode that misses its goal hands on (last, stable, best)")
-    parser.add_argument('--start-at', choices=['part', 'centre'], default='part',
-                        help="zhang: the first grasp on the medial axis when the centre of area is off the part, "
-                             "or always at the centre of area")
+    parser.add_argument(
+        '--gripper-force', type=float, default=20.0, help="N (the cell's default: %(default)s)"
+    )
+    parser.add_argument(
+        '--hand-on',
+        choices=HAND_ON,
+        default='stable',
+        help='zhang: what an episode that misses its goal hands on (last, stable, best)',
+    )
+    parser.add_argument(
+        '--start-at',
+        choices=['part', 'centre'],
+        default='part',
+        help='zhang: the first grasp on the medial axis when the centre of area is off the part, '
+        'or always at the centre of area',
+    )
     parser.add_argument('--jobs', type=int, default=2)
     parser.add_argument('--out', default=os.path.join(ROOT, 'docs', 'results', 'eval'))
     args = parser.parse_args(argv)
@@ -457,9 +720,13 @@ def main(argv=None):
     if not 0 < args.gripper_force <= 70:
         parser.error('--gripper-force must be in (0, 70] N (the Panda hand)')
     objects_of(args, parser)
-    args.commit = commit()              # the code that runs, not what HEAD is when the report is written
+    args.commit = commit()  # the code that runs, not what HEAD is when the report is written
     started = time.monotonic()
-    jobs = [(s, seed, args) for s in sorted(args.strategies, key=lambda s: s not in LEARNING) for seed in args.seeds]
+    jobs = [
+        (s, seed, args)
+        for s in sorted(args.strategies, key=lambda s: s not in LEARNING)
+        for seed in args.seeds
+    ]
     if args.jobs > 1:
         with multiprocessing.get_context('spawn').Pool(args.jobs) as pool:
             results = pool.map(run_job, jobs, chunksize=1)
@@ -468,7 +735,9 @@ def main(argv=None):
     rows = [r for part in results for r in part]
     strategies = [s for s in STRATEGIES if s in args.strategies]
     print(write_report(rows, args, strategies, time.monotonic() - started))
-    print(f'wrote {args.out}/report.md, summary.json, presentations.csv, trials.csv and success.png')
+    print(
+        f'wrote {args.out}/report.md, summary.json, presentations.csv, trials.csv and success.png'
+    )
     return 0
 
 

@@ -47,8 +47,12 @@ def unshare_allowed():
     unshare = shutil.which('unshare')
     if not unshare:
         return False
-    return subprocess.run([unshare, '-rn', 'true'], stdout=subprocess.DEVNULL,
-                          stderr=subprocess.DEVNULL).returncode == 0
+    return (
+        subprocess.run(
+            [unshare, '-rn', 'true'], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+        ).returncode
+        == 0
+    )
 
 
 def isolate_or_continue(argv, log=sys.stderr):
@@ -63,8 +67,11 @@ def isolate_or_continue(argv, log=sys.stderr):
     if only_loopback():
         return
     if not unshare_allowed():
-        print('cell: warning: unshare -rn is not allowed here; running without a private '
-              'network namespace (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST only)', file=log)
+        print(
+            'cell: warning: unshare -rn is not allowed here; running without a private '
+            'network namespace (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST only)',
+            file=log,
+        )
         return
     os.environ[ISOLATED_ENV] = '1'
     os.execvp('unshare', ['unshare', '-rn', *argv])

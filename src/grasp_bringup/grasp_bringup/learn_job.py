@@ -50,8 +50,11 @@ def wait_for_cell(node, timeout):
     latest = {}
     qos = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
     node.create_subscription(CellStatus, 'cell/status', lambda m: latest.update(msg=m), qos)
-    spin_until(node, lambda: 'msg' in latest and not latest['msg'].missing and latest['msg'].clock_running,
-               timeout)
+    spin_until(
+        node,
+        lambda: 'msg' in latest and not latest['msg'].missing and latest['msg'].clock_running,
+        timeout,
+    )
     return latest.get('msg')
 
 
@@ -59,8 +62,10 @@ def progress(name, feedback, steps_max):
     width = 24
     done = min(width, int(width * feedback.step / max(steps_max, 1)))
     bar = '#' * done + '.' * (width - done)
-    sys.stdout.write(f'\r  {name:12s} [{bar}] step {feedback.step:3d}/{steps_max} '
-                     f'{feedback.learner:11s} last penalty {feedback.last_penalty:7.3f}')
+    sys.stdout.write(
+        f'\r  {name:12s} [{bar}] step {feedback.step:3d}/{steps_max} '
+        f'{feedback.learner:11s} last penalty {feedback.last_penalty:7.3f}'
+    )
     sys.stdout.flush()
 
 
@@ -69,8 +74,12 @@ class CellStopped(Exception):
 
 
 def learn_object(node, client, name, steps_max, outcome, strategy='', use_learned=False):
-    goal = LearnGrasp.Goal(object_name=name, steps_max=steps_max, strategy=strategy, use_learned=use_learned)
-    sent = client.send_goal_async(goal, feedback_callback=lambda f: progress(name, f.feedback, steps_max))
+    goal = LearnGrasp.Goal(
+        object_name=name, steps_max=steps_max, strategy=strategy, use_learned=use_learned
+    )
+    sent = client.send_goal_async(
+        goal, feedback_callback=lambda f: progress(name, f.feedback, steps_max)
+    )
     if not spin_until(node, lambda: sent.done() or 'result' in outcome, 60.0):
         raise RuntimeError('learn_grasp goal not answered')
     if 'result' in outcome:
@@ -89,18 +98,30 @@ def learn_object(node, client, name, steps_max, outcome, strategy='', use_learne
 
 def plot_curves(rows, path):
     import matplotlib
+
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
+
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
     for row in rows:
-        label = f"{row['object']} #{row['presentation']}"
+        label = f'{row["object"]} #{row["presentation"]}'
         if row['orientation_penalties']:
-            axes[0].plot(range(1, len(row['orientation_penalties']) + 1), row['orientation_penalties'],
-                         marker='o', label=label)
+            axes[0].plot(
+                range(1, len(row['orientation_penalties']) + 1),
+                row['orientation_penalties'],
+                marker='o',
+                label=label,
+            )
         if row['position_penalties']:
-            axes[1].plot(range(1, len(row['position_penalties']) + 1), row['position_penalties'],
-                         marker='o', label=label)
-    axes[0].set(title='orientation learner', xlabel='orientation step', ylabel='penalty -(Θdiff + Ddiff)')
+            axes[1].plot(
+                range(1, len(row['position_penalties']) + 1),
+                row['position_penalties'],
+                marker='o',
+                label=label,
+            )
+    axes[0].set(
+        title='orientation learner', xlabel='orientation step', ylabel='penalty -(Θdiff + Ddiff)'
+    )
     axes[1].set(title='position learner', xlabel='position step', ylabel='penalty -|T| / 0.01 N m')
     for ax in axes:
         ax.grid(True, alpha=0.3)
@@ -113,17 +134,36 @@ def main(argv):
     parser = argparse.ArgumentParser(prog='./cell learn')
     share = get_package_share_directory('grasp_bringup')
     parser.add_argument('--cell', default=os.path.join(share, 'config', 'cell.yaml'))
-    parser.add_argument('--objects', nargs='+', default=DEFAULT_OBJECTS, help='catalog objects to train on')
-    parser.add_argument('--presentations', type=int, default=2, help='times each object is presented')
+    parser.add_argument(
+        '--objects', nargs='+', default=DEFAULT_OBJECTS, help='catalog objects to train on'
+    )
+    parser.add_argument(
+        '--presentations', type=int, default=2, help='times each object is presented'
+    )
     parser.add_argument('--steps', type=int, default=12, help='steps_max per presentation')
-    parser.add_argument('--strategy', default='', choices=['', 'zhang', 'hybrid', 'kamon', 'heuristic', 'centroid'],
-                        help="the supervisor's strategy for these goals (default: its parameter, zhang)")
-    parser.add_argument('--use-learned', action='store_true',
-                        help='grasp each object once with what was learned (its learned grasp), without exploring')
-    parser.add_argument('--out', default=os.path.join(os.environ.get('CELL_ROOT', '.'), 'var', 'learn'))
-    parser.add_argument('--store', default='', help='SQLite store (default: OUT/cell.db, made fresh)')
-    parser.add_argument('--keep-store', action='store_true', help='continue learning in an existing store')
-    parser.add_argument('--timeout', type=float, default=120.0, help='s (wall) to wait for the cell')
+    parser.add_argument(
+        '--strategy',
+        default='',
+        choices=['', 'zhang', 'hybrid', 'kamon', 'heuristic', 'centroid'],
+        help="the supervisor's strategy for these goals (default: its parameter, zhang)",
+    )
+    parser.add_argument(
+        '--use-learned',
+        action='store_true',
+        help='grasp each object once with what was learned (its learned grasp), without exploring',
+    )
+    parser.add_argument(
+        '--out', default=os.path.join(os.environ.get('CELL_ROOT', '.'), 'var', 'learn')
+    )
+    parser.add_argument(
+        '--store', default='', help='SQLite store (default: OUT/cell.db, made fresh)'
+    )
+    parser.add_argument(
+        '--keep-store', action='store_true', help='continue learning in an existing store'
+    )
+    parser.add_argument(
+        '--timeout', type=float, default=120.0, help='s (wall) to wait for the cell'
+    )
     args = parser.parse_args(argv)
     os.makedirs(args.out, exist_ok=True)
     store = args.store or os.path.join(args.out, 'cell.db')
@@ -133,7 +173,9 @@ def main(argv):
                 os.remove(store + suffix)
     os.environ['CELL_STORE'] = os.path.abspath(store)
     try:
-        cell = runner.Cell(cell_description.load(args.cell), output=open(os.path.join(args.out, 'cell.log'), 'wb'))
+        cell = runner.Cell(
+            cell_description.load(args.cell), output=open(os.path.join(args.out, 'cell.log'), 'wb')
+        )
         cell.commands()
     except (cell_description.CellDescriptionError, runner.RunnerError) as error:
         print(f'cell: {error}', file=sys.stderr)
@@ -145,6 +187,7 @@ def main(argv):
     def stop(sig, _frame):
         cell.request_stop(f'stopped by {signal.Signals(sig).name}')
         raise KeyboardInterrupt
+
     signal.signal(signal.SIGTERM, stop)
     rclpy.init()
     node = rclpy.create_node('learn_job')
@@ -152,11 +195,18 @@ def main(argv):
     try:
         status = wait_for_cell(node, args.timeout)
         if status is None or status.missing:
-            print(f"cell: the cell did not come up: {', '.join(status.missing) if status else 'no status'}"
-                  f' (logs: {args.out}/cell.log)', file=sys.stderr)
+            print(
+                f'cell: the cell did not come up: '
+                f'{", ".join(status.missing) if status else "no status"}'
+                f' (logs: {args.out}/cell.log)',
+                file=sys.stderr,
+            )
             return 1
-        print(f"cell: up with {len(status.nodes)} nodes; learning on {', '.join(args.objects)} "
-              f'({args.presentations} presentation(s), at most {args.steps} steps each); logs in {args.out}')
+        print(
+            f'cell: up with {len(status.nodes)} nodes; learning on {", ".join(args.objects)} '
+            f'({args.presentations} presentation(s), at most {args.steps} steps each); logs in '
+            f'{args.out}'
+        )
         spawn = node.create_client(SpawnObject, 'sim/spawn_object')
         remove = node.create_client(RemoveObject, 'sim/remove_object')
         truth = node.create_client(GetObjectState, 'sim/get_object_state')
@@ -170,36 +220,62 @@ def main(argv):
                     print(f'cell: {spawned.message}', file=sys.stderr)
                     return 2
                 t0 = time.monotonic()
-                result = learn_object(node, client, name, args.steps, outcome, args.strategy, args.use_learned)
+                result = learn_object(
+                    node, client, name, args.steps, outcome, args.strategy, args.use_learned
+                )
                 state = call(node, truth, GetObjectState.Request(object_id=spawned.object_id))
                 com = state.center_of_mass
                 from grasp_learner.store import Store
+
                 trials = Store(store).trials(name)
                 centre = trials[-1]['centre_of_area'] if trials else {'x': math.nan, 'y': math.nan}
                 g = result.grasp
-                case = 'ABC'[result.similarity_decision] if result.similarity_decision <= 2 else '?'
-                similar = (f'{case} ({result.similar_object} at {result.tree_distance * 1000:.0f} mm)'
-                           if result.similar_object else 'C (library empty)')
-                rows.append({
-                    'object': name, 'presentation': presentation, 'trials': result.trials,
-                    'best_trial': result.best_trial, 'known': result.known_object,
-                    'similarity': similar, 'position_learner': result.position_learner_id,
-                    'success': result.success, 'grade': result.grade, 'hold_torque_mNm': result.hold_torque * 1000,
-                    'grasp_to_centre_of_area_mm': math.hypot(g.x - centre['x'], g.y - centre['y']) * 1000,
-                    'grasp_to_centre_of_mass_mm': math.hypot(g.x - com.x, g.y - com.y) * 1000,
-                    # what the hold torque depends on: the centre of mass's distance from the grasp line
-                    'centre_of_mass_to_line_mm': 1000 * distance_from_line((com.x, com.y), g.x, g.y, g.yaw),
-                    'wall_s': time.monotonic() - t0, 'message': result.message,
-                    'orientation_penalties': list(result.orientation_penalties),
-                    'position_penalties': list(result.position_penalties)})
+                case = (
+                    'ABC'[result.similarity_decision] if result.similarity_decision <= 2 else '?'
+                )
+                similar = (
+                    f'{case} ({result.similar_object} at {result.tree_distance * 1000:.0f} mm)'
+                    if result.similar_object
+                    else 'C (library empty)'
+                )
+                rows.append(
+                    {
+                        'object': name,
+                        'presentation': presentation,
+                        'trials': result.trials,
+                        'best_trial': result.best_trial,
+                        'known': result.known_object,
+                        'similarity': similar,
+                        'position_learner': result.position_learner_id,
+                        'success': result.success,
+                        'grade': result.grade,
+                        'hold_torque_mNm': result.hold_torque * 1000,
+                        'grasp_to_centre_of_area_mm': math.hypot(
+                            g.x - centre['x'], g.y - centre['y']
+                        )
+                        * 1000,
+                        'grasp_to_centre_of_mass_mm': math.hypot(g.x - com.x, g.y - com.y) * 1000,
+                        # the hold torque depends on the centre of mass's distance from the line
+                        'centre_of_mass_to_line_mm': 1000
+                        * distance_from_line((com.x, com.y), g.x, g.y, g.yaw),
+                        'wall_s': time.monotonic() - t0,
+                        'message': result.message,
+                        'orientation_penalties': list(result.orientation_penalties),
+                        'position_penalties': list(result.position_penalties),
+                    }
+                )
                 call(node, remove, RemoveObject.Request(object_id=spawned.object_id))
         elapsed = time.monotonic() - started
     except KeyboardInterrupt:
         print('\ncell: learning interrupted; stopping the cell', file=sys.stderr)
         return 130
     except CellStopped as stopped:
-        print(f'\ncell: the cell stopped: {stopped}; every committed trial and weight is in {store}, '
-              'continue with --keep-store', file=sys.stderr)
+        print(
+            f'\ncell: the cell stopped: {stopped}; every committed trial and weight is in '
+            f'{store}, '
+            'continue with --keep-store',
+            file=sys.stderr,
+        )
         return 1
     except RuntimeError as error:
         print(f'\ncell: {error}', file=sys.stderr)
@@ -209,19 +285,29 @@ def main(argv):
         rclpy.try_shutdown()
         cell.request_stop('learn job finished')
         thread.join()
-    print('\nThe grasp of each row is the goal\'s best by the cell\'s own valuation (trial "best").')
-    print(f"{'object':13s} {'#':>2s} {'trials':>6s} {'best':>4s} {'optimal':>7s} {'grade':>5s} {'|T| mNm':>8s} "
-          f"{'to CoA mm':>9s} {'to CoM mm':>9s} {'CoM-line':>8s} {'wall s':>7s}  similarity case -> position learner")
+    print(
+        '\nThe grasp of each row is the goal\'s best by the cell\'s own valuation (trial "best").'
+    )
+    print(
+        f'{"object":13s} {"#":>2s} {"trials":>6s} {"best":>4s} {"optimal":>7s} {"grade":>5s} '
+        f'{"|T| mNm":>8s} '
+        f'{"to CoA mm":>9s} {"to CoM mm":>9s} {"CoM-line":>8s} {"wall s":>7s}  similarity case '
+        '-> position learner'
+    )
     for r in rows:
-        grade = f"{r['grade']:5.0f}" if r['grade'] >= 0 else '    -'
-        print(f"{r['object']:13s} {r['presentation']:2d} {r['trials']:6d} {r['best_trial']:4d} {str(r['success']):>7s} {grade} "
-              f"{abs(r['hold_torque_mNm']):8.2f} {r['grasp_to_centre_of_area_mm']:9.1f} "
-              f"{r['grasp_to_centre_of_mass_mm']:9.1f} {r['centre_of_mass_to_line_mm']:8.1f} {r['wall_s']:7.1f}  "
-              f"{r['similarity']} -> "
-              f"{r['position_learner']}")
+        grade = f'{r["grade"]:5.0f}' if r['grade'] >= 0 else '    -'
+        print(
+            f'{r["object"]:13s} {r["presentation"]:2d} {r["trials"]:6d} {r["best_trial"]:4d} '
+            f'{str(r["success"]):>7s} {grade} '
+            f'{abs(r["hold_torque_mNm"]):8.2f} {r["grasp_to_centre_of_area_mm"]:9.1f} '
+            f'{r["grasp_to_centre_of_mass_mm"]:9.1f} {r["centre_of_mass_to_line_mm"]:8.1f} '
+            f'{r["wall_s"]:7.1f}  '
+            f'{r["similarity"]} -> '
+            f'{r["position_learner"]}'
+        )
     for r in rows:
         if not r['success']:
-            print(f"  {r['object']} #{r['presentation']}: {r['message']}")
+            print(f'  {r["object"]} #{r["presentation"]}: {r["message"]}')
     total = sum(r['trials'] for r in rows)
     print(f'{total} trials in {elapsed:.0f} s ({total / elapsed:.3f} trials/s of the whole loop)')
     with open(os.path.join(args.out, 'learn.csv'), 'w', newline='') as out:

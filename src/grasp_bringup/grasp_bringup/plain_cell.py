@@ -21,33 +21,47 @@ from ament_index_python.packages import get_package_share_directory
 from grasp_learner import valuation as valuation_core
 from grasp_learner.learner_core import ORIENTATION, POSITION, PersistentLearner
 from grasp_learner.store import Store
-from grasp_learner.supervisor_core import (AlgorithmParameters, grasp_from_record, initial_grasp, learn_grasp,
-                                           learned_grasp_record, observe, position_learner_for, position_torque)
-from grasp_similarity.library import TreeLibrary
+from grasp_learner.supervisor_core import (
+    AlgorithmParameters,
+    grasp_from_record,
+    initial_grasp,
+    learn_grasp,
+    learned_grasp_record,
+    observe,
+    position_learner_for,
+    position_torque,
+)
 from grasp_sim.arm_kinematics import ArmKinematics, KinematicsError
 from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig
 from grasp_sim.grasp_plan import CameraMount, solve_view
 from grasp_sim.plain_trial import PlainTrial
+from grasp_similarity.library import TreeLibrary
 from grasp_vision import medial_axis_tree, silhouette
 from grasp_vision.camera_model import PinholeCamera
 from grasp_vision.grasp_features import compute
 from grasp_vision.side_view import held_object_min_height, side_view_grade
 
-PHASES = {'move_above': valuation_core.MOVE_ABOVE, 'descend': valuation_core.DESCEND,
-          'close': valuation_core.CLOSE, 'lift': valuation_core.LIFT, 'hold': valuation_core.HOLD,
-          'lower': valuation_core.LOWER}
+PHASES = {
+    'move_above': valuation_core.MOVE_ABOVE,
+    'descend': valuation_core.DESCEND,
+    'close': valuation_core.CLOSE,
+    'lift': valuation_core.LIFT,
+    'hold': valuation_core.HOLD,
+    'lower': valuation_core.LOWER,
+}
 
 
 @dataclasses.dataclass
 class TrialSettings:
     """The supervisor's trial parameters (grasp_supervisor.yaml has the same defaults)."""
-    view_height: float = 0.40           # m
-    second_view_area: float = 3.0e-5    # m^2
-    approach_height: float = 0.10       # m
-    grasp_offset: float = 0.007         # m above half the object's height
-    gripper_force: float = 20.0         # N
-    hold_time: float = 0.8              # s
-    max_opening: float = 0.08           # m
+
+    view_height: float = 0.40  # m
+    second_view_area: float = 3.0e-5  # m^2
+    approach_height: float = 0.10  # m
+    grasp_offset: float = 0.007  # m above half the object's height
+    gripper_force: float = 20.0  # N
+    hold_time: float = 0.8  # s
+    max_opening: float = 0.08  # m
     search_view: tuple = (0.52, 0.0, 0.45)  # m: x, y, height to look for the object
 
 
@@ -57,8 +71,9 @@ class Observation:
     def __init__(self, seen):
         self.silhouette = seen
         self.status = seen.status
-        self.centroid = types.SimpleNamespace(x=float(seen.centroid[0]), y=float(seen.centroid[1]),
-                                              z=float(seen.top_height))
+        self.centroid = types.SimpleNamespace(
+            x=float(seen.centroid[0]), y=float(seen.centroid[1]), z=float(seen.top_height)
+        )
         self.axis_angle = float(seen.axis_angle)
         self.occluded_area = float(seen.occluded_area)
         self.has_view_point = seen.view_point is not None
@@ -68,8 +83,11 @@ class Observation:
     def pose(self):
         """``(centre, axis, minor / major extent)`` as the valuation takes it."""
         s = self.silhouette
-        return ((self.centroid.x, self.centroid.y), self.axis_angle,
-                s.minor_length / s.major_length if s.major_length > 0 else 1.0)
+        return (
+            (self.centroid.x, self.centroid.y),
+            self.axis_angle,
+            s.minor_length / s.major_length if s.major_length > 0 else 1.0,
+        )
 
     @functools.cached_property
     def tree(self):
@@ -80,11 +98,24 @@ class Observation:
 class PlainCell:
     """Algorithm 1's ``cell`` (see supervisor_core.learn_grasp) in-process."""
 
-    def __init__(self, store_path, seed=0, catalog_file=None, settings=None, algorithm=None,
-                 learner_configs=None, d_min=0.015, d_max=0.075, object_dirs=()):
-        catalog_file = catalog_file or os.path.join(get_package_share_directory('grasp_sim'), 'objects',
-                                                    'catalog.yaml')
-        self.sim = CellSim(SimConfig(catalog_file=catalog_file, seed=seed, object_dirs=tuple(object_dirs)))
+    def __init__(
+        self,
+        store_path,
+        seed=0,
+        catalog_file=None,
+        settings=None,
+        algorithm=None,
+        learner_configs=None,
+        d_min=0.015,
+        d_max=0.075,
+        object_dirs=(),
+    ):
+        catalog_file = catalog_file or os.path.join(
+            get_package_share_directory('grasp_sim'), 'objects', 'catalog.yaml'
+        )
+        self.sim = CellSim(
+            SimConfig(catalog_file=catalog_file, seed=seed, object_dirs=tuple(object_dirs))
+        )
         self.kinematics = ArmKinematics(PANDA_URDF, 'panda_link0', 'panda_grasptarget')
         self.driver = PlainTrial(self.sim, self.kinematics)
         self.mount = CameraMount(self.sim.config.hand_camera_xyz, self.sim.config.hand_camera_rpy)
@@ -100,10 +131,12 @@ class PlainCell:
         self.object_id = None
         self.trials = 0
         self.view_offset = (0.0, 0.0)
-        self.on_step = None             # callback(outcome, kind, penalty)
-        self.grade_trials = False       # grade every trial from the side camera (Kamon)
-        self.side_view_stability = False  # and let that grade decide stability too (hybrid; needs grade_trials)
-        self.trial_log = []             # one dict per trial while grade_trials
+        self.on_step = None  # callback(outcome, kind, penalty)
+        self.grade_trials = False  # grade every trial from the side camera (Kamon)
+        self.side_view_stability = (
+            False  # and let that grade decide stability too (hybrid; needs grade_trials)
+        )
+        self.trial_log = []  # one dict per trial while grade_trials
 
     # ------------------------------------------------------------ the object
     def present(self, name, pose=None):
@@ -121,8 +154,15 @@ class PlainCell:
         """Put the object at a new random pose (drawn from ``rng`` if given, so that two
         runs can share their poses) and let it settle."""
         c = self.sim.config
-        pose = None if rng is None else (float(rng.uniform(*c.spawn_x)), float(rng.uniform(*c.spawn_y)),
-                                         float(rng.uniform(-math.pi, math.pi)))
+        pose = (
+            None
+            if rng is None
+            else (
+                float(rng.uniform(*c.spawn_x)),
+                float(rng.uniform(*c.spawn_y)),
+                float(rng.uniform(-math.pi, math.pi)),
+            )
+        )
         self.sim.place(self.object_id, pose)
         for _ in range(100):
             self.sim.step()
@@ -143,17 +183,28 @@ class PlainCell:
     def look(self, x, y, yaw, height=None):
         """Centre the hand camera over (x, y), image, vision: an :class:`Observation`."""
         try:
-            q = solve_view(self.kinematics, self.mount, x, y, height or self.settings.view_height, yaw,
-                           self.sim.arm_positions())
+            q = solve_view(
+                self.kinematics,
+                self.mount,
+                x,
+                y,
+                height or self.settings.view_height,
+                yaw,
+                self.sim.arm_positions(),
+            )
         except KinematicsError as error:
             raise RuntimeError(f'camera view unreachable: {error}') from None
         self.driver.move(q)
         missed = float(np.max(np.abs(self.sim.arm_positions() - np.asarray(q))))
-        if missed > 0.02:       # the arm's reflex stopped it on the way: no image from a wrong pose
-            raise RuntimeError(f'camera move stopped {missed:.2f} rad short (the arm met something)')
+        if missed > 0.02:  # the arm's reflex stopped it on the way: no image from a wrong pose
+            raise RuntimeError(
+                f'camera move stopped {missed:.2f} rad short (the arm met something)'
+            )
         image = self.sim.render_hand_camera()
         c = self.sim.config.hand_camera
-        camera = PinholeCamera(*c.intrinsics(), c.width, c.height, image.camera_position, image.camera_rotation)
+        camera = PinholeCamera(
+            *c.intrinsics(), c.width, c.height, image.camera_position, image.camera_rotation
+        )
         seen = silhouette.extract(image.rgb, image.depth, camera)
         if not seen.ok:
             raise RuntimeError(f'vision: {seen.message}')
@@ -165,26 +216,42 @@ class PlainCell:
         return self.observe(obs)
 
     def observe(self, obs):
-        seen, self.view_offset = observe(self.look, obs, self.view_offset, self.settings.second_view_area)
+        seen, self.view_offset = observe(
+            self.look, obs, self.view_offset, self.settings.second_view_area
+        )
         return seen
 
     def initial_grasp(self, obs):
         s, tree = obs.silhouette, obs.tree
-        return initial_grasp((obs.centroid.x, obs.centroid.y), obs.axis_angle, s.contour, tree.position, tree.parent)
+        return initial_grasp(
+            (obs.centroid.x, obs.centroid.y), obs.axis_angle, s.contour, tree.position, tree.parent
+        )
 
     def features(self, grasp, obs):
         x, y, yaw = grasp.in_table((obs.centroid.x, obs.centroid.y), obs.axis_angle)
         s = obs.silhouette
         f = compute(s.contour, s.centroid, s.major_length, (x, y), yaw, self.settings.max_opening)
-        return types.SimpleNamespace(length=f.length, theta1=f.theta[0], theta2=f.theta[1], theta3=f.theta[2],
-                                     theta4=f.theta[3], distance=f.distance, raw=f)
+        return types.SimpleNamespace(
+            length=f.length,
+            theta1=f.theta[0],
+            theta2=f.theta[1],
+            theta3=f.theta[2],
+            theta4=f.theta[3],
+            distance=f.distance,
+            raw=f,
+        )
 
     # ------------------------------------------------------------ learners
     def learner(self, kind, learner_id):
         key = 'orientation' if kind == 'orientation' else learner_id
         if key not in self.learners:
-            self.learners[key] = PersistentLearner(self.store, key, ORIENTATION if kind == 'orientation'
-                                                   else POSITION, self.configs.get(kind), seed=self.seed)
+            self.learners[key] = PersistentLearner(
+                self.store,
+                key,
+                ORIENTATION if kind == 'orientation' else POSITION,
+                self.configs.get(kind),
+                seed=self.seed,
+            )
         return self.learners[key]
 
     def create_position_learner(self, learner_id, copy_from=''):
@@ -197,8 +264,9 @@ class PlainCell:
         """The similarity decision (as the supervisor makes it): (learner id, match)."""
         tree = obs.tree
         match = self.library.nearest((tree.parent, tree.length))
-        learner_id = position_learner_for(name, match.found, match.decision, match.learner_id,
-                                          self.create_position_learner)
+        learner_id = position_learner_for(
+            name, match.found, match.decision, match.learner_id, self.create_position_learner
+        )
         return learner_id, match
 
     def remember(self, name, obs, learner_id):
@@ -210,10 +278,21 @@ class PlainCell:
     def select(self, kind, learner_id, state):
         return self.learner(kind, learner_id).select(state)[0]
 
-    def learn(self, kind, learner_id, state, action, reward, next_state, next_action, terminal,
-              episode_start=False):
-        self.learner(kind, learner_id).learn(state, action, reward, next_state, next_action, terminal,
-                                             episode_start)
+    def learn(
+        self,
+        kind,
+        learner_id,
+        state,
+        action,
+        reward,
+        next_state,
+        next_action,
+        terminal,
+        episode_start=False,
+    ):
+        self.learner(kind, learner_id).learn(
+            state, action, reward, next_state, next_action, terminal, episode_start
+        )
 
     def learn_trail(self, kind, learner_id, first_state, actions, final_reward):
         self.learner(kind, learner_id).learn_trail(first_state, actions, final_reward)
@@ -224,27 +303,57 @@ class PlainCell:
         x, y, yaw = grasp.in_table((obs.centroid.x, obs.centroid.y), obs.axis_angle)
         grasp_height = max(0.006, 0.5 * obs.centroid.z + s.grasp_offset)
         side = {}
-        record = self.driver.run(x, y, yaw, approach_height=s.approach_height, grasp_height=grasp_height,
-                                 gripper_force=s.gripper_force, lift_height=s.approach_height,
-                                 hold_time=s.hold_time, opening=s.max_opening,
-                                 on_hold=(lambda sim: side.update(self.side_view())) if self.grade_trials else None)
+        record = self.driver.run(
+            x,
+            y,
+            yaw,
+            approach_height=s.approach_height,
+            grasp_height=grasp_height,
+            gripper_force=s.gripper_force,
+            lift_height=s.approach_height,
+            hold_time=s.hold_time,
+            opening=s.max_opening,
+            on_hold=(lambda sim: side.update(self.side_view())) if self.grade_trials else None,
+        )
         self.trials += 1
         phases = {PHASES[k]: t for k, t in record.phase_start.items() if k in PHASES}
         after, lost = None, None
         try:
             after = self.observe(obs)
-        except RuntimeError as error:   # the trial is still valued and logged, then the error goes on
+        except (
+            RuntimeError
+        ) as error:  # the trial is still valued and logged, then the error goes on
             lost = error
-        v = valuation_core.valuate(record.times, record.force, record.torque, phases, obs.pose(),
-                                   None if after is None else after.pose())
-        torque = position_torque(v.hold_torque, record.executed_yaw, obs.axis_angle + grasp.direction)
+        v = valuation_core.valuate(
+            record.times,
+            record.force,
+            record.torque,
+            phases,
+            obs.pose(),
+            None if after is None else after.pose(),
+        )
+        torque = position_torque(
+            v.hold_torque, record.executed_yaw, obs.axis_angle + grasp.direction
+        )
         grade = side_view_grade(side['min_height'], grasp_height, v.stable) if side else 0.0
         if self.grade_trials:
             # a trial stopped on the descent never held anything: no side view, grade 0
-            self.trial_log.append(dict(kind=kind, x=x, y=y, yaw=yaw, stable=v.stable, torque=torque,
-                                       local=v.stable and v.orientation_penalty > -self.algorithm.orientation_tolerance,
-                                       min_height=side.get('min_height', float('nan')), aborted=record.aborted,
-                                       grade=grade, **_truth_of(record)))
+            self.trial_log.append(
+                dict(
+                    kind=kind,
+                    x=x,
+                    y=y,
+                    yaw=yaw,
+                    stable=v.stable,
+                    torque=torque,
+                    local=v.stable
+                    and v.orientation_penalty > -self.algorithm.orientation_tolerance,
+                    min_height=side.get('min_height', float('nan')),
+                    aborted=record.aborted,
+                    grade=grade,
+                    **_truth_of(record),
+                )
+            )
             if self.side_view_stability:
                 v = valuation_core.with_side_view(v, grade)
         if lost is not None:
@@ -256,7 +365,9 @@ class PlainCell:
         tool pose from the arm's kinematics)."""
         image = self.sim.render_side_camera()
         c = self.sim.config.side_camera
-        camera = PinholeCamera(*c.intrinsics(), c.width, c.height, image.camera_position, image.camera_rotation)
+        camera = PinholeCamera(
+            *c.intrinsics(), c.width, c.height, image.camera_position, image.camera_rotation
+        )
         tool = self.kinematics.forward(self.sim.arm_positions())[0]
         visible, min_height = held_object_min_height(image.depth, camera, tool)
         return {'visible': visible, 'min_height': min_height}
@@ -269,7 +380,9 @@ class PlainCell:
         return False
 
     # ------------------------------------------------------------ Algorithm 1
-    def learn_grasp(self, learner_id, steps_max=None, grasp=None, similarity=False, try_first=False, obs=None):
+    def learn_grasp(
+        self, learner_id, steps_max=None, grasp=None, similarity=False, try_first=False, obs=None
+    ):
         """Algorithm 1 on the object on the table (seen in ``obs``, or looked at first).
         With ``similarity``, ``learner_id`` is the object's name and the library picks the
         position learner (returned as ``outcome.learner_id``, with ``outcome.match``), and
@@ -279,12 +392,16 @@ class PlainCell:
         else from the object's learned grasp when it has one (``start_from_learned``: tried
         first), else from the initial grasp; the goal's best grasp that held becomes the
         object's learned grasp."""
-        params = dataclasses.replace(self.algorithm, steps_max=steps_max or self.algorithm.steps_max)
+        params = dataclasses.replace(
+            self.algorithm, steps_max=steps_max or self.algorithm.steps_max
+        )
         obs = obs or self.first_look()
         name, match = learner_id, None
         if similarity:
             learner_id, match = self.choose_position_learner(name, obs)
-        known = self.store.load_grasp(name) if params.start_from_learned and grasp is None else None
+        known = (
+            self.store.load_grasp(name) if params.start_from_learned and grasp is None else None
+        )
         if known is not None:
             grasp, try_first = grasp_from_record(known), True
         out = learn_grasp(self, obs, learner_id, params, grasp, try_first=try_first)
@@ -316,10 +433,19 @@ def _truth_of(record):
     the table between the trial's start and end."""
     held = record.held_state
     start, end = record.object_position[0], record.object_position[-1]
-    turn = 2 * math.degrees(math.acos(min(1.0, abs(float(np.dot(record.object_orientation[0],
-                                                                record.object_orientation[-1]))))))
-    return dict(held_truth=bool(held and held['touching_gripper'] and not held['touching_table']),
-                moved_truth_mm=1000 * float(np.hypot(*(end[:2] - start[:2]))), turned_truth_deg=turn)
+    turn = 2 * math.degrees(
+        math.acos(
+            min(
+                1.0,
+                abs(float(np.dot(record.object_orientation[0], record.object_orientation[-1]))),
+            )
+        )
+    )
+    return dict(
+        held_truth=bool(held and held['touching_gripper'] and not held['touching_table']),
+        moved_truth_mm=1000 * float(np.hypot(*(end[:2] - start[:2]))),
+        turned_truth_deg=turn,
+    )
 
 
 def grasp_error(cell, out):

@@ -29,9 +29,11 @@ def find_executable(package, executable):
     path = os.path.join(base, executable)
     if os.sep in executable or not (os.path.isfile(path) and os.access(path, os.X_OK)):
         available = sorted(
-            e for e in (os.listdir(base) if os.path.isdir(base) else [])
-            if os.access(os.path.join(base, e), os.X_OK))
-        hint = f" (it has: {', '.join(available)})" if available else ''
+            e
+            for e in (os.listdir(base) if os.path.isdir(base) else [])
+            if os.access(os.path.join(base, e), os.X_OK)
+        )
+        hint = f' (it has: {", ".join(available)})' if available else ''
         raise RunnerError(f"no executable '{executable}' in package '{package}'{hint}")
     return path
 
@@ -41,8 +43,9 @@ def _die_with_parent():
     (prctl PR_SET_PDEATHSIG), so that no node outlives a killed cell."""
     try:
         import ctypes
+
         libc = ctypes.CDLL(None, use_errno=True)
-        libc.prctl(1, signal.SIGTERM, 0, 0, 0)          # PR_SET_PDEATHSIG = 1
+        libc.prctl(1, signal.SIGTERM, 0, 0, 0)  # PR_SET_PDEATHSIG = 1
     except (OSError, AttributeError):
         pass
 
@@ -51,8 +54,14 @@ class _Child:
     def __init__(self, name, argv, env, output):
         self.name = name
         self.process = subprocess.Popen(
-            argv, env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-            stderr=subprocess.STDOUT, start_new_session=True, preexec_fn=_die_with_parent)
+            argv,
+            env=env,
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            start_new_session=True,
+            preexec_fn=_die_with_parent,
+        )
         self._pump = threading.Thread(target=self._forward, args=(output,), daemon=True)
         self._pump.start()
 
@@ -89,8 +98,12 @@ class Cell:
         result = []
         for node in self.description.nodes:
             exe = find_executable(node.package, node.executable)
-            result.append((node.name, [exe, *node.arguments,
-                                       *node.ros_arguments(self.description.namespace)]))
+            result.append(
+                (
+                    node.name,
+                    [exe, *node.arguments, *node.ros_arguments(self.description.namespace)],
+                )
+            )
         return result
 
     def request_stop(self, reason=''):
@@ -123,8 +136,7 @@ class Cell:
 
     def stop(self, timeout=10.0):
         """SIGINT every node (rclpy shuts down cleanly on it), then SIGTERM, then SIGKILL."""
-        for sig, wait in ((signal.SIGINT, timeout), (signal.SIGTERM, 3.0),
-                          (signal.SIGKILL, 3.0)):
+        for sig, wait in ((signal.SIGINT, timeout), (signal.SIGTERM, 3.0), (signal.SIGKILL, 3.0)):
             alive = [c for c in self.children if c.process.poll() is None]
             if not alive:
                 break

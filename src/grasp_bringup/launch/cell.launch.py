@@ -1,4 +1,6 @@
-"""Launch a cell from its YAML description on a ROS install (ros2 launch grasp_bringup cell.launch.py).
+"""Launch a cell from its YAML description on a ROS install.
+
+Usage: ros2 launch grasp_bringup cell.launch.py
 
 Reads the same description as ``./cell up`` (grasp_bringup.cell_description), so both
 start the same nodes with the same parameters. Argument: ``cell:=PATH``.
@@ -20,22 +22,35 @@ def _nodes(context):
     description = cell_description.load(LaunchConfiguration('cell').perform(context))
     actions = []
     for spec in description.nodes:
-        node = Node(package=spec.package, executable=spec.executable, name=spec.name,
-                    namespace=description.namespace or None, output='screen',
-                    arguments=spec.arguments, parameters=[*spec.parameters,
-                                                          {'use_sim_time': spec.use_sim_time}],
-                    remappings=list(spec.remappings.items()))
+        node = Node(
+            package=spec.package,
+            executable=spec.executable,
+            name=spec.name,
+            namespace=description.namespace or None,
+            output='screen',
+            arguments=spec.arguments,
+            parameters=[*spec.parameters, {'use_sim_time': spec.use_sim_time}],
+            remappings=list(spec.remappings.items()),
+        )
         actions.append(node)
         # like ./cell up: when one node dies, the whole cell stops
-        actions.append(RegisterEventHandler(OnProcessExit(
-            target_action=node,
-            on_exit=[Shutdown(reason=f"node '{spec.name}' exited")])))
+        actions.append(
+            RegisterEventHandler(
+                OnProcessExit(
+                    target_action=node, on_exit=[Shutdown(reason=f"node '{spec.name}' exited")]
+                )
+            )
+        )
     return actions
 
 
 def generate_launch_description():
     default = os.path.join(get_package_share_directory('grasp_bringup'), 'config', 'cell.yaml')
-    return LaunchDescription([
-        DeclareLaunchArgument('cell', default_value=default, description='cell description YAML'),
-        OpaqueFunction(function=_nodes),
-    ])
+    return LaunchDescription(
+        [
+            DeclareLaunchArgument(
+                'cell', default_value=default, description='cell description YAML'
+            ),
+            OpaqueFunction(function=_nodes),
+        ]
+    )

@@ -8,50 +8,113 @@ import pytest
 from grasp_bringup import evaluation
 
 
-def row(strategy, iteration, name, final_grade, trials=1, first=0, seed=0, com=1.0, family='straight'):
-    return dict(strategy=strategy, seed=seed, iteration=iteration, object=name, family=family, trials=trials,
-                first_success_trial=first, success_within_budget=bool(first), final_grade=final_grade,
-                final_success=final_grade >= 80, final_held=final_grade > 0, com_line_mm=com, trial_log=[], note='')
+def row(
+    strategy, iteration, name, final_grade, trials=1, first=0, seed=0, com=1.0, family='straight'
+):
+    return dict(
+        strategy=strategy,
+        seed=seed,
+        iteration=iteration,
+        object=name,
+        family=family,
+        trials=trials,
+        first_success_trial=first,
+        success_within_budget=bool(first),
+        final_grade=final_grade,
+        final_success=final_grade >= 80,
+        final_held=final_grade > 0,
+        com_line_mm=com,
+        trial_log=[],
+        note='',
+    )
 
 
 def test_summary_by_hand():
-    rows = [row('zhang', 1, 'a', 100, 3, 2, com=2.0), row('zhang', 2, 'a', 100, 1, 1, com=1.0),
-            row('zhang', 1, 'b', 0, 5, 0, com=float('nan')), row('zhang', 2, 'b', 100, 5, 4, com=4.0)]
+    rows = [
+        row('zhang', 1, 'a', 100, 3, 2, com=2.0),
+        row('zhang', 2, 'a', 100, 1, 1, com=1.0),
+        row('zhang', 1, 'b', 0, 5, 0, com=float('nan')),
+        row('zhang', 2, 'b', 100, 5, 4, com=4.0),
+    ]
     t = evaluation.summarize(rows, ['zhang'])['zhang']
     assert t['presentations'] == 4 and t['success_within_5'] == 0.75 and t['final_success'] == 0.75
     assert t['final_grade_mean'] == 75.0 and t['trials_per_presentation'] == 3.5
-    assert t['trials_to_first_success'] == pytest.approx((2 + 1 + 4) / 3) and t['never_successful'] == 1
-    assert t['com_line_mm_median'] == 2.0                  # NaN (no final look) left out
+    assert (
+        t['trials_to_first_success'] == pytest.approx((2 + 1 + 4) / 3)
+        and t['never_successful'] == 1
+    )
+    assert t['com_line_mm_median'] == 2.0  # NaN (no final look) left out
     by = evaluation.by_group(rows, ['zhang'], 'iteration')
     assert by == {'zhang': {'1': 0.5, '2': 1.0}}
 
 
 def test_pairwise_on_the_same_presentations_by_hand():
-    rows = [row('kamon', i, n, 100, seed=s) for s in (0, 1) for i in (1, 2) for n in 'abc'] + \
-        [row('centroid', i, n, 0 if n in 'ab' else 100, seed=s) for s in (0, 1) for i in (1, 2) for n in 'abc']
-    (a, b, n, mean, better, worse, p), = evaluation.pairwise(rows, ['kamon', 'centroid'])
+    rows = [row('kamon', i, n, 100, seed=s) for s in (0, 1) for i in (1, 2) for n in 'abc'] + [
+        row('centroid', i, n, 0 if n in 'ab' else 100, seed=s)
+        for s in (0, 1)
+        for i in (1, 2)
+        for n in 'abc'
+    ]
+    ((a, b, n, mean, better, worse, p),) = evaluation.pairwise(rows, ['kamon', 'centroid'])
     assert (a, b, n, better, worse) == ('kamon', 'centroid', 12, 8, 0)
     assert mean == pytest.approx(100 * 8 / 12) and 0 < p < 0.01
 
 
 def test_valuation_errors_against_the_truth():
-    t = dict(family='box', kind='orientation', stable=True, held_truth=True, local=True, moved_truth_mm=0.5,
-             turned_truth_deg=0.5)
-    trials = [t, dict(t, held_truth=False), dict(t, local=False), dict(t, moved_truth_mm=8.0),
-              dict(t, kind='final', held_truth=False)]
+    t = dict(
+        family='box',
+        kind='orientation',
+        stable=True,
+        held_truth=True,
+        local=True,
+        moved_truth_mm=0.5,
+        turned_truth_deg=0.5,
+    )
+    trials = [
+        t,
+        dict(t, held_truth=False),
+        dict(t, local=False),
+        dict(t, moved_truth_mm=8.0),
+        dict(t, kind='final', held_truth=False),
+    ]
     e = evaluation.valuation_errors(trials)['box']
-    assert e == dict(trials=4, stable_not_held=1, held_not_stable=0, unmoved_valued_moved=1,
-                     moved_valued_unmoved=1, truly_unmoved=3)
+    assert e == dict(
+        trials=4,
+        stable_not_held=1,
+        held_not_stable=0,
+        unmoved_valued_moved=1,
+        moved_valued_unmoved=1,
+        truly_unmoved=3,
+    )
 
 
 def test_a_short_evaluation_writes_its_report(tmp_path):
-    code = evaluation.main(['--objects', 'ledge_5', '--strategies', 'zhang', 'centroid', '--iterations', '2',
-                            '--budget', '3', '--jobs', '1', '--out', str(tmp_path)])
+    code = evaluation.main(
+        [
+            '--objects',
+            'ledge_5',
+            '--strategies',
+            'zhang',
+            'centroid',
+            '--iterations',
+            '2',
+            '--budget',
+            '3',
+            '--jobs',
+            '1',
+            '--out',
+            str(tmp_path),
+        ]
+    )
     assert code == 0
     with open(tmp_path / 'presentations.csv') as f:
         rows = list(csv.DictReader(f))
     assert sorted((r['strategy'], r['iteration']) for r in rows) == [
-        ('centroid', '1'), ('centroid', '2'), ('zhang', '1'), ('zhang', '2')]
+        ('centroid', '1'),
+        ('centroid', '2'),
+        ('zhang', '1'),
+        ('zhang', '2'),
+    ]
     for r in rows:
         assert 1 <= int(r['trials']) <= (3 if r['strategy'] == 'zhang' else 1)
         assert 0 <= float(r['final_grade']) <= 100
@@ -64,7 +127,11 @@ def test_a_short_evaluation_writes_its_report(tmp_path):
     assert summary['strategies']['zhang']['presentations'] == 2
     assert summary['wilcoxon_final_grade'][0]['a'] == 'zhang'
     report = (tmp_path / 'report.md').read_text()
-    assert '| zhang |' in report and '| centroid |' in report and (tmp_path / 'success.png').stat().st_size > 0
+    assert (
+        '| zhang |' in report
+        and '| centroid |' in report
+        and (tmp_path / 'success.png').stat().st_size > 0
+    )
 
 
 def test_bad_arguments_are_refused(tmp_path, capsys):
@@ -81,7 +148,8 @@ BOX_URDF = """<?xml version="1.0"?>
     <inertial><origin xyz="0 0 0.0075"/><mass value="0.12"/>
       <inertia ixx="0.0000045" iyy="0.0001" izz="0.0001" ixy="0" ixz="0" iyz="0"/></inertial>
     <visual><origin xyz="0 0 0.0075"/><geometry><box size="0.10 0.02 0.015"/></geometry></visual>
-    <collision><origin xyz="0 0 0.0075"/><geometry><box size="0.10 0.02 0.015"/></geometry></collision>
+    <collision><origin xyz="0 0 0.0075"/>
+      <geometry><box size="0.10 0.02 0.015"/></geometry></collision>
   </link>
 </robot>
 """
@@ -91,8 +159,20 @@ def test_any_urdf_can_be_evaluated(tmp_path):
     urdf = tmp_path / 'objects' / 'user_bar.urdf'
     urdf.parent.mkdir()
     urdf.write_text(BOX_URDF)
-    code = evaluation.main(['--objects', str(urdf), '--strategies', 'centroid', '--iterations', '1', '--jobs', '1',
-                            '--out', str(tmp_path / 'out')])
+    code = evaluation.main(
+        [
+            '--objects',
+            str(urdf),
+            '--strategies',
+            'centroid',
+            '--iterations',
+            '1',
+            '--jobs',
+            '1',
+            '--out',
+            str(tmp_path / 'out'),
+        ]
+    )
     assert code == 0
     with open(tmp_path / 'out' / 'trials.csv') as f:
         r, final = list(csv.DictReader(f))
@@ -104,18 +184,31 @@ def test_any_urdf_can_be_evaluated(tmp_path):
 
 
 def test_similarity_decisions_per_family_by_hand():
-    rows = [dict(row('zhang', 1, 'a', 100), similarity='A', similar_family='straight'),
-            dict(row('zhang', 1, 'b', 0), similarity='A', similar_family='box'),
-            dict(row('zhang', 1, 'c', 100), similarity='B', similar_family='box'),
-            dict(row('zhang', 1, 'd', 100), similarity='', similar_family=''),
-            dict(row('zhang', 2, 'a', 100), similarity='A', similar_family='straight', note='known; similarity A'),
-            dict(row('kamon', 1, 'a', 100), similarity='A', similar_family='box')]
+    rows = [
+        dict(row('zhang', 1, 'a', 100), similarity='A', similar_family='straight'),
+        dict(row('zhang', 1, 'b', 0), similarity='A', similar_family='box'),
+        dict(row('zhang', 1, 'c', 100), similarity='B', similar_family='box'),
+        dict(row('zhang', 1, 'd', 100), similarity='', similar_family=''),
+        dict(
+            row('zhang', 2, 'a', 100),
+            similarity='A',
+            similar_family='straight',
+            note='known; similarity A',
+        ),
+        dict(row('kamon', 1, 'a', 100), similarity='A', similar_family='box'),
+    ]
     e = evaluation.similarity_decisions(rows)['straight']
     assert (e['A_same'], e['A_other'], e['B_same'], e['B_other'], e['C']) == (1, 1, 0, 1, 1)
     assert e['final_success_same'] == 1.0 and e['final_success_other'] == 0.5
 
 
 def test_centre_of_mass_to_line_by_family_by_hand():
-    rows = [row('zhang', 1, 'a', 100, com=2.0), row('zhang', 2, 'a', 100, com=4.0, family='box'),
-            row('zhang', 1, 'b', 100, com=6.0), row('zhang', 2, 'b', 0, com=float('nan'))]
-    assert evaluation.com_line_by_family(rows, ['zhang']) == {'zhang': {'box': 4.0, 'straight': 4.0}}
+    rows = [
+        row('zhang', 1, 'a', 100, com=2.0),
+        row('zhang', 2, 'a', 100, com=4.0, family='box'),
+        row('zhang', 1, 'b', 100, com=6.0),
+        row('zhang', 2, 'b', 0, com=float('nan')),
+    ]
+    assert evaluation.com_line_by_family(rows, ['zhang']) == {
+        'zhang': {'box': 4.0, 'straight': 4.0}
+    }

@@ -36,13 +36,23 @@ def test_the_first_grasp_on_an_l_lifts_it_unturned(tmp_path, pose):
         x, y, yaw = grasp.in_table((obs.centroid.x, obs.centroid.y), obs.axis_angle)
         com = before['center_of_mass']
         com_to_line = abs(-(com[0] - x) * math.sin(yaw) + (com[1] - y) * math.cos(yaw))
-        turned = math.degrees(abs(math.remainder(yaw_of(moved['orientation']) - yaw_of(before['orientation']),
-                                                 2 * math.pi)))
-        shifted = math.hypot(moved['position'][0] - before['position'][0], moved['position'][1] - before['position'][1])
+        turned = math.degrees(
+            abs(
+                math.remainder(
+                    yaw_of(moved['orientation']) - yaw_of(before['orientation']), 2 * math.pi
+                )
+            )
+        )
+        shifted = math.hypot(
+            moved['position'][0] - before['position'][0],
+            moved['position'][1] - before['position'][1],
+        )
         assert valuation.stable, valuation.message
         assert turned < 2.0, f'the L turned {turned:.1f} deg'
         assert shifted < 0.002, f'the L moved {shifted * 1000:.1f} mm'
-        assert com_to_line < 0.004, f'the true centre of mass is {com_to_line * 1000:.1f} mm from the line'
+        assert com_to_line < 0.004, (
+            f'the true centre of mass is {com_to_line * 1000:.1f} mm from the line'
+        )
         # the self-valuation saw it too: locally optimal (the pose after, from pixels) and
         # globally (the hold torque under Algorithm 1's 2 mN m)
         assert valuation.orientation_penalty > -0.3

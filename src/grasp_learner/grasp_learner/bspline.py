@@ -22,8 +22,8 @@ import numpy as np
 class Dimension:
     low: float
     high: float
-    intervals: int          # knot intervals over [low, high]
-    order: int = 2          # k: 2 = piecewise linear, 3 = quadratic, 4 = cubic
+    intervals: int  # knot intervals over [low, high]
+    order: int = 2  # k: 2 = piecewise linear, 3 = quadratic, 4 = cubic
 
     def __post_init__(self):
         if not (np.isfinite(self.low) and np.isfinite(self.high) and self.high > self.low):
@@ -46,15 +46,15 @@ class Dimension:
         k = self.order
         h = (self.high - self.low) / self.intervals
         x = min(max(float(x), self.low), self.high)
-        span = min(int((x - self.low) / h), self.intervals - 1)   # interval index
+        span = min(int((x - self.low) / h), self.intervals - 1)  # interval index
         t = self.knots()
-        i = span + k - 1                                          # knot index of the span
+        i = span + k - 1  # knot index of the span
         values = np.zeros(k)
         values[0] = 1.0
-        for degree in range(1, k):                                # de Boor, local
+        for degree in range(1, k):  # de Boor, local
             new = np.zeros(k)
             for r in range(degree + 1):
-                j = i - degree + r                                # basis index
+                j = i - degree + r  # basis index
                 left = 0.0
                 if r > 0:
                     left = (x - t[j]) / (t[j + degree] - t[j]) * values[r - 1]
@@ -79,7 +79,9 @@ class BSplineApproximator:
         if weights.shape != (size,):
             raise ValueError(f'{size} weights expected, got {weights.shape}')
         self.weights = weights.copy()
-        self._strides = np.array([int(np.prod(self.shape[j + 1:])) for j in range(len(self.shape))])
+        self._strides = np.array(
+            [int(np.prod(self.shape[j + 1 :])) for j in range(len(self.shape))]
+        )
 
     def basis(self, x):
         """``(indices, values)`` of the active tensor-product basis functions at x,
@@ -89,7 +91,7 @@ class BSplineApproximator:
             raise ValueError(f'input must be {len(self.dimensions)} finite numbers, got {x}')
         indices = np.zeros(1, dtype=np.int64)
         values = np.ones(1)
-        for j, (dimension, stride) in enumerate(zip(self.dimensions, self._strides)):
+        for j, (dimension, stride) in enumerate(zip(self.dimensions, self._strides, strict=True)):
             first, local = dimension.active(x[j])
             idx = (first + np.arange(dimension.order)) * stride
             indices = (indices[:, None] + idx[None, :]).ravel()
@@ -105,7 +107,9 @@ class BSplineApproximator:
         for j in flipped:
             d = self.dimensions[j]
             if not math.isclose(d.low, -d.high):
-                raise ValueError(f'dimension {j} [{d.low}, {d.high}] is not symmetric about 0: it cannot mirror')
+                raise ValueError(
+                    f'dimension {j} [{d.low}, {d.high}] is not symmetric about 0: it cannot mirror'
+                )
             index = np.flip(index, axis=j)
         return index.ravel().copy()
 

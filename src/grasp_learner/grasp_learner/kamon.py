@@ -38,36 +38,38 @@ ESTIMATORS = ('none', 'ranges', 'nn', 'rbf', 'ranges+nn', 'ranges+rbf', 'ranges+
 
 @dataclasses.dataclass
 class SchemeParameters:
-    success_grade: float = 80.0          # an estimate at least this is a go
-    store_grade: float = 90.0            # store a trial graded at least this (NOTES: reconstruction)
-    keep_grade: float = 90.0             # delete an example whose average falls below
-    fail_grade: float = 70.0             # delete an example matching a trial graded below
-    radius: float = 0.12                 # initial matching radius (scaled quality space)
-    radius_shrink: float = 0.7           # radius factor after a failure it matched
-    min_separation: float = 0.05         # a new example is stored only this far from the others
-    location_scale: tuple = (1.0, 1.0)   # weights of (f1, f2) in that separation
-    quality_scale: tuple = (1.0, 1.0, 2.0)   # weights of (a1, a2, d) in every quality distance
-    margin_rate: float = 0.1             # k of the ranges filter's margins
-    rbf_width: float = 0.15              # Gaussian width (scaled quality space)
-    rbf_ridge: float = 1e-6              # regularization of the RBF solve
-    estimator: str = 'ranges+nn'         # one of ESTIMATORS (the real system's choice)
-    f1_sigma: float = 0.15               # S3: f1 ~ N(0, sigma), main-axis lengths
-    f2_mean: float = math.radians(5)     # S3: f2 ~ N(mean, sigma), rad, towards the centre of mass
+    success_grade: float = 80.0  # an estimate at least this is a go
+    store_grade: float = 90.0  # store a trial graded at least this (NOTES: reconstruction)
+    keep_grade: float = 90.0  # delete an example whose average falls below
+    fail_grade: float = 70.0  # delete an example matching a trial graded below
+    radius: float = 0.12  # initial matching radius (scaled quality space)
+    radius_shrink: float = 0.7  # radius factor after a failure it matched
+    min_separation: float = 0.05  # a new example is stored only this far from the others
+    location_scale: tuple = (1.0, 1.0)  # weights of (f1, f2) in that separation
+    quality_scale: tuple = (1.0, 1.0, 2.0)  # weights of (a1, a2, d) in every quality distance
+    margin_rate: float = 0.1  # k of the ranges filter's margins
+    rbf_width: float = 0.15  # Gaussian width (scaled quality space)
+    rbf_ridge: float = 1e-6  # regularization of the RBF solve
+    estimator: str = 'ranges+nn'  # one of ESTIMATORS (the real system's choice)
+    f1_sigma: float = 0.15  # S3: f1 ~ N(0, sigma), main-axis lengths
+    f2_mean: float = math.radians(5)  # S3: f2 ~ N(mean, sigma), rad, towards the centre of mass
     f2_sigma: float = math.radians(10)
-    heuristic_tries: int = 60            # S3 candidates before "not graspable"
+    heuristic_tries: int = 60  # S3 candidates before "not graspable"
 
     def __post_init__(self):
         if self.estimator not in ESTIMATORS:
-            raise ValueError(f"unknown estimator '{self.estimator}' (one of {', '.join(ESTIMATORS)})")
+            raise ValueError(
+                f"unknown estimator '{self.estimator}' (one of {', '.join(ESTIMATORS)})"
+            )
         if not 0 < self.radius_shrink <= 1 or self.radius <= 0 or self.rbf_width <= 0:
             raise ValueError('radius and rbf_width must be positive, radius_shrink in (0, 1]')
 
 
 @dataclasses.dataclass
 class Example:
-    location: tuple                      # (f1, f2)
-    quality: tuple                       # (a1, a2, d)
-    grade: float                         # average grade over the matched trials
+    location: tuple  # (f1, f2)
+    quality: tuple  # (a1, a2, d)
+    grade: float  # average grade over the matched trials
     matches: int = 1
     radius: float = 0.12
 
@@ -76,10 +78,19 @@ class Example:
 
     @staticmethod
     def from_dict(data):
-        e = Example(tuple(float(v) for v in data['location']), tuple(float(v) for v in data['quality']),
-                    float(data['grade']), int(data['matches']), float(data['radius']))
-        if len(e.location) != 2 or len(e.quality) != 3 or not all(
-                math.isfinite(v) for v in (*e.location, *e.quality, e.grade, e.radius)) or e.radius <= 0:
+        e = Example(
+            tuple(float(v) for v in data['location']),
+            tuple(float(v) for v in data['quality']),
+            float(data['grade']),
+            int(data['matches']),
+            float(data['radius']),
+        )
+        if (
+            len(e.location) != 2
+            or len(e.quality) != 3
+            or not all(math.isfinite(v) for v in (*e.location, *e.quality, e.grade, e.radius))
+            or e.radius <= 0
+        ):
             raise ValueError(f'bad knowledge-base example {data!r}')
         return e
 
@@ -88,7 +99,11 @@ class RangesFilter:
     """Acceptable ranges of the quality parameters."""
 
     def __init__(self, possible_min=POSSIBLE_MIN, possible_max=POSSIBLE_MAX, rate=0.1):
-        self.possible_min, self.possible_max, self.rate = np.asarray(possible_min), np.asarray(possible_max), rate
+        self.possible_min, self.possible_max, self.rate = (
+            np.asarray(possible_min),
+            np.asarray(possible_max),
+            rate,
+        )
 
     def ranges(self, examples, trials):
         """``(low, high)`` arrays; everything possible while there is no example."""
@@ -97,8 +112,10 @@ class RangesFilter:
         q = np.array([e.quality for e in examples])
         lo, hi = q.min(axis=0), q.max(axis=0)
         shrink = math.exp(-self.rate * trials)
-        return (lo - np.maximum(lo - self.possible_min, 0) * shrink,
-                hi + np.maximum(self.possible_max - hi, 0) * shrink)
+        return (
+            lo - np.maximum(lo - self.possible_min, 0) * shrink,
+            hi + np.maximum(self.possible_max - hi, 0) * shrink,
+        )
 
     def accepts(self, quality, examples, trials):
         lo, hi = self.ranges(examples, trials)
@@ -147,13 +164,15 @@ class RadialBasis:
         if self._cache is None or self._cache[0] != key:
             centres = np.array([_scaled(e.quality, self.scale) for e in examples])
             gram = self._kernel(centres, centres)
-            w = np.linalg.solve(gram + self.ridge * np.eye(len(examples)), [e.grade for e in examples])
+            w = np.linalg.solve(
+                gram + self.ridge * np.eye(len(examples)), [e.grade for e in examples]
+            )
             self._cache = (key, centres, w)
         return self._cache[1:]
 
     def _kernel(self, a, b):
         d2 = ((a[:, None, :] - b[None, :, :]) ** 2).sum(axis=2)
-        return np.exp(-d2 / (2 * self.width ** 2))
+        return np.exp(-d2 / (2 * self.width**2))
 
     def estimate(self, quality, examples):
         if not examples:
@@ -168,7 +187,7 @@ class KnowledgeBase:
     def __init__(self, params=None, examples=None, trials=0):
         self.params = params or SchemeParameters()
         self.examples = list(examples or [])
-        self.trials = trials                 # learned trials (the ranges filter's n)
+        self.trials = trials  # learned trials (the ranges filter's n)
 
     def sorted_examples(self):
         """General examples first: by average grade, then by matches."""
@@ -196,11 +215,22 @@ class KnowledgeBase:
         stored = False
         if grade >= p.store_grade:
             here = np.concatenate([q, _scaled(location, p.location_scale)])
-            others = [np.concatenate([_scaled(e.quality, p.quality_scale), _scaled(e.location, p.location_scale)])
-                      for e in self.examples]
+            others = [
+                np.concatenate(
+                    [_scaled(e.quality, p.quality_scale), _scaled(e.location, p.location_scale)]
+                )
+                for e in self.examples
+            ]
             if all(np.linalg.norm(here - o) >= p.min_separation for o in others):
-                self.examples.append(Example(tuple(map(float, location)), tuple(map(float, quality)), float(grade),
-                                             1, p.radius))
+                self.examples.append(
+                    Example(
+                        tuple(map(float, location)),
+                        tuple(map(float, quality)),
+                        float(grade),
+                        1,
+                        p.radius,
+                    )
+                )
                 stored = True
         self.trials += 1
         return {'matched': matched, 'deleted': deleted, 'stored': stored}
@@ -212,16 +242,18 @@ class KnowledgeBase:
     def from_dict(data, params=None):
         if not isinstance(data, dict) or not isinstance(data.get('examples'), list):
             raise ValueError('a knowledge base is a dict with an examples list')
-        return KnowledgeBase(params, [Example.from_dict(e) for e in data['examples']], int(data.get('trials', 0)))
+        return KnowledgeBase(
+            params, [Example.from_dict(e) for e in data['examples']], int(data.get('trials', 0))
+        )
 
 
 @dataclasses.dataclass
 class Candidate:
-    location: tuple          # (f1, f2)
-    direction: int           # +1 / -1: the main axis's direction taken
-    points: object           # contour_search.GraspPoints
-    quality: object          # contour_search.Quality
-    source: str              # 'knowledge' or 'heuristic'
+    location: tuple  # (f1, f2)
+    direction: int  # +1 / -1: the main axis's direction taken
+    points: object  # contour_search.GraspPoints
+    quality: object  # contour_search.Quality
+    source: str  # 'knowledge' or 'heuristic'
     estimate: float = 100.0  # the estimators' verdict (100 when none is used)
 
 
@@ -236,11 +268,15 @@ class Scheme:
         self.rng = rng or np.random.default_rng()
         self.ranges = RangesFilter(rate=self.params.margin_rate)
         self.nn = NearestNeighbour(self.params.quality_scale)
-        self.rbf = RadialBasis(self.params.rbf_width, self.params.rbf_ridge, self.params.quality_scale)
+        self.rbf = RadialBasis(
+            self.params.rbf_width, self.params.rbf_ridge, self.params.quality_scale
+        )
 
     def sample_s3(self):
         p = self.params
-        return float(self.rng.normal(0.0, p.f1_sigma)), float(self.rng.normal(p.f2_mean, p.f2_sigma))
+        return float(self.rng.normal(0.0, p.f1_sigma)), float(
+            self.rng.normal(p.f2_mean, p.f2_sigma)
+        )
 
     def estimate(self, quality, estimator=None):
         """``(accepted, estimate)`` of one quality vector under ``estimator`` (a name of

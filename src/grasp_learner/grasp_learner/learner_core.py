@@ -14,8 +14,12 @@ import math
 import numpy as np
 
 from grasp_learner.bspline import BSplineApproximator, Dimension
-from grasp_learner.sarsa import (SarsaLearner, SarsaParameters, compose_rotations,
-                                 compose_translations)
+from grasp_learner.sarsa import (
+    SarsaLearner,
+    SarsaParameters,
+    compose_rotations,
+    compose_translations,
+)
 
 ORIENTATION = 'orientation'
 POSITION = 'position'
@@ -25,9 +29,18 @@ DEFAULTS = {
         # L (m), Theta1..4 (rad, directed: [0, pi)), phi (rad). (phi quadratic on 60 deg
         # knots narrowed the Fig. 9 gain: trained 3.08 vs fresh 3.80 steps, linear 3.08
         # vs 4.12, Results)
-        'dimensions': [[0.0, 0.08, 2, 2]] + [[0.0, math.pi, 2, 2]] * 4 + [[-math.pi / 2, math.pi / 2, 6, 2]],
+        'dimensions': [[0.0, 0.08, 2, 2]]
+        + [[0.0, math.pi, 2, 2]] * 4
+        + [[-math.pi / 2, math.pi / 2, 6, 2]],
         'actions': [[a] for a in np.linspace(-math.pi / 2, math.pi / 2, 13)],
-        'sarsa': {'alpha': 0.5, 'gamma': 0.9, 'lam': 0.7, 'epsilon': 0.1, 'trace': 'replacing', 'step': 'normalized'},
+        'sarsa': {
+            'alpha': 0.5,
+            'gamma': 0.9,
+            'lam': 0.7,
+            'epsilon': 0.1,
+            'trace': 'replacing',
+            'step': 'normalized',
+        },
         'mirror': [],
         # Q of a new learner, flat: below a grip that reached the goal (penalties -0.3..0),
         # above a failed one (-3), so that the learner keeps to the first action it saw
@@ -42,9 +55,21 @@ DEFAULTS = {
         # mass) must weigh on different basis functions by its sign; beyond +-10 mN m (a
         # heavy part) T is clipped, its sign kept. x quadratic over two intervals of 30 mm:
         # a move learned good or bad says so of the moves next to it
-        'dimensions': [[0.0, 0.06, 3, 2], [-0.01, 0.01, 4, 2], [-0.03, 0.03, 2, 3], [-0.03, 0.03, 6, 2]],
+        'dimensions': [
+            [0.0, 0.06, 3, 2],
+            [-0.01, 0.01, 4, 2],
+            [-0.03, 0.03, 2, 3],
+            [-0.03, 0.03, 6, 2],
+        ],
         'actions': [[x, 0.0] for x in np.linspace(-0.03, 0.03, 7)],
-        'sarsa': {'alpha': 0.5, 'gamma': 0.9, 'lam': 0.7, 'epsilon': 0.1, 'trace': 'replacing', 'step': 'normalized'},
+        'sarsa': {
+            'alpha': 0.5,
+            'gamma': 0.9,
+            'lam': 0.7,
+            'epsilon': 0.1,
+            'trace': 'replacing',
+            'step': 'normalized',
+        },
         # the least-inertia axis has no direction: the object frame turned by pi flips T,
         # x and y together (x runs at a fixed angle to the axis) and changes nothing else,
         # so Q is symmetric under that flip
@@ -78,12 +103,17 @@ class PersistentLearner:
         self.config = config
         dimensions = [Dimension(*d) for d in config['dimensions']]
         q = BSplineApproximator(dimensions, weights)
-        if weights is None:             # a new learner: Q starts flat at initial_q (0, optimistic, for
-            q.weights[:] = config.get('initial_q', 0.0)    # learners stored before the setting)
-        flipped = config.get('mirror', [])          # learners stored before it: none
-        self.sarsa = SarsaLearner(q, config['actions'], SarsaParameters(**config['sarsa']),
-                                  seed=seed + self.steps, traces=traces,
-                                  mirror=q.mirror(flipped) if flipped else None)
+        if weights is None:  # a new learner: Q starts flat at initial_q (0, optimistic, for
+            q.weights[:] = config.get('initial_q', 0.0)  # learners stored before the setting)
+        flipped = config.get('mirror', [])  # learners stored before it: none
+        self.sarsa = SarsaLearner(
+            q,
+            config['actions'],
+            SarsaParameters(**config['sarsa']),
+            seed=seed + self.steps,
+            traces=traces,
+            mirror=q.mirror(flipped) if flipped else None,
+        )
         self.compose = compose_rotations if kind == ORIENTATION else compose_translations
         if saved is None:
             self.save()
@@ -98,20 +128,34 @@ class PersistentLearner:
             raise ValueError(f'{self.kind} state must be {self.state_size} finite numbers')
         if action is not None:
             action = np.asarray(action, float)
-            if action.shape != (len(self.config['actions'][0]),) or not np.all(np.isfinite(action)):
-                raise ValueError(f'{self.kind} action must be {len(self.config["actions"][0])} finite numbers')
+            if action.shape != (len(self.config['actions'][0]),) or not np.all(
+                np.isfinite(action)
+            ):
+                raise ValueError(
+                    f'{self.kind} action must be {len(self.config["actions"][0])} finite numbers'
+                )
         return state, action
 
     def select(self, state, greedy=False):
         state, _ = self._check(state)
         return self.sarsa.select(state, greedy)
 
-    def learn(self, state, action, reward, next_state=None, next_action=None, terminal=False,
-              episode_start=False):
+    def learn(
+        self,
+        state,
+        action,
+        reward,
+        next_state=None,
+        next_action=None,
+        terminal=False,
+        episode_start=False,
+    ):
         state, action = self._check(state, action)
         if not terminal:
             next_state, next_action = self._check(next_state, next_action)
-        delta = self.sarsa.learn(state, action, reward, next_state, next_action, terminal, episode_start)
+        delta = self.sarsa.learn(
+            state, action, reward, next_state, next_action, terminal, episode_start
+        )
         self.steps += 1
         self.save()
         return delta
@@ -123,18 +167,34 @@ class PersistentLearner:
         size = len(self.config['actions'][0])
         actions = np.asarray(actions, float).reshape(-1)
         if actions.size == 0 or actions.size % size or not np.all(np.isfinite(actions)):
-            raise ValueError(f'trail actions must be a non-empty multiple of {size} finite numbers')
+            raise ValueError(
+                f'trail actions must be a non-empty multiple of {size} finite numbers'
+            )
         if not math.isfinite(final_reward):
             raise ValueError('reward must be finite')
-        delta = self.sarsa.learn_trail(first_state, list(actions.reshape(-1, size)), final_reward, self.compose)
+        delta = self.sarsa.learn_trail(
+            first_state, list(actions.reshape(-1, size)), final_reward, self.compose
+        )
         self.save()
         return delta
 
     def save(self):
-        self.store.save_learner(self.learner_id, self.kind, self.config, self.sarsa.q.weights,
-                                self.sarsa.traces, self.steps)
+        self.store.save_learner(
+            self.learner_id,
+            self.kind,
+            self.config,
+            self.sarsa.q.weights,
+            self.sarsa.traces,
+            self.steps,
+        )
 
     def copy_to(self, new_id):
-        self.store.save_learner(new_id, self.kind, self.config, self.sarsa.q.weights,
-                                np.zeros_like(self.sarsa.traces), 0)
+        self.store.save_learner(
+            new_id,
+            self.kind,
+            self.config,
+            self.sarsa.q.weights,
+            np.zeros_like(self.sarsa.traces),
+            0,
+        )
         return PersistentLearner(self.store, new_id, self.kind)

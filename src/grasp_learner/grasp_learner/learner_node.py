@@ -25,13 +25,22 @@ def default_store_path():
 
 
 class LearnerNode(Node):
-
     def __init__(self, kind):
         super().__init__(f'{kind}_learner')
         self.kind = kind
-        path = self.declare_parameter('store_path', '', ParameterDescriptor(
-            description='SQLite store; empty: $CELL_STORE or ./var/cell.db')).value or default_store_path()
-        self.seed = self.declare_parameter('seed', 0, ParameterDescriptor(description='exploration seed')).value
+        path = (
+            self.declare_parameter(
+                'store_path',
+                '',
+                ParameterDescriptor(
+                    description='SQLite store; empty: $CELL_STORE or ./var/cell.db'
+                ),
+            ).value
+            or default_store_path()
+        )
+        self.seed = self.declare_parameter(
+            'seed', 0, ParameterDescriptor(description='exploration seed')
+        ).value
         self.store = Store(path)
         self.learners = {}
         if kind == ORIENTATION:
@@ -50,7 +59,9 @@ class LearnerNode(Node):
         if learner_id not in self.learners:
             if not create and learner_id not in self.store.learner_ids(self.kind):
                 raise KeyError(f"no {self.kind} learner '{learner_id}'")
-            self.learners[learner_id] = PersistentLearner(self.store, learner_id, self.kind, seed=self.seed)
+            self.learners[learner_id] = PersistentLearner(
+                self.store, learner_id, self.kind, seed=self.seed
+            )
         return self.learners[learner_id]
 
     def _select(self, request, response):
@@ -67,9 +78,15 @@ class LearnerNode(Node):
     def _learn(self, request, response):
         try:
             learner = self._learner(request.learner_id, create=False)
-            response.td_error = learner.learn(list(request.state), list(request.action), request.reward,
-                                              list(request.next_state) or None, list(request.next_action) or None,
-                                              request.terminal, request.episode_start)
+            response.td_error = learner.learn(
+                list(request.state),
+                list(request.action),
+                request.reward,
+                list(request.next_state) or None,
+                list(request.next_action) or None,
+                request.terminal,
+                request.episode_start,
+            )
             response.success, response.message = True, f'step {learner.steps} committed'
         except (KeyError, ValueError) as error:
             response.success, response.message = False, str(error)
@@ -79,9 +96,13 @@ class LearnerNode(Node):
     def _learn_trail(self, request, response):
         try:
             learner = self._learner(request.learner_id, create=False)
-            response.td_error = learner.learn_trail(list(request.first_state), list(request.actions),
-                                                    request.final_reward)
-            response.success, response.message = True, f'trail of {len(request.actions)} values committed'
+            response.td_error = learner.learn_trail(
+                list(request.first_state), list(request.actions), request.final_reward
+            )
+            response.success, response.message = (
+                True,
+                f'trail of {len(request.actions)} values committed',
+            )
         except (KeyError, ValueError) as error:
             response.success, response.message = False, str(error)
             self.get_logger().warning(f'learn_trail: {error}')
@@ -95,8 +116,9 @@ class LearnerNode(Node):
                 response.success, response.message = True, f"'{request.learner_id}' exists"
                 return response
             if request.copy_from:
-                self.learners[request.learner_id] = self._learner(request.copy_from, create=False).copy_to(
-                    request.learner_id)
+                self.learners[request.learner_id] = self._learner(
+                    request.copy_from, create=False
+                ).copy_to(request.learner_id)
                 response.message = f"'{request.learner_id}' copied from '{request.copy_from}'"
             else:
                 self._learner(request.learner_id)
@@ -115,7 +137,7 @@ def _main(kind, args=None):
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except RuntimeError:
-        if rclpy.ok():          # a take racing the shutdown on SIGINT is not an error
+        if rclpy.ok():  # a take racing the shutdown on SIGINT is not an error
             raise
     finally:
         node.store.close()

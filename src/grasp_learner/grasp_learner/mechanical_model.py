@@ -31,19 +31,19 @@ from grasp_vision.contour_search import quality
 @dataclasses.dataclass
 class ModelParameters:
     friction_threshold: float = math.radians(30)
-    friction: float = 0.577            # mu = tan(30 deg), the threshold's coefficient
-    contact_size: float = 0.01         # m, k: the contact area's geometry
-    force: float = 10.0                # N per finger
-    density: float = 2700.0            # kg/m^3 (aluminium: the paper's metal cones)
+    friction: float = 0.577  # mu = tan(30 deg), the threshold's coefficient
+    contact_size: float = 0.01  # m, k: the contact area's geometry
+    force: float = 10.0  # N per finger
+    density: float = 2700.0  # kg/m^3 (aluminium: the paper's metal cones)
     gravity: float = 9.81
-    best: float = 0.06                 # N m: the net torque that earns 100
-    c: float = 0.02                    # N m: the exponential's scale
+    best: float = 0.06  # N m: the net torque that earns 100
+    c: float = 0.02  # N m: the exponential's scale
 
 
 @dataclasses.dataclass
 class GeneralizedCone:
-    x: np.ndarray                      # m, samples along the axis
-    r: np.ndarray                      # m, radius at each
+    x: np.ndarray  # m, samples along the axis
+    r: np.ndarray  # m, radius at each
 
     @property
     def length(self):
@@ -61,10 +61,10 @@ class GeneralizedCone:
         return np.vstack([lower, upper])
 
     def mass(self, density):
-        return float(density * math.pi * np.trapezoid(self.r ** 2, self.x))
+        return float(density * math.pi * np.trapezoid(self.r**2, self.x))
 
     def center_of_mass(self):
-        w = self.r ** 2
+        w = self.r**2
         return np.array([float(np.trapezoid(self.x * w, self.x) / np.trapezoid(w, self.x)), 0.0])
 
 
@@ -76,7 +76,9 @@ def random_cone(rng, samples=241):
     base = rng.uniform(0.010, 0.022)
     profile = 1.0 + rng.uniform(-0.6, 0.6) * (t - 0.5)
     for k in range(1, 4):
-        profile += rng.uniform(-0.25, 0.25) / k * np.sin(k * math.pi * t + rng.uniform(0, 2 * math.pi))
+        profile += (
+            rng.uniform(-0.25, 0.25) / k * np.sin(k * math.pi * t + rng.uniform(0, 2 * math.pi))
+        )
     ends = np.sqrt(np.clip(1.0 - (2.0 * t - 1.0) ** 8, 0.0, 1.0))
     r = base * np.clip(profile, 0.3, None) * ends
     return GeneralizedCone(x, r)

@@ -35,12 +35,16 @@ class SarsaParameters:
     gamma: float = 0.9
     lam: float = 0.7
     epsilon: float = 0.1
-    trace: str = 'replacing'          # or accumulating
-    step: str = 'normalized'          # or gradient (see the module docstring)
+    trace: str = 'replacing'  # or accumulating
+    step: str = 'normalized'  # or gradient (see the module docstring)
 
     def check(self):
-        if not (0 < self.alpha <= 1 and 0 <= self.gamma <= 1 and 0 <= self.lam <= 1
-                and 0 <= self.epsilon <= 1):
+        if not (
+            0 < self.alpha <= 1
+            and 0 <= self.gamma <= 1
+            and 0 <= self.lam <= 1
+            and 0 <= self.epsilon <= 1
+        ):
             raise ValueError('need 0 < alpha <= 1 and gamma, lambda, epsilon in [0, 1]')
         if self.trace not in ('replacing', 'accumulating'):
             raise ValueError("trace must be 'replacing' or 'accumulating'")
@@ -55,7 +59,6 @@ def wrap_rotation(angle, half_range=math.pi / 2):
 
 
 class SarsaLearner:
-
     def __init__(self, approximator, actions, parameters=None, seed=0, traces=None, mirror=None):
         """``mirror``: a weight permutation (``BSplineApproximator.mirror``) under which Q
         is known to be symmetric; every update is then made symmetric too (a step learned
@@ -63,12 +66,18 @@ class SarsaLearner:
         self.q = approximator
         self.mirror = None if mirror is None else np.asarray(mirror, dtype=np.int64)
         self.actions = np.atleast_2d(np.asarray(actions, dtype=float))
-        if self.actions.shape[0] == 1 and self.actions.shape[1] > 1 and len(self.q.dimensions) - 1 == 1:
+        if (
+            self.actions.shape[0] == 1
+            and self.actions.shape[1] > 1
+            and len(self.q.dimensions) - 1 == 1
+        ):
             self.actions = self.actions.T
         self.parameters = parameters or SarsaParameters()
         self.parameters.check()
         self.rng = np.random.default_rng(seed)
-        self.traces = np.zeros_like(self.q.weights) if traces is None else np.asarray(traces, float).copy()
+        self.traces = (
+            np.zeros_like(self.q.weights) if traces is None else np.asarray(traces, float).copy()
+        )
 
     def _x(self, state, action):
         return np.concatenate([np.asarray(state, float), np.atleast_1d(np.asarray(action, float))])
@@ -91,8 +100,16 @@ class SarsaLearner:
             return action, self.q_value(state, action)
         return self.greedy(state)
 
-    def learn(self, state, action, reward, next_state=None, next_action=None, terminal=False,
-              episode_start=False):
+    def learn(
+        self,
+        state,
+        action,
+        reward,
+        next_state=None,
+        next_action=None,
+        terminal=False,
+        episode_start=False,
+    ):
         """One Sarsa step; returns the TD error. A terminal step clears the traces after
         it, an ``episode_start`` one before it (an episode that hit its step limit left
         them)."""

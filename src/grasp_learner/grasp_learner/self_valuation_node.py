@@ -26,32 +26,50 @@ def seconds(stamp):
 
 
 class SelfValuation(Node):
-
     def __init__(self):
         super().__init__('self_valuation')
         d = valuation.ValuationParameters()
         p = self._param
         self.params = valuation.ValuationParameters(
-            tare_window=p('tare_window', d.tare_window, 's before the descent: the free-hand tare'),
+            tare_window=p(
+                'tare_window', d.tare_window, 's before the descent: the free-hand tare'
+            ),
             hold_skip=p('hold_skip', d.hold_skip, 's of the hold skipped before averaging'),
-            lift_threshold=p('lift_threshold', d.lift_threshold, 'N of force step that means lifted'),
-            slip_fraction=p('slip_fraction', d.slip_fraction, 'loss of the step that means slipped'),
+            lift_threshold=p(
+                'lift_threshold', d.lift_threshold, 'N of force step that means lifted'
+            ),
+            slip_fraction=p(
+                'slip_fraction', d.slip_fraction, 'loss of the step that means slipped'
+            ),
             d_scale=p('d_scale', d.d_scale, '1/m weighting D_diff against Theta_diff'),
             p_const=p('p_const', d.p_const, 'orientation penalty of a failed grip'),
             torque_scale=p('torque_scale', d.torque_scale, 'N m per unit of position penalty'),
-            position_const=p('position_const', d.position_const, 'position penalty of a failed grip'),
-            isotropic_ratio=p('isotropic_ratio', d.isotropic_ratio, 'minor / major extent above which the '
-                              'least-inertia axis is undefined and Theta_diff is not counted'))
-        self.wrench = collections.deque(maxlen=int(p('buffer_seconds', 120.0, 's of wrench kept') * 250))
+            position_const=p(
+                'position_const', d.position_const, 'position penalty of a failed grip'
+            ),
+            isotropic_ratio=p(
+                'isotropic_ratio',
+                d.isotropic_ratio,
+                'minor / major extent above which the '
+                'least-inertia axis is undefined and Theta_diff is not counted',
+            ),
+        )
+        self.wrench = collections.deque(
+            maxlen=int(p('buffer_seconds', 120.0, 's of wrench kept') * 250)
+        )
         self.observations = collections.deque(maxlen=50)
         self.trials = {}
-        self.create_subscription(WrenchStamped, 'force_torque_sensor_broadcaster/wrench', self._on_wrench, 2000)
+        self.create_subscription(
+            WrenchStamped, 'force_torque_sensor_broadcaster/wrench', self._on_wrench, 2000
+        )
         self.create_subscription(TrialPhase, 'grasp_executor/phase', self._on_phase, 50)
         self.create_subscription(ObjectObservation, 'vision/observation', self._on_observation, 10)
         self.publisher = self.create_publisher(GraspValuation, 'self_valuation/valuation', 10)
 
     def _param(self, name, default, description):
-        return self.declare_parameter(name, default, ParameterDescriptor(description=description)).value
+        return self.declare_parameter(
+            name, default, ParameterDescriptor(description=description)
+        ).value
 
     def _on_wrench(self, msg):
         f, t = msg.wrench.force, msg.wrench.torque
@@ -60,12 +78,17 @@ class SelfValuation(Node):
             self.wrench.append(values)
 
     def _on_phase(self, msg):
-        trial = self.trials.setdefault(msg.trial_id, {'phases': {}, 'start_stamp': msg.header.stamp})
+        trial = self.trials.setdefault(
+            msg.trial_id, {'phases': {}, 'start_stamp': msg.header.stamp}
+        )
         trial['phases'][msg.phase] = seconds(msg.header.stamp)
         trial['last_stamp'] = msg.header.stamp
         if msg.phase == TrialPhase.MOVE_ABOVE:
-            usable = [o for o in self.observations if o.status in USABLE
-                      and seconds(o.header.stamp) <= seconds(msg.header.stamp)]
+            usable = [
+                o
+                for o in self.observations
+                if o.status in USABLE and seconds(o.header.stamp) <= seconds(msg.header.stamp)
+            ]
             trial['before'] = usable[-1] if usable else None
         if msg.phase == TrialPhase.ABORTED:
             self._publish(msg.trial_id, after=None)
@@ -82,27 +105,54 @@ class SelfValuation(Node):
         if trial is None:
             return
         start = trial['phases'].get(TrialPhase.MOVE_ABOVE, 0.0)
-        data = [w for w in reversed(self.wrench) if w[0] >= start - 1.0][::-1] if self.wrench else []
+        data = (
+            [w for w in reversed(self.wrench) if w[0] >= start - 1.0][::-1] if self.wrench else []
+        )
         data = np.array(data) if data else np.zeros((0, 7))
         before = trial.get('before')
 
         def pose(o):
-            return None if o is None else ((o.centroid.x, o.centroid.y), o.axis_angle,
-                                           o.minor_length / o.major_length if o.major_length > 0 else 1.0)
-        v = valuation.valuate(data[:, 0], data[:, 1:4], data[:, 4:7], trial['phases'],
-                              pose(before), pose(after), self.params)
-        msg = GraspValuation(trial_id=trial_id, lifted=v.lifted, stable=v.stable, slipped=v.slipped,
-                             lift_force_step=v.lift_force_step, hold_torque=v.hold_torque,
-                             theta_diff=v.theta_diff, d_diff=v.d_diff,
-                             orientation_penalty=v.orientation_penalty,
-                             position_penalty=v.position_penalty, grade=-1.0)
+            return (
+                None
+                if o is None
+                else (
+                    (o.centroid.x, o.centroid.y),
+                    o.axis_angle,
+                    o.minor_length / o.major_length if o.major_length > 0 else 1.0,
+                )
+            )
+
+        v = valuation.valuate(
+            data[:, 0],
+            data[:, 1:4],
+            data[:, 4:7],
+            trial['phases'],
+            pose(before),
+            pose(after),
+            self.params,
+        )
+        msg = GraspValuation(
+            trial_id=trial_id,
+            lifted=v.lifted,
+            stable=v.stable,
+            slipped=v.slipped,
+            lift_force_step=v.lift_force_step,
+            hold_torque=v.hold_torque,
+            theta_diff=v.theta_diff,
+            d_diff=v.d_diff,
+            orientation_penalty=v.orientation_penalty,
+            position_penalty=v.position_penalty,
+            grade=-1.0,
+        )
         # stamped with the newest data it values (the view after, or the phase that ended the
         # trial): the node reads no clock, so it needs no /clock
         msg.header.stamp = after.header.stamp if after is not None else trial['last_stamp']
         self.publisher.publish(msg)
-        self.get_logger().info(f'{trial_id}: {v.message}, step {v.lift_force_step:.4f} N, '
-                               f'T {v.hold_torque * 1000:.2f} mN m, penalties {v.orientation_penalty:.3f} / '
-                               f'{v.position_penalty:.3f}')
+        self.get_logger().info(
+            f'{trial_id}: {v.message}, step {v.lift_force_step:.4f} N, '
+            f'T {v.hold_torque * 1000:.2f} mN m, penalties {v.orientation_penalty:.3f} / '
+            f'{v.position_penalty:.3f}'
+        )
 
 
 def main(args=None):
@@ -113,7 +163,7 @@ def main(args=None):
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except RuntimeError:
-        if rclpy.ok():          # a take racing the shutdown on SIGINT is not an error
+        if rclpy.ok():  # a take racing the shutdown on SIGINT is not an error
             raise
     finally:
         node.destroy_node()

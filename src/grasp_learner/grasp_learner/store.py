@@ -53,7 +53,6 @@ class StoreError(RuntimeError):
 
 
 class Store:
-
     def __init__(self, path, open_timeout=10.0):
         directory = os.path.dirname(os.path.abspath(path))
         os.makedirs(directory, exist_ok=True)
@@ -96,11 +95,20 @@ class Store:
             self._db.execute('BEGIN IMMEDIATE')
             try:
                 self._db.execute(
-                    'INSERT INTO learners VALUES (?, ?, ?, ?, ?, ?, ?) ON CONFLICT(learner_id) DO UPDATE SET '
+                    'INSERT INTO learners VALUES (?, ?, ?, ?, ?, ?, ?) ON CONFLICT(learner_id) '
+                    'DO UPDATE SET '
                     'kind=excluded.kind, config=excluded.config, weights=excluded.weights, '
                     'traces=excluded.traces, steps=excluded.steps, updated=excluded.updated',
-                    (learner_id, kind, json.dumps(config), np.asarray(weights, '<f8').tobytes(),
-                     np.asarray(traces, '<f8').tobytes(), int(steps), time.time()))
+                    (
+                        learner_id,
+                        kind,
+                        json.dumps(config),
+                        np.asarray(weights, '<f8').tobytes(),
+                        np.asarray(traces, '<f8').tobytes(),
+                        int(steps),
+                        time.time(),
+                    ),
+                )
                 self._db.execute('COMMIT')
             except BaseException:
                 self._db.execute('ROLLBACK')
@@ -109,47 +117,67 @@ class Store:
     def load_learner(self, learner_id):
         """``(kind, config, weights, traces, steps)`` or None."""
         with self._lock:
-            row = self._db.execute('SELECT kind, config, weights, traces, steps FROM learners '
-                                   'WHERE learner_id = ?', (learner_id,)).fetchone()
+            row = self._db.execute(
+                'SELECT kind, config, weights, traces, steps FROM learners WHERE learner_id = ?',
+                (learner_id,),
+            ).fetchone()
         if row is None:
             return None
         kind, config, weights, traces, steps = row
-        return (kind, json.loads(config), np.frombuffer(weights, '<f8').copy(),
-                np.frombuffer(traces, '<f8').copy(), steps)
+        return (
+            kind,
+            json.loads(config),
+            np.frombuffer(weights, '<f8').copy(),
+            np.frombuffer(traces, '<f8').copy(),
+            steps,
+        )
 
     def learner_ids(self, kind=None):
         with self._lock:
-            rows = self._db.execute('SELECT learner_id FROM learners' + (' WHERE kind = ?' if kind else ''),
-                                    (kind,) if kind else ()).fetchall()
+            rows = self._db.execute(
+                'SELECT learner_id FROM learners' + (' WHERE kind = ?' if kind else ''),
+                (kind,) if kind else (),
+            ).fetchall()
         return sorted(r[0] for r in rows)
 
     def add_trial(self, trial_id, object_name, learner, record):
         with self._lock:
-            self._db.execute('INSERT INTO trials (trial_id, object_name, learner, record, created) '
-                             'VALUES (?, ?, ?, ?, ?)', (trial_id, object_name, learner,
-                                                        json.dumps(record), time.time()))
+            self._db.execute(
+                'INSERT INTO trials (trial_id, object_name, learner, record, created) '
+                'VALUES (?, ?, ?, ?, ?)',
+                (trial_id, object_name, learner, json.dumps(record), time.time()),
+            )
 
     def trials(self, object_name=None):
         with self._lock:
             rows = self._db.execute(
-                'SELECT trial_id, object_name, learner, record FROM trials' +
-                (' WHERE object_name = ?' if object_name else '') + ' ORDER BY id',
-                (object_name,) if object_name else ()).fetchall()
-        return [dict(trial_id=t, object_name=o, learner=l, **json.loads(r)) for t, o, l, r in rows]
+                'SELECT trial_id, object_name, learner, record FROM trials'
+                + (' WHERE object_name = ?' if object_name else '')
+                + ' ORDER BY id',
+                (object_name,) if object_name else (),
+            ).fetchall()
+        return [dict(trial_id=t, object_name=o, learner=k, **json.loads(r)) for t, o, k, r in rows]
 
     # ------------------------------------------------------------ object library
     def save_object(self, object_name, parent, length, learner_id):
         """Store (or replace) an object's medial-axis tree and position learner id."""
-        tree = json.dumps({'parent': [int(p) for p in parent], 'length': [float(v) for v in length]})
+        tree = json.dumps(
+            {'parent': [int(p) for p in parent], 'length': [float(v) for v in length]}
+        )
         with self._lock:
-            self._db.execute('INSERT INTO objects VALUES (?, ?, ?, ?) ON CONFLICT(object_name) DO UPDATE SET '
-                             'tree = excluded.tree, learner_id = excluded.learner_id, updated = excluded.updated',
-                             (object_name, tree, learner_id, time.time()))
+            self._db.execute(
+                'INSERT INTO objects VALUES (?, ?, ?, ?) ON CONFLICT(object_name) DO UPDATE SET '
+                'tree = excluded.tree, learner_id = excluded.learner_id, updated = '
+                'excluded.updated',
+                (object_name, tree, learner_id, time.time()),
+            )
 
     def objects(self):
         """``[(object_name, parent, length, learner_id)]`` in the order they were stored."""
         with self._lock:
-            rows = self._db.execute('SELECT object_name, tree, learner_id FROM objects ORDER BY rowid').fetchall()
+            rows = self._db.execute(
+                'SELECT object_name, tree, learner_id FROM objects ORDER BY rowid'
+            ).fetchall()
         result = []
         for name, tree, learner_id in rows:
             try:
@@ -169,33 +197,44 @@ class Store:
         try:
             values = {k: float(grasp[k]) for k in self.GRASP_FIELDS}
         except (KeyError, TypeError, ValueError) as error:
-            raise ValueError(f'a learned grasp needs {", ".join(self.GRASP_FIELDS)} ({error})') from None
+            raise ValueError(
+                f'a learned grasp needs {", ".join(self.GRASP_FIELDS)} ({error})'
+            ) from None
         if not object_name or not all(np.isfinite(list(values.values()))):
             raise ValueError('a learned grasp needs an object name and finite values')
         values['stable'] = bool(grasp.get('stable', False))
         with self._lock:
-            self._db.execute('INSERT INTO grasps VALUES (?, ?, ?) ON CONFLICT(object_name) DO UPDATE SET '
-                             'grasp = excluded.grasp, updated = excluded.updated',
-                             (object_name, json.dumps(values, allow_nan=False), time.time()))
+            self._db.execute(
+                'INSERT INTO grasps VALUES (?, ?, ?) ON CONFLICT(object_name) DO UPDATE SET '
+                'grasp = excluded.grasp, updated = excluded.updated',
+                (object_name, json.dumps(values, allow_nan=False), time.time()),
+            )
 
     def load_grasp(self, object_name):
         """The learned grasp of ``object_name`` (see save_grasp), or None."""
         with self._lock:
-            row = self._db.execute('SELECT grasp FROM grasps WHERE object_name = ?', (object_name,)).fetchone()
+            row = self._db.execute(
+                'SELECT grasp FROM grasps WHERE object_name = ?', (object_name,)
+            ).fetchone()
         if row is None:
             return None
         try:
             return json.loads(row[0])
         except ValueError:
-            raise StoreError(f"learned grasp of '{object_name}' is malformed in the store") from None
+            raise StoreError(
+                f"learned grasp of '{object_name}' is malformed in the store"
+            ) from None
 
     # ------------------------------------------------------------ Kamon's knowledge base
     def save_knowledge(self, name, data):
         """Store (or replace) a knowledge base (a JSON-able dict) in one commit."""
         text = json.dumps(data, allow_nan=False)
         with self._lock:
-            self._db.execute('INSERT INTO knowledge VALUES (?, ?, ?) ON CONFLICT(name) DO UPDATE SET '
-                             'data = excluded.data, updated = excluded.updated', (name, text, time.time()))
+            self._db.execute(
+                'INSERT INTO knowledge VALUES (?, ?, ?) ON CONFLICT(name) DO UPDATE SET '
+                'data = excluded.data, updated = excluded.updated',
+                (name, text, time.time()),
+            )
 
     def load_knowledge(self, name):
         """The knowledge base stored as ``name``, or None."""

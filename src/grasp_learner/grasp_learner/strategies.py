@@ -29,15 +29,23 @@ class ImageSearch:
 
     def __init__(self, contour, centre, axis, major_length, max_opening):
         self.contour = contour_search.Contour(contour)
-        self.com, self.axis, self.length = np.asarray(centre, float), float(axis), float(major_length)
+        self.com, self.axis, self.length = (
+            np.asarray(centre, float),
+            float(axis),
+            float(major_length),
+        )
         if not (math.isfinite(self.axis) and self.length > 0 and np.all(np.isfinite(self.com))):
-            raise ValueError('the observation needs a finite centre and axis and a positive axis length')
+            raise ValueError(
+                'the observation needs a finite centre and axis and a positive axis length'
+            )
         self.max_opening = max_opening
 
     def locate(self, f1, f2, direction):
-        points = contour_search.locate_s3(self.contour, self.com, self.axis, self.length, f1, f2, direction)
+        points = contour_search.locate_s3(
+            self.contour, self.com, self.axis, self.length, f1, f2, direction
+        )
         if points is None or np.linalg.norm(points.p2 - points.p1) > 0.9 * self.max_opening:
-            return None                 # the fingers would not span it
+            return None  # the fingers would not span it
         return points
 
     def quality(self, points):
@@ -60,7 +68,9 @@ def scheme_for(strategy, stored=None, params=None, rng=None):
     if strategy == 'heuristic':
         base = dataclasses.replace(base, estimator='none')
         stored = None
-    knowledge = kamon.KnowledgeBase.from_dict(stored, base) if stored else kamon.KnowledgeBase(base)
+    knowledge = (
+        kamon.KnowledgeBase.from_dict(stored, base) if stored else kamon.KnowledgeBase(base)
+    )
     return kamon.Scheme(knowledge, base, rng)
 
 

@@ -17,23 +17,28 @@ from grasp_vision.contour_search import Contour
 
 @dataclasses.dataclass
 class ObjectGrasp:
-    u: float = 0.0                  # m along the axis from the centre of area
-    v: float = 0.0                  # m across it
-    yaw: float = math.pi / 2        # rad, grasp line relative to the axis
-    direction: float = 0.0          # rad, relative to the axis: the part's run at the grasp
-                                    # point, along which the position learner moves it (the
-                                    # axis itself, or the medial-axis branch: an L's leg)
+    u: float = 0.0  # m along the axis from the centre of area
+    v: float = 0.0  # m across it
+    yaw: float = math.pi / 2  # rad, grasp line relative to the axis
+    direction: float = 0.0  # rad, relative to the axis: the part's run at the grasp
+    # point, along which the position learner moves it (the
+    # axis itself, or the medial-axis branch: an L's leg)
 
     def in_table(self, centre, axis):
         """``(x, y, yaw)`` in the table frame for the object at ``centre`` with ``axis``."""
         c, s = math.cos(axis), math.sin(axis)
-        return (centre[0] + c * self.u - s * self.v, centre[1] + s * self.u + c * self.v,
-                axis + self.yaw)
+        return (
+            centre[0] + c * self.u - s * self.v,
+            centre[1] + s * self.u + c * self.v,
+            axis + self.yaw,
+        )
 
     def rotated(self, phi):
         """The orientation learner's action: rotate the line, wrapped into +-90 deg of the
         axis normal (a parallel gripper's line has a period of 180 deg)."""
-        return dataclasses.replace(self, yaw=math.pi / 2 + wrap_rotation(self.yaw - math.pi / 2 + phi))
+        return dataclasses.replace(
+            self, yaw=math.pi / 2 + wrap_rotation(self.yaw - math.pi / 2 + phi)
+        )
 
     def translated(self, dx, dy, limit):
         """The position learner's action: move the grasp point by ``dx`` along the part
@@ -50,7 +55,9 @@ class ObjectGrasp:
             if abs(position + step) > limit and step != 0.0:
                 t = min(t, max(0.0, (math.copysign(limit, step) - position) / step))
         u, v = self.u + t * du, self.v + t * dv
-        return dataclasses.replace(self, u=max(-limit, min(limit, u)), v=max(-limit, min(limit, v)))
+        return dataclasses.replace(
+            self, u=max(-limit, min(limit, u)), v=max(-limit, min(limit, v))
+        )
 
 
 def initial_grasp(centre, axis, contour, positions, parent):
@@ -102,10 +109,13 @@ def _across_the_part(boundary, point, branch):
             break
         normals = [boundary.internal_normal(arc) for _, arc in ends]
         if any(n is None for n in normals) or float(normals[0] @ normals[1]) > -0.9:
-            break                       # no parallel sides there (a corner, a round end)
-        width = normals[1] - normals[0]             # from the first crossing inwards, twice
-        branch = np.array([width[1], -width[0]]) if float(np.dot([width[1], -width[0]], branch)) >= 0 \
+            break  # no parallel sides there (a corner, a round end)
+        width = normals[1] - normals[0]  # from the first crossing inwards, twice
+        branch = (
+            np.array([width[1], -width[0]])
+            if float(np.dot([width[1], -width[0]], branch)) >= 0
             else np.array([-width[1], width[0]])
+        )
         point = (ends[0][0] + ends[1][0]) / 2
     return point, branch
 
@@ -155,23 +165,31 @@ HAND_ON = ('last', 'stable', 'best')
 
 @dataclasses.dataclass
 class AlgorithmParameters:
-    steps_max: int = 30                 # trials per goal at most
-    orientation_steps: int = 4          # per orientation episode at most
-    position_steps: int = 6             # per position episode at most
+    steps_max: int = 30  # trials per goal at most
+    orientation_steps: int = 4  # per orientation episode at most
+    position_steps: int = 6  # per position episode at most
     orientation_tolerance: float = 0.3  # locally optimal: orientation penalty above -this
-    torque_threshold: float = 0.002     # N m: globally optimal below
-    grasp_limit: float = 0.06           # m: the grasp point stays this close to the centre
-    hand_on: str = 'stable'             # what an episode that misses its goal hands on: HAND_ON
-    start_on_part: bool = True          # first grasp on the medial axis when the centre of area is off the part
-    position_unstable: int = 0          # a position episode ends after this many grips in a row that did
-                                        # not hold (a local problem, the orientation learner's); 0: never
-    optimal_after_orientation: bool = True  # Algorithm 1's final test also after the orientation episode: a
-                                        # locally optimal grip that held with |T| under the threshold ends it
-    optimal_needs_both: bool = True     # the final test needs the local criterion too: a grip that held with
-                                        # |T| under the threshold but moved the object (the fingers closed on
-                                        # it obliquely or off-centre and turned or pushed it) is not the optimal
-                                        # grasp; False: the global alone (the paper's position test; Results)
-    start_from_learned: bool = True     # a known object's goal starts from its learned grasp, tried as it is first
+    torque_threshold: float = 0.002  # N m: globally optimal below
+    grasp_limit: float = 0.06  # m: the grasp point stays this close to the centre
+    hand_on: str = 'stable'  # what an episode that misses its goal hands on: HAND_ON
+    start_on_part: bool = (
+        True  # first grasp on the medial axis when the centre of area is off the part
+    )
+    position_unstable: int = 0  # a position episode ends after this many grips in a row that did
+    # not hold (a local problem, the orientation learner's); 0: never
+    optimal_after_orientation: bool = (
+        True  # Algorithm 1's final test also after the orientation episode: a
+    )
+    # locally optimal grip that held with |T| under the threshold ends it
+    optimal_needs_both: bool = (
+        True  # the final test needs the local criterion too: a grip that held with
+    )
+    # |T| under the threshold but moved the object (the fingers closed on
+    # it obliquely or off-centre and turned or pushed it) is not the optimal
+    # grasp; False: the global alone (the paper's position test; Results)
+    start_from_learned: bool = (
+        True  # a known object's goal starts from its learned grasp, tried as it is first
+    )
 
     def __post_init__(self):
         if self.hand_on not in HAND_ON:
@@ -181,30 +199,33 @@ class AlgorithmParameters:
 @dataclasses.dataclass
 class LearningOutcome:
     grasp: ObjectGrasp = dataclasses.field(default_factory=ObjectGrasp)
-    observation: object = None          # the last observation (the grasp's frame)
+    observation: object = None  # the last observation (the grasp's frame)
     steps: int = 0
     episodes: int = 0
     success: bool = False
-    hold_torque: float = 0.0            # N m, position learner's frame (position_torque); at the end: the best's
+    hold_torque: float = (
+        0.0  # N m, position learner's frame (position_torque); at the end: the best's
+    )
     orientation_penalties: list = dataclasses.field(default_factory=list)
     position_penalties: list = dataclasses.field(default_factory=list)
     orientation_steps_per_episode: list = dataclasses.field(default_factory=list)
-    stable_grasp: tuple = None          # (grasp, hold torque) of the last trial that held stably
-    optimal: bool = False               # the last trial was optimal by both criteria (local and global)
-    best: 'TrialScore' = None           # the goal's best trial by the cell's own valuation (grasp_score)
-    last_grasp: ObjectGrasp = None      # the grasp of the goal's last trial
+    stable_grasp: tuple = None  # (grasp, hold torque) of the last trial that held stably
+    optimal: bool = False  # the last trial was optimal by both criteria (local and global)
+    best: 'TrialScore' = None  # the goal's best trial by the cell's own valuation (grasp_score)
+    last_grasp: ObjectGrasp = None  # the grasp of the goal's last trial
 
 
 @dataclasses.dataclass
 class TrialScore:
     """One trial as the cell valued it, and its rank (:func:`grasp_score`)."""
+
     grasp: ObjectGrasp
     score: tuple
     stable: bool
-    hold_torque: float                  # N m, position learner's frame
+    hold_torque: float  # N m, position learner's frame
     orientation_penalty: float
-    step: int                           # 1-based trial number within the goal
-    optimal: bool                       # by both criteria
+    step: int  # 1-based trial number within the goal
+    optimal: bool  # by both criteria
 
 
 def grasp_score(valuation, torque, params):
@@ -224,8 +245,15 @@ def _score(out, params, valuation):
     out.last_grasp = out.grasp
     score = grasp_score(valuation, out.hold_torque, params)
     if out.best is None or score > out.best.score:
-        out.best = TrialScore(out.grasp, score, bool(valuation.stable), float(out.hold_torque),
-                              float(valuation.orientation_penalty), out.steps, out.optimal)
+        out.best = TrialScore(
+            out.grasp,
+            score,
+            bool(valuation.stable),
+            float(out.hold_torque),
+            float(valuation.orientation_penalty),
+            out.steps,
+            out.optimal,
+        )
 
 
 def _remember(out, params, best, grasp, penalty, stable):
@@ -247,7 +275,10 @@ def _hand_on(out, params, best, last_stable):
 
 def _locally_optimal(valuation, params):
     """The local criterion: the grip held and the object did not move."""
-    return bool(valuation.stable) and float(valuation.orientation_penalty) > -params.orientation_tolerance
+    return (
+        bool(valuation.stable)
+        and float(valuation.orientation_penalty) > -params.orientation_tolerance
+    )
 
 
 def _globally_optimal(valuation, params):
@@ -297,8 +328,11 @@ def learn_grasp(cell, observation, learner_id, params, grasp=None, try_first=Fal
     cell's own valuation (:func:`grasp_score`), not of its last (``last_grasp``).
     """
     if grasp is None:
-        grasp = cell.initial_grasp(observation) if params.start_on_part and hasattr(cell, 'initial_grasp') \
+        grasp = (
+            cell.initial_grasp(observation)
+            if params.start_on_part and hasattr(cell, 'initial_grasp')
             else ObjectGrasp()
+        )
     out = LearningOutcome(grasp=grasp, observation=observation)
     if try_first and params.steps_max > 0 and not cell.cancelled():
         if first_trial(cell, out, params):
@@ -306,13 +340,15 @@ def learn_grasp(cell, observation, learner_id, params, grasp=None, try_first=Fal
             return _finish(out)
     while out.steps < params.steps_max and not cell.cancelled():
         out.episodes += 1
-        orientation_episode(cell, out, params, min(params.orientation_steps, params.steps_max - out.steps))
+        orientation_episode(
+            cell, out, params, min(params.orientation_steps, params.steps_max - out.steps)
+        )
         if params.optimal_after_orientation and out.optimal:
             out.success = True
             break
-        if position_episode(cell, out, learner_id, params,
-                            min(params.position_steps, params.steps_max - out.steps)) \
-                and (out.optimal or not params.optimal_needs_both):
+        if position_episode(
+            cell, out, learner_id, params, min(params.position_steps, params.steps_max - out.steps)
+        ) and (out.optimal or not params.optimal_needs_both):
             out.success = True
             break
     return _finish(out)
@@ -327,7 +363,9 @@ def _finish(out):
 
 def first_trial(cell, out, params):
     """The start grasp tried as it is (see learn_grasp's ``try_first``); True when optimal."""
-    valuation, out.observation, out.hold_torque = cell.trial(out.grasp, out.observation, 'start', 0, out.steps)
+    valuation, out.observation, out.hold_torque = cell.trial(
+        out.grasp, out.observation, 'start', 0, out.steps
+    )
     out.steps += 1
     out.optimal = _locally_optimal(valuation, params) and _globally_optimal(valuation, params)
     _score(out, params, valuation)
@@ -347,8 +385,9 @@ def orientation_episode(cell, out, params, max_steps):
         action = list(cell.select('orientation', '', state))
         out.grasp = out.grasp.rotated(action[0])
         trail.append((state, action))
-        valuation, out.observation, out.hold_torque = cell.trial(out.grasp, out.observation, 'orientation',
-                                                                 out.episodes, out.steps)
+        valuation, out.observation, out.hold_torque = cell.trial(
+            out.grasp, out.observation, 'orientation', out.episodes, out.steps
+        )
         out.steps += 1
         penalty = float(valuation.orientation_penalty)
         out.orientation_penalties.append(penalty)
@@ -359,8 +398,17 @@ def orientation_episode(cell, out, params, max_steps):
         best = _remember(out, params, best, out.grasp, penalty, stable)
         next_state = orientation_state(cell.features(out.grasp, out.observation))
         next_action = list(cell.select('orientation', '', next_state))
-        cell.learn('orientation', '', state, action, penalty, next_state, next_action, local,
-                   episode_start=len(trail) == 1)
+        cell.learn(
+            'orientation',
+            '',
+            state,
+            action,
+            penalty,
+            next_state,
+            next_action,
+            local,
+            episode_start=len(trail) == 1,
+        )
         cell.report(out, 'orientation', penalty)
         if local:
             if len(trail) > 1:
@@ -385,8 +433,9 @@ def position_episode(cell, out, learner_id, params, max_steps):
         action = list(cell.select('position', learner_id, state))
         out.grasp = out.grasp.translated(action[0], action[1], params.grasp_limit)
         trail.append((state, action))
-        valuation, out.observation, out.hold_torque = cell.trial(out.grasp, out.observation, 'position',
-                                                                 out.episodes, out.steps)
+        valuation, out.observation, out.hold_torque = cell.trial(
+            out.grasp, out.observation, 'position', out.episodes, out.steps
+        )
         out.steps += 1
         penalty = float(valuation.position_penalty)
         out.position_penalties.append(penalty)
@@ -397,12 +446,23 @@ def position_episode(cell, out, learner_id, params, max_steps):
         best = _remember(out, params, best, out.grasp, penalty, stable)
         next_state = [cell.features(out.grasp, out.observation).distance, out.hold_torque]
         next_action = list(cell.select('position', learner_id, next_state))
-        cell.learn('position', learner_id, state, action, penalty, next_state, next_action, optimal,
-                   episode_start=len(trail) == 1)
+        cell.learn(
+            'position',
+            learner_id,
+            state,
+            action,
+            penalty,
+            next_state,
+            next_action,
+            optimal,
+            episode_start=len(trail) == 1,
+        )
         cell.report(out, 'position', penalty)
         if optimal:
             if len(trail) > 1:
-                cell.learn_trail('position', learner_id, trail[0][0], [a for _, a in trail], penalty)
+                cell.learn_trail(
+                    'position', learner_id, trail[0][0], [a for _, a in trail], penalty
+                )
             return True
         unstable = 0 if stable else unstable + 1
         if params.position_unstable and unstable >= params.position_unstable:
@@ -423,12 +483,16 @@ def observe(look, obs, view_offset, second_view_area):
     the previous one rather than flipping by pi.
     """
     x, y, _ = ObjectGrasp(view_offset[0], view_offset[1], 0.0).in_table(
-        (obs.centroid.x, obs.centroid.y), obs.axis_angle)
+        (obs.centroid.x, obs.centroid.y), obs.axis_angle
+    )
     seen = look(x, y, obs.axis_angle)
     seen.axis_angle = continue_axis(seen.axis_angle, obs.axis_angle)
     if seen.has_view_point and seen.occluded_area > second_view_area:
-        view_offset = to_object_frame((seen.centroid.x, seen.centroid.y), seen.axis_angle,
-                                      (seen.view_point.x, seen.view_point.y))
+        view_offset = to_object_frame(
+            (seen.centroid.x, seen.centroid.y),
+            seen.axis_angle,
+            (seen.view_point.x, seen.view_point.y),
+        )
         axis = seen.axis_angle
         seen = look(seen.view_point.x, seen.view_point.y, axis)
         seen.axis_angle = continue_axis(seen.axis_angle, axis)
@@ -441,16 +505,25 @@ def learned_grasp_record(best):
     if best is None or not best.stable:
         return None
     g = best.grasp
-    return dict(u=g.u, v=g.v, yaw=g.yaw, direction=g.direction, hold_torque=best.hold_torque,
-                orientation_penalty=best.orientation_penalty, stable=True)
+    return dict(
+        u=g.u,
+        v=g.v,
+        yaw=g.yaw,
+        direction=g.direction,
+        hold_torque=best.hold_torque,
+        orientation_penalty=best.orientation_penalty,
+        stable=True,
+    )
 
 
 def grasp_from_record(record):
     """The :class:`ObjectGrasp` of a stored learned grasp."""
-    return ObjectGrasp(float(record['u']), float(record['v']), float(record['yaw']), float(record['direction']))
+    return ObjectGrasp(
+        float(record['u']), float(record['v']), float(record['yaw']), float(record['direction'])
+    )
 
 
-CASE_A, CASE_B, CASE_C = 0, 1, 2        # grasp_msgs/QuerySimilarObject
+CASE_A, CASE_B, CASE_C = 0, 1, 2  # grasp_msgs/QuerySimilarObject
 
 
 def position_learner_for(name, found, decision, similar_learner, create):

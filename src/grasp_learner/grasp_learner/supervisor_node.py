@@ -30,15 +30,33 @@ from std_srvs.srv import Trigger
 
 from grasp_learner.learner_node import default_store_path
 from grasp_learner.store import Store
-from grasp_learner.valuation import Valuation, with_side_view
 from grasp_learner.strategies import STRATEGIES, SUCCESS_GRADE
-from grasp_learner.supervisor_core import (AlgorithmParameters, ObjectGrasp, grasp_from_record, initial_grasp,
-                                           learn_grasp, learned_grasp_record, observe, position_learner_for,
-                                           position_torque, to_object_frame)
+from grasp_learner.supervisor_core import (
+    AlgorithmParameters,
+    ObjectGrasp,
+    grasp_from_record,
+    initial_grasp,
+    learn_grasp,
+    learned_grasp_record,
+    observe,
+    position_learner_for,
+    position_torque,
+    to_object_frame,
+)
+from grasp_learner.valuation import Valuation, with_side_view
 from grasp_msgs.action import ExecuteGrasp, LearnGrasp, MoveHandCamera
 from grasp_msgs.msg import GraspValuation, ObjectObservation, SideView, TrialPhase
-from grasp_msgs.srv import (ComputeGraspFeatures, CreateLearner, KamonChoose, KamonLearn, LearnTrail,
-                            LearnTransition, QuerySimilarObject, SelectAction, StoreObject)
+from grasp_msgs.srv import (
+    ComputeGraspFeatures,
+    CreateLearner,
+    KamonChoose,
+    KamonLearn,
+    LearnTrail,
+    LearnTransition,
+    QuerySimilarObject,
+    SelectAction,
+    StoreObject,
+)
 from grasp_sim.action_client import SafeActionClient
 from grasp_vision.side_view import side_view_grade
 
@@ -50,7 +68,6 @@ class Failure(Exception):
 
 
 class Supervisor(Node):
-
     def __init__(self):
         super().__init__('grasp_supervisor')
         p = self._param
@@ -60,80 +77,160 @@ class Supervisor(Node):
             position_steps=p('position_steps', 6, 'steps per position episode at most'),
             orientation_tolerance=p('orientation_tolerance', 0.3, 'locally optimal above -this'),
             torque_threshold=p('torque_threshold', 0.002, 'N m: globally optimal below'),
-            grasp_limit=p('grasp_limit', 0.06, 'm: the grasp point stays this close to the centre'),
-            start_on_part=p('start_on_part', True, 'first grasp on the medial axis when the centre of area is '
-                            'off the silhouette'),
-            position_unstable=p('position_unstable', 0, 'a position episode ends after this many grips in a row '
-                                'that did not hold; 0: never'),
-            optimal_after_orientation=p('optimal_after_orientation', True, "Algorithm 1's final test also after "
-                                        'the orientation episode (a locally optimal grip that held with |T| under '
-                                        'the threshold ends the goal)'),
-            optimal_needs_both=p('optimal_needs_both', True, 'the final test needs the local criterion too (the '
-                                 'object did not move), not only a stable grip with |T| under the threshold'),
-            hand_on=p('hand_on', 'stable', 'what an episode that misses its goal hands on: last, stable (the last grasp '
-                      'that held when the last one did not) or best'),
-            start_from_learned=p('start_from_learned', True, "a known object's goal starts from its learned grasp "
-                                 '(the best of its last goal), tried as it is first'))
-        self.search_view = p('search_view', [0.52, 0.0, 0.45], 'm: x, y, height to look for the object')
+            grasp_limit=p(
+                'grasp_limit', 0.06, 'm: the grasp point stays this close to the centre'
+            ),
+            start_on_part=p(
+                'start_on_part',
+                True,
+                'first grasp on the medial axis when the centre of area is off the silhouette',
+            ),
+            position_unstable=p(
+                'position_unstable',
+                0,
+                'a position episode ends after this many grips in a row '
+                'that did not hold; 0: never',
+            ),
+            optimal_after_orientation=p(
+                'optimal_after_orientation',
+                True,
+                "Algorithm 1's final test also after "
+                'the orientation episode (a locally optimal grip that held with |T| under '
+                'the threshold ends the goal)',
+            ),
+            optimal_needs_both=p(
+                'optimal_needs_both',
+                True,
+                'the final test needs the local criterion too (the '
+                'object did not move), not only a stable grip with |T| under the threshold',
+            ),
+            hand_on=p(
+                'hand_on',
+                'stable',
+                'what an episode that misses its goal hands on: last, stable (the last grasp '
+                'that held when the last one did not) or best',
+            ),
+            start_from_learned=p(
+                'start_from_learned',
+                True,
+                "a known object's goal starts from its learned grasp "
+                '(the best of its last goal), tried as it is first',
+            ),
+        )
+        self.search_view = p(
+            'search_view', [0.52, 0.0, 0.45], 'm: x, y, height to look for the object'
+        )
         self.view_height = p('view_height', 0.40, 'm above the table for observations')
-        self.second_view_area = p('second_view_area', 3.0e-5,
-                                  'm^2 hidden behind tall parts above which to look again from over them')
+        self.second_view_area = p(
+            'second_view_area',
+            3.0e-5,
+            'm^2 hidden behind tall parts above which to look again from over them',
+        )
         self.max_opening = p('max_opening', 0.08, 'm')
         self.grasp_force = p('gripper_force', 20.0, 'N')
         self.hold_time = p('hold_time', 0.8, 's')
         self.approach_height = p('approach_height', 0.10, 'm')
-        self.grasp_offset = p('grasp_offset', 0.007, 'm: grasp frame height above half the object height')
+        self.grasp_offset = p(
+            'grasp_offset', 0.007, 'm: grasp frame height above half the object height'
+        )
         self.timeout = p('call_timeout', 120.0, 's of wall time for one call')
-        self.use_similarity = p('use_similarity', True, 'pick the position learner by tree distance '
-                                '(object_similarity); false: one fresh learner per object name')
-        self.strategy = p('strategy', 'zhang', "zhang (the two learners), hybrid (Kamon's proposal refined by "
-                          'them), kamon, heuristic or centroid (one trial each); a goal may name its own')
+        self.use_similarity = p(
+            'use_similarity',
+            True,
+            'pick the position learner by tree distance '
+            '(object_similarity); false: one fresh learner per object name',
+        )
+        self.strategy = p(
+            'strategy',
+            'zhang',
+            "zhang (the two learners), hybrid (Kamon's proposal refined by "
+            'them), kamon, heuristic or centroid (one trial each); a goal may name its own',
+        )
         if self.strategy not in STRATEGIES:
-            raise ValueError(f"strategy must be one of {', '.join(STRATEGIES)}, not '{self.strategy}'")
-        self.finger_reach = p('finger_reach', 0.012, 'm: the fingertips end this far below the tool frame')
-        self.side_view_timeout = p('side_view_timeout', 10.0, 's of wall time to wait for the side view')
-        path = p('store_path', '', 'SQLite store; empty: $CELL_STORE or ./var/cell.db') or default_store_path()
+            raise ValueError(
+                f"strategy must be one of {', '.join(STRATEGIES)}, not '{self.strategy}'"
+            )
+        self.finger_reach = p(
+            'finger_reach', 0.012, 'm: the fingertips end this far below the tool frame'
+        )
+        self.side_view_timeout = p(
+            'side_view_timeout', 10.0, 's of wall time to wait for the side view'
+        )
+        path = (
+            p('store_path', '', 'SQLite store; empty: $CELL_STORE or ./var/cell.db')
+            or default_store_path()
+        )
         self.store = Store(path)
         group = ReentrantCallbackGroup()
         self._observations = []
         self._observation_count = 0
         self._valuations = {}
         self._cond = threading.Condition()
-        self.create_subscription(ObjectObservation, 'vision/observation', self._on_observation, 10,
-                                 callback_group=group)
-        self.create_subscription(GraspValuation, 'self_valuation/valuation', self._on_valuation, 10,
-                                 callback_group=group)
+        self.create_subscription(
+            ObjectObservation, 'vision/observation', self._on_observation, 10, callback_group=group
+        )
+        self.create_subscription(
+            GraspValuation,
+            'self_valuation/valuation',
+            self._on_valuation,
+            10,
+            callback_group=group,
+        )
         self._graded_trial, self._side_views = None, []
-        self.create_subscription(TrialPhase, 'grasp_executor/phase', self._on_phase, 20, callback_group=group)
-        self.create_subscription(SideView, 'vision/side_view', self._on_side_view, 10, callback_group=group)
+        self.create_subscription(
+            TrialPhase, 'grasp_executor/phase', self._on_phase, 20, callback_group=group
+        )
+        self.create_subscription(
+            SideView, 'vision/side_view', self._on_side_view, 10, callback_group=group
+        )
         c = self.create_client
         self.trigger = c(Trigger, 'hand_camera/trigger', callback_group=group)
         self.side_trigger = c(Trigger, 'side_camera/trigger', callback_group=group)
-        self.features_client = c(ComputeGraspFeatures, 'vision/compute_grasp_features', callback_group=group)
-        self.selects = {k: c(SelectAction, f'{k}_learner/select_action', callback_group=group)
-                       for k in ('orientation', 'position')}
-        self.learns = {k: c(LearnTransition, f'{k}_learner/learn', callback_group=group)
-                      for k in ('orientation', 'position')}
-        self.trails = {k: c(LearnTrail, f'{k}_learner/learn_trail', callback_group=group)
-                      for k in ('orientation', 'position')}
+        self.features_client = c(
+            ComputeGraspFeatures, 'vision/compute_grasp_features', callback_group=group
+        )
+        self.selects = {
+            k: c(SelectAction, f'{k}_learner/select_action', callback_group=group)
+            for k in ('orientation', 'position')
+        }
+        self.learns = {
+            k: c(LearnTransition, f'{k}_learner/learn', callback_group=group)
+            for k in ('orientation', 'position')
+        }
+        self.trails = {
+            k: c(LearnTrail, f'{k}_learner/learn_trail', callback_group=group)
+            for k in ('orientation', 'position')
+        }
         self.create_position = c(CreateLearner, 'position_learner/create', callback_group=group)
         self.similar = c(QuerySimilarObject, 'object_similarity/query', callback_group=group)
         self.store_object = c(StoreObject, 'object_similarity/store', callback_group=group)
         self.kamon_choose = c(KamonChoose, 'kamon_learner/choose', callback_group=group)
         self.kamon_learn = c(KamonLearn, 'kamon_learner/learn', callback_group=group)
-        self.camera = SafeActionClient(self, MoveHandCamera, 'move_hand_camera', callback_group=group)
+        self.camera = SafeActionClient(
+            self, MoveHandCamera, 'move_hand_camera', callback_group=group
+        )
         self.grasp = SafeActionClient(self, ExecuteGrasp, 'execute_grasp', callback_group=group)
         self._busy = threading.Lock()
         self._trial = 0
         self.last_grade = -1.0
-        self._grade_next = False        # grade the next Algorithm 1 trial (hybrid: Kamon's proposal)
+        self._grade_next = False  # grade the next Algorithm 1 trial (hybrid: Kamon's proposal)
         self._strategy, self._start_grade = self.strategy, -1.0
-        ActionServer(self, LearnGrasp, 'learn_grasp', self._execute, callback_group=group,
-                     goal_callback=lambda _g: GoalResponse.REJECT if self._busy.locked() else GoalResponse.ACCEPT,
-                     cancel_callback=lambda _g: CancelResponse.ACCEPT)
+        ActionServer(
+            self,
+            LearnGrasp,
+            'learn_grasp',
+            self._execute,
+            callback_group=group,
+            goal_callback=lambda _g: (
+                GoalResponse.REJECT if self._busy.locked() else GoalResponse.ACCEPT
+            ),
+            cancel_callback=lambda _g: CancelResponse.ACCEPT,
+        )
 
     def _param(self, name, default, description):
-        return self.declare_parameter(name, default, ParameterDescriptor(description=description)).value
+        return self.declare_parameter(
+            name, default, ParameterDescriptor(description=description)
+        ).value
 
     # -------------------------------------------------------------- plumbing
     def _on_observation(self, msg):
@@ -150,7 +247,11 @@ class Supervisor(Node):
 
     def _on_phase(self, msg):
         """At the end of the hold of a trial to grade, one side-camera image."""
-        if msg.trial_id == self._graded_trial and msg.phase == TrialPhase.LOWER and self.side_trigger.service_is_ready():
+        if (
+            msg.trial_id == self._graded_trial
+            and msg.phase == TrialPhase.LOWER
+            and self.side_trigger.service_is_ready()
+        ):
             self.side_trigger.call_async(Trigger.Request())
 
     def _on_side_view(self, msg):
@@ -188,14 +289,16 @@ class Supervisor(Node):
         result = self._action(self.camera, goal, 'move_hand_camera')
         if not result.success:
             raise Failure(f'camera: {result.message}')
-        for attempt in range(3):         # an image can be lost on a busy machine: trigger again
+        for attempt in range(3):  # an image can be lost on a busy machine: trigger again
             with self._cond:
                 count = self._observation_count
             self._call(self.trigger, Trigger.Request(), 'hand_camera/trigger')
             with self._cond:
-                if self._cond.wait_for(lambda: self._observation_count > count, 10.0):
+                if self._cond.wait_for(lambda count=count: self._observation_count > count, 10.0):
                     break
-            self.get_logger().warning(f'no observation after trigger {attempt + 1}, triggering again')
+            self.get_logger().warning(
+                f'no observation after trigger {attempt + 1}, triggering again'
+            )
         else:
             raise Failure('no observation after three triggers')
         with self._cond:
@@ -209,19 +312,27 @@ class Supervisor(Node):
         tall parts when they hide some of it)."""
         seen, offset = observe(self.look, obs, self._view_offset, self.second_view_area)
         if offset != self._view_offset:
-            self.get_logger().info(f'object partly hidden behind its tall parts: looking from over them '
-                                   f'({offset[0] * 1000:.0f}, {offset[1] * 1000:.0f}) mm from its centre')
+            self.get_logger().info(
+                f'object partly hidden behind its tall parts: looking from over them '
+                f'({offset[0] * 1000:.0f}, {offset[1] * 1000:.0f}) mm from its centre'
+            )
         self._view_offset = offset
         return seen
 
     def initial_grasp(self, obs):
-        return initial_grasp((obs.centroid.x, obs.centroid.y), obs.axis_angle, [(q.x, q.y) for q in obs.contour],
-                             [(q.x, q.y) for q in obs.tree.position], list(obs.tree.parent))
+        return initial_grasp(
+            (obs.centroid.x, obs.centroid.y),
+            obs.axis_angle,
+            [(q.x, q.y) for q in obs.contour],
+            [(q.x, q.y) for q in obs.tree.position],
+            list(obs.tree.parent),
+        )
 
     def grasp_features(self, grasp, obs):
         x, y, yaw = grasp.in_table((obs.centroid.x, obs.centroid.y), obs.axis_angle)
-        request = ComputeGraspFeatures.Request(max_opening=float(self.max_opening), use_observation=True,
-                                               observation=obs)
+        request = ComputeGraspFeatures.Request(
+            max_opening=float(self.max_opening), use_observation=True, observation=obs
+        )
         request.grasp.x, request.grasp.y, request.grasp.yaw = x, y, yaw
         return self._call(self.features_client, request, 'compute_grasp_features').features
 
@@ -233,10 +344,14 @@ class Supervisor(Node):
         trial_id = f'{object_name}-{int(time.time())}-{self._trial}'
         x, y, yaw = grasp.in_table((obs.centroid.x, obs.centroid.y), obs.axis_angle)
         grasp_height = float(max(0.006, 0.5 * obs.centroid.z + self.grasp_offset))
-        goal = ExecuteGrasp.Goal(trial_id=trial_id, approach_height=float(self.approach_height),
-                                 grasp_height=grasp_height,
-                                 gripper_force=float(self.grasp_force), lift_height=float(self.approach_height),
-                                 hold_time=float(self.hold_time))
+        goal = ExecuteGrasp.Goal(
+            trial_id=trial_id,
+            approach_height=float(self.approach_height),
+            grasp_height=grasp_height,
+            gripper_force=float(self.grasp_force),
+            lift_height=float(self.approach_height),
+            hold_time=float(self.hold_time),
+        )
         goal.grasp.header.frame_id = 'table'
         goal.grasp.x, goal.grasp.y, goal.grasp.yaw = x, y, yaw
         with self._cond:
@@ -246,7 +361,11 @@ class Supervisor(Node):
             # a descent stopped by contact holds nothing: no side view to wait for, grade 0
             held = result.result_code != ExecuteGrasp.Result.CONTACT
             with self._cond:
-                if graded and held and not self._cond.wait_for(lambda: self._side_views, self.side_view_timeout):
+                if (
+                    graded
+                    and held
+                    and not self._cond.wait_for(lambda: self._side_views, self.side_view_timeout)
+                ):
                     self.get_logger().warning(f'{trial_id}: no side view of the hold; not graded')
                 views = list(self._side_views)
         finally:
@@ -257,22 +376,42 @@ class Supervisor(Node):
             if not self._cond.wait_for(lambda: trial_id in self._valuations, self.timeout):
                 raise Failure(f'no valuation of {trial_id}')
             valuation = self._valuations.pop(trial_id)
-        torque = position_torque(valuation.hold_torque, result.executed_yaw,
-                                 obs.axis_angle + grasp.direction)
+        torque = position_torque(
+            valuation.hold_torque, result.executed_yaw, obs.axis_angle + grasp.direction
+        )
         self.last_grade = -1.0 if held else 0.0
         if views:
-            self.last_grade = side_view_grade(min(v.min_height for v in views), grasp_height, valuation.stable,
-                                              self.finger_reach)
-        self.store.add_trial(trial_id, object_name, learner, {
-            'episode': episode, 'step': step, 'grasp': {'x': x, 'y': y, 'yaw': yaw},
-            'object_grasp': {'u': grasp.u, 'v': grasp.v, 'yaw': grasp.yaw, 'direction': grasp.direction},
-            'executor_result': int(result.result_code), 'lifted': valuation.lifted,
-            'stable': valuation.stable, 'hold_torque': valuation.hold_torque, 'position_torque': torque,
-            'executed_yaw': result.executed_yaw,
-            'theta_diff': valuation.theta_diff, 'd_diff': valuation.d_diff,
-            'orientation_penalty': valuation.orientation_penalty,
-            'position_penalty': valuation.position_penalty,
-            'centre_of_area': {'x': obs.centroid.x, 'y': obs.centroid.y}, 'grade': self.last_grade})
+            self.last_grade = side_view_grade(
+                min(v.min_height for v in views), grasp_height, valuation.stable, self.finger_reach
+            )
+        self.store.add_trial(
+            trial_id,
+            object_name,
+            learner,
+            {
+                'episode': episode,
+                'step': step,
+                'grasp': {'x': x, 'y': y, 'yaw': yaw},
+                'object_grasp': {
+                    'u': grasp.u,
+                    'v': grasp.v,
+                    'yaw': grasp.yaw,
+                    'direction': grasp.direction,
+                },
+                'executor_result': int(result.result_code),
+                'lifted': valuation.lifted,
+                'stable': valuation.stable,
+                'hold_torque': valuation.hold_torque,
+                'position_torque': torque,
+                'executed_yaw': result.executed_yaw,
+                'theta_diff': valuation.theta_diff,
+                'd_diff': valuation.d_diff,
+                'orientation_penalty': valuation.orientation_penalty,
+                'position_penalty': valuation.position_penalty,
+                'centre_of_area': {'x': obs.centroid.x, 'y': obs.centroid.y},
+                'grade': self.last_grade,
+            },
+        )
         return valuation, after, torque
 
     # -------------------------------------------------------------- Algorithm 1
@@ -294,13 +433,19 @@ class Supervisor(Node):
         strategy = goal.strategy or self.strategy
         if strategy not in STRATEGIES:
             raise Failure(f"unknown strategy '{strategy}' (one of {', '.join(STRATEGIES)})")
-        params = dataclasses.replace(self.algorithm, steps_max=goal.steps_max or self.algorithm.steps_max)
+        params = dataclasses.replace(
+            self.algorithm, steps_max=goal.steps_max or self.algorithm.steps_max
+        )
         self._view_offset = (0.0, 0.0)
         self._goal_handle, self._feedback = goal_handle, LearnGrasp.Feedback()
         self._object_name, self._strategy = name, strategy
         result.grade = -1.0
         obs = self.observe(self.look(*self.search_view[:2], 0.0))
-        known = self.store.load_grasp(name) if (params.start_from_learned or goal.use_learned) else None
+        known = (
+            self.store.load_grasp(name)
+            if (params.start_from_learned or goal.use_learned)
+            else None
+        )
         if goal.use_learned:
             return self._use_learned(name, obs, known, result)
         if strategy not in ('zhang', 'hybrid'):
@@ -322,14 +467,17 @@ class Supervisor(Node):
             self.store.save_grasp(name, record)
         if self.use_similarity:
             try:
-                stored = self._call(self.store_object, StoreObject.Request(object_name=name, tree=obs.tree,
-                                                                           learner_id=learner_id),
-                                    'object_similarity/store')
+                stored = self._call(
+                    self.store_object,
+                    StoreObject.Request(object_name=name, tree=obs.tree, learner_id=learner_id),
+                    'object_similarity/store',
+                )
                 self.get_logger().info(stored.message)
             except Failure as failure:
                 self.get_logger().warning(f'{name} not stored in the library: {failure}')
-        x, y, yaw = out.grasp.in_table((out.observation.centroid.x, out.observation.centroid.y),
-                                       out.observation.axis_angle)
+        x, y, yaw = out.grasp.in_table(
+            (out.observation.centroid.x, out.observation.centroid.y), out.observation.axis_angle
+        )
         result.grasp.header.frame_id = 'table'
         result.grasp.x, result.grasp.y, result.grasp.yaw = x, y, yaw
         result.steps = result.trials = out.steps
@@ -338,12 +486,15 @@ class Supervisor(Node):
         result.success, result.hold_torque = out.success, out.hold_torque
         result.orientation_penalties = out.orientation_penalties
         result.position_penalties = out.position_penalties
-        result.message = 'optimal grasp found' if out.success else f'no optimal grasp in {out.steps} steps'
+        result.message = (
+            'optimal grasp found' if out.success else f'no optimal grasp in {out.steps} steps'
+        )
 
     def _kamon_grasp(self, obs, heuristic_only):
         """Kamon's candidate on the observation: ``(answer, ObjectGrasp or None)``."""
-        request = KamonChoose.Request(observation=obs, max_opening=float(self.max_opening),
-                                      heuristic_only=heuristic_only)
+        request = KamonChoose.Request(
+            observation=obs, max_opening=float(self.max_opening), heuristic_only=heuristic_only
+        )
         chosen = self._call(self.kamon_choose, request, 'kamon_learner/choose')
         if not chosen.found:
             return chosen, None
@@ -352,9 +503,16 @@ class Supervisor(Node):
         return chosen, ObjectGrasp(u, v, g.yaw - obs.axis_angle)
 
     def _kamon_learns(self, name, chosen, grade):
-        learned = self._call(self.kamon_learn, KamonLearn.Request(location=chosen.location, quality=chosen.quality,
-                                                                  grade=float(grade)), 'kamon_learner/learn')
-        self.get_logger().info(f'{name}: kamon candidate graded {grade:.0f} ({chosen.source}); {learned.message}')
+        learned = self._call(
+            self.kamon_learn,
+            KamonLearn.Request(
+                location=chosen.location, quality=chosen.quality, grade=float(grade)
+            ),
+            'kamon_learner/learn',
+        )
+        self.get_logger().info(
+            f'{name}: kamon candidate graded {grade:.0f} ({chosen.source}); {learned.message}'
+        )
 
     def _use_learned(self, name, obs, known, result):
         """One trial with what was learned (the goal's ``use_learned``), graded, no learning."""
@@ -387,8 +545,11 @@ class Supervisor(Node):
         result.steps = result.trials = 1
         result.hold_torque = torque
         result.success = self.last_grade >= SUCCESS_GRADE
-        result.message = (f'{strategy}: graded {self.last_grade:.0f}' if self.last_grade >= 0
-                          else f'{strategy}: not graded (no side view)')
+        result.message = (
+            f'{strategy}: graded {self.last_grade:.0f}'
+            if self.last_grade >= 0
+            else f'{strategy}: not graded (no side view)'
+        )
         f = self._feedback
         f.step, f.episode, f.learner, f.last_penalty = 1, 1, strategy, float(self.last_grade)
         f.grasp.x, f.grasp.y, f.grasp.yaw = x, y, yaw
@@ -398,26 +559,38 @@ class Supervisor(Node):
         """Zhang & Roessler section 6: the nearest stored object by medial-axis tree
         distance decides: case A reuses its position learner, B starts one for this object
         from a copy of it, C starts a fresh one."""
-        result.similarity_decision, result.tree_distance = QuerySimilarObject.Request.CASE_C, math.inf
+        result.similarity_decision, result.tree_distance = (
+            QuerySimilarObject.Request.CASE_C,
+            math.inf,
+        )
         found, decision, similar_learner = False, QuerySimilarObject.Request.CASE_C, ''
         answer = None
         if self.use_similarity:
             try:
-                answer = self._call(self.similar, QuerySimilarObject.Request(tree=obs.tree),
-                                    'object_similarity/query')
+                answer = self._call(
+                    self.similar,
+                    QuerySimilarObject.Request(tree=obs.tree),
+                    'object_similarity/query',
+                )
                 self.get_logger().info(f'{name}: {answer.message}')
-            except Failure as failure:      # no library (or it refused the tree): a new learner
+            except Failure as failure:  # no library (or it refused the tree): a new learner
                 self.get_logger().warning(f'{name}: {failure}; case C')
             if answer is not None and answer.found:
                 found, decision, similar_learner = True, answer.decision, answer.learner_id
-                result.similarity_decision, result.similar_object = answer.decision, answer.object_name
+                result.similarity_decision, result.similar_object = (
+                    answer.decision,
+                    answer.object_name,
+                )
                 result.tree_distance = answer.distance
 
         def create(learner_id, copy_from):
-            created = self._call(self.create_position, CreateLearner.Request(learner_id=learner_id,
-                                                                             copy_from=copy_from),
-                                 'position_learner/create')
+            created = self._call(
+                self.create_position,
+                CreateLearner.Request(learner_id=learner_id, copy_from=copy_from),
+                'position_learner/create',
+            )
             self.get_logger().info(f'{name}: position learner {created.message}')
+
         return position_learner_for(name, found, decision, similar_learner, create)
 
     # the cell as Algorithm 1 sees it (supervisor_core.learn_grasp)
@@ -425,40 +598,85 @@ class Supervisor(Node):
         return self.grasp_features(grasp, obs)
 
     def select(self, kind, learner_id, state):
-        return self._call(self.selects[kind], SelectAction.Request(learner_id=learner_id, state=state),
-                          f'{kind} select').action
+        return self._call(
+            self.selects[kind],
+            SelectAction.Request(learner_id=learner_id, state=state),
+            f'{kind} select',
+        ).action
 
-    def learn(self, kind, learner_id, state, action, reward, next_state, next_action, terminal,
-              episode_start=False):
-        self._call(self.learns[kind], LearnTransition.Request(
-            learner_id=learner_id, state=state, action=action, reward=reward, next_state=next_state,
-            next_action=next_action, terminal=terminal, episode_start=episode_start), f'{kind} learn')
+    def learn(
+        self,
+        kind,
+        learner_id,
+        state,
+        action,
+        reward,
+        next_state,
+        next_action,
+        terminal,
+        episode_start=False,
+    ):
+        self._call(
+            self.learns[kind],
+            LearnTransition.Request(
+                learner_id=learner_id,
+                state=state,
+                action=action,
+                reward=reward,
+                next_state=next_state,
+                next_action=next_action,
+                terminal=terminal,
+                episode_start=episode_start,
+            ),
+            f'{kind} learn',
+        )
 
     def learn_trail(self, kind, learner_id, first_state, actions, final_reward):
-        request = LearnTrail.Request(learner_id=learner_id, first_state=[float(v) for v in first_state],
-                                     actions=[float(v) for action in actions for v in action],
-                                     final_reward=float(final_reward))
+        request = LearnTrail.Request(
+            learner_id=learner_id,
+            first_state=[float(v) for v in first_state],
+            actions=[float(v) for action in actions for v in action],
+            final_reward=float(final_reward),
+        )
         self._call(self.trails[kind], request, f'{kind} learn_trail')
 
     def trial(self, grasp, obs, kind, episode, step):
         hybrid = self._strategy == 'hybrid'
         graded, self._grade_next = self._grade_next or hybrid, False
-        valuation, after, torque = self.run_trial(grasp, obs, self._object_name, kind, episode, step, graded=graded)
+        valuation, after, torque = self.run_trial(
+            grasp, obs, self._object_name, kind, episode, step, graded=graded
+        )
         if kind == 'start':
             self._start_grade = self.last_grade
-        if hybrid and self.last_grade >= 0:     # the side camera's word on stability too
-            gated = with_side_view(Valuation(stable=valuation.stable, orientation_penalty=valuation.orientation_penalty,
-                                             position_penalty=valuation.position_penalty), self.last_grade,
-                                   SUCCESS_GRADE)
+        if hybrid and self.last_grade >= 0:  # the side camera's word on stability too
+            gated = with_side_view(
+                Valuation(
+                    stable=valuation.stable,
+                    orientation_penalty=valuation.orientation_penalty,
+                    position_penalty=valuation.position_penalty,
+                ),
+                self.last_grade,
+                SUCCESS_GRADE,
+            )
             valuation.stable = gated.stable
-            valuation.orientation_penalty, valuation.position_penalty = gated.orientation_penalty, gated.position_penalty
+            valuation.orientation_penalty, valuation.position_penalty = (
+                gated.orientation_penalty,
+                gated.position_penalty,
+            )
         return valuation, after, torque
 
     def report(self, out, kind, penalty):
         f = self._feedback
-        f.step, f.episode, f.learner, f.last_penalty = out.steps, out.episodes, kind, float(penalty)
+        f.step, f.episode, f.learner, f.last_penalty = (
+            out.steps,
+            out.episodes,
+            kind,
+            float(penalty),
+        )
         o = out.observation
-        f.grasp.x, f.grasp.y, f.grasp.yaw = out.grasp.in_table((o.centroid.x, o.centroid.y), o.axis_angle)
+        f.grasp.x, f.grasp.y, f.grasp.yaw = out.grasp.in_table(
+            (o.centroid.x, o.centroid.y), o.axis_angle
+        )
         self._goal_handle.publish_feedback(f)
 
     def cancelled(self):

@@ -27,15 +27,17 @@ MOVE_ABOVE, DESCEND, CLOSE, LIFT, HOLD, LOWER = 1, 2, 3, 4, 5, 6
 
 @dataclasses.dataclass
 class ValuationParameters:
-    tare_window: float = 0.15          # s
-    hold_skip: float = 0.3             # s
-    lift_threshold: float = 0.03       # N
+    tare_window: float = 0.15  # s
+    hold_skip: float = 0.3  # s
+    lift_threshold: float = 0.03  # N
     slip_fraction: float = 0.5
-    d_scale: float = 100.0             # 1/m: 1 cm of displacement weighs like 1 rad
-    p_const: float = 3.0               # larger than any Theta_diff + d_scale * D_diff
-    torque_scale: float = 0.01         # N m
+    d_scale: float = 100.0  # 1/m: 1 cm of displacement weighs like 1 rad
+    p_const: float = 3.0  # larger than any Theta_diff + d_scale * D_diff
+    torque_scale: float = 0.01  # N m
     position_const: float = 3.0
-    isotropic_ratio: float = 0.85      # minor / major extent above which the least-inertia axis is undefined
+    isotropic_ratio: float = (
+        0.85  # minor / major extent above which the least-inertia axis is undefined
+    )
 
 
 @dataclasses.dataclass
@@ -60,14 +62,18 @@ def valuate(times, forces, torques, phases, before=None, after=None, params=None
     by the shape, it turns with noise from one image to the next, and Theta_diff is not
     counted (a grip that did not move a standing cylinder would be valued 'moved')."""
     p = params or ValuationParameters()
-    times, forces, torques = np.asarray(times, float), np.asarray(forces, float), np.asarray(torques, float)
+    times, forces, torques = (
+        np.asarray(times, float),
+        np.asarray(forces, float),
+        np.asarray(torques, float),
+    )
     v = Valuation()
     if any(k not in phases for k in (DESCEND, HOLD, LOWER)):
         v.message = 'trial did not reach the hold'
         v.orientation_penalty, v.position_penalty = -p.p_const, -p.position_const
         return v
     tare = (times >= phases[DESCEND] - p.tare_window) & (times < phases[DESCEND])
-    if tare.sum() < 3:          # samples lost on a busy machine: the last ones before the descent
+    if tare.sum() < 3:  # samples lost on a busy machine: the last ones before the descent
         before = np.flatnonzero((times < phases[DESCEND]) & (times >= phases[DESCEND] - 1.0))
         tare = np.zeros_like(tare)
         tare[before[-36:]] = True
@@ -90,7 +96,9 @@ def valuate(times, forces, torques, phases, before=None, after=None, params=None
         v.theta_diff = 0.0 if round_shape else theta_diff(before[1], after[1])
         v.d_diff = d_diff(before[0], after[0])
     seen = before is not None and after is not None
-    v.orientation_penalty = -(v.theta_diff + p.d_scale * v.d_diff) if v.stable and seen else -p.p_const
+    v.orientation_penalty = (
+        -(v.theta_diff + p.d_scale * v.d_diff) if v.stable and seen else -p.p_const
+    )
     v.orientation_penalty = max(v.orientation_penalty, -p.p_const)
     v.position_penalty = -abs(v.hold_torque) / p.torque_scale if v.stable else -p.position_const
     v.position_penalty = max(v.position_penalty, -p.position_const)
@@ -107,6 +115,10 @@ def with_side_view(v, grade, success_grade=80.0, params=None):
     p = params or ValuationParameters()
     if not v.stable or grade >= success_grade:
         return v
-    return dataclasses.replace(v, stable=False, orientation_penalty=-p.p_const, position_penalty=-p.position_const,
-                               message=f'held, but hanging (side view grade {grade:.0f})')
-
+    return dataclasses.replace(
+        v,
+        stable=False,
+        orientation_penalty=-p.p_const,
+        position_penalty=-p.position_const,
+        message=f'held, but hanging (side view grade {grade:.0f})',
+    )

@@ -13,8 +13,12 @@ def corridor_learner(trace, seed=0):
     # state: position 0..10 on a line; actions: step -1 or +1; goal at 10 (reward 0),
     # every step costs -1: the optimum is always +1
     q = BSplineApproximator([Dimension(0.0, 10.0, 10, 2), Dimension(-1.0, 1.0, 1, 2)])
-    return SarsaLearner(q, [[-1.0], [1.0]], SarsaParameters(alpha=0.3, gamma=1.0, lam=0.8,
-                                                            epsilon=0.1, trace=trace), seed=seed)
+    return SarsaLearner(
+        q,
+        [[-1.0], [1.0]],
+        SarsaParameters(alpha=0.3, gamma=1.0, lam=0.8, epsilon=0.1, trace=trace),
+        seed=seed,
+    )
 
 
 def run_episode(learner, start=0.0, limit=200):
@@ -40,7 +44,7 @@ def test_learns_the_shortest_way_down_the_corridor(trace):
     for s in range(10):
         action, _ = learner.select([float(s)], greedy=True)
         assert action[0] == 1.0, s
-    assert learner.q_value([0.0], [1.0]) == pytest.approx(-10.0, abs=2.0)   # the true value
+    assert learner.q_value([0.0], [1.0]) == pytest.approx(-10.0, abs=2.0)  # the true value
 
 
 def test_terminal_step_target_is_the_reward_and_traces_clear():
@@ -52,7 +56,7 @@ def test_terminal_step_target_is_the_reward_and_traces_clear():
 
 def test_an_episode_start_clears_what_an_episode_cut_short_left_in_the_traces():
     learner = corridor_learner('replacing')
-    learner.learn([2.0], [1.0], -1.0, [3.0], [1.0])          # cut short: the traces stay
+    learner.learn([2.0], [1.0], -1.0, [3.0], [1.0])  # cut short: the traces stay
     left = learner.traces.copy()
     assert left.any()
     learner.learn([7.0], [-1.0], -1.0, [6.0], [-1.0], episode_start=True)
@@ -64,23 +68,32 @@ def test_an_episode_start_clears_what_an_episode_cut_short_left_in_the_traces():
 
 def test_a_mirrored_learner_learns_each_step_for_its_mirror_image_too():
     q = BSplineApproximator([Dimension(-1.0, 1.0, 4, 2), Dimension(-1.0, 1.0, 2, 2)])
-    learner = SarsaLearner(q, [[-1.0], [0.0], [1.0]], SarsaParameters(epsilon=0.0), mirror=q.mirror([0, 1]))
+    learner = SarsaLearner(
+        q, [[-1.0], [0.0], [1.0]], SarsaParameters(epsilon=0.0), mirror=q.mirror([0, 1])
+    )
     learner.learn([0.3], [1.0], -1.0, [0.1], [-1.0])
     learner.learn([0.1], [-1.0], -0.2, terminal=True)
     for s, a in (([0.3], [1.0]), ([0.1], [-1.0]), ([0.7], [0.0])):
         assert learner.q_value(s, a) == pytest.approx(learner.q_value([-s[0]], [-a[0]]), abs=1e-12)
-    assert learner.q_value([-0.3], [-1.0]) < 0.0        # never visited, learned from its mirror image
+    assert learner.q_value([-0.3], [-1.0]) < 0.0  # never visited, learned from its mirror image
 
 
 def test_wrap_and_compose_rotations():
     assert wrap_rotation(math.radians(100)) == pytest.approx(math.radians(-80))
-    assert compose_rotations([math.radians(60)], [math.radians(50)])[0] == pytest.approx(math.radians(-70))
+    assert compose_rotations([math.radians(60)], [math.radians(50)])[0] == pytest.approx(
+        math.radians(-70)
+    )
 
 
 def test_the_trail_teaches_the_composed_action():
-    q = BSplineApproximator([Dimension(0.0, 1.0, 1, 2), Dimension(-math.pi / 2, math.pi / 2, 6, 2)])
-    learner = SarsaLearner(q, np.linspace(-math.pi / 2, math.pi / 2, 13)[:, None],
-                           SarsaParameters(alpha=1.0, epsilon=0.0))
+    q = BSplineApproximator(
+        [Dimension(0.0, 1.0, 1, 2), Dimension(-math.pi / 2, math.pi / 2, 6, 2)]
+    )
+    learner = SarsaLearner(
+        q,
+        np.linspace(-math.pi / 2, math.pi / 2, 13)[:, None],
+        SarsaParameters(alpha=1.0, epsilon=0.0),
+    )
     composed = compose_rotations([math.radians(30)], [math.radians(30)])
     # state and composed action on knots: one basis function is 1, so alpha = 1 sets Q exactly
     learner.learn_trail([0.0], [[math.radians(30)], [math.radians(30)]], 1.0, compose_rotations)
@@ -97,8 +110,8 @@ def test_the_step_between_knots(step):
     learner.learn(state, [0.0], -1.0, terminal=True)
     moved = learner.q_value(state, [0.0])
     if step == 'normalized':
-        assert moved == pytest.approx(-0.5)             # alpha * delta, wherever the point lies
+        assert moved == pytest.approx(-0.5)  # alpha * delta, wherever the point lies
     else:
-        assert moved == pytest.approx(-0.5 * 0.5 ** 5)  # the paper's gradient step: sum(phi^2) of it
+        assert moved == pytest.approx(-0.5 * 0.5**5)  # the paper's gradient step: sum(phi^2) of it
     with pytest.raises(ValueError, match='step must be'):
         SarsaParameters(step='newton').check()

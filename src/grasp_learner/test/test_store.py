@@ -20,7 +20,9 @@ def test_a_reopened_learner_continues_exactly(tmp_path):
     again = PersistentLearner(Store(path), 'orientation', ORIENTATION, seed=3)
     assert again.steps == 2
     assert np.array_equal(again.sarsa.q.weights, weights)
-    assert again.select(state, greedy=True)[1] == pytest.approx(learner.select(state, greedy=True)[1])
+    assert again.select(state, greedy=True)[1] == pytest.approx(
+        learner.select(state, greedy=True)[1]
+    )
 
 
 def test_position_learners_by_id_and_copies(tmp_path):
@@ -39,8 +41,9 @@ def test_position_learners_by_id_and_copies(tmp_path):
 def test_trials_are_recorded(tmp_path):
     store = Store(str(tmp_path / 'cell.db'))
     store.add_trial('t1', 'ledge_3', 'orientation', {'penalty': -0.2})
-    assert store.trials('ledge_3') == [{'trial_id': 't1', 'object_name': 'ledge_3',
-                                        'learner': 'orientation', 'penalty': -0.2}]
+    assert store.trials('ledge_3') == [
+        {'trial_id': 't1', 'object_name': 'ledge_3', 'learner': 'orientation', 'penalty': -0.2}
+    ]
 
 
 def test_a_bad_store_file_is_a_clear_error(tmp_path):
@@ -52,6 +55,7 @@ def test_a_bad_store_file_is_a_clear_error(tmp_path):
 
 def test_a_knowledge_base_survives_a_reopen(tmp_path):
     from grasp_learner.kamon import Example, KnowledgeBase
+
     path = str(tmp_path / 'cell.db')
     store = Store(path)
     kb = KnowledgeBase(examples=[Example((0.1, 0.05), (0.1, 0.2, 0.03), 95.0, 3, 0.1)], trials=7)
@@ -77,13 +81,16 @@ def test_processes_opening_a_fresh_store_together_all_succeed(tmp_path):
     # the cell starts both learners at once on a new file; 4 processes at a barrier
     # failed to open it in a third of the cases before the open retried "locked"
     import multiprocessing
+
     context = multiprocessing.get_context('spawn')
     outcomes = []
     for attempt in range(8):
         path = str(tmp_path / f'cell{attempt}.db')
         barrier, results = context.Barrier(4), context.Queue()
-        processes = [context.Process(target=_open_and_close, args=(path, barrier, results))
-                     for _ in range(4)]
+        processes = [
+            context.Process(target=_open_and_close, args=(path, barrier, results))
+            for _ in range(4)
+        ]
         for process in processes:
             process.start()
         outcomes += [results.get(timeout=60) for _ in processes]
@@ -118,9 +125,17 @@ def test_learned_grasps_round_trip_and_refuse_what_is_not_finite(tmp_path):
 
     import pytest
 
-    from grasp_learner.supervisor_core import ObjectGrasp, TrialScore, grasp_from_record, learned_grasp_record
+    from grasp_learner.supervisor_core import (
+        ObjectGrasp,
+        TrialScore,
+        grasp_from_record,
+        learned_grasp_record,
+    )
+
     store = Store(str(tmp_path / 'cell.db'))
-    best = TrialScore(ObjectGrasp(0.01, -0.002, 1.7, 0.1), (1, 1, -0.001, -0.05), True, 0.001, -0.05, 3, True)
+    best = TrialScore(
+        ObjectGrasp(0.01, -0.002, 1.7, 0.1), (1, 1, -0.001, -0.05), True, 0.001, -0.05, 3, True
+    )
     store.save_grasp('ledge_3', learned_grasp_record(best))
     again = Store(str(tmp_path / 'cell.db'))
     assert grasp_from_record(again.load_grasp('ledge_3')) == ObjectGrasp(0.01, -0.002, 1.7, 0.1)

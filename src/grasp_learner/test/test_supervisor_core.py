@@ -7,7 +7,12 @@ import pytest
 
 from grasp_learner.learner_core import ORIENTATION, PersistentLearner
 from grasp_learner.store import Store
-from grasp_learner.supervisor_core import ObjectGrasp, continue_axis, position_torque, to_object_frame
+from grasp_learner.supervisor_core import (
+    ObjectGrasp,
+    continue_axis,
+    position_torque,
+    to_object_frame,
+)
 
 
 def test_position_torque_is_the_same_whichever_way_the_hand_turned():
@@ -15,7 +20,7 @@ def test_position_torque_is_the_same_whichever_way_the_hand_turned():
     # along yaw or yaw + pi, and the sensor's y axis (closing direction) and with it the
     # reading flipped
     axis = 0.3
-    reading = -0.0065                           # N m, hand closing along axis - pi/2
+    reading = -0.0065  # N m, hand closing along axis - pi/2
     assert position_torque(reading, axis - math.pi / 2, axis) == pytest.approx(0.0065)
     assert position_torque(-reading, axis + math.pi / 2, axis) == pytest.approx(0.0065)
     # a grasp line along x cannot feel an offset along it
@@ -25,7 +30,9 @@ def test_position_torque_is_the_same_whichever_way_the_hand_turned():
 def test_position_moves_run_along_the_part():
     # on the axis (direction 0): x is along the axis, y across it (the u, v of the object frame)
     moved = ObjectGrasp(0.01, 0.0, math.pi / 2).translated(0.02, 0.005, 0.06)
-    assert (moved.u, moved.v, moved.yaw, moved.direction) == pytest.approx((0.03, 0.005, math.pi / 2, 0.0))
+    assert (moved.u, moved.v, moved.yaw, moved.direction) == pytest.approx(
+        (0.03, 0.005, math.pi / 2, 0.0)
+    )
     # on an L's leg, 45 deg to the axis, the line across it: x moves along the leg,
     # perpendicular to the line, whatever the line's rotation
     grasp = ObjectGrasp(0.0, -0.02, 3 * math.pi / 4, math.pi / 4)
@@ -39,8 +46,12 @@ def test_position_moves_run_along_the_part():
     assert ObjectGrasp(0.05, 0.0).translated(0.03, 0.0, 0.06).u == pytest.approx(0.06)
 
     # a move that meets the limit stops on its own line, so the move back returns
-    def off_line(a, b):             # distance of b from the line of x moves through a
-        return np.subtract((b.u, b.v), (a.u, a.v)) @ (-math.sin(a.direction), math.cos(a.direction))
+    def off_line(a, b):  # distance of b from the line of x moves through a
+        return np.subtract((b.u, b.v), (a.u, a.v)) @ (
+            -math.sin(a.direction),
+            math.cos(a.direction),
+        )
+
     far = grasp.translated(0.09, 0.0, 0.06)
     assert max(abs(far.u), abs(far.v)) == pytest.approx(0.06)
     assert off_line(grasp, far) == pytest.approx(0.0, abs=1e-12)
@@ -62,9 +73,16 @@ def test_object_frame_round_trip():
 
 def test_the_first_grasp_lands_on_the_part():
     from grasp_learner.supervisor_core import initial_grasp
+
     # an L: leg A along x, leg B up from its left end; medial axis: the corner to both ends
-    outline = [(-0.0625, -0.0125), (0.0625, -0.0125), (0.0625, 0.0125), (-0.0375, 0.0125), (-0.0375, 0.1125),
-               (-0.0625, 0.1125)]
+    outline = [
+        (-0.0625, -0.0125),
+        (0.0625, -0.0125),
+        (0.0625, 0.0125),
+        (-0.0375, 0.0125),
+        (-0.0375, 0.1125),
+        (-0.0625, 0.1125),
+    ]
     nodes, parent = [(-0.05, 0.0), (0.05, 0.0), (-0.05, 0.1)], [-1, 0, 0]
     # a centre of area in the notch: the nearest axis point is (-0.02, 0.0) on leg A, 28 mm
     # away (leg B's axis is 30 mm away); in the object's frame, the axis along x
@@ -106,14 +124,17 @@ def test_trail_requests_are_checked_and_composed(tmp_path):
         learner.learn_trail(state, [0.5, math.nan], -0.1)
     with pytest.raises(ValueError, match='reward must be finite'):
         learner.learn_trail(state, [0.5, 0.5], math.inf)
-    composed = np.array([math.radians(60.0)])   # 30 deg + 30 deg, an action of the set
+    composed = np.array([math.radians(60.0)])  # 30 deg + 30 deg, an action of the set
     before = learner.sarsa.q_value(state, composed)
     _, phi = learner.sarsa.q.basis(np.concatenate([state, composed]))
     learner.learn_trail(state, [math.radians(30.0), math.radians(30.0)], -0.05)
     # one terminal step on the composed action: the normalized step moves Q there by alpha * delta
     expected = before + 0.5 * (-0.05 - before)
     assert learner.sarsa.q_value(state, composed) == pytest.approx(expected)
-    assert learner.steps == 0 and Store(str(tmp_path / 'cell.db')).load_learner('orientation')[2] is not None
+    assert (
+        learner.steps == 0
+        and Store(str(tmp_path / 'cell.db')).load_learner('orientation')[2] is not None
+    )
 
 
 class ScriptedCell:
@@ -127,19 +148,27 @@ class ScriptedCell:
 
     def features(self, grasp, obs):
         from types import SimpleNamespace
-        return SimpleNamespace(length=0.02, theta1=1.5, theta2=1.5, theta3=1.5, theta4=1.5, distance=0.0)
+
+        return SimpleNamespace(
+            length=0.02, theta1=1.5, theta2=1.5, theta3=1.5, theta4=1.5, distance=0.0
+        )
 
     def select(self, kind, learner_id, state):
         return [self.actions[0]] if kind == 'orientation' else [0.01, 0.0]
 
     def trial(self, grasp, obs, kind, episode, step):
         from types import SimpleNamespace
+
         self.kinds.append(kind)
         self.actions.pop(0)
         penalty, stable = self.penalties.pop(0), self.stable.pop(0)
         torque = 0.01 * (1 + len(self.penalties)) if self.torques is None else self.torques.pop(0)
-        v = SimpleNamespace(stable=stable, orientation_penalty=penalty, position_penalty=penalty,
-                            hold_torque=torque)
+        v = SimpleNamespace(
+            stable=stable,
+            orientation_penalty=penalty,
+            position_penalty=penalty,
+            hold_torque=torque,
+        )
         return v, obs, v.hold_torque
 
     def learn(self, *args, episode_start=False):
@@ -155,75 +184,116 @@ class ScriptedCell:
         return False
 
 
-@pytest.mark.parametrize('hand_on, penalties, stable, turned', [
-    # penalties -1.0, -0.5 (the best, still not locally optimal), -3.0 (did not hold)
-    ('last', [-1.0, -0.5, -3.0], [True, True, False], 3),
-    ('best', [-1.0, -0.5, -3.0], [True, True, False], 2),
-    ('stable', [-1.0, -0.5, -3.0], [True, True, False], 2),
-    # every grip held, the first best: 'stable' keeps the last, 'best' the first
-    ('stable', [-0.5, -1.0, -1.2], [True, True, True], 3),
-    ('best', [-0.5, -1.0, -1.2], [True, True, True], 1),
-    # none held: nothing stable to go back to
-    ('stable', [-3.0, -3.0, -3.0], [False, False, False], 3),
-])
+@pytest.mark.parametrize(
+    'hand_on, penalties, stable, turned',
+    [
+        # penalties -1.0, -0.5 (the best, still not locally optimal), -3.0 (did not hold)
+        ('last', [-1.0, -0.5, -3.0], [True, True, False], 3),
+        ('best', [-1.0, -0.5, -3.0], [True, True, False], 2),
+        ('stable', [-1.0, -0.5, -3.0], [True, True, False], 2),
+        # every grip held, the first best: 'stable' keeps the last, 'best' the first
+        ('stable', [-0.5, -1.0, -1.2], [True, True, True], 3),
+        ('best', [-0.5, -1.0, -1.2], [True, True, True], 1),
+        # none held: nothing stable to go back to
+        ('stable', [-3.0, -3.0, -3.0], [False, False, False], 3),
+    ],
+)
 def test_an_episode_that_misses_hands_on_what_hand_on_says(hand_on, penalties, stable, turned):
-    from grasp_learner.supervisor_core import AlgorithmParameters, LearningOutcome, orientation_episode
+    from grasp_learner.supervisor_core import (
+        AlgorithmParameters,
+        LearningOutcome,
+        orientation_episode,
+    )
+
     # three rotations of 0.2 rad
     cell = ScriptedCell([0.2, 0.2, 0.2, 0.2], penalties, stable)
     out = LearningOutcome(grasp=ObjectGrasp(), observation=None)
     steps, reached = orientation_episode(cell, out, AlgorithmParameters(hand_on=hand_on), 3)
     assert (steps, reached) == (3, False) and len(cell.learned) == 3
-    assert [learned[-1] for learned in cell.learned] == [True, False, False]      # episode_start
+    assert [learned[-1] for learned in cell.learned] == [True, False, False]  # episode_start
     assert out.grasp.yaw == pytest.approx(math.pi / 2 + turned * 0.2)
 
 
 def test_an_unknown_hand_on_is_refused():
     from grasp_learner.supervisor_core import AlgorithmParameters, learn_grasp
+
     with pytest.raises(ValueError, match='hand_on must be one of last, stable, best'):
         learn_grasp(ScriptedCell([], [], []), None, 'x', AlgorithmParameters(hand_on='first'))
 
 
 @pytest.mark.parametrize('limit, steps', [(0, 5), (2, 3)])
-def test_a_position_episode_whose_grips_do_not_hold_goes_back_to_the_orientation_learner(limit, steps):
-    from grasp_learner.supervisor_core import AlgorithmParameters, LearningOutcome, position_episode
+def test_a_position_episode_whose_grips_do_not_hold_goes_back_to_the_orientation_learner(
+    limit, steps
+):
+    from grasp_learner.supervisor_core import (
+        AlgorithmParameters,
+        LearningOutcome,
+        position_episode,
+    )
+
     # held, then nothing holds: with the limit at 2 the episode ends on the second miss in a row
-    cell = ScriptedCell([0.0] * 6, [-0.5, -3.0, -3.0, -3.0, -3.0], [True, False, False, False, False])
+    cell = ScriptedCell(
+        [0.0] * 6, [-0.5, -3.0, -3.0, -3.0, -3.0], [True, False, False, False, False]
+    )
     out = LearningOutcome(grasp=ObjectGrasp(), observation=None)
     reached = position_episode(cell, out, 'p', AlgorithmParameters(position_unstable=limit), 5)
     assert not reached and out.steps == steps and len(cell.learned) == steps
     assert [learned[-1] for learned in cell.learned] == [True] + [False] * (steps - 1)
 
 
-@pytest.mark.parametrize('after_orientation, steps, kinds', [(True, 2, ['orientation'] * 2),
-                                                             (False, 3, ['orientation'] * 2 + ['position'])])
-def test_a_grip_optimal_by_both_criteria_after_the_orientation_episode_ends_the_goal(after_orientation, steps,
-                                                                                     kinds):
+@pytest.mark.parametrize(
+    'after_orientation, steps, kinds',
+    [(True, 2, ['orientation'] * 2), (False, 3, ['orientation'] * 2 + ['position'])],
+)
+def test_a_grip_optimal_by_both_criteria_after_the_orientation_episode_ends_the_goal(
+    after_orientation, steps, kinds
+):
     from grasp_learner.supervisor_core import AlgorithmParameters, learn_grasp
+
     # the second rotation: locally optimal (-0.1), held, 1 mN m: optimal by both criteria;
     # without the test after the orientation episode the position learner moves it (held, 1 mN m)
-    cell = ScriptedCell([0.3, 0.3, 0.3], [-1.0, -0.1, -0.1], [True, True, True], [0.004, 0.001, 0.001])
-    out = learn_grasp(cell, None, 'p', AlgorithmParameters(steps_max=6, optimal_after_orientation=after_orientation),
-                      grasp=ObjectGrasp())
+    cell = ScriptedCell(
+        [0.3, 0.3, 0.3], [-1.0, -0.1, -0.1], [True, True, True], [0.004, 0.001, 0.001]
+    )
+    out = learn_grasp(
+        cell,
+        None,
+        'p',
+        AlgorithmParameters(steps_max=6, optimal_after_orientation=after_orientation),
+        grasp=ObjectGrasp(),
+    )
     assert out.success and out.steps == steps and cell.kinds == kinds
 
 
 @pytest.mark.parametrize('needs_both, steps', [(True, 4), (False, 2)])
-def test_a_grip_under_the_torque_threshold_that_moved_the_object_is_not_the_optimal_grasp(needs_both, steps):
+def test_a_grip_under_the_torque_threshold_that_moved_the_object_is_not_the_optimal_grasp(
+    needs_both, steps
+):
     from grasp_learner.supervisor_core import AlgorithmParameters, learn_grasp
+
     # orientation (moved), position: held at 1 mN m but the object moved (-1.0: it pivoted and
     # hung); orientation (not moved, 4 mN m), position: held at 1 mN m, not moved
-    cell = ScriptedCell([0.3] * 5, [-1.0, -1.0, -0.1, -0.1], [True] * 4, [0.004, 0.001, 0.004, 0.001])
-    params = AlgorithmParameters(steps_max=4, orientation_steps=1, position_steps=1, optimal_needs_both=needs_both)
+    cell = ScriptedCell(
+        [0.3] * 5, [-1.0, -1.0, -0.1, -0.1], [True] * 4, [0.004, 0.001, 0.004, 0.001]
+    )
+    params = AlgorithmParameters(
+        steps_max=4, orientation_steps=1, position_steps=1, optimal_needs_both=needs_both
+    )
     out = learn_grasp(cell, None, 'p', params, grasp=ObjectGrasp())
     assert out.success and out.steps == steps
 
 
 def test_the_goal_answers_with_its_best_trial_not_its_last():
     from grasp_learner.supervisor_core import AlgorithmParameters, learn_grasp
+
     # orientation: the second rotation is locally optimal (held, not moved, 3 mN m); position:
     # held at 2.5 mN m, then dropped (not stable), then held but moved the object at 0.5 mN m
-    cell = ScriptedCell([0.3] * 6, [-1.0, -0.1, -0.1, -3.0, -1.5], [True, True, True, False, True],
-                        [0.004, 0.003, 0.0025, 0.0, 0.0005])
+    cell = ScriptedCell(
+        [0.3] * 6,
+        [-1.0, -0.1, -0.1, -3.0, -1.5],
+        [True, True, True, False, True],
+        [0.004, 0.003, 0.0025, 0.0, 0.0005],
+    )
     params = AlgorithmParameters(steps_max=5, orientation_steps=2, position_steps=3)
     out = learn_grasp(cell, None, 'p', params, grasp=ObjectGrasp())
     assert not out.success and out.steps == 5
@@ -237,6 +307,7 @@ def test_grasp_score_ranks_held_then_unmoved_then_torque():
     from types import SimpleNamespace as V
 
     from grasp_learner.supervisor_core import AlgorithmParameters, grasp_score
+
     p = AlgorithmParameters()
     dropped = grasp_score(V(stable=False, orientation_penalty=-3.0), 0.0, p)
     moved = grasp_score(V(stable=True, orientation_penalty=-0.8), 0.0001, p)
@@ -245,13 +316,18 @@ def test_grasp_score_ranks_held_then_unmoved_then_torque():
     assert dropped < moved < unmoved_heavy < unmoved_light
 
 
-@pytest.mark.parametrize('penalty, torque, steps, learned', [(-0.1, 0.001, 1, 0), (-0.1, 0.004, 2, 1)])
+@pytest.mark.parametrize(
+    'penalty, torque, steps, learned', [(-0.1, 0.001, 1, 0), (-0.1, 0.004, 2, 1)]
+)
 def test_a_known_grasp_is_tried_as_it_is_first(penalty, torque, steps, learned):
     from grasp_learner.supervisor_core import AlgorithmParameters, learn_grasp
+
     # the start grasp (u = 10 mm) optimal: one trial, nothing learned; else the learners go on
     cell = ScriptedCell([0.0, 0.3, 0.3], [penalty, -0.1], [True, True], [torque, 0.001])
     start = ObjectGrasp(0.01, 0.0)
-    out = learn_grasp(cell, None, 'p', AlgorithmParameters(steps_max=4), grasp=start, try_first=True)
+    out = learn_grasp(
+        cell, None, 'p', AlgorithmParameters(steps_max=4), grasp=start, try_first=True
+    )
     assert out.success and out.steps == steps and len(cell.learned) == learned
     assert cell.kinds[0] == 'start'
     assert out.grasp.u == pytest.approx(0.01)
@@ -259,6 +335,7 @@ def test_a_known_grasp_is_tried_as_it_is_first(penalty, torque, steps, learned):
 
 def test_distance_from_the_grasp_line_by_hand():
     from grasp_learner.supervisor_core import distance_from_line
+
     # a line through (0.5, 0) closing along y (yaw pi/2): a point 20 mm along x is 20 mm off it
     assert distance_from_line((0.52, 0.3), 0.5, 0.0, math.pi / 2) == pytest.approx(0.02)
     assert distance_from_line((0.5, -0.1), 0.5, 0.0, math.pi / 2) == pytest.approx(0.0, abs=1e-12)

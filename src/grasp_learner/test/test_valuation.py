@@ -63,9 +63,13 @@ def test_a_round_silhouette_has_no_axis_to_turn():
 
 def test_the_side_view_can_take_stability_away_but_never_give_it():
     from grasp_learner.valuation import Valuation, with_side_view
+
     held = Valuation(stable=True, orientation_penalty=-0.05, position_penalty=-0.1)
     hanging = with_side_view(held, 40.0)
-    assert not hanging.stable and (hanging.orientation_penalty, hanging.position_penalty) == (-3.0, -3.0)
+    assert not hanging.stable and (hanging.orientation_penalty, hanging.position_penalty) == (
+        -3.0,
+        -3.0,
+    )
     assert with_side_view(held, 95.0) == held
     dropped = Valuation(stable=False, orientation_penalty=-3.0, position_penalty=-3.0)
     assert with_side_view(dropped, 100.0) == dropped

@@ -16,7 +16,6 @@ from rclpy.action import ActionClient
 
 
 class SafeActionClient(ActionClient):
-
     def __init__(self, *args, **kwargs):
         self._request_lock = threading.RLock()
         super().__init__(*args, **kwargs)
@@ -34,6 +33,8 @@ class SafeActionClient(ActionClient):
             return super()._get_result_async(*args, **kwargs)
 
     async def execute(self, taken_data):
-        with self._request_lock:        # a request being sent is registered before its response is handled
+        with (
+            self._request_lock
+        ):  # a request being sent is registered before its response is handled
             pass
         return await super().execute(taken_data)

@@ -28,7 +28,11 @@ def chain_elements(urdf_path, base_link, tip_link):
     parent_joint = {}
     for joint in root.iter('joint'):
         child = joint.find('child').get('link')
-        parent_joint[child] = (joint.get('name'), joint.find('parent').get('link'), joint.get('type'))
+        parent_joint[child] = (
+            joint.get('name'),
+            joint.find('parent').get('link'),
+            joint.get('type'),
+        )
     elements = [tip_link]
     link = tip_link
     while link != base_link:
@@ -42,15 +46,17 @@ def chain_elements(urdf_path, base_link, tip_link):
 class ArmKinematics:
     """FK and IK of the chain ``base_link`` .. ``tip_link`` of a URDF."""
 
-    def __init__(self, urdf_path, base_link, tip_link, position_tolerance=0.002,
-                 orientation_tolerance=0.02):
+    def __init__(
+        self, urdf_path, base_link, tip_link, position_tolerance=0.002, orientation_tolerance=0.02
+    ):
         elements, _ = chain_elements(urdf_path, base_link, tip_link)
         with warnings.catch_warnings():
             warnings.simplefilter('ignore')
             probe = ikpy.chain.Chain.from_urdf_file(urdf_path, base_elements=elements)
             mask = [link.joint_type != 'fixed' for link in probe.links]
             self.chain = ikpy.chain.Chain.from_urdf_file(
-                urdf_path, base_elements=elements, active_links_mask=mask)
+                urdf_path, base_elements=elements, active_links_mask=mask
+            )
         self._active = [i for i, m in enumerate(mask) if m]
         self.joint_names = [self.chain.links[i].name for i in self._active]
         self.bounds = [self.chain.links[i].bounds for i in self._active]
@@ -58,7 +64,10 @@ class ArmKinematics:
         self.orientation_tolerance = orientation_tolerance
         # where a search from the current configuration gets stuck (an arm left folded
         # by an earlier motion), it starts again from the middle of every joint's range
-        finite = [(lo if lo is not None else -np.pi, hi if hi is not None else np.pi) for lo, hi in self.bounds]
+        finite = [
+            (lo if lo is not None else -np.pi, hi if hi is not None else np.pi)
+            for lo, hi in self.bounds
+        ]
         self.restart_seeds = [np.array([(lo + hi) / 2 for lo, hi in finite])]
 
     def _full(self, q):
@@ -85,15 +94,24 @@ class ArmKinematics:
         hi = [b[1] if b[1] is not None else np.inf for b in self.bounds]
         first = None
         for start in [np.asarray(seed, dtype=float)] + self.restart_seeds:
-            full = self.chain.inverse_kinematics(position, rotation, orientation_mode='all',
-                                                 initial_position=self._full(np.clip(start, lo, hi)))
+            full = self.chain.inverse_kinematics(
+                position,
+                rotation,
+                orientation_mode='all',
+                initial_position=self._full(np.clip(start, lo, hi)),
+            )
             q = full[self._active]
             reached, reached_rotation = self.forward(q)
             position_error = float(np.linalg.norm(reached - position))
             cos = (np.trace(reached_rotation.T @ rotation) - 1.0) / 2.0
             angle_error = float(np.arccos(np.clip(cos, -1.0, 1.0)))
-            if position_error <= self.position_tolerance and angle_error <= self.orientation_tolerance:
+            if (
+                position_error <= self.position_tolerance
+                and angle_error <= self.orientation_tolerance
+            ):
                 return q
             first = first or (position_error, angle_error)
-        raise KinematicsError(f'pose unreachable: best solution misses it by {first[0] * 1000:.1f} mm '
-                              f'and {np.degrees(first[1]):.1f} deg')
+        raise KinematicsError(
+            f'pose unreachable: best solution misses it by {first[0] * 1000:.1f} mm '
+            f'and {np.degrees(first[1]):.1f} deg'
+        )

@@ -20,10 +20,10 @@ class CatalogError(ValueError):
 
 @dataclasses.dataclass
 class Primitive:
-    kind: str                   # 'box' or 'cylinder' (axis along the part's z)
-    size: tuple                 # box: (x, y, z); cylinder: (radius, length)
-    xyz: np.ndarray             # m, part origin (its centre) in the object frame
-    rotation: np.ndarray        # 3x3, part frame in the object frame
+    kind: str  # 'box' or 'cylinder' (axis along the part's z)
+    size: tuple  # box: (x, y, z); cylinder: (radius, length)
+    xyz: np.ndarray  # m, part origin (its centre) in the object frame
+    rotation: np.ndarray  # 3x3, part frame in the object frame
     rpy: tuple
     material: str
 
@@ -31,7 +31,7 @@ class Primitive:
         if self.kind == 'box':
             return float(np.prod(self.size))
         radius, length = self.size
-        return math.pi * radius ** 2 * length
+        return math.pi * radius**2 * length
 
     def inertia_about_centre(self, mass):
         """Inertia tensor about the part's centre, in the object frame."""
@@ -56,9 +56,9 @@ class CatalogObject:
         """Return ``(mass, centre_of_mass, inertia_about_com)`` in the object frame."""
         masses = [self.materials[p.material]['density'] * p.volume() for p in self.primitives]
         mass = sum(masses)
-        com = sum(m * p.xyz for m, p in zip(masses, self.primitives)) / mass
+        com = sum(m * p.xyz for m, p in zip(masses, self.primitives, strict=True)) / mass
         inertia = np.zeros((3, 3))
-        for m, p in zip(masses, self.primitives):
+        for m, p in zip(masses, self.primitives, strict=True):
             r = p.xyz - com
             inertia += p.inertia_about_centre(m) + m * (np.dot(r, r) * np.eye(3) - np.outer(r, r))
         return mass, com, inertia
@@ -67,26 +67,41 @@ class CatalogObject:
         """Friction of the object: that of its heaviest material."""
         volume = {}
         for p in self.primitives:
-            volume[p.material] = volume.get(p.material, 0.0) + p.volume() * \
-                self.materials[p.material]['density']
+            volume[p.material] = (
+                volume.get(p.material, 0.0) + p.volume() * self.materials[p.material]['density']
+            )
         main = max(volume, key=volume.get)
-        return (self.materials[main]['lateral_friction'],
-                self.materials[main]['spinning_friction'])
+        return (
+            self.materials[main]['lateral_friction'],
+            self.materials[main]['spinning_friction'],
+        )
 
 
 def _rotation(rpy):
     roll, pitch, yaw = rpy
-    cr, sr, cp, sp, cy, sy = (math.cos(roll), math.sin(roll), math.cos(pitch),
-                              math.sin(pitch), math.cos(yaw), math.sin(yaw))
-    return np.array([
-        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-        [-sp, cp * sr, cp * cr]])
+    cr, sr, cp, sp, cy, sy = (
+        math.cos(roll),
+        math.sin(roll),
+        math.cos(pitch),
+        math.sin(pitch),
+        math.cos(yaw),
+        math.sin(yaw),
+    )
+    return np.array(
+        [
+            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+            [-sp, cp * sr, cp * cr],
+        ]
+    )
 
 
 def _vector(value, where, length=3):
-    if (not isinstance(value, (list, tuple)) or len(value) != length
-            or not all(isinstance(v, (int, float)) and math.isfinite(v) for v in value)):
+    if (
+        not isinstance(value, (list, tuple))
+        or len(value) != length
+        or not all(isinstance(v, (int, float)) and math.isfinite(v) for v in value)
+    ):
         raise CatalogError(f'{where}: expected {length} finite numbers, got {value!r}')
     return tuple(float(v) for v in value)
 
@@ -108,10 +123,10 @@ def _ledge_boxes(holes, geometry):
         centre = (i - (holes - 1) / 2.0) * pitch
         edges += [centre - hole / 2.0, centre + hole / 2.0]
     edges.append(length / 2.0)
-    for k in range(0, len(edges), 2):           # solid blocks between the holes
+    for k in range(0, len(edges), 2):  # solid blocks between the holes
         a, b = edges[k], edges[k + 1]
         boxes.append(((a + b) / 2.0, b - a, 0.0, width))
-    for k in range(1, len(edges) - 1, 2):       # side rails beside each hole
+    for k in range(1, len(edges) - 1, 2):  # side rails beside each hole
         a, b = edges[k], edges[k + 1]
         for side in (-1, 1):
             boxes.append(((a + b) / 2.0, b - a, side * (hole + rail) / 2.0, rail))
@@ -122,16 +137,20 @@ def _primitives(part, where, catalog):
     kind = part.get('type')
     material = part.get('material')
     if material not in catalog['materials']:
-        raise CatalogError(f"{where}: unknown material {material!r}")
+        raise CatalogError(f'{where}: unknown material {material!r}')
     xyz = np.array(_vector(part.get('xyz', [0, 0, 0]), f'{where}.xyz'))
     rpy = _vector(part.get('rpy', [0, 0, 0]), f'{where}.rpy')
     rotation = _rotation(rpy)
     if kind == 'box':
-        size = tuple(_positive(v, f'{where}.size') for v in _vector(part.get('size'), f'{where}.size'))
+        size = tuple(
+            _positive(v, f'{where}.size') for v in _vector(part.get('size'), f'{where}.size')
+        )
         return [Primitive('box', size, xyz, rotation, rpy, material)]
     if kind == 'cylinder':
-        size = (_positive(part.get('radius'), f'{where}.radius'),
-                _positive(part.get('length'), f'{where}.length'))
+        size = (
+            _positive(part.get('radius'), f'{where}.radius'),
+            _positive(part.get('length'), f'{where}.length'),
+        )
         return [Primitive('cylinder', size, xyz, rotation, rpy, material)]
     if kind == 'ledge':
         holes = part.get('holes')
@@ -144,7 +163,7 @@ def _primitives(part, where, catalog):
             centre = xyz + rotation @ np.array([cx, cy, thickness / 2.0])
             result.append(Primitive('box', (lx, wy, thickness), centre, rotation, rpy, material))
         return result
-    raise CatalogError(f"{where}: unknown part type {kind!r} (box, cylinder, ledge)")
+    raise CatalogError(f'{where}: unknown part type {kind!r} (box, cylinder, ledge)')
 
 
 def load(path):
@@ -164,8 +183,9 @@ def parse(data):
     for name, material in materials.items():
         for key in ('density', 'lateral_friction', 'spinning_friction'):
             _positive(material.get(key), f'materials.{name}.{key}')
-        material['rgba'] = list(_vector(material.get('rgba', [0.5, 0.5, 0.5, 1]),
-                                        f'materials.{name}.rgba', 4))
+        material['rgba'] = list(
+            _vector(material.get('rgba', [0.5, 0.5, 0.5, 1]), f'materials.{name}.rgba', 4)
+        )
     data['materials'] = materials
     ledge = data.get('ledge') or {}
     for key in ('pitch', 'width', 'thickness', 'hole'):
@@ -189,31 +209,51 @@ def parse(data):
 def object_urdf(obj):
     """URDF text of one catalog object: one link, its true mass properties."""
     mass, com, inertia = obj.mass_properties()
-    lines = [f'<?xml version="1.0"?>', f'<robot name="{obj.name}">', '  <link name="base">',
-             '    <inertial>',
-             f'      <origin xyz="{com[0]:.6g} {com[1]:.6g} {com[2]:.6g}" rpy="0 0 0"/>',
-             f'      <mass value="{mass:.6g}"/>',
-             '      <inertia ixx="{:.6g}" ixy="{:.6g}" ixz="{:.6g}" iyy="{:.6g}" iyz="{:.6g}" '
-             'izz="{:.6g}"/>'.format(inertia[0, 0], inertia[0, 1], inertia[0, 2],
-                                     inertia[1, 1], inertia[1, 2], inertia[2, 2]),
-             '    </inertial>']
+    lines = [
+        '<?xml version="1.0"?>',
+        f'<robot name="{obj.name}">',
+        '  <link name="base">',
+        '    <inertial>',
+        f'      <origin xyz="{com[0]:.6g} {com[1]:.6g} {com[2]:.6g}" rpy="0 0 0"/>',
+        f'      <mass value="{mass:.6g}"/>',
+        '      <inertia ixx="{:.6g}" ixy="{:.6g}" ixz="{:.6g}" iyy="{:.6g}" iyz="{:.6g}" '
+        'izz="{:.6g}"/>'.format(
+            inertia[0, 0],
+            inertia[0, 1],
+            inertia[0, 2],
+            inertia[1, 1],
+            inertia[1, 2],
+            inertia[2, 2],
+        ),
+        '    </inertial>',
+    ]
     # friction in the file too, so that the URDF spawned by path behaves as by name
     lateral, spinning = obj.friction()
-    lines += ['    <contact>', f'      <lateral_friction value="{lateral:.6g}"/>',
-              f'      <spinning_friction value="{spinning:.6g}"/>', '    </contact>']
+    lines += [
+        '    <contact>',
+        f'      <lateral_friction value="{lateral:.6g}"/>',
+        f'      <spinning_friction value="{spinning:.6g}"/>',
+        '    </contact>',
+    ]
     for k, p in enumerate(obj.primitives):
         if p.kind == 'box':
             geometry = '<box size="{:.6g} {:.6g} {:.6g}"/>'.format(*p.size)
         else:
             geometry = '<cylinder radius="{:.6g}" length="{:.6g}"/>'.format(*p.size)
         origin = '<origin xyz="{:.6g} {:.6g} {:.6g}" rpy="{:.6g} {:.6g} {:.6g}"/>'.format(
-            *p.xyz, *p.rpy)
+            *p.xyz, *p.rpy
+        )
         rgba = ' '.join(f'{c:.3g}' for c in obj.materials[p.material]['rgba'])
-        lines += [f'    <visual name="v{k}">', f'      {origin}',
-                  f'      <geometry>{geometry}</geometry>',
-                  f'      <material name="{p.material}"><color rgba="{rgba}"/></material>',
-                  '    </visual>',
-                  f'    <collision name="c{k}">', f'      {origin}',
-                  f'      <geometry>{geometry}</geometry>', '    </collision>']
+        lines += [
+            f'    <visual name="v{k}">',
+            f'      {origin}',
+            f'      <geometry>{geometry}</geometry>',
+            f'      <material name="{p.material}"><color rgba="{rgba}"/></material>',
+            '    </visual>',
+            f'    <collision name="c{k}">',
+            f'      {origin}',
+            f'      <geometry>{geometry}</geometry>',
+            '    </collision>',
+        ]
     lines += ['  </link>', '</robot>', '']
     return '\n'.join(lines)

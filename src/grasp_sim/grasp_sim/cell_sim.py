@@ -30,11 +30,11 @@ class SimError(RuntimeError):
 class CameraConfig:
     width: int = 320
     height: int = 240
-    vertical_fov: float = 0.785398   # rad (45 deg)
-    near: float = 0.02               # m
-    far: float = 2.0                 # m
-    noise_std: float = 2.0           # grey levels of Gaussian sensor noise
-    rate: float = 5.0                # Hz of sim time
+    vertical_fov: float = 0.785398  # rad (45 deg)
+    near: float = 0.02  # m
+    far: float = 2.0  # m
+    noise_std: float = 2.0  # grey levels of Gaussian sensor noise
+    rate: float = 5.0  # Hz of sim time
 
     def intrinsics(self):
         """``(fx, fy, cx, cy)`` in pixels, matching the rendering projection.
@@ -50,47 +50,48 @@ class CameraConfig:
 @dataclasses.dataclass
 class SimConfig:
     seed: int = 0
-    time_step: float = 1.0 / 480.0                  # s
+    time_step: float = 1.0 / 480.0  # s
     solver_iterations: int = 100
-    position_gain: float = 0.1                      # pybullet POSITION_CONTROL gains
+    position_gain: float = 0.1  # pybullet POSITION_CONTROL gains
     velocity_gain: float = 1.0
-    gravity: float = 9.81                           # m/s^2
+    gravity: float = 9.81  # m/s^2
     arm_urdf: str = PANDA_URDF
     arm_joints: tuple = tuple(f'panda_joint{i}' for i in range(1, 8))
-    home_positions: tuple = (0.0, -0.5, 0.0, -2.2, 0.0, 1.7, 0.785)   # rad
+    home_positions: tuple = (0.0, -0.5, 0.0, -2.2, 0.0, 1.7, 0.785)  # rad
     finger_joints: tuple = ('panda_finger_joint1', 'panda_finger_joint2')
-    ft_sensor_joint: str = 'panda_hand_joint'       # fixed joint flange -> hand
+    ft_sensor_joint: str = 'panda_hand_joint'  # fixed joint flange -> hand
     hand_link: str = 'panda_hand'
-    gripper_max_force: float = 70.0                 # N per finger (Franka Hand, continuous)
-    gripper_max_opening: float = 0.08               # m
-    gripper_speed: float = 0.1                      # m/s of gap
-    finger_coupling_stiffness: float = 2000.0       # N/m of finger asymmetry
-    finger_coupling_damping: float = 20.0           # N s/m
+    gripper_max_force: float = 70.0  # N per finger (Franka Hand, continuous)
+    gripper_max_opening: float = 0.08  # m
+    gripper_speed: float = 0.1  # m/s of gap
+    finger_coupling_stiffness: float = 2000.0  # N/m of finger asymmetry
+    finger_coupling_damping: float = 20.0  # N s/m
     finger_friction: float = 0.8
-    finger_spinning_friction: float = 0.002         # m (torsional friction)
-    ft_noise_force: float = 0.005                   # N (std)
-    ft_noise_torque: float = 0.0002                 # N m (std)
-    ft_bias_force: tuple = (0.0, 0.0, 0.0)          # N
-    ft_bias_torque: tuple = (0.0, 0.0, 0.0)         # N m
+    finger_spinning_friction: float = 0.002  # m (torsional friction)
+    ft_noise_force: float = 0.005  # N (std)
+    ft_noise_torque: float = 0.0002  # N m (std)
+    ft_bias_force: tuple = (0.0, 0.0, 0.0)  # N
+    ft_bias_torque: tuple = (0.0, 0.0, 0.0)  # N m
     # the arm's collision reflex (a Panda stops itself when its external-force estimate
     # passes a threshold): a moving arm stops where it is once the contact forces on the
     # hand and fingers sum to this much more than when the motion began; 0: off
-    reflex_force: float = 30.0                      # N
+    reflex_force: float = 30.0  # N
     table_friction: float = 0.5
     table_rgba: tuple = (0.35, 0.37, 0.40, 1.0)
-    spawn_x: tuple = (0.45, 0.60)                   # m, random poses lie in this box
+    spawn_x: tuple = (0.45, 0.60)  # m, random poses lie in this box
     spawn_y: tuple = (-0.10, 0.10)
-    object_dirs: tuple = ()                         # directories URDFs may be loaded from
+    object_dirs: tuple = ()  # directories URDFs may be loaded from
     catalog_file: str = ''
     hand_camera: CameraConfig = dataclasses.field(
-        default_factory=lambda: CameraConfig(width=640, height=480))
-    tool_link: str = 'panda_grasptarget'            # between the finger pads
+        default_factory=lambda: CameraConfig(width=640, height=480)
+    )
+    tool_link: str = 'panda_grasptarget'  # between the finger pads
     # hand camera optical frame (z along the view, x right, y down) in the tool frame
     hand_camera_xyz: tuple = (0.07, 0.0, -0.105)
     hand_camera_rpy: tuple = (0.0, 0.0, 0.0)
     side_camera: CameraConfig = dataclasses.field(default_factory=lambda: CameraConfig(rate=2.0))
-    side_camera_eye: tuple = (0.5, -0.55, 0.20)     # m
-    side_camera_target: tuple = (0.5, 0.0, 0.15)    # m
+    side_camera_eye: tuple = (0.5, -0.55, 0.20)  # m
+    side_camera_target: tuple = (0.5, 0.0, 0.15)  # m
 
 
 def quaternion_from_matrix(r):
@@ -98,16 +99,36 @@ def quaternion_from_matrix(r):
     t = np.trace(r)
     if t > 0:
         s = math.sqrt(t + 1.0) * 2
-        w, x, y, z = 0.25 * s, (r[2, 1] - r[1, 2]) / s, (r[0, 2] - r[2, 0]) / s, (r[1, 0] - r[0, 1]) / s
+        w, x, y, z = (
+            0.25 * s,
+            (r[2, 1] - r[1, 2]) / s,
+            (r[0, 2] - r[2, 0]) / s,
+            (r[1, 0] - r[0, 1]) / s,
+        )
     elif r[0, 0] > r[1, 1] and r[0, 0] > r[2, 2]:
         s = math.sqrt(1.0 + r[0, 0] - r[1, 1] - r[2, 2]) * 2
-        w, x, y, z = (r[2, 1] - r[1, 2]) / s, 0.25 * s, (r[0, 1] + r[1, 0]) / s, (r[0, 2] + r[2, 0]) / s
+        w, x, y, z = (
+            (r[2, 1] - r[1, 2]) / s,
+            0.25 * s,
+            (r[0, 1] + r[1, 0]) / s,
+            (r[0, 2] + r[2, 0]) / s,
+        )
     elif r[1, 1] > r[2, 2]:
         s = math.sqrt(1.0 + r[1, 1] - r[0, 0] - r[2, 2]) * 2
-        w, x, y, z = (r[0, 2] - r[2, 0]) / s, (r[0, 1] + r[1, 0]) / s, 0.25 * s, (r[1, 2] + r[2, 1]) / s
+        w, x, y, z = (
+            (r[0, 2] - r[2, 0]) / s,
+            (r[0, 1] + r[1, 0]) / s,
+            0.25 * s,
+            (r[1, 2] + r[2, 1]) / s,
+        )
     else:
         s = math.sqrt(1.0 + r[2, 2] - r[0, 0] - r[1, 1]) * 2
-        w, x, y, z = (r[1, 0] - r[0, 1]) / s, (r[0, 2] + r[2, 0]) / s, (r[1, 2] + r[2, 1]) / s, 0.25 * s
+        w, x, y, z = (
+            (r[1, 0] - r[0, 1]) / s,
+            (r[0, 2] + r[2, 0]) / s,
+            (r[1, 2] + r[2, 1]) / s,
+            0.25 * s,
+        )
     return (x, y, z, w)
 
 
@@ -117,11 +138,11 @@ def rotation_matrix(quaternion):
 
 @dataclasses.dataclass
 class Image:
-    stamp: float           # s of sim time
-    rgb: np.ndarray        # (h, w, 3) uint8
-    depth: np.ndarray      # (h, w) float32, m along the optical axis
+    stamp: float  # s of sim time
+    rgb: np.ndarray  # (h, w, 3) uint8
+    depth: np.ndarray  # (h, w) float32, m along the optical axis
     camera_position: np.ndarray
-    camera_rotation: np.ndarray   # optical frame in the table frame
+    camera_rotation: np.ndarray  # optical frame in the table frame
 
 
 @dataclasses.dataclass
@@ -129,7 +150,7 @@ class SpawnedObject:
     object_id: str
     name: str
     body: int
-    inertial_position: tuple      # COM in the link frame
+    inertial_position: tuple  # COM in the link frame
     inertial_orientation: tuple
 
 
@@ -147,7 +168,9 @@ class GripperWatch:
     def update(self, now, gap, speed, effort, limit):
         """None while the goal runs; then ``(gap, effort, stalled, reached)``."""
         reached = abs(gap - self.target) < 0.001
-        if abs(speed) <= 0.002 and now - self.start_time > 0.1:    # the fingers need a moment to start
+        if (
+            abs(speed) <= 0.002 and now - self.start_time > 0.1
+        ):  # the fingers need a moment to start
             self.still_since = now if self.still_since is None else self.still_since
         else:
             self.still_since = None
@@ -171,8 +194,13 @@ class CellSim:
         # Pyramid (not cone) friction: with cone friction, pybullet's joint reaction forces
         # miss up to half of a torque that friction transmits about a contact normal, and
         # the wrist sensor would under-read the hold torque of an off-centre grasp.
-        pb.setPhysicsEngineParameter(fixedTimeStep=c.time_step, numSolverIterations=c.solver_iterations,
-                                     deterministicOverlappingPairs=1, enableConeFriction=0, **self._pb)
+        pb.setPhysicsEngineParameter(
+            fixedTimeStep=c.time_step,
+            numSolverIterations=c.solver_iterations,
+            deterministicOverlappingPairs=1,
+            enableConeFriction=0,
+            **self._pb,
+        )
         pb.setGravity(0, 0, -c.gravity, **self._pb)
         self.time = 0.0
         self._steps = 0
@@ -190,17 +218,25 @@ class CellSim:
     def _build_table(self):
         c = self.config
         shape = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=[0.6, 0.5, 0.025], **self._pb)
-        visual = pb.createVisualShape(pb.GEOM_BOX, halfExtents=[0.6, 0.5, 0.025],
-                                      rgbaColor=list(c.table_rgba), **self._pb)
-        self.table = pb.createMultiBody(0, shape, visual, basePosition=[0.45, 0, -0.025], **self._pb)
+        visual = pb.createVisualShape(
+            pb.GEOM_BOX, halfExtents=[0.6, 0.5, 0.025], rgbaColor=list(c.table_rgba), **self._pb
+        )
+        self.table = pb.createMultiBody(
+            0, shape, visual, basePosition=[0.45, 0, -0.025], **self._pb
+        )
         pb.changeDynamics(self.table, -1, lateralFriction=c.table_friction, **self._pb)
 
     def _build_arm(self):
         c = self.config
         if not os.path.isfile(c.arm_urdf):
             raise SimError(f'arm URDF {c.arm_urdf} not found')
-        self.arm = pb.loadURDF(c.arm_urdf, [0, 0, 0], useFixedBase=True,
-                               flags=pb.URDF_USE_INERTIA_FROM_FILE, **self._pb)
+        self.arm = pb.loadURDF(
+            c.arm_urdf,
+            [0, 0, 0],
+            useFixedBase=True,
+            flags=pb.URDF_USE_INERTIA_FROM_FILE,
+            **self._pb,
+        )
         self._joint_index = {}
         self._link_index = {}
         self.joint_limits = {}
@@ -209,8 +245,11 @@ class CellSim:
             self._joint_index[info[1].decode()] = j
             self._link_index[info[12].decode()] = j
             self.joint_limits[info[1].decode()] = (info[8], info[9], info[10])
-        missing = [n for n in (*c.arm_joints, *c.finger_joints, c.ft_sensor_joint)
-                   if n not in self._joint_index]
+        missing = [
+            n
+            for n in (*c.arm_joints, *c.finger_joints, c.ft_sensor_joint)
+            if n not in self._joint_index
+        ]
         missing += [n for n in (c.hand_link, c.tool_link) if n not in self._link_index]
         if missing:
             raise SimError(f'arm URDF lacks the joints/links {missing}')
@@ -219,22 +258,31 @@ class CellSim:
         self.joint_names = list(c.arm_joints) + list(c.finger_joints)
         self._ft_joint = self._joint_index[c.ft_sensor_joint]
         self._hand = self._link_index[c.hand_link]
-        parents = {j: pb.getJointInfo(self.arm, j, **self._pb)[16] for j in range(pb.getNumJoints(self.arm, **self._pb))}
+        parents = {
+            j: pb.getJointInfo(self.arm, j, **self._pb)[16]
+            for j in range(pb.getNumJoints(self.arm, **self._pb))
+        }
 
         def below_sensor(j):
             while j >= 0 and j != self._ft_joint:
                 j = parents[j]
             return j == self._ft_joint
+
         self._hand_links = frozenset(j for j in parents if below_sensor(j))
-        self.reflexes = []                  # (sim time, N) of every collision reflex
-        self._reflex_base = 0.0             # N of contact when the current motion began
+        self.reflexes = []  # (sim time, N) of every collision reflex
+        self._reflex_base = 0.0  # N of contact when the current motion began
         pb.enableJointForceTorqueSensor(self.arm, self._ft_joint, True, **self._pb)
         for j in self.arm_joints + self.finger_joints:
             pb.changeDynamics(self.arm, j, linearDamping=0, angularDamping=0, **self._pb)
         for j in self.finger_joints:
-            pb.changeDynamics(self.arm, j, lateralFriction=c.finger_friction,
-                              spinningFriction=c.finger_spinning_friction, **self._pb)
-        for j, q in zip(self.arm_joints, c.home_positions):
+            pb.changeDynamics(
+                self.arm,
+                j,
+                lateralFriction=c.finger_friction,
+                spinningFriction=c.finger_spinning_friction,
+                **self._pb,
+            )
+        for j, q in zip(self.arm_joints, c.home_positions, strict=True):
             pb.resetJointState(self.arm, j, q, **self._pb)
         half = c.gripper_max_opening / 2.0
         for j in self.finger_joints:
@@ -252,13 +300,17 @@ class CellSim:
         self._apply_gripper_control()
         if self.trajectory is not None:
             self._arm_target, self._arm_velocity = self.trajectory.sample(
-                self.time + self.config.time_step)
+                self.time + self.config.time_step
+            )
             self._apply_arm_control()
         pb.stepSimulation(**self._pb)
         self._steps += 1
         self.time = self._steps * self.config.time_step
-        if (self.config.reflex_force > 0 and self.trajectory is not None
-                and self.time < self.trajectory.end_time):
+        if (
+            self.config.reflex_force > 0
+            and self.trajectory is not None
+            and self.time < self.trajectory.end_time
+        ):
             # against the contact the motion started in: a motion out of a contact (after
             # a stop, the hand still pressing) must not be stopped by it
             force = np.linalg.norm(self.hand_contact_force())
@@ -278,17 +330,26 @@ class CellSim:
         total = np.zeros(3)
         for cp in pb.getContactPoints(bodyA=self.arm, **self._pb):
             if cp[3] in self._hand_links:
-                total += cp[9] * np.asarray(cp[7]) + cp[10] * np.asarray(cp[11]) + cp[12] * np.asarray(cp[13])
+                total += (
+                    cp[9] * np.asarray(cp[7])
+                    + cp[10] * np.asarray(cp[11])
+                    + cp[12] * np.asarray(cp[13])
+                )
         return total
 
     def _apply_arm_control(self):
         forces = [self.joint_limits[n][2] or 87.0 for n in self.config.arm_joints]
-        pb.setJointMotorControlArray(self.arm, self.arm_joints, pb.POSITION_CONTROL,
-                                     targetPositions=list(self._arm_target),
-                                     targetVelocities=list(self._arm_velocity), forces=forces,
-                                     positionGains=[self.config.position_gain] * len(forces),
-                                     velocityGains=[self.config.velocity_gain] * len(forces),
-                                     **self._pb)
+        pb.setJointMotorControlArray(
+            self.arm,
+            self.arm_joints,
+            pb.POSITION_CONTROL,
+            targetPositions=list(self._arm_target),
+            targetVelocities=list(self._arm_velocity),
+            forces=forces,
+            positionGains=[self.config.position_gain] * len(forces),
+            velocityGains=[self.config.velocity_gain] * len(forces),
+            **self._pb,
+        )
 
     def _apply_gripper_control(self):
         """The gripper's own controller: a force-limited velocity servo on each finger
@@ -305,20 +366,36 @@ class CellSim:
         half = self._gripper_target / 2.0
         speed = c.gripper_speed / 2.0
         wanted = np.clip((half - q) * 20.0, -speed, speed)
-        pb.setJointMotorControlArray(self.arm, self.finger_joints, pb.VELOCITY_CONTROL,
-                                     targetVelocities=list(wanted),
-                                     forces=[self._gripper_force] * 2, **self._pb)
+        pb.setJointMotorControlArray(
+            self.arm,
+            self.finger_joints,
+            pb.VELOCITY_CONTROL,
+            targetVelocities=list(wanted),
+            forces=[self._gripper_force] * 2,
+            **self._pb,
+        )
         asymmetry, asymmetry_rate = q[0] - q[1], v[0] - v[1]
-        coupling = -c.finger_coupling_stiffness * asymmetry - c.finger_coupling_damping * asymmetry_rate
-        pb.setJointMotorControlArray(self.arm, self.finger_joints, pb.TORQUE_CONTROL,
-                                     forces=[coupling / 2.0, -coupling / 2.0], **self._pb)
+        coupling = (
+            -c.finger_coupling_stiffness * asymmetry - c.finger_coupling_damping * asymmetry_rate
+        )
+        pb.setJointMotorControlArray(
+            self.arm,
+            self.finger_joints,
+            pb.TORQUE_CONTROL,
+            forces=[coupling / 2.0, -coupling / 2.0],
+            **self._pb,
+        )
 
     # ---------------------------------------------------------------- the arm
     def joint_state(self):
         """``(names, positions, velocities, efforts)`` of the arm and finger joints."""
         states = pb.getJointStates(self.arm, self.arm_joints + self.finger_joints, **self._pb)
-        return (list(self.joint_names), [s[0] for s in states], [s[1] for s in states],
-                [s[3] for s in states])
+        return (
+            list(self.joint_names),
+            [s[0] for s in states],
+            [s[1] for s in states],
+            [s[3] for s in states],
+        )
 
     def arm_positions(self):
         return np.array([s[0] for s in pb.getJointStates(self.arm, self.arm_joints, **self._pb)])
@@ -336,11 +413,20 @@ class CellSim:
             velocities = None
         for k, name in enumerate(order):
             low, high, _ = self.joint_limits[name]
-            if len(positions) and (np.any(positions[:, k] < low - 1e-6) or np.any(positions[:, k] > high + 1e-6)):
-                raise SimError(f'trajectory leaves the limits of {name} [{low:.3f}, {high:.3f}] rad')
+            if len(positions) and (
+                np.any(positions[:, k] < low - 1e-6) or np.any(positions[:, k] > high + 1e-6)
+            ):
+                raise SimError(
+                    f'trajectory leaves the limits of {name} [{low:.3f}, {high:.3f}] rad'
+                )
         try:
-            self.trajectory = JointTrajectory(self.time if start_time is None else start_time,
-                                              self.arm_positions(), times, positions, velocities)
+            self.trajectory = JointTrajectory(
+                self.time if start_time is None else start_time,
+                self.arm_positions(),
+                times,
+                positions,
+                velocities,
+            )
         except ValueError as error:
             raise SimError(str(error)) from None
         self._reflex_base = float(np.linalg.norm(self.hand_contact_force()))
@@ -351,7 +437,9 @@ class CellSim:
         if not (math.isfinite(gap) and math.isfinite(max_effort)):
             raise SimError('gripper command has NaN or infinite values')
         self._gripper_target = min(max(gap, 0.0), c.gripper_max_opening)
-        self._gripper_force = c.gripper_max_force if max_effort <= 0 else min(max_effort, c.gripper_max_force)
+        self._gripper_force = (
+            c.gripper_max_force if max_effort <= 0 else min(max_effort, c.gripper_max_force)
+        )
         self._apply_gripper_control()
         return self._gripper_target
 
@@ -372,7 +460,9 @@ class CellSim:
         return self._gripper_force
 
     def link_pose(self, link_name):
-        state = pb.getLinkState(self.arm, self._link_index[link_name], computeForwardKinematics=True, **self._pb)
+        state = pb.getLinkState(
+            self.arm, self._link_index[link_name], computeForwardKinematics=True, **self._pb
+        )
         return np.array(state[4]), rotation_matrix(state[5])
 
     def wrench(self):
@@ -383,8 +473,12 @@ class CellSim:
         """
         c = self.config
         reaction = np.array(pb.getJointState(self.arm, self._ft_joint, **self._pb)[2])
-        force = -reaction[:3] + np.array(c.ft_bias_force) + self._rng.normal(0, c.ft_noise_force, 3)
-        torque = -reaction[3:] + np.array(c.ft_bias_torque) + self._rng.normal(0, c.ft_noise_torque, 3)
+        force = (
+            -reaction[:3] + np.array(c.ft_bias_force) + self._rng.normal(0, c.ft_noise_force, 3)
+        )
+        torque = (
+            -reaction[3:] + np.array(c.ft_bias_torque) + self._rng.normal(0, c.ft_noise_torque, 3)
+        )
         return force, torque
 
     # ---------------------------------------------------------------- cameras
@@ -395,11 +489,22 @@ class CellSim:
         view[:3, :3] = gl_rotation.T
         view[:3, 3] = -gl_rotation.T @ position
         projection = pb.computeProjectionMatrixFOV(
-            math.degrees(camera.vertical_fov), camera.width / camera.height, camera.near, camera.far)
+            math.degrees(camera.vertical_fov),
+            camera.width / camera.height,
+            camera.near,
+            camera.far,
+        )
         _, _, rgba, depth_buffer, _ = pb.getCameraImage(
-            camera.width, camera.height, viewMatrix=view.T.flatten().tolist(),
-            projectionMatrix=projection, renderer=pb.ER_TINY_RENDERER,
-            flags=pb.ER_NO_SEGMENTATION_MASK, shadow=0, lightDirection=[0.3, 0.2, 1.0], **self._pb)
+            camera.width,
+            camera.height,
+            viewMatrix=view.T.flatten().tolist(),
+            projectionMatrix=projection,
+            renderer=pb.ER_TINY_RENDERER,
+            flags=pb.ER_NO_SEGMENTATION_MASK,
+            shadow=0,
+            lightDirection=[0.3, 0.2, 1.0],
+            **self._pb,
+        )
         rgb = np.asarray(rgba, dtype=np.uint8).reshape(camera.height, camera.width, 4)[:, :, :3]
         if camera.noise_std > 0:
             noisy = rgb.astype(np.float32) + self._rng.normal(0, camera.noise_std, rgb.shape)
@@ -439,8 +544,10 @@ class CellSim:
                     out.write(catalog_module.object_urdf(self.catalog[name]))
             return path, self.catalog[name].friction()
         if not name.endswith('.urdf'):
-            raise SimError(f"unknown object '{name}': not in the catalog ({', '.join(sorted(self.catalog))}) "
-                           'and not a .urdf path')
+            raise SimError(
+                f"unknown object '{name}': not in the catalog ({', '.join(sorted(self.catalog))}) "
+                'and not a .urdf path'
+            )
         path = os.path.realpath(name)
         if not any(os.path.commonpath([path, d]) == d for d in self.object_dirs):
             raise SimError(f'{name} is outside the allowed object directories {self.object_dirs}')
@@ -450,8 +557,11 @@ class CellSim:
 
     def random_pose(self):
         c = self.config
-        return (float(self._rng.uniform(*c.spawn_x)), float(self._rng.uniform(*c.spawn_y)),
-                float(self._rng.uniform(-math.pi, math.pi)))
+        return (
+            float(self._rng.uniform(*c.spawn_x)),
+            float(self._rng.uniform(*c.spawn_y)),
+            float(self._rng.uniform(-math.pi, math.pi)),
+        )
 
     def spawn(self, name, pose=None):
         """Put an object on the table at ``(x, y, yaw)`` (random if None); returns its id."""
@@ -461,8 +571,9 @@ class CellSim:
         except pb.error:
             raise SimError(f'pybullet could not load the URDF {name}') from None
         if friction is not None:
-            pb.changeDynamics(body, -1, lateralFriction=friction[0], spinningFriction=friction[1],
-                              **self._pb)
+            pb.changeDynamics(
+                body, -1, lateralFriction=friction[0], spinningFriction=friction[1], **self._pb
+            )
         info = pb.getDynamicsInfo(body, -1, **self._pb)
         object_id = f'{os.path.basename(name).removesuffix(".urdf")}_{self._next_object}'
         self._next_object += 1
@@ -491,7 +602,8 @@ class CellSim:
 
     def _set_link_pose(self, obj, position, orientation):
         com_position, com_orientation = pb.multiplyTransforms(
-            position, orientation, obj.inertial_position, obj.inertial_orientation)
+            position, orientation, obj.inertial_position, obj.inertial_orientation
+        )
         pb.resetBasePositionAndOrientation(obj.body, com_position, com_orientation, **self._pb)
 
     def remove(self, object_id):
@@ -503,16 +615,27 @@ class CellSim:
         """Ground truth (tests and evaluation only): link pose, COM, velocity, mass, contacts."""
         obj = self._object(object_id)
         com_position, com_orientation = pb.getBasePositionAndOrientation(obj.body, **self._pb)
-        inv_position, inv_orientation = pb.invertTransform(obj.inertial_position, obj.inertial_orientation)
-        position, orientation = pb.multiplyTransforms(com_position, com_orientation, inv_position, inv_orientation)
+        inv_position, inv_orientation = pb.invertTransform(
+            obj.inertial_position, obj.inertial_orientation
+        )
+        position, orientation = pb.multiplyTransforms(
+            com_position, com_orientation, inv_position, inv_orientation
+        )
         linear, angular = pb.getBaseVelocity(obj.body, **self._pb)
         mass = pb.getDynamicsInfo(obj.body, -1, **self._pb)[0]
         touching_table = bool(pb.getContactPoints(obj.body, self.table, **self._pb))
         touching_gripper = bool(pb.getContactPoints(obj.body, self.arm, **self._pb))
-        return dict(name=obj.name, position=np.array(position), orientation=np.array(orientation),
-                    center_of_mass=np.array(com_position), linear_velocity=np.array(linear),
-                    angular_velocity=np.array(angular), mass=mass, touching_table=touching_table,
-                    touching_gripper=touching_gripper)
+        return dict(
+            name=obj.name,
+            position=np.array(position),
+            orientation=np.array(orientation),
+            center_of_mass=np.array(com_position),
+            linear_velocity=np.array(linear),
+            angular_velocity=np.array(angular),
+            mass=mass,
+            touching_table=touching_table,
+            touching_gripper=touching_gripper,
+        )
 
     def close(self):
         if self._client is not None:

@@ -11,11 +11,11 @@ every hand-camera image, from forward kinematics of the joint state at that time
 """
 
 import bisect
-import faulthandler
-import signal
 import collections
+import faulthandler
 import math
 import os
+import signal
 import threading
 import time
 
@@ -27,7 +27,11 @@ from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.duration import Duration
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor, SingleThreadedExecutor
+from rclpy.executors import (
+    ExternalShutdownException,
+    MultiThreadedExecutor,
+    SingleThreadedExecutor,
+)
 from rclpy.node import Node
 from rclpy.time_source import TimeSource
 from sensor_msgs.msg import CameraInfo, JointState
@@ -55,60 +59,115 @@ def stamp_seconds(stamp):
 
 
 class GraspExecutor(Node):
-
     def __init__(self):
         super().__init__('grasp_executor')
         p = self._param
-        urdf = p('robot_description_file', '', "the arm's URDF; empty: pybullet_data's Franka Panda")
+        urdf = p(
+            'robot_description_file', '', "the arm's URDF; empty: pybullet_data's Franka Panda"
+        )
         urdf = urdf or os.path.join(pybullet_data.getDataPath(), 'franka_panda', 'panda.urdf')
-        self.kinematics = ArmKinematics(urdf, p('base_link', 'panda_link0', 'arm base (= table frame)'),
-                                        p('tip_link', 'panda_grasptarget', 'tool frame between the pads'))
+        self.kinematics = ArmKinematics(
+            urdf,
+            p('base_link', 'panda_link0', 'arm base (= table frame)'),
+            p('tip_link', 'panda_grasptarget', 'tool frame between the pads'),
+        )
         self.table_frame = p('table_frame', 'table', 'frame of grasp goals')
         d = grasp_plan.Timing()
         self.timing = grasp_plan.Timing(
-            max_joint_speed=p('max_joint_speed', d.max_joint_speed, 'rad/s, peak joint speed of planned motions'),
-            max_joint_acceleration=p('max_joint_acceleration', d.max_joint_acceleration,
-                                     'rad/s^2, peak joint acceleration of planned motions; 0: no limit'),
-            min_motion_time=p('min_motion_time', d.min_motion_time, 's a planned motion takes at least'),
-            goal_tolerance=p('goal_tolerance', d.goal_tolerance, 'rad, joint error at which a motion is done'),
-            settle_speed=p('settle_speed', d.settle_speed, 'rad/s below which the arm counts as settled'),
-            settle_timeout=p('settle_timeout', d.settle_timeout, 's of sim time to wait for it after a motion'),
-            still_before_descent=p('still_before_descent', d.still_before_descent,
-                                   's of sim time the hand stands still above the grasp (the free-hand tare)'),
-            still_before_close=p('still_before_close', d.still_before_close,
-                                 's of sim time at the grasp before the fingers close'),
-            still_before_hold=p('still_before_hold', d.still_before_hold,
-                                's of sim time after the lift before the hold (the part comes to rest)'))
+            max_joint_speed=p(
+                'max_joint_speed', d.max_joint_speed, 'rad/s, peak joint speed of planned motions'
+            ),
+            max_joint_acceleration=p(
+                'max_joint_acceleration',
+                d.max_joint_acceleration,
+                'rad/s^2, peak joint acceleration of planned motions; 0: no limit',
+            ),
+            min_motion_time=p(
+                'min_motion_time', d.min_motion_time, 's a planned motion takes at least'
+            ),
+            goal_tolerance=p(
+                'goal_tolerance', d.goal_tolerance, 'rad, joint error at which a motion is done'
+            ),
+            settle_speed=p(
+                'settle_speed', d.settle_speed, 'rad/s below which the arm counts as settled'
+            ),
+            settle_timeout=p(
+                'settle_timeout', d.settle_timeout, 's of sim time to wait for it after a motion'
+            ),
+            still_before_descent=p(
+                'still_before_descent',
+                d.still_before_descent,
+                's of sim time the hand stands still above the grasp (the free-hand tare)',
+            ),
+            still_before_close=p(
+                'still_before_close',
+                d.still_before_close,
+                's of sim time at the grasp before the fingers close',
+            ),
+            still_before_hold=p(
+                'still_before_hold',
+                d.still_before_hold,
+                's of sim time after the lift before the hold (the part comes to rest)',
+            ),
+        )
         self.timeout_margin = p('motion_timeout_margin', 2.0, 's beyond the planned duration')
         self.gripper_timeout = p('gripper_timeout', 5.0, 's for a gripper goal')
-        self.wall_timeout = p('wall_timeout', 120.0, 's of wall time a wait may take (stalled clock)')
+        self.wall_timeout = p(
+            'wall_timeout', 120.0, 's of wall time a wait may take (stalled clock)'
+        )
         self.min_wait = p('min_wall_wait', 2.0, 's of wall time before a sim-time timeout counts')
         self.open_position = p('gripper.open_position', 0.08, 'm, finger gap when open')
         self.open_effort = p('gripper.open_effort', 20.0, 'N')
         self.points = p('trajectory_points', 10, 'points per planned motion')
-        self.contact_force = p('contact_force', 10.0, 'N: a descent stops when the wrist force moves this far '
-                               'from the free hand\'s; 0: no guard')
-        self.contact_window = p('contact_window', 0.1, 's of sim time before the descent that give the free hand\'s force')
-        self.finger_joints = p('finger_joints', ['panda_finger_joint1', 'panda_finger_joint2'],
-                               'joints whose positions add up to the finger gap')
+        self.contact_force = p(
+            'contact_force',
+            10.0,
+            'N: a descent stops when the wrist force moves this far '
+            "from the free hand's; 0: no guard",
+        )
+        self.contact_window = p(
+            'contact_window',
+            0.1,
+            "s of sim time before the descent that give the free hand's force",
+        )
+        self.finger_joints = p(
+            'finger_joints',
+            ['panda_finger_joint1', 'panda_finger_joint2'],
+            'joints whose positions add up to the finger gap',
+        )
         self._gap = None
-        self.mount = grasp_plan.CameraMount(tuple(p('hand_camera.xyz', [0.07, 0.0, -0.105], 'm')),
-                                            tuple(p('hand_camera.rpy', [0.0, 0.0, 0.0], 'rad')))
+        self.mount = grasp_plan.CameraMount(
+            tuple(p('hand_camera.xyz', [0.07, 0.0, -0.105], 'm')),
+            tuple(p('hand_camera.rpy', [0.0, 0.0, 0.0], 'rad')),
+        )
         self._joint_lock = threading.Lock()
         self._joint_history = collections.deque(maxlen=300)
-        self._wrench_history = collections.deque(maxlen=200)      # (stamp s, force N in the sensor frame)
+        self._wrench_history = collections.deque(
+            maxlen=200
+        )  # (stamp s, force N in the sensor frame)
         self._busy = threading.Lock()
         callbacks = ReentrantCallbackGroup()
-        # The high-rate streams (joint states, wrench, /clock: 100 Hz of sim time each) go to a node of
-        # their own that a SingleThreadedExecutor spins (main()): rclpy's MultiThreadedExecutor,
-        # which the blocking actions need, costs about twice the CPU per message. It subscribes
+        # The high-rate streams (joint states, wrench, /clock: 100 Hz of sim time each) go to a
+        # node of their own that a SingleThreadedExecutor spins (main()): rclpy's
+        # MultiThreadedExecutor, which the blocking actions need, costs more CPU per message
+        # (docs/results/profile). It subscribes
         # to this node's resolved (remapped) names and takes no parameters.
-        self.intake = rclpy.create_node(f'{self.get_name()}_intake', namespace=self.get_namespace(),
-                                        context=self.context, use_global_arguments=False,
-                                        start_parameter_services=False)
-        self.intake.create_subscription(JointState, self.resolve_topic_name('joint_states'), self._on_joints, 20)
-        self.intake.create_subscription(WrenchStamped, self.resolve_topic_name('force_torque_sensor_broadcaster/wrench'),
-                                        self._on_wrench, 50)
+        self.intake = rclpy.create_node(
+            f'{self.get_name()}_intake',
+            namespace=self.get_namespace(),
+            context=self.context,
+            use_global_arguments=False,
+            start_parameter_services=False,
+        )
+        self.intake.create_subscription(
+            JointState, self.resolve_topic_name('joint_states'), self._on_joints, 20
+        )
+        self.intake.create_subscription(
+            WrenchStamped,
+            self.resolve_topic_name('force_torque_sensor_broadcaster/wrench'),
+            self._on_wrench,
+            50,
+        )
         # /clock too (100 Hz of sim time): the intake's time source sets this node's clock.
         # rclpy offers no public way to move a node's /clock subscription; its own one is
         # switched off here (the clock stays on sim time through the intake's).
@@ -117,24 +176,47 @@ class GraspExecutor(Node):
         self.clock_source = TimeSource(node=self.intake)
         self.clock_source.ros_time_is_active = bool(sim_time)
         self.clock_source.attach_clock(self.get_clock())
-        self.create_subscription(CameraInfo, 'hand_camera/camera_info', self._on_camera_info, 5,
-                                 callback_group=callbacks)
-        self.create_subscription(CameraInfo, 'side_camera/camera_info', self._on_side_camera_info, 5,
-                                 callback_group=callbacks)
+        self.create_subscription(
+            CameraInfo,
+            'hand_camera/camera_info',
+            self._on_camera_info,
+            5,
+            callback_group=callbacks,
+        )
+        self.create_subscription(
+            CameraInfo,
+            'side_camera/camera_info',
+            self._on_side_camera_info,
+            5,
+            callback_group=callbacks,
+        )
         self.tool_pose_pub = self.create_publisher(PoseStamped, 'grasp_executor/tool_pose', 10)
-        self.trajectory_pub = self.create_publisher(JointTrajectory, 'arm_controller/joint_trajectory', 10)
+        self.trajectory_pub = self.create_publisher(
+            JointTrajectory, 'arm_controller/joint_trajectory', 10
+        )
         self.phase_pub = self.create_publisher(TrialPhase, 'grasp_executor/phase', 20)
         self.camera_pose_pub = self.create_publisher(PoseStamped, 'hand_camera/pose', 10)
-        self.gripper = SafeActionClient(self, GripperCommand, 'gripper_controller/gripper_cmd',
-                                    callback_group=callbacks)
-        for action, name, execute in ((ExecuteGrasp, 'execute_grasp', self._execute_grasp),
-                                      (MoveHandCamera, 'move_hand_camera', self._move_hand_camera)):
-            ActionServer(self, action, name, execute, callback_group=callbacks,
-                         goal_callback=self._accept_if_idle,
-                         cancel_callback=lambda _g: CancelResponse.ACCEPT)
+        self.gripper = SafeActionClient(
+            self, GripperCommand, 'gripper_controller/gripper_cmd', callback_group=callbacks
+        )
+        for action, name, execute in (
+            (ExecuteGrasp, 'execute_grasp', self._execute_grasp),
+            (MoveHandCamera, 'move_hand_camera', self._move_hand_camera),
+        ):
+            ActionServer(
+                self,
+                action,
+                name,
+                execute,
+                callback_group=callbacks,
+                goal_callback=self._accept_if_idle,
+                cancel_callback=lambda _g: CancelResponse.ACCEPT,
+            )
 
     def _param(self, name, default, description):
-        return self.declare_parameter(name, default, ParameterDescriptor(description=description)).value
+        return self.declare_parameter(
+            name, default, ParameterDescriptor(description=description)
+        ).value
 
     # ---------------------------------------------------------------- state
     def _on_joints(self, msg):
@@ -171,9 +253,13 @@ class GraspExecutor(Node):
             history = list(self._wrench_history)
         # the newest samples, by their own stamps: on a busy machine they arrive late
         if not history or history[-1][0] < self.now() - 1.0:
-            self.get_logger().warning('no wrench in the last second: descending without the contact guard')
+            self.get_logger().warning(
+                'no wrench in the last second: descending without the contact guard'
+            )
             return None
-        free = np.mean([f for t, f in history if t >= history[-1][0] - self.contact_window], axis=0)
+        free = np.mean(
+            [f for t, f in history if t >= history[-1][0] - self.contact_window], axis=0
+        )
         checked = [history[-1][0]]
 
         def check(motion):
@@ -184,10 +270,15 @@ class GraspExecutor(Node):
                 joints = list(self._joint_history)
             pushed = max((float(np.linalg.norm(f - free)) for f in new), default=0.0)
             if pushed > self.contact_force:
-                raise Abort(ExecuteGrasp.Result.CONTACT, f'descend: contact ({pushed:.0f} N on the wrist)')
+                raise Abort(
+                    ExecuteGrasp.Result.CONTACT, f'descend: contact ({pushed:.0f} N on the wrist)'
+                )
             if motion.stopped_short(joints):
-                raise Abort(ExecuteGrasp.Result.CONTACT, 'descend: the arm stopped short of the goal '
-                            '(its collision reflex)')
+                raise Abort(
+                    ExecuteGrasp.Result.CONTACT,
+                    'descend: the arm stopped short of the goal (its collision reflex)',
+                )
+
         return check
 
     def wait_for_joints(self, timeout=10.0):
@@ -218,7 +309,9 @@ class GraspExecutor(Node):
         position, rotation = self.mount.camera_pose(*self.kinematics.forward(q))
         pose = PoseStamped()
         pose.header.stamp, pose.header.frame_id = msg.header.stamp, self.table_frame
-        pose.pose.position.x, pose.pose.position.y, pose.pose.position.z = (float(v) for v in position)
+        pose.pose.position.x, pose.pose.position.y, pose.pose.position.z = (
+            float(v) for v in position
+        )
         o = pose.pose.orientation
         o.x, o.y, o.z, o.w = (float(v) for v in quaternion_from_matrix(rotation))
         self.camera_pose_pub.publish(pose)
@@ -231,7 +324,9 @@ class GraspExecutor(Node):
         position, rotation = self.kinematics.forward(q)
         pose = PoseStamped()
         pose.header.stamp, pose.header.frame_id = msg.header.stamp, self.table_frame
-        pose.pose.position.x, pose.pose.position.y, pose.pose.position.z = (float(v) for v in position)
+        pose.pose.position.x, pose.pose.position.y, pose.pose.position.z = (
+            float(v) for v in position
+        )
         o = pose.pose.orientation
         o.x, o.y, o.z, o.w = (float(v) for v in quaternion_from_matrix(rotation))
         self.tool_pose_pub.publish(pose)
@@ -269,36 +364,61 @@ class GraspExecutor(Node):
         long; ``guard(watch)`` (the motion's :class:`grasp_plan.MotionWatch`) is called
         while it moves and may raise Abort, which stops the arm where it is."""
         start = self.joints()
-        if self.timing.arrived(start, goal_q) and self._joint_speed() < self.timing.settle_speed and still <= 0:
-            return                      # already there
+        if (
+            self.timing.arrived(start, goal_q)
+            and self._joint_speed() < self.timing.settle_speed
+            and still <= 0
+        ):
+            return  # already there
         duration = self.timing.duration(start, goal_q)
         times, positions, velocities = minimum_jerk(start, goal_q, duration, self.points)
         msg = JointTrajectory(joint_names=list(self.kinematics.joint_names))
-        for t, q, v in zip(times, positions, velocities):
-            msg.points.append(JointTrajectoryPoint(
-                positions=[float(x) for x in q], velocities=[float(x) for x in v],
-                time_from_start=Duration(seconds=float(t)).to_msg()))
+        for t, q, v in zip(times, positions, velocities, strict=True):
+            msg.points.append(
+                JointTrajectoryPoint(
+                    positions=[float(x) for x in q],
+                    velocities=[float(x) for x in v],
+                    time_from_start=Duration(seconds=float(t)).to_msg(),
+                )
+            )
         self.trajectory_pub.publish(msg)
         sent = self.now()
-        watch = None if guard is None else grasp_plan.MotionWatch(sent, duration, start, goal_q,
-                                                                  self.contact_window, self.timing.goal_tolerance)
+        watch = (
+            None
+            if guard is None
+            else grasp_plan.MotionWatch(
+                sent, duration, start, goal_q, self.contact_window, self.timing.goal_tolerance
+            )
+        )
 
         def arrived():
             if guard is not None:
                 guard(watch)
             q = self.joints()
             return self.now() >= sent + duration and self.timing.arrived(q, goal_q)
+
         try:
             self._wait(arrived, duration + self.timeout_margin, goal_handle, what)
         except Abort as abort:
-            self.trajectory_pub.publish(JointTrajectory(joint_names=list(self.kinematics.joint_names)))
+            self.trajectory_pub.publish(
+                JointTrajectory(joint_names=list(self.kinematics.joint_names))
+            )
             raise Abort(abort.code or ExecuteGrasp.Result.TRAJECTORY_TIMEOUT, str(abort)) from None
         # settled: below settle_speed (by the joint states' own stamps), at most settle_timeout
         ended = self.now()
-        self._wait(lambda: self._joint_speed() < self.timing.settle_speed or self.now() >= ended + self.timing.settle_timeout,
-                   self.timing.settle_timeout + 1.0, goal_handle, f'{what} (settling)')
+        self._wait(
+            lambda: (
+                self._joint_speed() < self.timing.settle_speed
+                or self.now() >= ended + self.timing.settle_timeout
+            ),
+            self.timing.settle_timeout + 1.0,
+            goal_handle,
+            f'{what} (settling)',
+        )
         if still > 0:
-            self._sleep(max(0.0, still - (self.now() - ended)), goal_handle, f'{what} (standing still)')
+            self._sleep(
+                max(0.0, still - (self.now() - ended)), goal_handle, f'{what} (standing still)'
+            )
 
     def command_gripper(self, position, effort, goal_handle, what):
         if not self.gripper.wait_for_server(timeout_sec=2.0):
@@ -308,7 +428,9 @@ class GraspExecutor(Node):
         sent = self.gripper.send_goal_async(goal)
         try:
             # the goal handshake is communication: wall time, not the (fast) sim time
-            self._wait(sent.done, math.inf, goal_handle, f'{what} (gripper goal)', wall_timeout=10.0)
+            self._wait(
+                sent.done, math.inf, goal_handle, f'{what} (gripper goal)', wall_timeout=10.0
+            )
             handle = sent.result()
             if not handle.accepted:
                 raise Abort(ExecuteGrasp.Result.GRIPPER_TIMEOUT, 'gripper rejected the goal')
@@ -317,14 +439,21 @@ class GraspExecutor(Node):
             self._wait(result.done, self.gripper_timeout + 2.0, goal_handle, f'{what} (gripper)')
         except Abort as abort:
             if abort.code == ExecuteGrasp.Result.CANCELED or self._gap is None:
-                raise Abort(abort.code or ExecuteGrasp.Result.GRIPPER_TIMEOUT, str(abort)) from None
+                raise Abort(
+                    abort.code or ExecuteGrasp.Result.GRIPPER_TIMEOUT, str(abort)
+                ) from None
             # no answer from the gripper: judge it from its joint states, as a driver would
             with self._joint_lock:
                 gap = self._gap
-            self.get_logger().warning(f'{what}: no gripper result; finger gap {gap * 1000:.1f} mm '
-                                      'from joint_states')
-            return GripperCommand.Result(position=float(gap), effort=0.0, stalled=gap > position + 0.002,
-                                         reached_goal=abs(gap - position) < 0.002)
+            self.get_logger().warning(
+                f'{what}: no gripper result; finger gap {gap * 1000:.1f} mm from joint_states'
+            )
+            return GripperCommand.Result(
+                position=float(gap),
+                effort=0.0,
+                stalled=gap > position + 0.002,
+                reached_goal=abs(gap - position) < 0.002,
+            )
         return result.result().result
 
     # ---------------------------------------------------------------- actions
@@ -346,8 +475,17 @@ class GraspExecutor(Node):
 
     @staticmethod
     def _check_goal(goal):
-        values = [goal.grasp.x, goal.grasp.y, goal.grasp.yaw, goal.approach_height, goal.grasp_height,
-                  goal.opening, goal.gripper_force, goal.lift_height, goal.hold_time]
+        values = [
+            goal.grasp.x,
+            goal.grasp.y,
+            goal.grasp.yaw,
+            goal.approach_height,
+            goal.grasp_height,
+            goal.opening,
+            goal.gripper_force,
+            goal.lift_height,
+            goal.hold_time,
+        ]
         if not all(math.isfinite(v) for v in values):
             return 'goal has NaN or infinite values'
         if goal.grasp.header.frame_id not in ('', 'table'):
@@ -373,19 +511,36 @@ class GraspExecutor(Node):
                     raise Abort(ExecuteGrasp.Result.TRAJECTORY_TIMEOUT, 'no joint_states received')
                 try:
                     executed_yaw, above, at, lifted = grasp_plan.plan_grasp(
-                        self.kinematics, goal.grasp.x, goal.grasp.y, goal.grasp.yaw,
-                        goal.approach_height, goal.grasp_height, goal.lift_height, self.joints())
+                        self.kinematics,
+                        goal.grasp.x,
+                        goal.grasp.y,
+                        goal.grasp.yaw,
+                        goal.approach_height,
+                        goal.grasp_height,
+                        goal.lift_height,
+                        self.joints(),
+                    )
                 except KinematicsError as error:
                     raise Abort(ExecuteGrasp.Result.UNREACHABLE, str(error)) from None
                 result.executed_yaw = float(executed_yaw)
                 opening = goal.opening if goal.opening > 0 else self.open_position
-                phase = lambda ph: self._phase(goal.trial_id, ph, goal_handle, ExecuteGrasp.Feedback, stamps)
+
+                def phase(ph):
+                    self._phase(goal.trial_id, ph, goal_handle, ExecuteGrasp.Feedback, stamps)
+
                 phase(P.MOVE_ABOVE)
                 self.command_gripper(opening, self.open_effort, goal_handle, 'opening')
-                self.move_joints(above, goal_handle, 'move above', still=self.timing.still_before_descent)
+                self.move_joints(
+                    above, goal_handle, 'move above', still=self.timing.still_before_descent
+                )
                 phase(P.DESCEND)
-                self.move_joints(at, goal_handle, 'descend', guard=self.contact_guard(),
-                                 still=self.timing.still_before_close)
+                self.move_joints(
+                    at,
+                    goal_handle,
+                    'descend',
+                    guard=self.contact_guard(),
+                    still=self.timing.still_before_close,
+                )
                 phase(P.CLOSE)
                 closed = self.command_gripper(0.0, goal.gripper_force, goal_handle, 'close')
                 result.stalled, result.closed_position = closed.stalled, closed.position
@@ -400,9 +555,14 @@ class GraspExecutor(Node):
                 phase(P.RETREAT)
                 self.move_joints(above, goal_handle, 'retreat')
                 phase(P.DONE)
-                self.get_logger().info(f'execute_grasp {goal.trial_id!r}: done (stalled {result.stalled}, '
-                                       f'gap {result.closed_position * 1000:.1f} mm)')
-                result.result_code, result.message = ExecuteGrasp.Result.SUCCEEDED, 'every phase ran'
+                self.get_logger().info(
+                    f'execute_grasp {goal.trial_id!r}: done (stalled {result.stalled}, '
+                    f'gap {result.closed_position * 1000:.1f} mm)'
+                )
+                result.result_code, result.message = (
+                    ExecuteGrasp.Result.SUCCEEDED,
+                    'every phase ran',
+                )
                 goal_handle.succeed()
             except Abort as abort:
                 code = ExecuteGrasp.Result.TRAJECTORY_TIMEOUT if abort.code is None else abort.code
@@ -436,22 +596,34 @@ class GraspExecutor(Node):
             try:
                 values = [goal.view.x, goal.view.y, goal.view.yaw, goal.height]
                 if not all(math.isfinite(v) for v in values) or goal.height <= 0:
-                    raise Abort(ExecuteGrasp.Result.INVALID_GOAL, 'view needs finite values and height > 0')
+                    raise Abort(
+                        ExecuteGrasp.Result.INVALID_GOAL, 'view needs finite values and height > 0'
+                    )
                 if not self.wait_for_joints():
                     raise Abort(ExecuteGrasp.Result.TRAJECTORY_TIMEOUT, 'no joint_states received')
                 try:
-                    q = grasp_plan.solve_view(self.kinematics, self.mount, goal.view.x, goal.view.y, goal.height,
-                                              goal.view.yaw, self.joints())
+                    q = grasp_plan.solve_view(
+                        self.kinematics,
+                        self.mount,
+                        goal.view.x,
+                        goal.view.y,
+                        goal.height,
+                        goal.view.yaw,
+                        self.joints(),
+                    )
                 except KinematicsError as error:
                     raise Abort(ExecuteGrasp.Result.UNREACHABLE, str(error)) from None
                 self.move_joints(q, goal_handle, 'move camera')
-                position, rotation = self.mount.camera_pose(*self.kinematics.forward(self.joints()))
+                position, rotation = self.mount.camera_pose(
+                    *self.kinematics.forward(self.joints())
+                )
                 result.camera_pose.header.stamp = self.get_clock().now().to_msg()
                 result.camera_pose.header.frame_id = self.table_frame
                 p = result.camera_pose.pose
                 p.position.x, p.position.y, p.position.z = (float(v) for v in position)
                 p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w = (
-                    float(v) for v in quaternion_from_matrix(rotation))
+                    float(v) for v in quaternion_from_matrix(rotation)
+                )
                 result.success, result.message = True, 'camera in place'
                 goal_handle.succeed()
             except Abort as abort:
@@ -464,7 +636,7 @@ class GraspExecutor(Node):
 
 
 def main(args=None):
-    faulthandler.register(signal.SIGUSR1)      # kill -USR1 <pid>: print every thread's stack
+    faulthandler.register(signal.SIGUSR1)  # kill -USR1 <pid>: print every thread's stack
     rclpy.init(args=args)
     node = GraspExecutor()
     executor = MultiThreadedExecutor(num_threads=4)

@@ -23,9 +23,15 @@ def tool_rotation(yaw):
 
 def rpy_matrix(rpy):
     roll, pitch, yaw = rpy
-    rx = np.array([[1, 0, 0], [0, math.cos(roll), -math.sin(roll)], [0, math.sin(roll), math.cos(roll)]])
-    ry = np.array([[math.cos(pitch), 0, math.sin(pitch)], [0, 1, 0], [-math.sin(pitch), 0, math.cos(pitch)]])
-    rz = np.array([[math.cos(yaw), -math.sin(yaw), 0], [math.sin(yaw), math.cos(yaw), 0], [0, 0, 1]])
+    rx = np.array(
+        [[1, 0, 0], [0, math.cos(roll), -math.sin(roll)], [0, math.sin(roll), math.cos(roll)]]
+    )
+    ry = np.array(
+        [[math.cos(pitch), 0, math.sin(pitch)], [0, 1, 0], [-math.sin(pitch), 0, math.cos(pitch)]]
+    )
+    rz = np.array(
+        [[math.cos(yaw), -math.sin(yaw), 0], [math.sin(yaw), math.cos(yaw), 0], [0, 0, 1]]
+    )
     return rz @ ry @ rx
 
 
@@ -37,8 +43,10 @@ class CameraMount:
     rpy: tuple = (0.0, 0.0, 0.0)
 
     def camera_pose(self, tool_position, tool_rot):
-        return (np.asarray(tool_position) + tool_rot @ np.asarray(self.xyz),
-                tool_rot @ rpy_matrix(self.rpy))
+        return (
+            np.asarray(tool_position) + tool_rot @ np.asarray(self.xyz),
+            tool_rot @ rpy_matrix(self.rpy),
+        )
 
     def tool_pose_for_view(self, x, y, height, yaw):
         """Tool pose that puts the camera at ``(x, y, height)`` looking straight down,
@@ -70,7 +78,9 @@ def solve_view(kinematics, mount, x, y, height, yaw, seed):
     solutions, last = [], None
     for view_yaw in (yaw, yaw + math.pi):
         try:
-            solutions.append(kinematics.inverse(*mount.tool_pose_for_view(x, y, height, view_yaw), seed))
+            solutions.append(
+                kinematics.inverse(*mount.tool_pose_for_view(x, y, height, view_yaw), seed)
+            )
         except KinematicsError as error:
             last = error
     if not solutions:
@@ -101,8 +111,11 @@ def plan_grasp(kinematics, x, y, yaw, approach_height, grasp_height, lift_height
     for candidate in (wrap_half_turn(yaw), wrap_half_turn(yaw) + math.pi):
         rotation = tool_rotation(candidate)
         try:
-            above, at = solve_poses(kinematics, [([x, y, approach_height], rotation),
-                                                 ([x, y, grasp_height], rotation)], seed)
+            above, at = solve_poses(
+                kinematics,
+                [([x, y, approach_height], rotation), ([x, y, grasp_height], rotation)],
+                seed,
+            )
             if abs(lift_height - approach_height) < 1e-9:
                 lifted = above
             else:
@@ -135,23 +148,24 @@ class Timing:
     """How long a trial's motions take and when the arm counts as settled after one; the
     executor and the in-process trial share it. SI units, radians."""
 
-    max_joint_speed: float = 2.0          # rad/s, peak (a Panda's joints allow 2.2-2.6)
-    max_joint_acceleration: float = 7.5   # rad/s², peak (a Panda's slowest joint: 7.5)
-    min_motion_time: float = 0.5          # s: approach, lift and lower take at least this
-    goal_tolerance: float = 0.01          # rad: a motion has arrived within this
-    settle_speed: float = 0.05            # rad/s: after a motion the arm is settled below this
-    settle_timeout: float = 0.5           # s: the longest wait for it
-    still_before_descent: float = 0.2     # s the hand stands still above the grasp: the free
-                                          # hand's force (the contact guard's and the
-                                          # valuation's tare, 0.15 s) comes from a still hand
-    still_before_close: float = 0.3       # s at the grasp before the fingers close: the arm's
-                                          # last tracking sway must not push the part
-    still_before_hold: float = 0.3        # s after the lift before the hold: the part comes
-                                          # to rest in the fingers (the hold's torque is its mean)
+    max_joint_speed: float = 2.0  # rad/s, peak (a Panda's joints allow 2.2-2.6)
+    max_joint_acceleration: float = 7.5  # rad/s², peak (a Panda's slowest joint: 7.5)
+    min_motion_time: float = 0.5  # s: approach, lift and lower take at least this
+    goal_tolerance: float = 0.01  # rad: a motion has arrived within this
+    settle_speed: float = 0.05  # rad/s: after a motion the arm is settled below this
+    settle_timeout: float = 0.5  # s: the longest wait for it
+    still_before_descent: float = 0.2  # s the hand stands still above the grasp: the free
+    # hand's force (the contact guard's and the
+    # valuation's tare, 0.15 s) comes from a still hand
+    still_before_close: float = 0.3  # s at the grasp before the fingers close: the arm's
+    # last tracking sway must not push the part
+    still_before_hold: float = 0.3  # s after the lift before the hold: the part comes
+    # to rest in the fingers (the hold's torque is its mean)
 
     def duration(self, start, goal):
-        return motion_duration(start, goal, self.max_joint_speed, self.min_motion_time,
-                               self.max_joint_acceleration)
+        return motion_duration(
+            start, goal, self.max_joint_speed, self.min_motion_time, self.max_joint_acceleration
+        )
 
     def arrived(self, q, goal):
         return float(np.max(np.abs(np.asarray(q) - np.asarray(goal)))) < self.goal_tolerance
@@ -183,7 +197,7 @@ class MotionWatch:
         self.sent, self.duration, self.window, self.tolerance = sent, duration, window, tolerance
         self.start_q, self.goal_q = np.asarray(start_q, float), np.asarray(goal_q, float)
         self.span = float(np.max(np.abs(self.goal_q - self.start_q)))
-        self.moved = None               # stamp of the first joint state off the start
+        self.moved = None  # stamp of the first joint state off the start
         self._scanned = -math.inf
 
     def stopped_short(self, joints):
@@ -192,19 +206,30 @@ class MotionWatch:
             return False
         if self.moved is None:
             for t, q in joints:
-                if t > self._scanned and t >= self.sent and np.max(np.abs(q - self.start_q)) > 0.01 * self.span:
+                if (
+                    t > self._scanned
+                    and t >= self.sent
+                    and np.max(np.abs(q - self.start_q)) > 0.01 * self.span
+                ):
                     self.moved = t
                     break
             self._scanned = joints[-1][0]
         newest = joints[-1][0]
         if joints[0][0] > newest - self.window:
-            return False                # not a whole window of states yet
+            return False  # not a whole window of states yet
         window = [q for t, q in joints if t >= newest - self.window]
         begun = self.sent if self.moved is None else self.moved
-        middle = self.moved is not None and 0.35 * self.duration < newest - begun < 0.75 * self.duration
+        middle = (
+            self.moved is not None and 0.35 * self.duration < newest - begun < 0.75 * self.duration
+        )
         ended = newest - begun > self.duration + 3 * self.window
         if len(window) < 2 or not (middle or ended):
             return False
         # planned in the middle: about span * window / duration over the window
-        still = float(np.max(np.abs(window[-1] - window[0]))) < 0.05 * self.span * self.window / self.duration
-        return still and (middle or float(np.max(np.abs(window[-1] - self.goal_q))) > self.tolerance)
+        still = (
+            float(np.max(np.abs(window[-1] - window[0])))
+            < 0.05 * self.span * self.window / self.duration
+        )
+        return still and (
+            middle or float(np.max(np.abs(window[-1] - self.goal_q))) > self.tolerance
+        )

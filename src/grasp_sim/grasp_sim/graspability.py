@@ -17,8 +17,8 @@ import numpy as np
 from grasp_sim import catalog
 from grasp_sim.object_world import occupancy
 
-FINGER_HALF_WIDTH = 0.009      # m: a Panda finger pad, across the closing direction
-OPENING = 0.08                 # m
+FINGER_HALF_WIDTH = 0.009  # m: a Panda finger pad, across the closing direction
+OPENING = 0.08  # m
 
 
 def top_heights(obj, mask, x0, y0, resolution=0.001):
@@ -30,7 +30,9 @@ def top_heights(obj, mask, x0, y0, resolution=0.001):
         dx, dy = px - p.xyz[0], py - p.xyz[1]
         if p.kind == 'box':
             c, s = p.rotation[0, 0], p.rotation[1, 0]
-            inside = (np.abs(c * dx + s * dy) <= p.size[0] / 2) & (np.abs(-s * dx + c * dy) <= p.size[1] / 2)
+            inside = (np.abs(c * dx + s * dy) <= p.size[0] / 2) & (
+                np.abs(-s * dx + c * dy) <= p.size[1] / 2
+            )
             top = p.xyz[2] + p.size[2] / 2
         else:
             inside = dx * dx + dy * dy <= p.size[0] ** 2
@@ -51,14 +53,14 @@ def candidate_grasps(obj, count=4, step=0.004, resolution=0.001):
     s = np.arange(-OPENING / 2 - 0.004, OPENING / 2 + 0.004, resolution)
     w = np.arange(-FINGER_HALF_WIDTH, FINGER_HALF_WIDTH + resolution, 2 * resolution)
     grasps = []
-    for point in points[::max(1, int(step / resolution))]:
+    for point in points[:: max(1, int(step / resolution))]:
         if any(math.hypot(point[0] - g[0], point[1] - g[1]) < 0.01 for g in grasps):
             continue
         best = None
         for yaw in np.radians(np.arange(0, 180, 15)):
-            c, sn = math.cos(yaw), math.sin(yaw)          # closing along (c, sn)
-            gx = point[0] - sn * w[:, None] + c * s[None, :]      # rows: across the pad
-            gy = point[1] + c * w[:, None] + sn * s[None, :]      # columns: along the line
+            c, sn = math.cos(yaw), math.sin(yaw)  # closing along (c, sn)
+            gx = point[0] - sn * w[:, None] + c * s[None, :]  # rows: across the pad
+            gy = point[1] + c * w[:, None] + sn * s[None, :]  # columns: along the line
             j = np.round((gx - x0) / resolution).astype(int)
             i = np.round((gy - y0) / resolution).astype(int)
             inside = (i >= 0) & (i < mask.shape[0]) & (j >= 0) & (j < mask.shape[1])
@@ -66,7 +68,7 @@ def candidate_grasps(obj, count=4, step=0.004, resolution=0.001):
             filled[inside] = mask[i[inside], j[inside]]
             along = filled.any(axis=0)
             if along[0] or along[-1]:
-                continue                                  # a finger would land on the part
+                continue  # a finger would land on the part
             chord = float(np.count_nonzero(along)) * resolution
             if best is None or chord < best[0]:
                 best = (chord, yaw)
@@ -101,8 +103,14 @@ def lifts(sim, driver, world_object, directory, gripper_force=20.0, pose=(0.52, 
             for _ in range(50):
                 sim.step()
             c, s = math.cos(pose[2]), math.sin(pose[2])
-            record = driver.run(pose[0] + c * gx - s * gy, pose[1] + s * gx + c * gy, pose[2] + gyaw,
-                                grasp_height=height, gripper_force=gripper_force, hold_time=0.5)
+            record = driver.run(
+                pose[0] + c * gx - s * gy,
+                pose[1] + s * gx + c * gy,
+                pose[2] + gyaw,
+                grasp_height=height,
+                gripper_force=gripper_force,
+                hold_time=0.5,
+            )
             held = record.held_state
             if held and held['touching_gripper'] and not held['touching_table']:
                 return ''
@@ -119,9 +127,12 @@ class Checker:
         from grasp_sim.arm_kinematics import ArmKinematics
         from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig
         from grasp_sim.plain_trial import PlainTrial
+
         self.directory = tempfile.mkdtemp(prefix='graspability-')
         self.sim = CellSim(SimConfig(object_dirs=(self.directory,)))
-        self.driver = PlainTrial(self.sim, ArmKinematics(PANDA_URDF, 'panda_link0', 'panda_grasptarget'))
+        self.driver = PlainTrial(
+            self.sim, ArmKinematics(PANDA_URDF, 'panda_link0', 'panda_grasptarget')
+        )
         self.gripper_force = gripper_force
 
     def __call__(self, world_object):

@@ -40,8 +40,18 @@ MATERIALS = {
     'lead': (11340.0, 0.4, 0.001, (0.35, 0.36, 0.40, 1.0)),
 }
 WOODS = ('beech', 'red_plastic', 'yellow_plastic', 'blue_plastic', 'green_plastic')
-FAMILIES = ('straight', 'l_shape', 't_shape', 'cross', 'offset', 'dense_insert', 'box', 'cylinder', 'cone')
-HELD_OUT = ('cross', 'offset', 'cone')          # in the test split only
+FAMILIES = (
+    'straight',
+    'l_shape',
+    't_shape',
+    'cross',
+    'offset',
+    'dense_insert',
+    'box',
+    'cylinder',
+    'cone',
+)
+HELD_OUT = ('cross', 'offset', 'cone')  # in the test split only
 
 
 @dataclasses.dataclass(frozen=True)
@@ -56,23 +66,38 @@ SPLITS = {
     'train': Split('train', 1000, tuple(f for f in FAMILIES if f not in HELD_OUT), 24),
     'test': Split('test', 2000, FAMILIES, 45),
 }
-MAX_MASS = 0.45            # kg: held by 2 x 20 N of grip with friction 0.4 with room for torque
-MAX_EXTENT = 0.20          # m: the longest side, to stay in the hand camera's view
+MAX_MASS = 0.45  # kg: held by 2 x 20 N of grip with friction 0.4 with room for torque
+MAX_EXTENT = 0.20  # m: the longest side, to stay in the hand camera's view
 
 
 def _ledge(holes, material, xyz=(0.0, 0.0, 0.0), yaw=0.0):
-    return {'type': 'ledge', 'holes': int(holes), 'material': str(material),
-            'xyz': [float(v) for v in xyz], 'rpy': [0.0, 0.0, float(yaw)]}
+    return {
+        'type': 'ledge',
+        'holes': int(holes),
+        'material': str(material),
+        'xyz': [float(v) for v in xyz],
+        'rpy': [0.0, 0.0, float(yaw)],
+    }
 
 
 def _box(size, xyz, material, yaw=0.0):
-    return {'type': 'box', 'size': [float(v) for v in size], 'xyz': [float(v) for v in xyz],
-            'rpy': [0.0, 0.0, float(yaw)], 'material': str(material)}
+    return {
+        'type': 'box',
+        'size': [float(v) for v in size],
+        'xyz': [float(v) for v in xyz],
+        'rpy': [0.0, 0.0, float(yaw)],
+        'material': str(material),
+    }
 
 
 def _cylinder(radius, length, xyz, material):
-    return {'type': 'cylinder', 'radius': float(radius), 'length': float(length),
-            'xyz': [float(v) for v in xyz], 'material': str(material)}
+    return {
+        'type': 'cylinder',
+        'radius': float(radius),
+        'length': float(length),
+        'xyz': [float(v) for v in xyz],
+        'material': str(material),
+    }
 
 
 def _hole_x(holes, k):
@@ -87,9 +112,11 @@ def _attachment(rng, holes, k):
         return [_box((0.025, 0.025, 0.025), (x, 0, top + 0.0125), 'yellow_plastic')]
     if kind == 'nut':
         return [_box((0.020, 0.020, 0.012), (x, 0, top + 0.006), 'blue_plastic')]
-    return [_cylinder(0.0035, 0.030, (x, 0, top + 0.015), 'red_plastic'),
-            _cylinder(0.010, 0.008, (x, 0, top + 0.034), 'red_plastic'),
-            _box((0.020, 0.020, 0.012), (x, 0, top + 0.006), 'blue_plastic')]
+    return [
+        _cylinder(0.0035, 0.030, (x, 0, top + 0.015), 'red_plastic'),
+        _cylinder(0.010, 0.008, (x, 0, top + 0.034), 'red_plastic'),
+        _box((0.020, 0.020, 0.012), (x, 0, top + 0.006), 'blue_plastic'),
+    ]
 
 
 def straight(rng):
@@ -107,7 +134,9 @@ def _butted(rng, x_of_b, sides, longest_arm=4):
     wood = rng.choice(WOODS)
     x = x_of_b(a)
     half = LEDGE['width'] / 2 + b * LEDGE['pitch'] / 2
-    parts = [_ledge(a, wood)] + [_ledge(b, wood, (x, side * half, 0.0), math.pi / 2) for side in sides]
+    parts = [_ledge(a, wood)] + [
+        _ledge(b, wood, (x, side * half, 0.0), math.pi / 2) for side in sides
+    ]
     return a, b, parts
 
 
@@ -131,8 +160,10 @@ def offset(rng):
     a, b = int(rng.integers(3, 8)), int(rng.integers(3, 8))
     wood = rng.choice(WOODS)
     shift = float(rng.integers(1, max(2, min(a, b)))) * LEDGE['pitch']
-    parts = [_ledge(a, wood, (-shift / 2, -LEDGE['width'] / 2, 0.0)),
-             _ledge(b, wood, (shift / 2, LEDGE['width'] / 2, 0.0))]
+    parts = [
+        _ledge(a, wood, (-shift / 2, -LEDGE['width'] / 2, 0.0)),
+        _ledge(b, wood, (shift / 2, LEDGE['width'] / 2, 0.0)),
+    ]
     return f'a {a}-hole and a {b}-hole ledge side by side, {shift * 1000:.0f} mm apart', parts
 
 
@@ -141,11 +172,17 @@ def dense_insert(rng):
     metal = str(rng.choice(['steel', 'lead']))
     side = float(rng.choice([-1.0, 1.0]))
     count = int(rng.integers(1, 3)) if holes > 4 else 1
-    chosen = [holes - 1 - k for k in range(count)]          # from the end on the +x side
+    chosen = [holes - 1 - k for k in range(count)]  # from the end on the +x side
     parts = [_ledge(holes, rng.choice(WOODS))]
     for k in chosen:
-        parts.append(_cylinder(LEDGE['hole'] / 2 * 0.95, LEDGE['thickness'],
-                               (side * _hole_x(holes, k), 0.0, LEDGE['thickness'] / 2), metal))
+        parts.append(
+            _cylinder(
+                LEDGE['hole'] / 2 * 0.95,
+                LEDGE['thickness'],
+                (side * _hole_x(holes, k), 0.0, LEDGE['thickness'] / 2),
+                metal,
+            )
+        )
     return f'ledge of {holes} holes with {count} {metal} plug(s) at one end', parts
 
 
@@ -158,14 +195,16 @@ def _random_material(rng, name):
 
 def box(rng):
     size = (rng.uniform(0.025, 0.15), rng.uniform(0.015, 0.06), rng.uniform(0.010, 0.04))
-    return f'box {size[0] * 1000:.0f} x {size[1] * 1000:.0f} x {size[2] * 1000:.0f} mm', \
-        [_box(size, (0, 0, size[2] / 2), 'own')]
+    return f'box {size[0] * 1000:.0f} x {size[1] * 1000:.0f} x {size[2] * 1000:.0f} mm', [
+        _box(size, (0, 0, size[2] / 2), 'own')
+    ]
 
 
 def cylinder(rng):
     radius, height = rng.uniform(0.010, 0.03), rng.uniform(0.010, 0.04)
-    return f'cylinder of radius {radius * 1000:.0f} mm, {height * 1000:.0f} mm tall', \
-        [_cylinder(radius, height, (0, 0, height / 2), 'own')]
+    return f'cylinder of radius {radius * 1000:.0f} mm, {height * 1000:.0f} mm tall', [
+        _cylinder(radius, height, (0, 0, height / 2), 'own')
+    ]
 
 
 def cone(rng, slices=9):
@@ -183,11 +222,23 @@ def cone(rng, slices=9):
         height = max(0.008, ratio * width)
         x = sign * (t - 0.5) * length
         parts.append(_box((length / slices, width, height), (x, 0, height / 2), 'own'))
-    return f'generalized cone {length * 1000:.0f} mm, {w0 * 1000:.0f} to {w1 * 1000:.0f} mm wide', parts
+    return (
+        f'generalized cone {length * 1000:.0f} mm, {w0 * 1000:.0f} to {w1 * 1000:.0f} mm wide',
+        parts,
+    )
 
 
-MAKERS = {'straight': straight, 'l_shape': l_shape, 't_shape': t_shape, 'cross': cross, 'offset': offset,
-          'dense_insert': dense_insert, 'box': box, 'cylinder': cylinder, 'cone': cone}
+MAKERS = {
+    'straight': straight,
+    'l_shape': l_shape,
+    't_shape': t_shape,
+    'cross': cross,
+    'offset': offset,
+    'dense_insert': dense_insert,
+    'box': box,
+    'cylinder': cylinder,
+    'cone': cone,
+}
 
 
 @dataclasses.dataclass
@@ -203,9 +254,16 @@ class WorldObject:
         in the object's frame: origin at its footprint's centre, z up)."""
         mass, com, _ = self.entry.mass_properties()
         low, high = footprint_bounds(self.entry)
-        return dict(name=self.name, family=self.family, split=self.split, description=self.description,
-                    mass=round(float(mass), 6), center_of_mass=[round(float(v), 6) for v in com],
-                    bbox_min=[round(float(v), 6) for v in low], bbox_max=[round(float(v), 6) for v in high])
+        return dict(
+            name=self.name,
+            family=self.family,
+            split=self.split,
+            description=self.description,
+            mass=round(float(mass), 6),
+            center_of_mass=[round(float(v), 6) for v in com],
+            bbox_min=[round(float(v), 6) for v in low],
+            bbox_max=[round(float(v), 6) for v in high],
+        )
 
 
 def footprint_bounds(obj):
@@ -255,8 +313,10 @@ def fits_the_hand(obj):
 
 
 def _catalog_data(entries):
-    materials = {k: dict(density=d, lateral_friction=f, spinning_friction=s, rgba=list(c))
-                 for k, (d, f, s, c) in MATERIALS.items()}
+    materials = {
+        k: dict(density=d, lateral_friction=f, spinning_friction=s, rgba=list(c))
+        for k, (d, f, s, c) in MATERIALS.items()
+    }
     objects = {}
     for name, description, parts, own in entries:
         if own is not None:
@@ -272,7 +332,11 @@ def draw(split, family, index, attempt=0):
     drawn from the split's seed, the family and the index (and a retry count)."""
     rng = np.random.default_rng([split.seed, FAMILIES.index(family), index, attempt])
     name = f'{split.name}_{family}_{index:02d}'
-    own = _random_material(rng, f'{name}_material') if family in ('box', 'cylinder', 'cone') else None
+    own = (
+        _random_material(rng, f'{name}_material')
+        if family in ('box', 'cylinder', 'cone')
+        else None
+    )
     description, parts = MAKERS[family](rng)
     return name, description, parts, own
 
@@ -295,5 +359,7 @@ def generate(split, accept=None, max_attempts=20):
                 break
             rejected.append((entry[0], reason))
         else:
-            raise RuntimeError(f'{split.name} {family} #{index}: no object passed in {max_attempts} draws')
+            raise RuntimeError(
+                f'{split.name} {family} #{index}: no object passed in {max_attempts} draws'
+            )
     return objects, _catalog_data(entries), rejected

@@ -18,17 +18,17 @@ PHASES = ('move_above', 'descend', 'close', 'lift', 'hold', 'lower', 'open', 're
 
 @dataclasses.dataclass
 class TrialRecord:
-    phase_start: dict                  # phase name -> sim time
-    times: np.ndarray                  # s, one row per step
-    force: np.ndarray                  # N, wrist sensor frame
-    torque: np.ndarray                 # N m
-    joints: np.ndarray                 # rad, arm joints
-    object_position: np.ndarray        # m, link frame origin, table frame
-    object_orientation: np.ndarray     # quaternion (x, y, z, w)
-    held_state: dict                   # ground truth at the end of the hold
-    closed_gap: float                  # m
-    executed_yaw: float = 0.0          # rad, the hand's yaw: the requested one or it + pi
-    aborted: str = ''                  # why the trial stopped early (the descent met something), or ''
+    phase_start: dict  # phase name -> sim time
+    times: np.ndarray  # s, one row per step
+    force: np.ndarray  # N, wrist sensor frame
+    torque: np.ndarray  # N m
+    joints: np.ndarray  # rad, arm joints
+    object_position: np.ndarray  # m, link frame origin, table frame
+    object_orientation: np.ndarray  # quaternion (x, y, z, w)
+    held_state: dict  # ground truth at the end of the hold
+    closed_gap: float  # m
+    executed_yaw: float = 0.0  # rad, the hand's yaw: the requested one or it + pi
+    aborted: str = ''  # why the trial stopped early (the descent met something), or ''
 
     def mean_wrench(self, start, end):
         """Mean (force, torque) over sim times [start, end)."""
@@ -41,15 +41,24 @@ class PlainTrial:
     executor's timing (:class:`grasp_plan.Timing`) and the gripper's own end-of-goal rule
     (:class:`cell_sim.GripperWatch`)."""
 
-    def __init__(self, sim, kinematics, object_id=None, timing=None, points=10, contact_force=10.0,
-                 contact_window=0.1, gripper_timeout=5.0):
+    def __init__(
+        self,
+        sim,
+        kinematics,
+        object_id=None,
+        timing=None,
+        points=10,
+        contact_force=10.0,
+        contact_window=0.1,
+        gripper_timeout=5.0,
+    ):
         self.sim = sim
         self.kinematics = kinematics
         self.object_id = object_id
         self.timing = timing or grasp_plan.Timing()
         self.points = points
-        self.contact_force = contact_force      # N, the executor's descent guard (0: none)
-        self.contact_window = contact_window    # s
+        self.contact_force = contact_force  # N, the executor's descent guard (0: none)
+        self.contact_window = contact_window  # s
         self.gripper_timeout = gripper_timeout  # s
         self._rows = []
 
@@ -61,7 +70,9 @@ class PlainTrial:
             position, orientation = state['position'], state['orientation']
         else:
             position, orientation = np.zeros(3), np.array([0, 0, 0, 1.0])
-        self._rows.append((self.sim.time, force, torque, self.sim.arm_positions(), position, orientation))
+        self._rows.append(
+            (self.sim.time, force, torque, self.sim.arm_positions(), position, orientation)
+        )
         return force
 
     def _run(self, duration, guard=None):
@@ -73,7 +84,7 @@ class PlainTrial:
         return True
 
     def _joint_speed(self):
-        return float(np.max(np.abs(self.sim.joint_state()[2][:len(self.sim.config.arm_joints)])))
+        return float(np.max(np.abs(self.sim.joint_state()[2][: len(self.sim.config.arm_joints)])))
 
     def move(self, goal, guard=None, still=0.0):
         """A planned motion to ``goal``, then until the arm is settled (below
@@ -92,7 +103,8 @@ class PlainTrial:
             return False
         ended = self.sim.time
         while self.sim.time - ended < t.settle_timeout and not (
-                t.arrived(self.sim.arm_positions(), goal) and self._joint_speed() < t.settle_speed):
+            t.arrived(self.sim.arm_positions(), goal) and self._joint_speed() < t.settle_speed
+        ):
             self._step()
         return self._run(max(0.0, still - (self.sim.time - ended)), guard)
 
@@ -112,17 +124,38 @@ class PlainTrial:
         watch = GripperWatch(target, self.sim.time, self.gripper_timeout)
         while True:
             self._step()
-            done = watch.update(self.sim.time, *self.sim.gripper_state(), self.sim.gripper_force_limit)
+            done = watch.update(
+                self.sim.time, *self.sim.gripper_state(), self.sim.gripper_force_limit
+            )
             if done is not None:
                 return done[0]
 
-    def run(self, x, y, yaw, approach_height=0.10, grasp_height=0.012, gripper_force=20.0,
-            lift_height=0.10, hold_time=1.0, opening=0.08, on_hold=None):
+    def run(
+        self,
+        x,
+        y,
+        yaw,
+        approach_height=0.10,
+        grasp_height=0.012,
+        gripper_force=20.0,
+        lift_height=0.10,
+        hold_time=1.0,
+        opening=0.08,
+        on_hold=None,
+    ):
         """One trial, phase by phase as ``grasp_executor`` runs it; ``on_hold(sim)`` is
         called at the end of the hold (e.g. to render)."""
         self._rows = []
-        executed_yaw, above, at, lifted = grasp_plan.plan_grasp(self.kinematics, x, y, yaw, approach_height,
-                                                     grasp_height, lift_height, self.sim.arm_positions())
+        executed_yaw, above, at, lifted = grasp_plan.plan_grasp(
+            self.kinematics,
+            x,
+            y,
+            yaw,
+            approach_height,
+            grasp_height,
+            lift_height,
+            self.sim.arm_positions(),
+        )
         starts = {}
         starts['move_above'] = self.sim.time
         self._gripper(opening, 20.0)
@@ -133,8 +166,13 @@ class PlainTrial:
             self._gripper(opening, 20.0)
             self.move(above)
             starts['done'] = self.sim.time
-            return self._record(starts, {}, self.sim.gripper_state()[0], executed_yaw,
-                                'descend: contact on the wrist')
+            return self._record(
+                starts,
+                {},
+                self.sim.gripper_state()[0],
+                executed_yaw,
+                'descend: contact on the wrist',
+            )
         starts['close'] = self.sim.time
         closed_gap = self._gripper(0.0, gripper_force)
         starts['lift'] = self.sim.time
@@ -154,7 +192,17 @@ class PlainTrial:
         return self._record(starts, held, closed_gap, executed_yaw)
 
     def _record(self, starts, held, closed_gap, executed_yaw, aborted=''):
-        columns = list(zip(*self._rows))
-        return TrialRecord(starts, np.array(columns[0]), np.array(columns[1]), np.array(columns[2]),
-                           np.array(columns[3]), np.array(columns[4]), np.array(columns[5]), held, closed_gap,
-                           executed_yaw, aborted)
+        columns = list(zip(*self._rows, strict=True))
+        return TrialRecord(
+            starts,
+            np.array(columns[0]),
+            np.array(columns[1]),
+            np.array(columns[2]),
+            np.array(columns[3]),
+            np.array(columns[4]),
+            np.array(columns[5]),
+            held,
+            closed_gap,
+            executed_yaw,
+            aborted,
+        )

@@ -14,7 +14,6 @@ import os
 import threading
 import time
 
-import numpy as np
 import rclpy
 from ament_index_python.packages import get_package_share_directory
 from builtin_interfaces.msg import Time
@@ -33,7 +32,7 @@ from trajectory_msgs.msg import JointTrajectory
 from grasp_msgs.action import GripperCommand
 from grasp_msgs.srv import GetObjectState, ListObjects, RemoveObject, ResetObject, SpawnObject
 from grasp_sim import cell_sim
-from grasp_sim.cell_sim import CameraConfig, CellSim, GripperWatch, SimConfig, SimError
+from grasp_sim.cell_sim import CellSim, GripperWatch, SimConfig, SimError
 
 
 def to_time(t):
@@ -49,7 +48,8 @@ def fill_pose(pose, position, rotation):
     pose.position.x, pose.position.y, pose.position.z = (float(v) for v in position)
     q = cell_sim.quaternion_from_matrix(rotation)
     pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w = (
-        float(v) for v in q)
+        float(v) for v in q
+    )
 
 
 class SimLock:
@@ -86,87 +86,150 @@ class GripperGoal:
 
 
 class SimNode(Node):
-
     def __init__(self):
         super().__init__('sim')
         self.config = self._read_config()
-        self.real_time_factor = self._param('real_time_factor', 0.0,
-                                            'sim s per wall s; 0: as fast as possible')
+        self.real_time_factor = self._param(
+            'real_time_factor', 0.0, 'sim s per wall s; 0: as fast as possible'
+        )
         self.table_frame = self._param('table_frame', 'table', 'frame of the table (= world)')
         self.ft_frame = self._param('ft_frame', 'ft_sensor', 'frame of the wrist F/T sensor')
         self.ft_rate = self._param('ft_rate', 240.0, 'Hz (sim time) of the wrench topic')
-        self.clock_rate = self._param('clock_rate', 100.0, 'Hz (sim time) of /clock: every node with '
-                                      'use_sim_time takes each message, so keep it modest')
+        self.clock_rate = self._param(
+            'clock_rate',
+            100.0,
+            'Hz (sim time) of /clock: every node with '
+            'use_sim_time takes each message, so keep it modest',
+        )
         self.joint_state_rate = self._param('joint_state_rate', 100.0, 'Hz (sim time)')
         self.publish_depth = self._param('publish_depth', True, 'publish depth images too')
-        self.gripper_timeout = self._param('gripper_timeout', 5.0, 's (sim) a gripper goal may take')
+        self.gripper_timeout = self._param(
+            'gripper_timeout', 5.0, 's (sim) a gripper goal may take'
+        )
         self.lock = SimLock()
         self.sim = CellSim(self.config)
         self.get_logger().info(
             f'cell simulated: {len(self.sim.catalog)} catalog objects, step '
-            f'{self.config.time_step * 1000:.2f} ms, seed {self.config.seed}')
+            f'{self.config.time_step * 1000:.2f} ms, seed {self.config.seed}'
+        )
         self._gripper_goal = None
         self._callbacks = ReentrantCallbackGroup()
         sensor_qos = QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE)
         self.clock_pub = self.create_publisher(Clock, '/clock', 10)
         self.joint_pub = self.create_publisher(JointState, 'joint_states', 10)
-        self.wrench_pub = self.create_publisher(WrenchStamped, 'force_torque_sensor_broadcaster/wrench', 200)
+        self.wrench_pub = self.create_publisher(
+            WrenchStamped, 'force_torque_sensor_broadcaster/wrench', 200
+        )
         self.cameras = {}
-        for name, camera, frame in (('hand_camera', self.config.hand_camera, 'hand_camera_optical_frame'),
-                                    ('side_camera', self.config.side_camera, 'side_camera_optical_frame')):
+        for name, camera, frame in (
+            ('hand_camera', self.config.hand_camera, 'hand_camera_optical_frame'),
+            ('side_camera', self.config.side_camera, 'side_camera_optical_frame'),
+        ):
             self.cameras[name] = dict(
-                config=camera, frame=frame, next=0.0, triggers=collections.deque(),
+                config=camera,
+                frame=frame,
+                next=0.0,
+                triggers=collections.deque(),
                 image=self.create_publisher(Image, f'{name}/image_raw', sensor_qos),
                 info=self.create_publisher(CameraInfo, f'{name}/camera_info', sensor_qos),
-                depth=self.create_publisher(Image, f'{name}/depth/image_raw', sensor_qos))
-            self.create_service(Trigger, f'{name}/trigger',
-                                lambda request, response, n=name: self._trigger(n, response),
-                                callback_group=self._callbacks)
-        self.create_subscription(JointTrajectory, 'arm_controller/joint_trajectory',
-                                 self._on_trajectory, 10, callback_group=self._callbacks)
+                depth=self.create_publisher(Image, f'{name}/depth/image_raw', sensor_qos),
+            )
+            self.create_service(
+                Trigger,
+                f'{name}/trigger',
+                lambda request, response, n=name: self._trigger(n, response),
+                callback_group=self._callbacks,
+            )
+        self.create_subscription(
+            JointTrajectory,
+            'arm_controller/joint_trajectory',
+            self._on_trajectory,
+            10,
+            callback_group=self._callbacks,
+        )
         self.gripper_server = ActionServer(
-            self, GripperCommand, 'gripper_controller/gripper_cmd', self._gripper_execute,
-            goal_callback=self._gripper_goal_callback, cancel_callback=lambda _g: CancelResponse.ACCEPT,
-            callback_group=self._callbacks)
-        for srv, name, handler in ((SpawnObject, 'sim/spawn_object', self._spawn),
-                                   (RemoveObject, 'sim/remove_object', self._remove),
-                                   (ResetObject, 'sim/reset_object', self._reset),
-                                   (GetObjectState, 'sim/get_object_state', self._object_state),
-                                   (ListObjects, 'sim/list_objects', self._list)):
+            self,
+            GripperCommand,
+            'gripper_controller/gripper_cmd',
+            self._gripper_execute,
+            goal_callback=self._gripper_goal_callback,
+            cancel_callback=lambda _g: CancelResponse.ACCEPT,
+            callback_group=self._callbacks,
+        )
+        for srv, name, handler in (
+            (SpawnObject, 'sim/spawn_object', self._spawn),
+            (RemoveObject, 'sim/remove_object', self._remove),
+            (ResetObject, 'sim/reset_object', self._reset),
+            (GetObjectState, 'sim/get_object_state', self._object_state),
+            (ListObjects, 'sim/list_objects', self._list),
+        ):
             self.create_service(srv, name, handler, callback_group=self._callbacks)
 
     # ------------------------------------------------------------- parameters
     def _param(self, name, default, description):
-        return self.declare_parameter(name, default, ParameterDescriptor(description=description)).value
+        return self.declare_parameter(
+            name, default, ParameterDescriptor(description=description)
+        ).value
 
     def _read_config(self):
         d = SimConfig()
         share = get_package_share_directory('grasp_sim')
         import pybullet_data
+
         c = SimConfig(
             seed=self._param('seed', 0, 'seed of every random draw (poses, sensor noise)'),
             time_step=self._param('time_step', d.time_step, 's of sim time per physics step'),
-            solver_iterations=self._param('solver_iterations', d.solver_iterations, 'contact solver iterations'),
-            arm_urdf=self._param('arm_urdf', '', "the arm's URDF; empty: pybullet_data's Franka Panda") or d.arm_urdf,
-            reflex_force=self._param('reflex_force', d.reflex_force, 'N: a moving arm stops when the contact '
-                                     'forces on hand and fingers sum to more (collision reflex); 0: off'),
-            gripper_max_force=self._param('gripper.max_force', d.gripper_max_force, 'N per finger'),
+            solver_iterations=self._param(
+                'solver_iterations', d.solver_iterations, 'contact solver iterations'
+            ),
+            arm_urdf=self._param(
+                'arm_urdf', '', "the arm's URDF; empty: pybullet_data's Franka Panda"
+            )
+            or d.arm_urdf,
+            reflex_force=self._param(
+                'reflex_force',
+                d.reflex_force,
+                'N: a moving arm stops when the contact '
+                'forces on hand and fingers sum to more (collision reflex); 0: off',
+            ),
+            gripper_max_force=self._param(
+                'gripper.max_force', d.gripper_max_force, 'N per finger'
+            ),
             gripper_speed=self._param('gripper.speed', d.gripper_speed, 'm/s of finger gap'),
-            finger_friction=self._param('gripper.finger_friction', d.finger_friction, 'Coulomb coefficient'),
-            ft_noise_force=self._param('ft.noise_force', d.ft_noise_force, 'N, std of the force noise'),
-            ft_noise_torque=self._param('ft.noise_torque', d.ft_noise_torque, 'N m, std of the torque noise'),
+            finger_friction=self._param(
+                'gripper.finger_friction', d.finger_friction, 'Coulomb coefficient'
+            ),
+            ft_noise_force=self._param(
+                'ft.noise_force', d.ft_noise_force, 'N, std of the force noise'
+            ),
+            ft_noise_torque=self._param(
+                'ft.noise_torque', d.ft_noise_torque, 'N m, std of the torque noise'
+            ),
             ft_bias_force=tuple(self._param('ft.bias_force', list(d.ft_bias_force), 'N')),
             ft_bias_torque=tuple(self._param('ft.bias_torque', list(d.ft_bias_torque), 'N m')),
             catalog_file=self._param('catalog_file', '', 'object catalog; empty: the package one')
             or os.path.join(share, 'objects', 'catalog.yaml'),
-            object_dirs=tuple(self._param('object_dirs', [pybullet_data.getDataPath(), os.path.join(share, 'objects')],
-                                          'directories URDF objects may be loaded from')),
+            object_dirs=tuple(
+                self._param(
+                    'object_dirs',
+                    [pybullet_data.getDataPath(), os.path.join(share, 'objects')],
+                    'directories URDF objects may be loaded from',
+                )
+            ),
             spawn_x=tuple(self._param('spawn_x', list(d.spawn_x), 'm, range of random x')),
             spawn_y=tuple(self._param('spawn_y', list(d.spawn_y), 'm, range of random y')),
-            hand_camera_xyz=tuple(self._param('hand_camera.xyz', list(d.hand_camera_xyz), 'm, optical frame in the tool frame')),
+            hand_camera_xyz=tuple(
+                self._param(
+                    'hand_camera.xyz',
+                    list(d.hand_camera_xyz),
+                    'm, optical frame in the tool frame',
+                )
+            ),
             hand_camera_rpy=tuple(self._param('hand_camera.rpy', list(d.hand_camera_rpy), 'rad')),
             side_camera_eye=tuple(self._param('side_camera.eye', list(d.side_camera_eye), 'm')),
-            side_camera_target=tuple(self._param('side_camera.target', list(d.side_camera_target), 'm')),
+            side_camera_target=tuple(
+                self._param('side_camera.target', list(d.side_camera_target), 'm')
+            ),
         )
         for name, camera in (('hand_camera', c.hand_camera), ('side_camera', c.side_camera)):
             defaults = d.hand_camera if name == 'hand_camera' else d.side_camera
@@ -180,7 +243,6 @@ class SimNode(Node):
     # ------------------------------------------------------------ the loop
     def run(self):
         """Step the physics and publish, until shutdown."""
-        c = self.config
         next_joint = next_ft = next_clock = 0.0
         self._reflexes_logged = len(self.sim.reflexes)
         wall_start, sim_start = time.monotonic(), self.sim.time
@@ -191,8 +253,10 @@ class SimNode(Node):
                 self._check_gripper(now)
                 if len(self.sim.reflexes) > self._reflexes_logged:
                     self._reflexes_logged = len(self.sim.reflexes)
-                    self.get_logger().warning('collision reflex: the arm stopped, %.0f N on the hand'
-                                              % self.sim.reflexes[-1][1])
+                    self.get_logger().warning(
+                        'collision reflex: the arm stopped, %.0f N on the hand'
+                        % self.sim.reflexes[-1][1]
+                    )
                 stamp = to_time(now)
                 if now + 1e-9 >= next_clock:
                     next_clock = now + 1.0 / self.clock_rate
@@ -217,7 +281,9 @@ class SimNode(Node):
             # at every turn, each costing tens of ms of sim time at full speed
             time.sleep(0)
             if self.real_time_factor > 0:
-                ahead = (self.sim.time - sim_start) / self.real_time_factor - (time.monotonic() - wall_start)
+                ahead = (self.sim.time - sim_start) / self.real_time_factor - (
+                    time.monotonic() - wall_start
+                )
                 if ahead > 0:
                     time.sleep(ahead)
 
@@ -231,28 +297,53 @@ class SimNode(Node):
 
     def _publish_joints(self, stamp):
         names, positions, velocities, efforts = self.sim.joint_state()
-        msg = JointState(name=names, position=[float(v) for v in positions],
-                         velocity=[float(v) for v in velocities], effort=[float(v) for v in efforts])
+        msg = JointState(
+            name=names,
+            position=[float(v) for v in positions],
+            velocity=[float(v) for v in velocities],
+            effort=[float(v) for v in efforts],
+        )
         msg.header.stamp = stamp
         self.joint_pub.publish(msg)
 
     def _publish_camera(self, name, cam, stamp):
-        image = self.sim.render_hand_camera() if name == 'hand_camera' else self.sim.render_side_camera()
+        image = (
+            self.sim.render_hand_camera()
+            if name == 'hand_camera'
+            else self.sim.render_side_camera()
+        )
         config = cam['config']
         fx, fy, cx, cy = config.intrinsics()
-        info = CameraInfo(width=config.width, height=config.height, distortion_model='plumb_bob',
-                          d=[0.0] * 5, k=[fx, 0.0, cx, 0.0, fy, cy, 0.0, 0.0, 1.0],
-                          r=[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
-                          p=[fx, 0.0, cx, 0.0, 0.0, fy, cy, 0.0, 0.0, 0.0, 1.0, 0.0])
+        info = CameraInfo(
+            width=config.width,
+            height=config.height,
+            distortion_model='plumb_bob',
+            d=[0.0] * 5,
+            k=[fx, 0.0, cx, 0.0, fy, cy, 0.0, 0.0, 1.0],
+            r=[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+            p=[fx, 0.0, cx, 0.0, 0.0, fy, cy, 0.0, 0.0, 0.0, 1.0, 0.0],
+        )
         info.header.stamp, info.header.frame_id = stamp, cam['frame']
-        rgb = Image(height=config.height, width=config.width, encoding='rgb8', is_bigendian=0,
-                    step=config.width * 3, data=image.rgb.tobytes())
+        rgb = Image(
+            height=config.height,
+            width=config.width,
+            encoding='rgb8',
+            is_bigendian=0,
+            step=config.width * 3,
+            data=image.rgb.tobytes(),
+        )
         rgb.header = info.header
         cam['image'].publish(rgb)
         cam['info'].publish(info)
         if self.publish_depth:
-            depth = Image(height=config.height, width=config.width, encoding='32FC1', is_bigendian=0,
-                          step=config.width * 4, data=image.depth.astype('<f4').tobytes())
+            depth = Image(
+                height=config.height,
+                width=config.width,
+                encoding='32FC1',
+                is_bigendian=0,
+                step=config.width * 4,
+                data=image.depth.astype('<f4').tobytes(),
+            )
             depth.header = info.header
             cam['depth'].publish(depth)
 
@@ -267,7 +358,7 @@ class SimNode(Node):
     # ------------------------------------------------------------ the arm
     def _on_trajectory(self, msg):
         if not msg.points:
-            with self.lock:          # an empty trajectory stops the arm where it is
+            with self.lock:  # an empty trajectory stops the arm where it is
                 self.sim.stop()
             return
         try:
@@ -277,9 +368,13 @@ class SimNode(Node):
             has_velocities = all(len(v) == len(msg.joint_names) for v in velocities)
             start = from_time(msg.header.stamp)
             with self.lock:
-                self.sim.follow(list(msg.joint_names), times, positions,
-                                velocities if has_velocities else None,
-                                start_time=start if start > 0 else None)
+                self.sim.follow(
+                    list(msg.joint_names),
+                    times,
+                    positions,
+                    velocities if has_velocities else None,
+                    start_time=start if start > 0 else None,
+                )
         except (SimError, ValueError) as error:
             self.get_logger().error(f'trajectory rejected: {error}')
 
@@ -305,7 +400,7 @@ class SimNode(Node):
             if goal_handle.is_cancel_requested:
                 with self.lock:
                     gap = self.sim.gripper_state()[0]
-                    self.sim.command_gripper(gap, command.max_effort)   # hold where it is
+                    self.sim.command_gripper(gap, command.max_effort)  # hold where it is
                     self._gripper_goal = None
                 goal_handle.canceled()
                 return self._gripper_result(gap, 0.0, False, False)
@@ -326,8 +421,12 @@ class SimNode(Node):
 
     @staticmethod
     def _gripper_result(position, effort, stalled, reached):
-        return GripperCommand.Result(position=float(position), effort=float(effort),
-                                     stalled=bool(stalled), reached_goal=bool(reached))
+        return GripperCommand.Result(
+            position=float(position),
+            effort=float(effort),
+            stalled=bool(stalled),
+            reached_goal=bool(reached),
+        )
 
     def _check_gripper(self, now):
         goal = self._gripper_goal
@@ -383,16 +482,29 @@ class SimNode(Node):
         response.success, response.name = True, state['name']
         response.pose.header.stamp, response.pose.header.frame_id = stamp, self.table_frame
         p, q = state['position'], state['orientation']
-        response.pose.pose.position.x, response.pose.pose.position.y, response.pose.pose.position.z = (float(v) for v in p)
+        (
+            response.pose.pose.position.x,
+            response.pose.pose.position.y,
+            response.pose.pose.position.z,
+        ) = (float(v) for v in p)
         o = response.pose.pose.orientation
         o.x, o.y, o.z, o.w = (float(v) for v in q)
         com = state['center_of_mass']
-        response.center_of_mass.x, response.center_of_mass.y, response.center_of_mass.z = (float(v) for v in com)
+        response.center_of_mass.x, response.center_of_mass.y, response.center_of_mass.z = (
+            float(v) for v in com
+        )
         lin, ang = state['linear_velocity'], state['angular_velocity']
-        response.twist.linear.x, response.twist.linear.y, response.twist.linear.z = (float(v) for v in lin)
-        response.twist.angular.x, response.twist.angular.y, response.twist.angular.z = (float(v) for v in ang)
+        response.twist.linear.x, response.twist.linear.y, response.twist.linear.z = (
+            float(v) for v in lin
+        )
+        response.twist.angular.x, response.twist.angular.y, response.twist.angular.z = (
+            float(v) for v in ang
+        )
         response.mass = float(state['mass'])
-        response.touching_table, response.touching_gripper = state['touching_table'], state['touching_gripper']
+        response.touching_table, response.touching_gripper = (
+            state['touching_table'],
+            state['touching_gripper'],
+        )
         return response
 
     def _list(self, request, response):
@@ -410,7 +522,7 @@ def main(args=None):
     except (SimError, ValueError) as error:
         rclpy.logging.get_logger('sim').fatal(str(error))
         rclpy.try_shutdown()
-        raise SystemExit(1)
+        raise SystemExit(1) from None
     executor = MultiThreadedExecutor(num_threads=4)
     executor.add_node(node)
     spinner = threading.Thread(target=executor.spin, daemon=True)

@@ -23,8 +23,7 @@ class JointTrajectory:
         if times.ndim != 1 or len(times) == 0:
             raise TrajectoryError('a trajectory needs at least one point')
         if positions.shape != (len(times), len(start_positions)):
-            raise TrajectoryError(
-                f'points must have {len(start_positions)} positions each')
+            raise TrajectoryError(f'points must have {len(start_positions)} positions each')
         if not (np.all(np.isfinite(times)) and np.all(np.isfinite(positions))):
             raise TrajectoryError('trajectory has NaN or infinite values')
         if np.any(np.diff(times) <= 0) or times[0] < 0:
@@ -44,7 +43,6 @@ class JointTrajectory:
     def end_time(self):
         return self.start_time + self.times[-1]
 
-
     def sample(self, t):
         """Desired ``(positions, velocities)`` at absolute time ``t``."""
         tau = t - self.start_time
@@ -61,10 +59,10 @@ class JointTrajectory:
         if self.velocities is None:
             return p0 + s * (p1 - p0), (p1 - p0) / h
         v0, v1 = self.velocities[k] * h, self.velocities[k + 1] * h
-        h00, h10 = 2 * s ** 3 - 3 * s ** 2 + 1, s ** 3 - 2 * s ** 2 + s
-        h01, h11 = -2 * s ** 3 + 3 * s ** 2, s ** 3 - s ** 2
-        d00, d10 = 6 * s ** 2 - 6 * s, 3 * s ** 2 - 4 * s + 1
-        d01, d11 = -6 * s ** 2 + 6 * s, 3 * s ** 2 - 2 * s
+        h00, h10 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s
+        h01, h11 = -2 * s**3 + 3 * s**2, s**3 - s**2
+        d00, d10 = 6 * s**2 - 6 * s, 3 * s**2 - 4 * s + 1
+        d01, d11 = -6 * s**2 + 6 * s, 3 * s**2 - 2 * s
         position = h00 * p0 + h10 * v0 + h01 * p1 + h11 * v1
         velocity = (d00 * p0 + d10 * v0 + d01 * p1 + d11 * v1) / h
         return position, velocity
@@ -74,8 +72,8 @@ def minimum_jerk(start, goal, duration, points=10):
     """``(times, positions, velocities)`` of a minimum-jerk motion, for a trajectory message."""
     start, goal = np.asarray(start, dtype=float), np.asarray(goal, dtype=float)
     s = np.linspace(0.0, 1.0, points + 1)[1:]
-    shape = 10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5
-    rate = (30 * s ** 2 - 60 * s ** 3 + 30 * s ** 4) / duration
+    shape = 10 * s**3 - 15 * s**4 + 6 * s**5
+    rate = (30 * s**2 - 60 * s**3 + 30 * s**4) / duration
     positions = start + shape[:, None] * (goal - start)
     velocities = rate[:, None] * (goal - start)
     return s * duration, positions, velocities

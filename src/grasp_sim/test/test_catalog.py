@@ -15,41 +15,69 @@ LEDGE = {'pitch': 0.025, 'width': 0.022, 'thickness': 0.010, 'hole': 0.012}
 
 
 def one(parts):
-    data = {'materials': {k: dict(v) for k, v in MATERIALS.items()}, 'ledge': dict(LEDGE),
-            'objects': {'x': {'parts': parts}}}
+    data = {
+        'materials': {k: dict(v) for k, v in MATERIALS.items()},
+        'ledge': dict(LEDGE),
+        'objects': {'x': {'parts': parts}},
+    }
     return catalog.parse(data)['x']
 
 
 def test_box_mass_and_inertia_by_hand():
-    obj = one([{'type': 'box', 'size': [0.1, 0.02, 0.01], 'xyz': [0, 0, 0.005], 'material': 'wood'}])
+    obj = one(
+        [{'type': 'box', 'size': [0.1, 0.02, 0.01], 'xyz': [0, 0, 0.005], 'material': 'wood'}]
+    )
     mass, com, inertia = obj.mass_properties()
     assert mass == pytest.approx(500.0 * 0.1 * 0.02 * 0.01)
     assert com == pytest.approx([0, 0, 0.005])
-    assert inertia[0, 0] == pytest.approx(mass * (0.02 ** 2 + 0.01 ** 2) / 12)
-    assert inertia[2, 2] == pytest.approx(mass * (0.1 ** 2 + 0.02 ** 2) / 12)
+    assert inertia[0, 0] == pytest.approx(mass * (0.02**2 + 0.01**2) / 12)
+    assert inertia[2, 2] == pytest.approx(mass * (0.1**2 + 0.02**2) / 12)
 
 
 def test_ledge_volume_leaves_out_the_holes():
     obj = one([{'type': 'ledge', 'holes': 3, 'material': 'wood'}])
     mass, com, _ = obj.mass_properties()
-    volume = 0.075 * 0.022 * 0.010 - 3 * 0.012 ** 2 * 0.010
+    volume = 0.075 * 0.022 * 0.010 - 3 * 0.012**2 * 0.010
     assert mass == pytest.approx(500.0 * volume)
     assert com == pytest.approx([0, 0, 0.005])
 
 
 def test_two_parts_parallel_axis_and_com():
-    obj = one([{'type': 'box', 'size': [0.02, 0.02, 0.02], 'xyz': [-0.05, 0, 0.01], 'material': 'wood'},
-               {'type': 'box', 'size': [0.02, 0.02, 0.02], 'xyz': [0.05, 0, 0.01], 'material': 'wood'}])
+    obj = one(
+        [
+            {
+                'type': 'box',
+                'size': [0.02, 0.02, 0.02],
+                'xyz': [-0.05, 0, 0.01],
+                'material': 'wood',
+            },
+            {
+                'type': 'box',
+                'size': [0.02, 0.02, 0.02],
+                'xyz': [0.05, 0, 0.01],
+                'material': 'wood',
+            },
+        ]
+    )
     mass, com, inertia = obj.mass_properties()
     part = mass / 2
     assert com == pytest.approx([0, 0, 0.01])
-    assert inertia[2, 2] == pytest.approx(2 * (part * 2 * 0.02 ** 2 / 12 + part * 0.05 ** 2))
+    assert inertia[2, 2] == pytest.approx(2 * (part * 2 * 0.02**2 / 12 + part * 0.05**2))
 
 
 def test_ledge_with_bolt_has_its_centre_of_mass_off_the_ledge_centre():
     objects = catalog.load(CATALOG)
-    assert {'ledge_3', 'ledge_5', 'ledge_7', 'cube', 'bolt', 'nut', 'ledge_bolt', 'l_shape',
-            't_shape'} <= set(objects)
+    assert {
+        'ledge_3',
+        'ledge_5',
+        'ledge_7',
+        'cube',
+        'bolt',
+        'nut',
+        'ledge_bolt',
+        'l_shape',
+        't_shape',
+    } <= set(objects)
     _, com, _ = objects['ledge_bolt'].mass_properties()
     assert com[0] > 0.015 and abs(com[1]) < 1e-9
 
@@ -61,24 +89,30 @@ def test_urdf_loads_with_the_computed_mass_and_com(tmp_path):
     path.write_text(catalog.object_urdf(obj))
     client = pb.connect(pb.DIRECT)
     try:
-        body = pb.loadURDF(str(path), [0, 0, 0], flags=pb.URDF_USE_INERTIA_FROM_FILE,
-                           physicsClientId=client)
+        body = pb.loadURDF(
+            str(path), [0, 0, 0], flags=pb.URDF_USE_INERTIA_FROM_FILE, physicsClientId=client
+        )
         info = pb.getDynamicsInfo(body, -1, physicsClientId=client)
         assert info[0] == pytest.approx(mass, rel=1e-4)
         assert np.array(info[3]) == pytest.approx(com, abs=1e-5)
-        assert len(pb.getCollisionShapeData(body, -1, physicsClientId=client)) == len(obj.primitives)
+        assert len(pb.getCollisionShapeData(body, -1, physicsClientId=client)) == len(
+            obj.primitives
+        )
     finally:
         pb.disconnect(client)
 
 
-@pytest.mark.parametrize('part, message', [
-    ({'type': 'box', 'size': [0.1, 0.02, -0.01], 'material': 'wood'}, 'positive number'),
-    ({'type': 'box', 'size': [0.1, 0.02], 'material': 'wood'}, 'expected 3 finite numbers'),
-    ({'type': 'sphere', 'radius': 0.01, 'material': 'wood'}, 'unknown part type'),
-    ({'type': 'box', 'size': [0.1, 0.1, 0.1], 'material': 'steel'}, 'unknown material'),
-    ({'type': 'ledge', 'holes': 0, 'material': 'wood'}, 'integer from 1 to 20'),
-    ({'type': 'box', 'size': [0.1, 0.1, math.nan], 'material': 'wood'}, 'finite'),
-])
+@pytest.mark.parametrize(
+    'part, message',
+    [
+        ({'type': 'box', 'size': [0.1, 0.02, -0.01], 'material': 'wood'}, 'positive number'),
+        ({'type': 'box', 'size': [0.1, 0.02], 'material': 'wood'}, 'expected 3 finite numbers'),
+        ({'type': 'sphere', 'radius': 0.01, 'material': 'wood'}, 'unknown part type'),
+        ({'type': 'box', 'size': [0.1, 0.1, 0.1], 'material': 'steel'}, 'unknown material'),
+        ({'type': 'ledge', 'holes': 0, 'material': 'wood'}, 'integer from 1 to 20'),
+        ({'type': 'box', 'size': [0.1, 0.1, math.nan], 'material': 'wood'}, 'finite'),
+    ],
+)
 def test_malformed_parts_are_rejected(part, message):
     with pytest.raises(catalog.CatalogError, match=message):
         one([part])

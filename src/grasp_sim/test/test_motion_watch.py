@@ -11,7 +11,7 @@ DURATION, WINDOW, RATE = 0.8, 0.1, 100.0
 
 def minimum_jerk(tau):
     tau = np.clip(tau, 0.0, 1.0)
-    return 10 * tau ** 3 - 15 * tau ** 4 + 6 * tau ** 5
+    return 10 * tau**3 - 15 * tau**4 + 6 * tau**5
 
 
 def first_alarm(arm, sent=10.0, until=3.0, lag=0.0):
@@ -21,7 +21,9 @@ def first_alarm(arm, sent=10.0, until=3.0, lag=0.0):
     stamps = np.arange(sent - 1.0, sent + until, 1.0 / RATE)
     history = []
     for now in stamps:
-        history = [(t, START + arm(t - sent) * (GOAL - START)) for t in stamps if t <= now - lag][-300:]
+        history = [(t, START + arm(t - sent) * (GOAL - START)) for t in stamps if t <= now - lag][
+            -300:
+        ]
         if watch.stopped_short(history):
             return now - sent
     return None

@@ -41,7 +41,7 @@ def test_every_object_fits_the_hand_and_the_view(test_split):
     for obj in objects:
         assert object_world.fits_the_hand(obj.entry) == ''
         low, high = object_world.footprint_bounds(obj.entry)
-        assert low[2] == pytest.approx(0.0, abs=1e-9), obj.name      # it stands on the table
+        assert low[2] == pytest.approx(0.0, abs=1e-9), obj.name  # it stands on the table
         assert graspability.candidate_grasps(obj.entry), obj.name
 
 
@@ -49,18 +49,21 @@ def test_mass_properties_equal_what_pybullet_loads(test_split, tmp_path):
     objects, _, _ = test_split
     client = pb.connect(pb.DIRECT)
     try:
-        for obj in objects[:18]:                       # two of every family
+        for obj in objects[:18]:  # two of every family
             mass, com, inertia = obj.entry.mass_properties()
             path = tmp_path / f'{obj.name}.urdf'
             path.write_text(catalog.object_urdf(obj.entry))
-            body = pb.loadURDF(str(path), [0, 0, 0], flags=pb.URDF_USE_INERTIA_FROM_FILE,
-                               physicsClientId=client)
+            body = pb.loadURDF(
+                str(path), [0, 0, 0], flags=pb.URDF_USE_INERTIA_FROM_FILE, physicsClientId=client
+            )
             info = pb.getDynamicsInfo(body, -1, physicsClientId=client)
             assert info[0] == pytest.approx(mass, rel=1e-4), obj.name
             assert np.array(info[3]) == pytest.approx(com, abs=1e-5), obj.name
             # pybullet keeps the principal moments (its inertia frame is info[4])
-            assert sorted(info[2]) == pytest.approx(sorted(np.linalg.eigvalsh(inertia)), rel=1e-3, abs=1e-10)
-            assert info[1] == pytest.approx(obj.entry.friction()[0])        # the URDF's <contact>
+            assert sorted(info[2]) == pytest.approx(
+                sorted(np.linalg.eigvalsh(inertia)), rel=1e-3, abs=1e-10
+            )
+            assert info[1] == pytest.approx(obj.entry.friction()[0])  # the URDF's <contact>
     finally:
         pb.disconnect(client)
 
@@ -77,8 +80,16 @@ def test_one_object_of_every_family_is_lifted_by_a_scripted_grasp(test_split):
 
 
 def test_a_part_too_heavy_for_the_hand_is_rejected():
-    data = object_world._catalog_data([('lump', 'lead brick', [object_world._box((0.1, 0.05, 0.05), (0, 0, 0.025),
-                                                                                'lead')], None)])
+    data = object_world._catalog_data(
+        [
+            (
+                'lump',
+                'lead brick',
+                [object_world._box((0.1, 0.05, 0.05), (0, 0, 0.025), 'lead')],
+                None,
+            )
+        ]
+    )
     assert 'mass' in object_world.fits_the_hand(catalog.parse(data)['lump'])
 
 

@@ -15,7 +15,7 @@ from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig, SimError
 from grasp_sim.plain_trial import PlainTrial
 
 CATALOG = os.path.join(os.path.dirname(__file__), '..', 'objects', 'catalog.yaml')
-ACROSS_X = math.pi / 2      # fingers close along y: across a part lying along x
+ACROSS_X = math.pi / 2  # fingers close along y: across a part lying along x
 
 
 @pytest.fixture(scope='module')
@@ -50,7 +50,7 @@ def test_grasp_at_the_centre_of_mass_lifts_a_ledge_and_the_force_steps_by_its_we
     assert held['position'][2] > 0.05 and not held['touching_table'] and held['touching_gripper']
     force, _ = lift_step(record)
     weight = held['mass'] * 9.81
-    assert force[2] == pytest.approx(weight, rel=0.10)     # z: the approach axis
+    assert force[2] == pytest.approx(weight, rel=0.10)  # z: the approach axis
     assert abs(force[0]) < 0.1 * weight and abs(force[1]) < 0.1 * weight
 
 
@@ -62,8 +62,8 @@ def test_hold_torque_at_the_centre_of_area_matches_the_offset_of_the_centre_of_m
     at_area, _ = trial(kinematics, 'ledge_bolt')
     _, torque = lift_step(at_area)
     expected = gravity_torque_about_grasp_line(at_area.held_state, 0.5)
-    assert expected > 0.004                                   # N m: the offset is real
-    assert abs(torque[1]) == pytest.approx(expected, rel=0.20)   # y: the gripper normal
+    assert expected > 0.004  # N m: the offset is real
+    assert abs(torque[1]) == pytest.approx(expected, rel=0.20)  # y: the gripper normal
     com_x = at_area.held_state['center_of_mass'][0]
     at_mass, _ = trial(kinematics, 'ledge_bolt', dx=com_x - 0.5)
     _, torque_at_mass = lift_step(at_mass)
@@ -75,7 +75,7 @@ def test_far_off_the_centre_of_mass_the_object_pivots_in_the_fingers(kinematics)
     record, _ = trial(kinematics, 'ledge_bolt', dx=-0.06, gripper_force=5.0)
     held = record.held_state
     pitch = pb.getEulerFromQuaternion(held['orientation'])[1]
-    assert abs(pitch) > 0.3                       # rad: it swung about the grasp line
+    assert abs(pitch) > 0.3  # rad: it swung about the grasp line
     assert held['touching_gripper']
 
 
@@ -84,21 +84,23 @@ def test_a_grasp_line_that_misses_the_object_closes_on_nothing(kinematics):
     assert record.closed_gap < 0.005
     assert record.held_state['touching_table'] and record.held_state['position'][2] < 0.005
     force, _ = lift_step(record)
-    assert abs(force[2]) < 0.01                   # N: nothing was lifted
+    assert abs(force[2]) < 0.01  # N: nothing was lifted
     assert np.linalg.norm(truth['position'][:2] - [0.5, 0.0]) < 0.002
 
 
 def test_a_descent_onto_an_object_wider_than_the_opening_stops_and_backs_off(kinematics):
-    record, truth = trial(kinematics, 'ledge_7', yaw=0.0)     # closing along its 175 mm
+    record, truth = trial(kinematics, 'ledge_7', yaw=0.0)  # closing along its 175 mm
     assert 'contact' in record.aborted
     assert 'close' not in record.phase_start and 'done' in record.phase_start
     s = record.phase_start
     free_f, _ = record.mean_wrench(s['descend'] - 0.15, s['descend'])
     pushed = np.linalg.norm(record.force[record.times >= s['descend']] - free_f, axis=1)
-    assert pushed.max() > 10.0                    # N: the fingers met the ledge
-    assert np.linalg.norm(truth['position'][:2] - [0.5, 0.0]) < 0.005    # not pushed away
+    assert pushed.max() > 10.0  # N: the fingers met the ledge
+    assert np.linalg.norm(truth['position'][:2] - [0.5, 0.0]) < 0.005  # not pushed away
     assert truth['position'][2] < 0.005
-    assert record.joints[-1] == pytest.approx(record.joints[record.times < s['descend']][-1], abs=0.02)
+    assert record.joints[-1] == pytest.approx(
+        record.joints[record.times < s['descend']][-1], abs=0.02
+    )
 
 
 def test_the_arm_reflex_stops_a_descent_nothing_else_guards(kinematics):
@@ -114,17 +116,21 @@ def test_the_arm_reflex_stops_a_descent_nothing_else_guards(kinematics):
     sim = make_sim()
     sim.spawn('ledge_7', (0.5, 0.0, 0.0))
     driver = PlainTrial(sim, kinematics, contact_force=0.0)
-    _, above, at, _ = grasp_plan.plan_grasp(kinematics, 0.5, 0.0, 0.0, 0.10, 0.002, 0.10, sim.arm_positions())
+    _, above, at, _ = grasp_plan.plan_grasp(
+        kinematics, 0.5, 0.0, 0.0, 0.10, 0.002, 0.10, sim.arm_positions()
+    )
     driver.move(above)
     driver.move(at)
-    assert len(sim.reflexes) == 1 and np.linalg.norm(sim.hand_contact_force()) > 1.0    # stopped, pressing
+    assert (
+        len(sim.reflexes) == 1 and np.linalg.norm(sim.hand_contact_force()) > 1.0
+    )  # stopped, pressing
     assert driver.move(above)
     assert len(sim.reflexes) == 1
     assert sim.arm_positions() == pytest.approx(above, abs=0.01)
     sim.close()
     quiet = make_sim()
     object_id = quiet.spawn('ledge_3', (0.5, 0.0, 0.0))
-    PlainTrial(quiet, kinematics, object_id).run(0.5, 0.0, ACROSS_X)   # a normal grasp and lift
+    PlainTrial(quiet, kinematics, object_id).run(0.5, 0.0, ACROSS_X)  # a normal grasp and lift
     assert quiet.reflexes == []
     quiet.close()
 
@@ -137,14 +143,16 @@ def test_same_seed_same_commands_same_trajectories(kinematics):
 
 
 def test_wrench_noise_and_bias_are_as_configured():
-    sim = make_sim(ft_noise_force=0.01, ft_bias_force=(1.0, 0.0, 0.0), ft_bias_torque=(0.0, 0.0, 0.05))
+    sim = make_sim(
+        ft_noise_force=0.01, ft_bias_force=(1.0, 0.0, 0.0), ft_bias_torque=(0.0, 0.0, 0.05)
+    )
     samples = []
     for _ in range(960):
         sim.step()
         samples.append(np.concatenate(sim.wrench()))
     samples = np.array(samples[480:])
     sim.close()
-    hand_weight = 9.81 * 1.01                     # kg: Panda hand and fingers
+    hand_weight = 9.81 * 1.01  # kg: Panda hand and fingers
     assert samples[:, 0].mean() == pytest.approx(1.0, abs=0.005)
     assert samples[:, 2].mean() == pytest.approx(hand_weight, rel=0.01)
     assert samples[:, 5].mean() == pytest.approx(0.05, abs=0.001)
@@ -152,12 +160,18 @@ def test_wrench_noise_and_bias_are_as_configured():
 
 
 def test_hand_camera_intrinsics_match_the_rendering(kinematics):
-    sim = make_sim(hand_camera=__import__('grasp_sim.cell_sim', fromlist=['CameraConfig']).CameraConfig(noise_std=0))
+    sim = make_sim(
+        hand_camera=__import__('grasp_sim.cell_sim', fromlist=['CameraConfig']).CameraConfig(
+            noise_std=0
+        )
+    )
     object_id = sim.spawn('cube', (0.5, 0.02, 0.0))
     trial = PlainTrial(sim, kinematics)
     from grasp_sim.grasp_plan import CameraMount
-    position, rotation = CameraMount(sim.config.hand_camera_xyz, sim.config.hand_camera_rpy) \
-        .tool_pose_for_view(0.5, 0.0, 0.40, 0.0)
+
+    position, rotation = CameraMount(
+        sim.config.hand_camera_xyz, sim.config.hand_camera_rpy
+    ).tool_pose_for_view(0.5, 0.0, 0.40, 0.0)
     trial.move(kinematics.inverse(position, rotation, sim.arm_positions()))
     image = sim.render_hand_camera()
     top = sim.object_state(object_id)['position'] + [0, 0, 0.025]
@@ -169,20 +183,24 @@ def test_hand_camera_intrinsics_match_the_rendering(kinematics):
     mask = np.linalg.norm(image.rgb.astype(float) - table, axis=2) > 60
     rows, cols = np.nonzero(mask)
     sim.close()
-    assert abs(cols.mean() - u) < 1.5 and abs(rows.mean() - v) < 1.5      # px
+    assert abs(cols.mean() - u) < 1.5 and abs(rows.mean() - v) < 1.5  # px
     assert image.depth[int(round(v)), int(round(u))] == pytest.approx(local[2], abs=0.003)
 
 
 def test_bad_objects_get_clear_errors_and_the_sim_goes_on(tmp_path):
     sim = make_sim(object_dirs=(str(tmp_path),))
     broken = tmp_path / 'broken.urdf'
-    broken.write_text('<robot name="x"><link name="a"><visual><geometry><mesh filename="none.obj"/>'
-                      '</geometry></visual>')
+    broken.write_text(
+        '<robot name="x"><link name="a"><visual><geometry><mesh filename="none.obj"/>'
+        '</geometry></visual>'
+    )
     outside = os.path.join(os.path.dirname(PANDA_URDF), 'panda.urdf')
-    for name, message in (('no_such_part', 'unknown object'),
-                          (outside, 'outside the allowed object directories'),
-                          (str(tmp_path / 'missing.urdf'), 'not found'),
-                          (str(broken), 'could not load')):
+    for name, message in (
+        ('no_such_part', 'unknown object'),
+        (outside, 'outside the allowed object directories'),
+        (str(tmp_path / 'missing.urdf'), 'not found'),
+        (str(broken), 'could not load'),
+    ):
         with pytest.raises(SimError, match=message):
             sim.spawn(name)
     with pytest.raises(SimError, match="no object with id 'x_1'"):
@@ -197,6 +215,7 @@ def test_bad_objects_get_clear_errors_and_the_sim_goes_on(tmp_path):
 
 def test_unreachable_grasps_are_reported(kinematics):
     from grasp_sim.grasp_plan import plan_grasp
+
     with pytest.raises(KinematicsError, match='unreachable'):
         plan_grasp(kinematics, 1.5, 0.0, 0.0, 0.10, 0.012, 0.10, np.zeros(7))
 
@@ -205,6 +224,7 @@ def test_a_folded_arm_still_finds_a_reachable_pose(kinematics):
     # from this configuration (an arm left folded) ikpy's search alone ends 100+ mm away;
     # the restart from the middle of the joint ranges reaches the pose
     from grasp_sim.grasp_plan import tool_rotation
+
     folded = [0.81, -0.84, -2.72, -3.09, 1.86, 3.48, 0.63]
     target = ([0.5, 0.0, 0.1], tool_rotation(0.3))
     restarts, kinematics.restart_seeds = kinematics.restart_seeds, []
@@ -225,11 +245,13 @@ def test_a_camera_view_takes_the_turn_nearer_the_arm(kinematics):
     seed = np.array(SimConfig().home_positions)
     q = grasp_plan.solve_view(kinematics, mount, 0.5, 0.05, 0.40, 0.3, seed)
     turned = grasp_plan.solve_view(kinematics, mount, 0.5, 0.05, 0.40, 0.3 + math.pi, seed)
-    assert np.max(np.abs(q - turned)) < 1e-9          # the same choice either way round
+    assert np.max(np.abs(q - turned)) < 1e-9  # the same choice either way round
     both = []
     for view_yaw in (0.3, 0.3 + math.pi):
         try:
-            both.append(kinematics.inverse(*mount.tool_pose_for_view(0.5, 0.05, 0.40, view_yaw), seed))
+            both.append(
+                kinematics.inverse(*mount.tool_pose_for_view(0.5, 0.05, 0.40, view_yaw), seed)
+            )
         except KinematicsError:
             pass
     assert np.max(np.abs(q - seed)) == pytest.approx(min(np.max(np.abs(b - seed)) for b in both))

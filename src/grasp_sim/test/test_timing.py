@@ -29,13 +29,17 @@ def test_a_planned_motion_keeps_under_the_speed_and_acceleration_limits(distance
 def test_without_an_acceleration_limit_only_speed_and_the_minimum_count():
     assert motion_duration([0.0], [1.0], 1.0, 0.5) == pytest.approx(1.875)
     assert motion_duration([0.0], [0.1], 1.0, 0.5) == 0.5
-    assert motion_duration([0.0], [0.5], 10.0, 0.1, max_acceleration=7.5) == pytest.approx(math.sqrt(5.774 * 0.5 / 7.5))
+    assert motion_duration([0.0], [0.5], 10.0, 0.1, max_acceleration=7.5) == pytest.approx(
+        math.sqrt(5.774 * 0.5 / 7.5)
+    )
 
 
 def test_joint_speed_from_the_last_two_states_by_their_stamps():
-    assert joint_speed([(1.0, np.zeros(7)), (1.01, np.r_[0.001, np.zeros(6)])]) == pytest.approx(0.1)
-    assert joint_speed([(1.0, np.zeros(7))]) == math.inf                 # one state: unknown
-    assert joint_speed([(1.0, np.zeros(7)), (1.0, np.ones(7))]) == math.inf     # same stamp
+    assert joint_speed([(1.0, np.zeros(7)), (1.01, np.r_[0.001, np.zeros(6)])]) == pytest.approx(
+        0.1
+    )
+    assert joint_speed([(1.0, np.zeros(7))]) == math.inf  # one state: unknown
+    assert joint_speed([(1.0, np.zeros(7)), (1.0, np.ones(7))]) == math.inf  # same stamp
 
 
 def run_watch(watch, samples, limit=70.0, dt=0.002):
@@ -55,17 +59,19 @@ def test_the_gripper_goal_ends_when_the_target_is_reached():
 
 def test_the_gripper_goal_ends_stalled_on_a_part_only_after_standing_still():
     watch = GripperWatch(target=0.0, start_time=0.0, timeout=5.0)
-    closing = [(0.08 - 0.0002 * k, -0.1, 10.0) for k in range(250)]      # 0.08 -> 0.03 in 0.5 s
+    closing = [(0.08 - 0.0002 * k, -0.1, 10.0) for k in range(250)]  # 0.08 -> 0.03 in 0.5 s
     on_part = [(0.03, 0.0, 65.0)] * 200
     t, (gap, effort, stalled, reached) = run_watch(watch, closing + on_part)
     assert stalled and not reached and gap == 0.03 and effort == 65.0
-    assert 0.5 + 0.05 <= t < 0.5 + 0.06              # still for 0.05 s after the fingers stopped
+    assert 0.5 + 0.05 <= t < 0.5 + 0.06  # still for 0.05 s after the fingers stopped
 
 
 def test_a_gripper_that_does_not_move_ends_by_its_timeout_rules():
     still_early = GripperWatch(target=0.0, start_time=0.0, timeout=5.0)
     t, (_, _, stalled, reached) = run_watch(still_early, [(0.05, 0.0, 1.0)] * 1000)
-    assert not stalled and not reached and t == pytest.approx(0.5, abs=0.01)     # still, weak: after 0.5 s
+    assert (
+        not stalled and not reached and t == pytest.approx(0.5, abs=0.01)
+    )  # still, weak: after 0.5 s
     moving = GripperWatch(target=0.0, start_time=0.0, timeout=1.0)
     t, _ = run_watch(moving, [(0.05, 0.01, 1.0)] * 1000)
     assert t == pytest.approx(1.0, abs=0.01)

@@ -21,13 +21,13 @@ def test_linear_segments_start_from_the_current_state():
 def test_hermite_segments_meet_the_points_and_their_velocities():
     times, positions, velocities = minimum_jerk([0.0], [1.0], 2.0, points=8)
     trajectory = JointTrajectory(0.0, [0.0], times, positions, velocities)
-    for t, p, v in zip(times, positions, velocities):
+    for t, p, v in zip(times, positions, velocities, strict=True):
         position, velocity = trajectory.sample(t - 1e-9)
         assert position == pytest.approx(p, abs=1e-6)
         assert velocity == pytest.approx(v, abs=1e-4)
     # between points the spline follows the minimum-jerk curve closely
     s = 0.3
-    exact = 10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5
+    exact = 10 * s**3 - 15 * s**4 + 6 * s**5
     assert trajectory.sample(0.6)[0][0] == pytest.approx(exact, abs=2e-3)
 
 
@@ -39,12 +39,15 @@ def test_minimum_jerk_ends_at_rest_within_the_speed_bound():
     assert np.max(np.abs(velocities[:, 1])) <= 1.875 * 2.0 / 1.5 + 1e-9
 
 
-@pytest.mark.parametrize('times, positions, message', [
-    ([], [], 'at least one point'),
-    ([1.0, 1.0], [[0.0], [1.0]], 'increasing'),
-    ([1.0], [[math.nan]], 'NaN'),
-    ([1.0], [[0.0, 1.0]], 'positions each'),
-])
+@pytest.mark.parametrize(
+    'times, positions, message',
+    [
+        ([], [], 'at least one point'),
+        ([1.0, 1.0], [[0.0], [1.0]], 'increasing'),
+        ([1.0], [[math.nan]], 'NaN'),
+        ([1.0], [[0.0, 1.0]], 'positions each'),
+    ],
+)
 def test_bad_trajectories_are_rejected(times, positions, message):
     with pytest.raises(TrajectoryError, match=message):
         JointTrajectory(0.0, [0.0], times, positions)

@@ -29,7 +29,7 @@ import numpy as np
 from grasp_similarity import tree_distance
 
 CASE_A, CASE_B, CASE_C = 0, 1, 2
-EXACT_EVERY = 64               # Euler bounds without an exact distance before one is forced
+EXACT_EVERY = 64  # Euler bounds without an exact distance before one is forced
 CASE_NAMES = {CASE_A: 'A (reuse)', CASE_B: 'B (copy)', CASE_C: 'C (new)'}
 
 
@@ -40,7 +40,7 @@ class Match:
     learner_id: str = ''
     distance: float = float('inf')
     decision: int = CASE_C
-    exact_distances: int = 0            # how many exact distances the search computed
+    exact_distances: int = 0  # how many exact distances the search computed
 
 
 def decide(distance, d_min, d_max):
@@ -53,8 +53,9 @@ def decide(distance, d_min, d_max):
 
 
 class TreeLibrary:
-
-    def __init__(self, distance='edit', d_min=0.015, d_max=0.075, max_nodes=64, pivots=0, pivot_from=200):
+    def __init__(
+        self, distance='edit', d_min=0.015, d_max=0.075, max_nodes=64, pivots=0, pivot_from=200
+    ):
         if not 0 <= d_min <= d_max:
             raise ValueError('need 0 <= d_min <= d_max')
         self.distance_name = distance
@@ -66,10 +67,10 @@ class TreeLibrary:
         # the alignment distance is not a metric: no pivots for it
         self._pivot_count = pivots if distance == 'edit' else 0
         self._pivot_from = max(pivot_from, pivots)
-        self._pivots = []                           # prepared pivot trees
-        self._to_pivots = np.zeros((0, 0))          # (n, pivots) exact distances
-        self._pack = None                           # the trees as arrays for the C search
-        self._widest = 0                            # nodes of the largest tree stored
+        self._pivots = []  # prepared pivot trees
+        self._to_pivots = np.zeros((0, 0))  # (n, pivots) exact distances
+        self._pack = None  # the trees as arrays for the C search
+        self._widest = 0  # nodes of the largest tree stored
 
     def __len__(self):
         return len(self.names)
@@ -81,7 +82,7 @@ class TreeLibrary:
             raise ValueError('object name and learner id must not be empty')
         self._widen(len(prepared), 2 * len(prepared))
         row = np.zeros(self._sorted.shape[1])
-        row[:len(prepared)] = prepared.sorted_lengths
+        row[: len(prepared)] = prepared.sorted_lengths
         to_pivots = np.array([self.distance(prepared, p) for p in self._pivots])
         self._widest = max(self._widest, len(prepared))
         if name in self._index:
@@ -105,18 +106,18 @@ class TreeLibrary:
         ``needed``."""
         if needed > self._sorted.shape[1]:
             grown = np.zeros((len(self._sorted), columns))
-            grown[:, :self._sorted.shape[1]] = self._sorted
+            grown[:, : self._sorted.shape[1]] = self._sorted
             self._sorted = grown
 
     def _grow(self, row, to_pivots):
         n = len(self.trees)
-        if n > len(self._sorted):               # amortized growth of the arrays
+        if n > len(self._sorted):  # amortized growth of the arrays
             capacity = max(16, 2 * len(self._sorted))
             grown = np.zeros((capacity, self._sorted.shape[1]))
-            grown[:len(self._sorted)] = self._sorted
+            grown[: len(self._sorted)] = self._sorted
             self._sorted = grown
             pivots = np.zeros((capacity, self._to_pivots.shape[1]))
-            pivots[:len(self._to_pivots)] = self._to_pivots
+            pivots[: len(self._to_pivots)] = self._to_pivots
             self._to_pivots = pivots
         self._sorted[n - 1] = row
         if self._pivots:
@@ -128,13 +129,23 @@ class TreeLibrary:
         done = 0 if self._pack is None else self._pack[0]
         if done != len(self.trees):
             new = self.trees[done:]
-            parts = [[t.post_lengths for t in new], [t.post_leftmost for t in new],
-                     [t.keyroots for t in new], [t.euler for t in new]]
+            parts = [
+                [t.post_lengths for t in new],
+                [t.post_leftmost for t in new],
+                [t.keyroots for t in new],
+                [t.euler for t in new],
+            ]
             nodes = np.cumsum([len(t) for t in new]).astype(np.int32)
             keyroots = np.cumsum([len(t.keyroots) for t in new]).astype(np.int32)
             if self._pack is None:
-                old = [np.zeros(0), np.zeros(0, np.int32), np.zeros(0, np.int32), np.zeros(0),
-                       np.zeros(1, np.int32), np.zeros(1, np.int32)]
+                old = [
+                    np.zeros(0),
+                    np.zeros(0, np.int32),
+                    np.zeros(0, np.int32),
+                    np.zeros(0),
+                    np.zeros(1, np.int32),
+                    np.zeros(1, np.int32),
+                ]
             else:
                 old = list(self._pack[1:])
             arrays = [np.concatenate([old[k]] + parts[k]).astype(old[k].dtype) for k in range(4)]
@@ -145,11 +156,25 @@ class TreeLibrary:
 
     def _nearest_c(self, query, bounds, order, euler, pivot_distances, exact_every):
         index, distance, _, trees = tree_distance._ted.search(
-            query.post_lengths, query.post_leftmost, query.keyroots, query.euler, *self._packed(),
-            np.ascontiguousarray(order, dtype=np.int32), np.ascontiguousarray(bounds, dtype=np.float64),
-            float('inf'), bool(euler), int(exact_every))
-        return Match(True, self.names[index], self.learners[index], distance,
-                     decide(distance, self.d_min, self.d_max), pivot_distances + trees)
+            query.post_lengths,
+            query.post_leftmost,
+            query.keyroots,
+            query.euler,
+            *self._packed(),
+            np.ascontiguousarray(order, dtype=np.int32),
+            np.ascontiguousarray(bounds, dtype=np.float64),
+            float('inf'),
+            bool(euler),
+            int(exact_every),
+        )
+        return Match(
+            True,
+            self.names[index],
+            self.learners[index],
+            distance,
+            decide(distance, self.d_min, self.d_max),
+            pivot_distances + trees,
+        )
 
     def _choose_pivots(self):
         """Farthest-first pivots among the stored trees; their distances to all."""
@@ -174,7 +199,7 @@ class TreeLibrary:
         width = max(self._widest, len(query))
         self._widen(width, width)
         q = np.zeros(width)
-        q[:len(query)] = query.sorted_lengths
+        q[: len(query)] = query.sorted_lengths
         if tree_distance._ted is not None and n:
             bounds = np.empty(n)
             tree_distance._ted.sorted_bounds(self._sorted[:n], q, bounds)
@@ -200,17 +225,30 @@ class TreeLibrary:
         else:
             bounds, order = None, range(len(self.names))
         if prune and self.distance_name == 'edit' and tree_distance._ted is not None:
-            return self._nearest_c(query, bounds, order, euler, len(self._pivots) if pivots else 0, exact_every)
+            return self._nearest_c(
+                query, bounds, order, euler, len(self._pivots) if pivots else 0, exact_every
+            )
         best, best_k = float('inf'), -1
         computed = len(self._pivots) if prune and pivots else 0
         for k in order:
             if prune and bounds[k] >= best:
                 break
-            if prune and euler and best < float('inf') and tree_distance.euler_bound(query, self.trees[k]) >= best:
+            if (
+                prune
+                and euler
+                and best < float('inf')
+                and tree_distance.euler_bound(query, self.trees[k]) >= best
+            ):
                 continue
             d = self.distance(query, self.trees[k])
             computed += 1
             if d < best:
                 best, best_k = d, int(k)
-        return Match(True, self.names[best_k], self.learners[best_k], best,
-                     decide(best, self.d_min, self.d_max), computed)
+        return Match(
+            True,
+            self.names[best_k],
+            self.learners[best_k],
+            best,
+            decide(best, self.d_min, self.d_max),
+            computed,
+        )

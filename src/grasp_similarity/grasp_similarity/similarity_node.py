@@ -25,16 +25,25 @@ from grasp_similarity.tree_distance import TreeError
 
 
 class ObjectSimilarity(Node):
-
     def __init__(self):
         super().__init__('object_similarity')
 
         def p(name, default, description):
-            return self.declare_parameter(name, default, ParameterDescriptor(description=description)).value
-        distance = p('distance', 'edit', 'tree distance: edit (Zhang-Shasha) or alignment (Jiang-Wang-Zhang)')
+            return self.declare_parameter(
+                name, default, ParameterDescriptor(description=description)
+            ).value
+
+        distance = p(
+            'distance',
+            'edit',
+            'tree distance: edit (Zhang-Shasha) or alignment (Jiang-Wang-Zhang)',
+        )
         d_min = p('d_min', 0.015, 'm: case A (reuse) within this tree distance')
         d_max = p('d_max', 0.075, 'm: case B (copy) within this, case C beyond')
-        path = p('store_path', '', 'SQLite store; empty: $CELL_STORE or ./var/cell.db') or default_store_path()
+        path = (
+            p('store_path', '', 'SQLite store; empty: $CELL_STORE or ./var/cell.db')
+            or default_store_path()
+        )
         self.library = TreeLibrary(distance, d_min, d_max)
         self.store = Store(path)
         for name, parent, length, learner_id in self.store.objects():
@@ -44,21 +53,27 @@ class ObjectSimilarity(Node):
                 self.get_logger().error(f"stored object '{name}' skipped: {error}")
         self.create_service(QuerySimilarObject, 'object_similarity/query', self._query)
         self.create_service(StoreObject, 'object_similarity/store', self._store)
-        self.get_logger().info(f'store {path}: {len(self.library)} objects; {distance} distance, '
-                               f'D_min {d_min * 1000:.0f} mm, D_max {d_max * 1000:.0f} mm')
+        self.get_logger().info(
+            f'store {path}: {len(self.library)} objects; {distance} distance, '
+            f'D_min {d_min * 1000:.0f} mm, D_max {d_max * 1000:.0f} mm'
+        )
 
     def _query(self, request, response):
         try:
             started = time.perf_counter()
-            match = self.library.nearest((list(request.tree.parent), list(request.tree.branch_length)))
+            match = self.library.nearest(
+                (list(request.tree.parent), list(request.tree.branch_length))
+            )
             response.success, response.found = True, match.found
             response.decision = match.decision
             if match.found:
                 response.object_name, response.learner_id = match.object_name, match.learner_id
                 response.distance = float(match.distance)
-                response.message = (f"nearest '{match.object_name}' at {match.distance * 1000:.1f} mm: case "
-                                    f'{CASE_NAMES[match.decision]} ({match.exact_distances} exact distances, '
-                                    f'{(time.perf_counter() - started) * 1000:.1f} ms)')
+                response.message = (
+                    f"nearest '{match.object_name}' at {match.distance * 1000:.1f} mm: case "
+                    f'{CASE_NAMES[match.decision]} ({match.exact_distances} exact distances, '
+                    f'{(time.perf_counter() - started) * 1000:.1f} ms)'
+                )
             else:
                 response.distance = float('inf')
                 response.message = 'library empty: case C (new)'
@@ -73,7 +88,9 @@ class ObjectSimilarity(Node):
             self.library.add(request.object_name, tree, request.learner_id)
             self.store.save_object(request.object_name, *tree, request.learner_id)
             response.success = True
-            response.message = f"'{request.object_name}' stored with learner '{request.learner_id}'"
+            response.message = (
+                f"'{request.object_name}' stored with learner '{request.learner_id}'"
+            )
         except (TreeError, ValueError, StoreError) as error:
             response.success, response.message = False, f'not stored: {error}'
             self.get_logger().warning(f'store rejected: {error}')

@@ -33,7 +33,7 @@ from grasp_vision.medial_axis_tree import TreeError
 
 try:
     from grasp_similarity import _ted
-except ImportError:             # no compiled extension: the Python implementation
+except ImportError:  # no compiled extension: the Python implementation
     _ted = None
 
 
@@ -53,15 +53,15 @@ class PreparedTree:
         self.keyroots = np.array(keyroots, dtype=np.int32)
         self.sorted_lengths = np.sort(self.length)[::-1]
         euler, todo = [], [(0, False)]
-        while todo:                         # entering a node: +length; leaving it: -length
+        while todo:  # entering a node: +length; leaving it: -length
             node, leaving = todo.pop()
             euler.append(-self.length[node] if leaving else self.length[node])
             if not leaving:
                 todo.append((node, True))
                 todo.extend((child, False) for child in reversed(self.children[node]))
-        self.euler = np.array(euler, dtype=np.float64)      # the root leaves with -0.0
+        self.euler = np.array(euler, dtype=np.float64)  # the root leaves with -0.0
         subtree = self.length.copy()
-        for node in range(len(parent) - 1, 0, -1):      # preorder: children after parents
+        for node in range(len(parent) - 1, 0, -1):  # preorder: children after parents
             subtree[parent[node]] += subtree[node]
         self.subtree_length = subtree
 
@@ -76,14 +76,22 @@ def prepare(tree):
         return tree
     if isinstance(tree, tuple):
         return PreparedTree(*tree)
-    return PreparedTree(tree.parent, tree.length if hasattr(tree, 'length') else tree.branch_length)
+    return PreparedTree(
+        tree.parent, tree.length if hasattr(tree, 'length') else tree.branch_length
+    )
 
 
 def zhang_shasha(a, b):
     a, b = prepare(a), prepare(b)
     if _ted is not None:
-        return _ted.zhang_shasha(a.post_lengths, a.post_leftmost, a.keyroots,
-                                 b.post_lengths, b.post_leftmost, b.keyroots)
+        return _ted.zhang_shasha(
+            a.post_lengths,
+            a.post_leftmost,
+            a.keyroots,
+            b.post_lengths,
+            b.post_leftmost,
+            b.keyroots,
+        )
     return medial_axis_tree.edit_distance(a.tree, b.tree)
 
 
@@ -97,16 +105,16 @@ def alignment(a, b):
     a, b = prepare(a), prepare(b)
     ka, kb = a.children, b.children
     la, lb = a.length, b.length
-    gone_a, gone_b = a.subtree_length, b.subtree_length      # a whole subtree deleted / inserted
+    gone_a, gone_b = a.subtree_length, b.subtree_length  # a whole subtree deleted / inserted
 
     @functools.lru_cache(maxsize=None)
     def tree(i, j):
         """Alignment of subtree a[i] with subtree b[j] (JWZ 1995, the three cases)."""
         best = forest(i, 0, len(ka[i]), j, 0, len(kb[j])) + abs(la[i] - lb[j])
-        if kb[j]:           # j inserted above a[i]: a[i] aligned with one child of j, the rest inserted
+        if kb[j]:  # j inserted above a[i]: a[i] aligned with one child of j, the rest inserted
             rest = sum(gone_b[c] for c in kb[j])
             best = min(best, lb[j] + min(rest - gone_b[c] + tree(i, c) for c in kb[j]))
-        if ka[i]:           # i deleted: one of its children aligned with b[j], the rest deleted
+        if ka[i]:  # i deleted: one of its children aligned with b[j], the rest deleted
             rest = sum(gone_a[c] for c in ka[i])
             best = min(best, la[i] + min(rest - gone_a[c] + tree(c, j) for c in ka[i]))
         return best
@@ -120,15 +128,23 @@ def alignment(a, b):
         if qlo == qhi:
             return float(sum(gone_a[c] for c in ka[p][plo:phi]))
         s, t = ka[p][phi - 1], kb[q][qhi - 1]
-        best = min(forest(p, plo, phi - 1, q, qlo, qhi - 1) + tree(s, t),
-                   forest(p, plo, phi - 1, q, qlo, qhi) + gone_a[s],
-                   forest(p, plo, phi, q, qlo, qhi - 1) + gone_b[t])
+        best = min(
+            forest(p, plo, phi - 1, q, qlo, qhi - 1) + tree(s, t),
+            forest(p, plo, phi - 1, q, qlo, qhi) + gone_a[s],
+            forest(p, plo, phi, q, qlo, qhi - 1) + gone_b[t],
+        )
         # s deleted: its children join the alignment with a suffix of b's forest
         for k in range(qlo, qhi + 1):
-            best = min(best, la[s] + forest(p, plo, phi - 1, q, qlo, k) + forest(s, 0, len(ka[s]), q, k, qhi))
+            best = min(
+                best,
+                la[s] + forest(p, plo, phi - 1, q, qlo, k) + forest(s, 0, len(ka[s]), q, k, qhi),
+            )
         # t inserted: its children take a suffix of a's forest
         for k in range(plo, phi + 1):
-            best = min(best, lb[t] + forest(p, plo, k, q, qlo, qhi - 1) + forest(p, k, phi, t, 0, len(kb[t])))
+            best = min(
+                best,
+                lb[t] + forest(p, plo, k, q, qlo, qhi - 1) + forest(p, k, phi, t, 0, len(kb[t])),
+            )
         return best
 
     return float(tree(0, 0))
@@ -151,7 +167,9 @@ def euler_string_distance_python(a, b):
         diagonal, row[0] = row[0], row[0] + abs(u)
         for k, v in enumerate(y, start=1):
             up = row[k]
-            row[k] = min(up + abs(u), row[k - 1] + abs(v), diagonal + abs(u - v))    # other kind: |u| + |v|
+            row[k] = min(
+                up + abs(u), row[k - 1] + abs(v), diagonal + abs(u - v)
+            )  # other kind: |u| + |v|
             diagonal = up
     return float(row[-1])
 
@@ -162,8 +180,8 @@ def lower_bound(a, b):
     n = max(len(a), len(b))
     x = np.zeros(n)
     y = np.zeros(n)
-    x[:len(a)] = a.sorted_lengths
-    y[:len(b)] = b.sorted_lengths
+    x[: len(a)] = a.sorted_lengths
+    y[: len(b)] = b.sorted_lengths
     return float(np.abs(x - y).sum())
 
 
@@ -176,5 +194,14 @@ def distance_function(name):
     return DISTANCES[name]
 
 
-__all__ = ['PreparedTree', 'TreeError', 'prepare', 'zhang_shasha', 'zhang_shasha_python', 'alignment',
-           'lower_bound', 'euler_bound', 'distance_function']
+__all__ = [
+    'PreparedTree',
+    'TreeError',
+    'prepare',
+    'zhang_shasha',
+    'zhang_shasha_python',
+    'alignment',
+    'lower_bound',
+    'euler_bound',
+    'distance_function',
+]

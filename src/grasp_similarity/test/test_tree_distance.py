@@ -26,9 +26,12 @@ def random_tree(rng, n):
         order.append(u)
         for c in kids[u]:
             walk(c)
+
     walk(0)
     index = {u: i for i, u in enumerate(order)}
-    return [-1] + [index[parent[u]] for u in order[1:]], [0.0] + list(rng.uniform(0.002, 0.05, n - 1))
+    return [-1] + [index[parent[u]] for u in order[1:]], [0.0] + list(
+        rng.uniform(0.002, 0.05, n - 1)
+    )
 
 
 def test_hand_worked_edit_and_alignment():
@@ -47,12 +50,17 @@ def test_hand_worked_edit_and_alignment():
 def test_c_equals_python_and_bounds_hold_on_random_trees():
     rng = np.random.default_rng(1)
     for _ in range(300):
-        a, b = random_tree(rng, int(rng.integers(1, 14))), random_tree(rng, int(rng.integers(1, 14)))
+        a, b = (
+            random_tree(rng, int(rng.integers(1, 14))),
+            random_tree(rng, int(rng.integers(1, 14))),
+        )
         edit = td.zhang_shasha(a, b)
         assert edit == pytest.approx(td.zhang_shasha_python(a, b), abs=1e-12)
         assert td.lower_bound(a, b) <= edit + 1e-12
         assert td.euler_bound(a, b) <= edit + 1e-12
-        assert 2 * td.euler_bound(a, b) == pytest.approx(td.euler_string_distance_python(a, b), abs=1e-12)
+        assert 2 * td.euler_bound(a, b) == pytest.approx(
+            td.euler_string_distance_python(a, b), abs=1e-12
+        )
         assert edit <= td.alignment(a, b) + 1e-12
         assert edit == pytest.approx(td.zhang_shasha(b, a), abs=1e-12)
 
@@ -78,25 +86,31 @@ def test_euler_bound_by_hand():
 def test_the_bounded_euler_distance_is_exact_below_its_limit_and_a_bound_above():
     rng = np.random.default_rng(3)
     for _ in range(300):
-        a, b = td.prepare(random_tree(rng, int(rng.integers(1, 16)))), td.prepare(random_tree(rng, int(rng.integers(1, 16))))
+        a, b = (
+            td.prepare(random_tree(rng, int(rng.integers(1, 16)))),
+            td.prepare(random_tree(rng, int(rng.integers(1, 16)))),
+        )
         exact = td.euler_string_distance_python(a, b)
         for limit in (0.5 * exact, 0.9 * exact, exact, 1.1 * exact, 3 * exact + 0.01):
             bounded = td._ted.euler_distance(a.euler, b.euler, limit)
-            assert bounded <= exact + 1e-12                 # never above: still a lower bound
+            assert bounded <= exact + 1e-12  # never above: still a lower bound
             if exact < limit:
                 assert bounded == pytest.approx(exact, abs=1e-12)
             else:
                 assert bounded >= limit - 1e-12
 
 
-@pytest.mark.parametrize('tree, reason', [
-    (([], []), 'empty tree'),
-    (([0, 0], [0.0, 0.01]), 'root'),
-    (([-1, 2, 1], [0.0, 0.01, 0.01]), 'not an earlier node'),
-    (([-1, 0], [0.0, math.nan]), 'finite'),
-    (([-1, 0], [0.0, -0.01]), 'non-negative'),
-    (([-1, 0, 0], [0.0, 0.01]), 'branch lengths'),
-])
+@pytest.mark.parametrize(
+    'tree, reason',
+    [
+        (([], []), 'empty tree'),
+        (([0, 0], [0.0, 0.01]), 'root'),
+        (([-1, 2, 1], [0.0, 0.01, 0.01]), 'not an earlier node'),
+        (([-1, 0], [0.0, math.nan]), 'finite'),
+        (([-1, 0], [0.0, -0.01]), 'non-negative'),
+        (([-1, 0, 0], [0.0, 0.01]), 'branch lengths'),
+    ],
+)
 def test_bad_trees_are_rejected_with_a_reason(tree, reason):
     with pytest.raises(td.TreeError, match=reason):
         td.prepare(tree)
@@ -115,21 +129,33 @@ def test_library_search_is_exact_and_prunes(pivots):
         query = (parent, [abs(v) for v in query[1]])
         fast, slow = library.nearest(query), library.nearest(query, prune=False)
         python = library.nearest(query, euler=False)
-        assert fast.distance == pytest.approx(slow.distance) and fast.object_name == slow.object_name
+        assert (
+            fast.distance == pytest.approx(slow.distance) and fast.object_name == slow.object_name
+        )
         assert python.distance == pytest.approx(slow.distance)
         assert fast.exact_distances < 0.2 * len(stored)
-    for _ in range(10):         # unrelated queries: the multi-step search has most to do
-        query = random_tree(rng, int(rng.integers(2, 45)))      # may be larger than any stored
+    for _ in range(10):  # unrelated queries: the multi-step search has most to do
+        query = random_tree(rng, int(rng.integers(2, 45)))  # may be larger than any stored
         if not pivots:
-            assert library.bounds(query) == pytest.approx([td.lower_bound(query, t) for t in stored], abs=1e-12)
+            assert library.bounds(query) == pytest.approx(
+                [td.lower_bound(query, t) for t in stored], abs=1e-12
+            )
         fast, slow = library.nearest(query), library.nearest(query, prune=False)
         assert fast.distance == pytest.approx(slow.distance, abs=1e-12)
         for every in (1, 1000):
-            assert library.nearest(query, exact_every=every).distance == pytest.approx(slow.distance, abs=1e-12)
+            assert library.nearest(query, exact_every=every).distance == pytest.approx(
+                slow.distance, abs=1e-12
+            )
 
 
 def test_decisions_and_persistence(tmp_path):
-    assert [decide(d, 0.01, 0.04) for d in (0.0, 0.01, 0.02, 0.04, 0.05)] == [CASE_A, CASE_A, CASE_B, CASE_B, CASE_C]
+    assert [decide(d, 0.01, 0.04) for d in (0.0, 0.01, 0.02, 0.04, 0.05)] == [
+        CASE_A,
+        CASE_A,
+        CASE_B,
+        CASE_B,
+        CASE_C,
+    ]
     library = TreeLibrary('alignment', 0.01, 0.04)
     assert not library.nearest(T1).found
     library.add('ledge', ([-1, 0, 0], [0.0, 0.05, 0.05]), 'ledge')
@@ -138,8 +164,10 @@ def test_decisions_and_persistence(tmp_path):
     assert match.distance == pytest.approx(0.005)
     store = Store(str(tmp_path / 'cell.db'))
     store.save_object('ledge', [-1, 0, 0], [0.0, 0.05, 0.05], 'ledge')
-    store.save_object('ledge', [-1, 0, 0], [0.0, 0.06, 0.05], 'ledge')     # replaced, not doubled
+    store.save_object('ledge', [-1, 0, 0], [0.0, 0.06, 0.05], 'ledge')  # replaced, not doubled
     store.close()
-    assert Store(str(tmp_path / 'cell.db')).objects() == [('ledge', [-1, 0, 0], [0.0, 0.06, 0.05], 'ledge')]
+    assert Store(str(tmp_path / 'cell.db')).objects() == [
+        ('ledge', [-1, 0, 0], [0.0, 0.06, 0.05], 'ledge')
+    ]
     with pytest.raises(ValueError, match='unknown tree distance'):
         TreeLibrary('euclid')

@@ -16,24 +16,43 @@ class PinholeCamera:
     cy: float
     width: int
     height: int
-    position: np.ndarray          # optical centre in the table frame, m
-    rotation: np.ndarray          # optical frame axes (columns) in the table frame
+    position: np.ndarray  # optical centre in the table frame, m
+    rotation: np.ndarray  # optical frame axes (columns) in the table frame
 
     @classmethod
     def from_k(cls, k, width, height, position, rotation):
         k = np.asarray(k, dtype=float).reshape(3, 3)
-        return cls(k[0, 0], k[1, 1], k[0, 2], k[1, 2], int(width), int(height),
-                   np.asarray(position, dtype=float), np.asarray(rotation, dtype=float))
+        return cls(
+            k[0, 0],
+            k[1, 1],
+            k[0, 2],
+            k[1, 2],
+            int(width),
+            int(height),
+            np.asarray(position, dtype=float),
+            np.asarray(rotation, dtype=float),
+        )
 
     def valid(self):
-        return (self.fx > 0 and self.fy > 0 and self.width > 0 and self.height > 0
-                and np.all(np.isfinite(self.position)) and np.all(np.isfinite(self.rotation)))
+        return (
+            self.fx > 0
+            and self.fy > 0
+            and self.width > 0
+            and self.height > 0
+            and np.all(np.isfinite(self.position))
+            and np.all(np.isfinite(self.rotation))
+        )
 
     def rays(self, u, v):
         """Unit-depth ray directions (optical z = 1) of pixels, in the table frame."""
-        local = np.stack([(np.asarray(u, dtype=float) - self.cx) / self.fx,
-                          (np.asarray(v, dtype=float) - self.cy) / self.fy,
-                          np.ones(np.broadcast(u, v).shape)], axis=-1)
+        local = np.stack(
+            [
+                (np.asarray(u, dtype=float) - self.cx) / self.fx,
+                (np.asarray(v, dtype=float) - self.cy) / self.fy,
+                np.ones(np.broadcast(u, v).shape),
+            ],
+            axis=-1,
+        )
         return local @ self.rotation.T
 
     def to_plane(self, u, v, z):
@@ -44,7 +63,7 @@ class PinholeCamera:
 
     def points_from_depth(self, depth):
         """3D points (table frame) of every pixel of a depth image (m along optical z)."""
-        v, u = np.mgrid[0:self.height, 0:self.width]
+        v, u = np.mgrid[0 : self.height, 0 : self.width]
         return self.position + self.rays(u, v) * depth[..., None]
 
     def heights_from_depth(self, depth):
@@ -52,7 +71,7 @@ class PinholeCamera:
         the z of :meth:`points_from_depth`, without building the 3D points."""
         u = (np.arange(self.width) - self.cx) / self.fx
         v = (np.arange(self.height) - self.cy) / self.fy
-        r = self.rotation[2]          # the table z of the optical axes
+        r = self.rotation[2]  # the table z of the optical axes
         return self.position[2] + (r[0] * u[None, :] + r[1] * v[:, None] + r[2]) * depth
 
     def plane_projector(self, x, y):
@@ -63,12 +82,17 @@ class PinholeCamera:
 
         def at(z):
             depth = base[..., 2] + z * r[2]
-            return (self.cx + self.fx * (base[..., 0] + z * r[0]) / depth,
-                    self.cy + self.fy * (base[..., 1] + z * r[1]) / depth)
+            return (
+                self.cx + self.fx * (base[..., 0] + z * r[0]) / depth,
+                self.cy + self.fy * (base[..., 1] + z * r[1]) / depth,
+            )
+
         return at
 
     def project(self, points):
         """Pixel coordinates (u, v) of table-frame points."""
         local = (np.asarray(points, dtype=float) - self.position) @ self.rotation
-        return (self.cx + self.fx * local[..., 0] / local[..., 2],
-                self.cy + self.fy * local[..., 1] / local[..., 2])
+        return (
+            self.cx + self.fx * local[..., 0] / local[..., 2],
+            self.cy + self.fy * local[..., 1] / local[..., 2],
+        )

@@ -21,12 +21,14 @@ import math
 
 import numpy as np
 
+MAX_BEND = math.radians(30)  # rad; see the module docstring
+
 
 @dataclasses.dataclass
 class GraspPoints:
     p1: np.ndarray
     p2: np.ndarray
-    n1: np.ndarray          # internal unit normals
+    n1: np.ndarray  # internal unit normals
     n2: np.ndarray
 
 
@@ -43,9 +45,14 @@ class Quality:
 class Contour:
     """A closed polygon (n, 2), last vertex != first, with arc-length lookup."""
 
-    def __init__(self, points, flank=0.004, max_bend=math.radians(30)):
+    def __init__(self, points, flank=0.004, max_bend=MAX_BEND):
         points = np.asarray(points, dtype=float)
-        if points.ndim != 2 or points.shape[1] != 2 or len(points) < 3 or not np.all(np.isfinite(points)):
+        if (
+            points.ndim != 2
+            or points.shape[1] != 2
+            or len(points) < 3
+            or not np.all(np.isfinite(points))
+        ):
             raise ValueError('a contour needs at least 3 finite (x, y) vertices')
         self.points = points
         self.edges = np.roll(points, -1, axis=0) - points
@@ -55,12 +62,18 @@ class Contour:
         if self.perimeter <= 0:
             raise ValueError('a contour needs a positive perimeter')
         x, y = points[:, 0], points[:, 1]
-        self.orientation = 1.0 if float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y)) > 0 else -1.0
+        self.orientation = (
+            1.0 if float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y)) > 0 else -1.0
+        )
         self.flank, self.max_bend = flank, max_bend
 
     def point_at(self, arc):
         arc = arc % self.perimeter
-        k = int(np.clip(np.searchsorted(self.cumulative, arc, side='right') - 1, 0, len(self.points) - 1))
+        k = int(
+            np.clip(
+                np.searchsorted(self.cumulative, arc, side='right') - 1, 0, len(self.points) - 1
+            )
+        )
         s = 0.0 if self.lengths[k] == 0 else (arc - self.cumulative[k]) / self.lengths[k]
         return self.points[k] + s * self.edges[k]
 
@@ -81,8 +94,8 @@ class Contour:
         cross = e[:, 0] * direction[1] - e[:, 1] * direction[0]
         w = a - origin
         with np.errstate(divide='ignore', invalid='ignore'):
-            t = (w[:, 0] * e[:, 1] - w[:, 1] * e[:, 0]) / (-cross)     # along the ray
-            s = (w[:, 0] * direction[1] - w[:, 1] * direction[0]) / (-cross)   # along the edge
+            t = (w[:, 0] * e[:, 1] - w[:, 1] * e[:, 0]) / (-cross)  # along the ray
+            s = (w[:, 0] * direction[1] - w[:, 1] * direction[0]) / (-cross)  # along the edge
         ok = (np.abs(cross) > 1e-15) & (s >= 0) & (s < 1) & (t > t_min)
         if not np.any(ok):
             return None
@@ -130,7 +143,7 @@ def locate_s3(contour, com, axis_angle, axis_length, f1, f2, direction=1):
     side = 1.0 if (n1[0] * (com - p1)[1] - n1[1] * (com - p1)[0]) >= 0 else -1.0
     c, s = math.cos(side * f2), math.sin(side * f2)
     d2 = np.array([c * n1[0] - s * n1[1], s * n1[0] + c * n1[1]])
-    hit = contour.ray(p1, d2, t_min=1e-7)      # past P1 itself
+    hit = contour.ray(p1, d2, t_min=1e-7)  # past P1 itself
     if hit is None:
         return None
     p2, arc2 = hit

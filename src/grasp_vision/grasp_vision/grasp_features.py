@@ -62,7 +62,7 @@ def _acute(u, v):
 
 
 def _directed(u, v):
-    """Angle from line direction u to line direction v, counter-clockwise, modulo pi, in [0, pi)."""
+    """Angle from line direction u to direction v, counter-clockwise, modulo pi, in [0, pi)."""
     if np.linalg.norm(u) == 0 or np.linalg.norm(v) == 0:
         return 0.0
     angle = math.atan2(v[1], v[0]) - math.atan2(u[1], u[0])
@@ -84,7 +84,7 @@ def compute(contour, centroid, major_length, centre, yaw, max_opening, flank=0.0
     features = Features()
     features.d = abs(float((centroid - centre) @ normal_to_line)) / max(major_length, 1e-9)
     if not crossings:
-        return features                       # the line misses the object
+        return features  # the line misses the object
     t_max = max(crossings, key=lambda c: c[0])
     t_min = min(crossings, key=lambda c: c[0])
     features.fingers_cover = t_max[0] <= max_opening / 2 and t_min[0] >= -max_opening / 2

@@ -31,8 +31,8 @@ class Tree:
     """Rooted ordered tree in preorder: parent[0] == -1."""
 
     parent: list
-    length: list                    # m, branch leading to the node
-    position: list                  # (x, y) of the node, table frame
+    length: list  # m, branch leading to the node
+    position: list  # (x, y) of the node, table frame
 
     def __len__(self):
         return len(self.parent)
@@ -60,8 +60,10 @@ def validate(parent, length):
         raise TreeError('node 0 must be the root (parent -1)')
     for node in range(1, n):
         if not 0 <= parent[node] < node:
-            raise TreeError(f'node {node}: parent {parent[node]} is not an earlier node '
-                            '(preorder; cycles and dangling parents are not trees)')
+            raise TreeError(
+                f'node {node}: parent {parent[node]} is not an earlier node '
+                '(preorder; cycles and dangling parents are not trees)'
+            )
     if not all(math.isfinite(v) and v >= 0 for v in length):
         raise TreeError('branch lengths must be finite and non-negative')
 
@@ -69,13 +71,15 @@ def validate(parent, length):
 # --------------------------------------------------------------- skeleton graph
 def _skeleton_graph(skeleton):
     """Nodes (end points, junctions) and branches (pixel paths) of a 1-px skeleton."""
-    pixels = set(zip(*np.nonzero(skeleton)))
-    adjacent = {p: [(p[0] + dr, p[1] + dc) for dr, dc in _NEIGHBOURS if (p[0] + dr, p[1] + dc) in pixels]
-                for p in pixels}
+    pixels = set(zip(*np.nonzero(skeleton), strict=True))
+    adjacent = {
+        p: [(p[0] + dr, p[1] + dc) for dr, dc in _NEIGHBOURS if (p[0] + dr, p[1] + dc) in pixels]
+        for p in pixels
+    }
     neighbours = adjacent.__getitem__
     degree = {p: len(q) for p, q in adjacent.items()}
     nodes = {p for p, d in degree.items() if d != 2}
-    if not nodes and pixels:                   # a closed loop: cut it anywhere
+    if not nodes and pixels:  # a closed loop: cut it anywhere
         nodes = {min(pixels)}
     branches, seen = [], set()
     for start in nodes:
@@ -133,7 +137,7 @@ def skeleton_branches(grid, resolution, smoothing=0.001, spur_ratio=1.6, min_spu
         # all spurs at once: pruning one of a pair first would merge the other into a
         # longer branch that no longer looks like a spur
         for _, path, end in spurs:
-            for p in (path[1:] if path[0] != end else path[:-1]):
+            for p in path[1:] if path[0] != end else path[:-1]:
                 skeleton[p] = False
             skeleton[end] = False
 
@@ -141,6 +145,7 @@ def skeleton_branches(grid, resolution, smoothing=0.001, spur_ratio=1.6, min_spu
 def _farthest(adjacency, start):
     """Dijkstra over the branch graph: (farthest node, its distance, predecessor map)."""
     import heapq
+
     dist, previous, queue = {start: 0.0}, {start: None}, [(0.0, start)]
     while queue:
         d, node = heapq.heappop(queue)
@@ -169,7 +174,7 @@ def _centre_split(branches, resolution):
     while previous[node] is not None:
         node, path = previous[node]
         walk.append(path)
-    walk.reverse()                                 # paths from a to b
+    walk.reverse()  # paths from a to b
     remaining = diameter / 2.0
     for path in walk:
         length = _path_length(path, resolution)
@@ -180,7 +185,7 @@ def _centre_split(branches, resolution):
             key = path if path in branches else path[::-1]
             rest = [q for q in branches if q is not key and q != key]
             if 0 < k < len(path) - 1:
-                rest += [path[:k + 1][::-1], path[k:]]
+                rest += [path[: k + 1][::-1], path[k:]]
                 return path[k], rest
             return path[k], rest + [path]
         remaining -= length
@@ -214,12 +219,14 @@ def contract(tree, min_length):
             else:
                 out.append(child)
         return out
+
     visit(0, 0)
     return Tree(parent, length, position)
 
 
-def medial_axis_tree(silhouette, smoothing=0.001, spur_ratio=1.6, min_spur_fraction=0.08,
-                     min_branch=0.002):
+def medial_axis_tree(
+    silhouette, smoothing=0.001, spur_ratio=1.6, min_spur_fraction=0.08, min_branch=0.002
+):
     """The rooted ordered medial-axis tree of a :class:`Silhouette`."""
     r = silhouette.resolution
     branches, _ = skeleton_branches(silhouette.grid, r, smoothing, spur_ratio, min_spur_fraction)
@@ -227,7 +234,8 @@ def medial_axis_tree(silhouette, smoothing=0.001, spur_ratio=1.6, min_spur_fract
 
     def xy(p):
         return (x0 + p[1] * r, y0 + p[0] * r)
-    if not branches:                             # a blob: a single node
+
+    if not branches:  # a blob: a single node
         return Tree([-1], [0.0], [tuple(silhouette.centroid)])
     root, branches = _centre_split(branches, r)
     adjacency = {}
@@ -257,8 +265,11 @@ def medial_axis_tree(silhouette, smoothing=0.001, spur_ratio=1.6, min_spur_fract
         return total
 
     def visit(node_pixel, node_index, incoming):
-        out = [p for p in adjacency.get(node_pixel, [])
-               if (incoming is None or p != incoming[::-1]) and p[-1] not in visited]
+        out = [
+            p
+            for p in adjacency.get(node_pixel, [])
+            if (incoming is None or p != incoming[::-1]) and p[-1] not in visited
+        ]
         visited.update(p[-1] for p in out)
         if incoming is None:
             # counter-clockwise from the child carrying the most skeleton: stable where
@@ -273,6 +284,7 @@ def medial_axis_tree(silhouette, smoothing=0.001, spur_ratio=1.6, min_spur_fract
             length.append(_path_length(p, r))
             position.append(xy(p[-1]))
             visit(p[-1], len(parent) - 1, p)
+
     visit(root, 0, None)
     return contract(Tree(parent, length, position), min_branch)
 
@@ -289,11 +301,12 @@ def postorder(tree):
             walk(child)
         order.append(node)
         leftmost[node] = leftmost[kids[node][0]] if kids[node] else node
+
     walk(0)
     index = {node: k for k, node in enumerate(order)}
     lml = [index[leftmost[node]] for node in order]
     labels = [tree.length[node] for node in order]
-    keyroots = sorted({max(k for k in range(len(order)) if lml[k] == l) for l in set(lml)})
+    keyroots = sorted({max(k for k in range(len(order)) if lml[k] == m) for m in set(lml)})
     return labels, lml, keyroots
 
 
@@ -317,11 +330,15 @@ def edit_distance(a, b):
                 for y in range(1, n):
                     xi, yj = x + ioff, y + joff
                     if lmla[xi] == lmla[i] and lmlb[yj] == lmlb[j]:
-                        fd[x, y] = min(fd[x - 1, y] + la[xi], fd[x, y - 1] + lb[yj],
-                                       fd[x - 1, y - 1] + abs(la[xi] - lb[yj]))
+                        fd[x, y] = min(
+                            fd[x - 1, y] + la[xi],
+                            fd[x, y - 1] + lb[yj],
+                            fd[x - 1, y - 1] + abs(la[xi] - lb[yj]),
+                        )
                         td[xi, yj] = fd[x, y]
                     else:
                         p, q = lmla[xi] - 1 - ioff, lmlb[yj] - 1 - joff
-                        fd[x, y] = min(fd[x - 1, y] + la[xi], fd[x, y - 1] + lb[yj],
-                                       fd[p, q] + td[xi, yj])
+                        fd[x, y] = min(
+                            fd[x - 1, y] + la[xi], fd[x, y - 1] + lb[yj], fd[p, q] + td[xi, yj]
+                        )
     return float(td[-1, -1])

@@ -31,23 +31,31 @@ def look_at(eye, target):
 
 
 class SideCameraVision(Node):
-
     def __init__(self):
         super().__init__('side_camera_vision')
         p = lambda n, d, t: self.declare_parameter(n, d, ParameterDescriptor(description=t)).value  # noqa: E731
-        self.eye, self.rotation = look_at(p('camera.eye', [0.5, -0.55, 0.20], 'm, calibrated position'),
-                                          p('camera.target', [0.5, 0.0, 0.15], 'm, point on the optical axis'))
+        self.eye, self.rotation = look_at(
+            p('camera.eye', [0.5, -0.55, 0.20], 'm, calibrated position'),
+            p('camera.target', [0.5, 0.0, 0.15], 'm, point on the optical axis'),
+        )
         d = SideViewParameters()
-        self.params = SideViewParameters(radius=p('radius', d.radius, 'm around the tool axis'),
-                                         table_height=p('table_height', d.table_height, 'm'),
-                                         min_height_above_table=p('min_height_above_table',
-                                                                  d.min_height_above_table, 'm'),
-                                         finger_reach=p('finger_reach', d.finger_reach, 'm below the tool frame'))
+        self.params = SideViewParameters(
+            radius=p('radius', d.radius, 'm around the tool axis'),
+            table_height=p('table_height', d.table_height, 'm'),
+            min_height_above_table=p('min_height_above_table', d.min_height_above_table, 'm'),
+            finger_reach=p('finger_reach', d.finger_reach, 'm below the tool frame'),
+        )
         self.table_frame = p('table_frame', 'table', 'frame of the tool pose')
         self._pending = {}
-        self.create_subscription(Image, 'side_camera/depth/image_raw', lambda m: self._store(m, 'depth'), 5)
-        self.create_subscription(CameraInfo, 'side_camera/camera_info', lambda m: self._store(m, 'info'), 5)
-        self.create_subscription(PoseStamped, 'grasp_executor/tool_pose', lambda m: self._store(m, 'tool'), 5)
+        self.create_subscription(
+            Image, 'side_camera/depth/image_raw', lambda m: self._store(m, 'depth'), 5
+        )
+        self.create_subscription(
+            CameraInfo, 'side_camera/camera_info', lambda m: self._store(m, 'info'), 5
+        )
+        self.create_subscription(
+            PoseStamped, 'grasp_executor/tool_pose', lambda m: self._store(m, 'tool'), 5
+        )
         self.publisher = self.create_publisher(SideView, 'vision/side_view', 10)
 
     def _store(self, msg, kind):
@@ -71,7 +79,8 @@ class SideCameraVision(Node):
                 raise ValueError('depth image size differs from camera_info')
             tool = entry['tool'].pose.position
             view.object_visible, view.min_height = held_object_min_height(
-                depth, camera, (tool.x, tool.y, tool.z), self.params)
+                depth, camera, (tool.x, tool.y, tool.z), self.params
+            )
         except ValueError as error:
             self.get_logger().warning(f'side image rejected: {error}')
             return

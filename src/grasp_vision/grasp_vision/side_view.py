@@ -15,10 +15,10 @@ import numpy as np
 
 @dataclasses.dataclass
 class SideViewParameters:
-    radius: float = 0.20                  # m around the tool's vertical axis
-    table_height: float = 0.0             # m
+    radius: float = 0.20  # m around the tool's vertical axis
+    table_height: float = 0.0  # m
     min_height_above_table: float = 0.03  # m: lower points are the table and what lies on it
-    finger_reach: float = 0.012           # m: the fingertips end this far below the tool frame
+    finger_reach: float = 0.012  # m: the fingertips end this far below the tool frame
 
 
 def held_object_min_height(depth, camera, tool_position, params=None):
@@ -34,14 +34,14 @@ def held_object_min_height(depth, camera, tool_position, params=None):
     candidates = points[near & above]
     if len(candidates) == 0:
         return False, 0.0
-    lowest = float(np.percentile(candidates[:, 2], 0.5)) - tool[2]   # robust to a stray pixel
+    lowest = float(np.percentile(candidates[:, 2], 0.5)) - tool[2]  # robust to a stray pixel
     return bool(lowest < -p.finger_reach), lowest
 
 
 @dataclasses.dataclass
 class GradeParameters:
-    tolerance: float = 0.003      # m: a firm grip hangs within this of its reference
-    zero_drop: float = 0.030      # m: hanging this much lower than a firm grip grades 0
+    tolerance: float = 0.003  # m: a firm grip hangs within this of its reference
+    zero_drop: float = 0.030  # m: hanging this much lower than a firm grip grades 0
 
 
 def side_view_grade(min_height, grasp_height, held, finger_reach=0.012, params=None):
@@ -62,4 +62,6 @@ def side_view_grade(min_height, grasp_height, held, finger_reach=0.012, params=N
         raise ValueError('side_view_grade needs finite heights and 0 <= tolerance < zero_drop')
     firm = -max(grasp_height, finger_reach)
     drop = firm - min_height
-    return float(100.0 * np.clip(1.0 - (drop - p.tolerance) / (p.zero_drop - p.tolerance), 0.0, 1.0))
+    return float(
+        100.0 * np.clip(1.0 - (drop - p.tolerance) / (p.zero_drop - p.tolerance), 0.0, 1.0)
+    )

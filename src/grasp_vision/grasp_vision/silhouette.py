@@ -26,42 +26,42 @@ STATUS_OK, STATUS_NO_OBJECT, STATUS_CUT_BY_BORDER, STATUS_BAD_IMAGE = 0, 1, 2, 3
 
 @dataclasses.dataclass
 class SilhouetteParameters:
-    method: str = 'auto'                # auto (depth if given), depth, colour
-    height_threshold: float = 0.003     # m above the table: object (depth method)
-    colour_min_contrast: float = 25.0   # grey levels: the lowest colour threshold
-    table_height: float = 0.0           # m, the table plane
-    object_height: float = 0.01         # m, top height assumed without depth
-    min_area_px: int = 80               # smaller components are noise
-    resolution: float = 0.0005          # m per cell of the metric grid
-    contour_tolerance: float = 0.0005   # m, straight-segment simplification
-    open_px: int = 3                    # opening kernel against speckle noise
+    method: str = 'auto'  # auto (depth if given), depth, colour
+    height_threshold: float = 0.003  # m above the table: object (depth method)
+    colour_min_contrast: float = 25.0  # grey levels: the lowest colour threshold
+    table_height: float = 0.0  # m, the table plane
+    object_height: float = 0.01  # m, top height assumed without depth
+    min_area_px: int = 80  # smaller components are noise
+    resolution: float = 0.0005  # m per cell of the metric grid
+    contour_tolerance: float = 0.0005  # m, straight-segment simplification
+    open_px: int = 3  # opening kernel against speckle noise
     direction_tolerance: float = 0.001  # m: offsets that give the axis its direction
-    base_fraction: float = 0.15         # of the object's pixels: the lowest 2 mm height band this full is
-                                        # its low parts' top (depth; side walls seen in perspective are thinner)
+    base_fraction: float = 0.15  # of the object's pixels: the lowest 2 mm height band this full is
+    # its low parts' top (depth; side walls seen in perspective are thinner)
 
 
 @dataclasses.dataclass
 class Silhouette:
     status: int
     message: str
-    mask_px: np.ndarray = None          # bool (h, w) in the image
-    centroid_px: tuple = (0.0, 0.0)     # (u, v)
-    axis_angle_px: float = 0.0          # rad, image frame (u right, v down)
+    mask_px: np.ndarray = None  # bool (h, w) in the image
+    centroid_px: tuple = (0.0, 0.0)  # (u, v)
+    axis_angle_px: float = 0.0  # rad, image frame (u right, v down)
     area_px: float = 0.0
-    bbox_px: tuple = (0, 0, 0, 0)       # u, v, width, height
-    contour_px: np.ndarray = None       # (n, 2) polygon in pixels
-    grid: np.ndarray = None             # bool metric top-view mask, rows along y
-    grid_origin: tuple = (0.0, 0.0)     # table (x, y) of cell [0, 0]'s centre
+    bbox_px: tuple = (0, 0, 0, 0)  # u, v, width, height
+    contour_px: np.ndarray = None  # (n, 2) polygon in pixels
+    grid: np.ndarray = None  # bool metric top-view mask, rows along y
+    grid_origin: tuple = (0.0, 0.0)  # table (x, y) of cell [0, 0]'s centre
     resolution: float = 0.0
-    top_height: float = 0.0             # m, plane the silhouette lies in
-    centroid: np.ndarray = None         # (x, y) centre of area, table frame
-    axis_angle: float = 0.0             # rad in (-pi, pi]: the least-inertia axis, directed (see below)
-    area: float = 0.0                   # m^2
-    major_length: float = 0.0           # m
+    top_height: float = 0.0  # m, plane the silhouette lies in
+    centroid: np.ndarray = None  # (x, y) centre of area, table frame
+    axis_angle: float = 0.0  # rad in (-pi, pi]: the least-inertia axis, directed (see below)
+    area: float = 0.0  # m^2
+    major_length: float = 0.0  # m
     minor_length: float = 0.0
-    contour: np.ndarray = None          # (n, 2) closed polygon (last != first), table frame
-    occluded_area: float = 0.0          # m^2 next to the silhouette hidden by its taller parts
-    view_point: np.ndarray = None       # (x, y) over the tall parts: look from there to see around them
+    contour: np.ndarray = None  # (n, 2) closed polygon (last != first), table frame
+    occluded_area: float = 0.0  # m^2 next to the silhouette hidden by its taller parts
+    view_point: np.ndarray = None  # (x, y) over the tall parts: look from there to see around them
 
     @property
     def ok(self):
@@ -69,8 +69,12 @@ class Silhouette:
 
     def cell_centres(self):
         rows, cols = np.nonzero(self.grid)
-        return np.column_stack([self.grid_origin[0] + cols * self.resolution,
-                                self.grid_origin[1] + rows * self.resolution])
+        return np.column_stack(
+            [
+                self.grid_origin[0] + cols * self.resolution,
+                self.grid_origin[1] + rows * self.resolution,
+            ]
+        )
 
 
 def wrap_axis(angle):
@@ -99,7 +103,10 @@ def check_image(rgb, camera):
     if rgb.ndim != 3 or rgb.shape[2] != 3:
         return f'expected an RGB image, got shape {rgb.shape}'
     if rgb.shape[:2] != (camera.height, camera.width):
-        return f'image is {rgb.shape[1]}x{rgb.shape[0]}, camera_info says {camera.width}x{camera.height}'
+        return (
+            f'image is {rgb.shape[1]}x{rgb.shape[0]}, '
+            f'camera_info says {camera.width}x{camera.height}'
+        )
     if int(rgb.max()) < 10:
         return 'black image'
     if not camera.valid():
@@ -113,15 +120,19 @@ def score_image(rgb, depth, camera, params):
     if params.method == 'depth' and depth is None:
         raise ValueError('method depth needs a depth image')
     if use_depth:
-        height = camera.heights_from_depth(np.where(np.isfinite(depth), depth, 0.0)) - params.table_height
+        height = (
+            camera.heights_from_depth(np.where(np.isfinite(depth), depth, 0.0))
+            - params.table_height
+        )
         height[~np.isfinite(depth) | (depth <= 0)] = 0.0
         return height.astype(np.float32), params.height_threshold, True
     border = np.concatenate([rgb[0], rgb[-1], rgb[:, 0], rgb[:, -1]]).astype(np.float32)
     table = np.median(border, axis=0)
     score = np.linalg.norm(rgb.astype(np.float32) - table, axis=2)
     blurred = cv2.GaussianBlur(score, (3, 3), 0)
-    otsu, _ = cv2.threshold(np.clip(blurred, 0, 255).astype(np.uint8), 0, 255,
-                            cv2.THRESH_BINARY + cv2.THRESH_OTSU)
+    otsu, _ = cv2.threshold(
+        np.clip(blurred, 0, 255).astype(np.uint8), 0, 255, cv2.THRESH_BINARY + cv2.THRESH_OTSU
+    )
     return blurred, max(float(otsu), params.colour_min_contrast), False
 
 
@@ -141,19 +152,26 @@ def extract(rgb, depth, camera, params=None):
     if count <= 1 or stats[1:, cv2.CC_STAT_AREA].max() < params.min_area_px:
         return Silhouette(STATUS_NO_OBJECT, 'no object in the image')
     label = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
-    u0, v0, w, h = (int(stats[label, k]) for k in (cv2.CC_STAT_LEFT, cv2.CC_STAT_TOP,
-                                                   cv2.CC_STAT_WIDTH, cv2.CC_STAT_HEIGHT))
-    component = np.zeros(labels.shape, bool)       # its holes lie inside its bounding box
-    component[v0:v0 + h, u0:u0 + w] = fill_holes(labels[v0:v0 + h, u0:u0 + w] == label)
+    u0, v0, w, h = (
+        int(stats[label, k])
+        for k in (cv2.CC_STAT_LEFT, cv2.CC_STAT_TOP, cv2.CC_STAT_WIDTH, cv2.CC_STAT_HEIGHT)
+    )
+    component = np.zeros(labels.shape, bool)  # its holes lie inside its bounding box
+    component[v0 : v0 + h, u0 : u0 + w] = fill_holes(labels[v0 : v0 + h, u0 : u0 + w] == label)
     cut = u0 == 0 or v0 == 0 or u0 + w >= camera.width or v0 + h >= camera.height
-    result = Silhouette(STATUS_CUT_BY_BORDER if cut else STATUS_OK,
-                        'object cut by the image border' if cut else 'ok', mask_px=component)
+    result = Silhouette(
+        STATUS_CUT_BY_BORDER if cut else STATUS_OK,
+        'object cut by the image border' if cut else 'ok',
+        mask_px=component,
+    )
     m = cv2.moments(component.astype(np.uint8), binaryImage=True)
     result.area_px = float(m['m00'])
     result.centroid_px = (m['m10'] / m['m00'], m['m01'] / m['m00'])
     result.axis_angle_px = wrap_axis(0.5 * math.atan2(2 * m['mu11'], m['mu20'] - m['mu02']))
     result.bbox_px = (u0, v0, w, h)
-    contours, _ = cv2.findContours(component.astype(np.uint8), cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
+    contours, _ = cv2.findContours(
+        component.astype(np.uint8), cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE
+    )
     outline = max(contours, key=cv2.contourArea)
     result.contour_px = cv2.approxPolyDP(outline, 1.0, True).reshape(-1, 2).astype(float)
 
@@ -168,8 +186,12 @@ def extract(rgb, depth, camera, params=None):
 
 def _metric(result, score, threshold, component, camera, params, from_depth):
     r = params.resolution
-    corners_u = np.array([result.bbox_px[0] - 2, result.bbox_px[0] + result.bbox_px[2] + 2] * 2, float)
-    corners_v = np.array([result.bbox_px[1] - 2] * 2 + [result.bbox_px[1] + result.bbox_px[3] + 2] * 2, float)
+    corners_u = np.array(
+        [result.bbox_px[0] - 2, result.bbox_px[0] + result.bbox_px[2] + 2] * 2, float
+    )
+    corners_v = np.array(
+        [result.bbox_px[1] - 2] * 2 + [result.bbox_px[1] + result.bbox_px[3] + 2] * 2, float
+    )
     corners = camera.to_plane(corners_u, corners_v, result.top_height)
     x0, y0 = corners[:, 0].min() - 0.003, corners[:, 1].min() - 0.003
     x1, y1 = corners[:, 0].max() + 0.003, corners[:, 1].max() + 0.003
@@ -191,8 +213,13 @@ def _metric(result, score, threshold, component, camera, params, from_depth):
         top = float(np.percentile(score[component], 99))
         for h in np.arange(params.height_threshold, top + 0.002, 0.002):
             hu, hv = project(params.table_height + h)
-            seen = cv2.remap(score32, hu.astype(np.float32), hv.astype(np.float32), cv2.INTER_NEAREST,
-                             borderValue=0)
+            seen = cv2.remap(
+                score32,
+                hu.astype(np.float32),
+                hv.astype(np.float32),
+                cv2.INTER_NEAREST,
+                borderValue=0,
+            )
             match = np.abs(seen - h) < 0.0025
             consistent |= match
             cell_height[match] = h
@@ -202,10 +229,17 @@ def _metric(result, score, threshold, component, camera, params, from_depth):
     # of the object's low parts, not of its median: where tall parts cover most of the
     # view (two cubes on a ledge), half their height would leave the ledge out, and the
     # silhouette would be one cube or the other from one look to the next
-    base = _base_height(score[component], params) if from_depth else float(np.median(score[component]))
+    base = (
+        _base_height(score[component], params)
+        if from_depth
+        else float(np.median(score[component]))
+    )
     level = max(0.5 * base, threshold if not from_depth else 0.5 * threshold)
-    field = np.where(near & cv2.dilate(consistent.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool),
-                     sampled, 0.0)
+    field = np.where(
+        near & cv2.dilate(consistent.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool),
+        sampled,
+        0.0,
+    )
     grid = fill_holes(field > level)
     labels, n = ndimage.label(grid)
     if n > 1:
@@ -224,7 +258,9 @@ def _metric(result, score, threshold, component, camera, params, from_depth):
     rows, cols = np.nonzero(grid)
     heights = cell_height[rows, cols] if from_depth else np.ones(len(points))
     if _points_backwards(along, across, heights, params.direction_tolerance):
-        result.axis_angle = result.axis_angle + math.pi if result.axis_angle <= 0 else result.axis_angle - math.pi
+        result.axis_angle = (
+            result.axis_angle + math.pi if result.axis_angle <= 0 else result.axis_angle - math.pi
+        )
     # sub-cell outline: iso-contour of the filled field at the edge level, the field
     # smoothed at the scale of a pixel so that the staircase of a pixel-sharp edge
     # (depth images have no anti-aliasing) does not become a string of tiny segments
@@ -261,7 +297,11 @@ def _base_height(heights, params, band=0.002):
         return float(np.median(heights))
     counts, _ = np.histogram(heights, edges)
     full = np.flatnonzero(counts >= params.base_fraction * len(heights))
-    return float(0.5 * (edges[full[0]] + edges[full[0] + 1])) if len(full) else float(np.median(heights))
+    return (
+        float(0.5 * (edges[full[0]] + edges[full[0] + 1]))
+        if len(full)
+        else float(np.median(heights))
+    )
 
 
 def _occlusion(result, score32, cell_height, project, params, xs, ys):
@@ -272,11 +312,17 @@ def _occlusion(result, score32, cell_height, project, params, xs, ys):
     reported with the point above the tall parts, from where a second look sees them.
     """
     tu, tv = project(params.table_height)
-    seen = cv2.remap(score32, tu.astype(np.float32), tv.astype(np.float32), cv2.INTER_NEAREST, borderValue=0)
+    seen = cv2.remap(
+        score32, tu.astype(np.float32), tv.astype(np.float32), cv2.INTER_NEAREST, borderValue=0
+    )
     near = cv2.dilate(result.grid.astype(np.uint8), np.ones((7, 7), np.uint8)).astype(bool)
     # hidden by parts above the silhouette plane (an object's own side walls do not count)
-    hidden = near & ~result.grid & (seen > result.top_height - params.table_height + params.height_threshold)
-    result.occluded_area = float(hidden.sum()) * result.resolution ** 2
+    hidden = (
+        near
+        & ~result.grid
+        & (seen > result.top_height - params.table_height + params.height_threshold)
+    )
+    result.occluded_area = float(hidden.sum()) * result.resolution**2
     tall = result.grid & (cell_height > result.top_height + 0.01)
     if tall.any():
         rows, cols = np.nonzero(tall)
@@ -297,10 +343,10 @@ def _points_backwards(along, across, heights, tolerance):
     """
     weights = np.clip(heights, 0.0, None)
     for coordinate in (along, across):
-        box_centre = 0.5 * (coordinate.max() + coordinate.min())      # centre of area at 0
+        box_centre = 0.5 * (coordinate.max() + coordinate.min())  # centre of area at 0
         if abs(box_centre) > tolerance:
             return box_centre > 0
-        skew = float(np.mean(coordinate ** 3) / max(np.mean(coordinate ** 2), 1e-12) ** 1.5)
+        skew = float(np.mean(coordinate**3) / max(np.mean(coordinate**2), 1e-12) ** 1.5)
         if abs(skew) > 0.1:
             return skew > 0
     if weights.sum() > 0:

@@ -19,4 +19,6 @@ def theta_diff(axis_before, axis_after):
 
 def d_diff(centre_before, centre_after):
     """Displacement of the centre of area (m)."""
-    return float(np.linalg.norm(np.asarray(centre_after, float) - np.asarray(centre_before, float)))
+    return float(
+        np.linalg.norm(np.asarray(centre_after, float) - np.asarray(centre_before, float))
+    )

@@ -29,7 +29,7 @@ def test_f1_moves_along_the_axis_and_the_direction_flips_it(rect):
     assert pts.p1 == pytest.approx([0.025, 0.02])
     assert cs.quality(pts, (0, 0), 0.1).d == pytest.approx(0.25)
     back = cs.locate_s3(rect, (0, 0), 0.0, 0.1, 0.25, 0.0, direction=-1)
-    assert back.p1 == pytest.approx([-0.025, -0.02])       # left of -x is -y
+    assert back.p1 == pytest.approx([-0.025, -0.02])  # left of -x is -y
 
 
 def test_f2_turns_towards_the_centre_of_mass(rect):
@@ -45,8 +45,8 @@ def test_f2_turns_towards_the_centre_of_mass(rect):
 
 
 def test_corners_and_outside_starts_are_invalid(rect):
-    assert cs.locate_s3(rect, (0, 0), 0.0, 0.1, 0.49, 0.0) is None     # P1 1 mm from a corner
-    assert cs.locate_s3(rect, (0, 0), 0.0, 0.1, 0.6, 0.0) is None      # starts outside the object
+    assert cs.locate_s3(rect, (0, 0), 0.0, 0.1, 0.49, 0.0) is None  # P1 1 mm from a corner
+    assert cs.locate_s3(rect, (0, 0), 0.0, 0.1, 0.6, 0.0) is None  # starts outside the object
     # a clockwise polygon gives the same internal normals
     pts = cs.locate_s3(cs.Contour(RECT[::-1]), (0, 0), 0.0, 0.1, 0.0, 0.0)
     assert pts.n1 == pytest.approx([0.0, -1.0])
@@ -61,8 +61,9 @@ def test_s0_points_lie_on_the_boundary(rect):
             assert min(abs(abs(point[0]) - 0.05), abs(abs(point[1]) - 0.02)) < 1e-12
 
 
-@pytest.mark.parametrize('points', [[(0, 0), (1, 1)], [(0, 0), (1, 0), (math.nan, 1)], np.zeros((3, 3))])
+@pytest.mark.parametrize(
+    'points', [[(0, 0), (1, 1)], [(0, 0), (1, 0), (math.nan, 1)], np.zeros((3, 3))]
+)
 def test_bad_contours_are_rejected(points):
     with pytest.raises(ValueError, match='contour'):
         cs.Contour(points)
-

@@ -40,14 +40,17 @@ def test_slanted_line_angles():
 
 
 def test_turning_the_line_either_way_gives_different_states():
-    plus, minus = features(0.0, 0.0, HALF_PI + math.radians(20)), features(0.0, 0.0, HALF_PI - math.radians(20))
+    plus, minus = (
+        features(0.0, 0.0, HALF_PI + math.radians(20)),
+        features(0.0, 0.0, HALF_PI - math.radians(20)),
+    )
     assert plus.length == pytest.approx(minus.length)
     assert plus.theta == pytest.approx((math.radians(70),) * 4)
     assert minus.theta == pytest.approx((math.radians(110),) * 4)
 
 
 def test_near_a_corner_one_flank_turns_the_corner():
-    f = features(0.028, 0.0, HALF_PI)             # 2 mm from the end; flanks reach 5 mm
+    f = features(0.028, 0.0, HALF_PI)  # 2 mm from the end; flanks reach 5 mm
     off_normal = sorted(abs(t - HALF_PI) for t in f.theta)
     assert off_normal[-1] > math.radians(30) and off_normal[0] == pytest.approx(0.0, abs=1e-9)
 

@@ -23,11 +23,17 @@ def test_depth_32fc1():
     assert np.array_equal(image_to_array(msg), depth)
 
 
-@pytest.mark.parametrize('msg, message', [
-    (Image(), 'empty image'),
-    (Image(height=1, width=1, encoding='mono16', step=2, data=b'\0\0'), 'unsupported encoding'),
-    (Image(height=2, width=2, encoding='rgb8', step=6, data=b'\0' * 6), 'shorter than'),
-])
+@pytest.mark.parametrize(
+    'msg, message',
+    [
+        (Image(), 'empty image'),
+        (
+            Image(height=1, width=1, encoding='mono16', step=2, data=b'\0\0'),
+            'unsupported encoding',
+        ),
+        (Image(height=2, width=2, encoding='rgb8', step=6, data=b'\0' * 6), 'shorter than'),
+    ],
+)
 def test_bad_images_get_a_reason(msg, message):
     with pytest.raises(ValueError, match=message):
         image_to_array(msg)

@@ -4,10 +4,10 @@ import math
 
 import numpy as np
 import pytest
+from synthetic import camera, rectangle, render
 
 from grasp_vision import medial_axis_tree as mat
 from grasp_vision import silhouette
-from synthetic import camera, rectangle, render
 
 
 def tree_of(polygons, noise=0.0, seed=0):
@@ -26,13 +26,15 @@ def test_a_ledge_is_a_root_with_two_branches_along_its_length():
 def test_a_t_has_one_junction_with_three_limbs():
     tree = tree_of([rectangle(0.0, 0.0, 0.15, 0.022, 0.0), rectangle(0.0, 0.05, 0.022, 0.1, 0.0)])
     kids = tree.children()
-    assert sum(1 for k in kids if not k) == 3                    # three limbs end in leaves
+    assert sum(1 for k in kids if not k) == 3  # three limbs end in leaves
     # rooted at the junction, or on a limb with the junction one node below
     assert sorted(len(k) for k in kids) in ([0, 0, 0, 3], [0, 0, 0, 2, 2])
 
 
 def test_noise_does_not_grow_branches():
-    sizes = {len(tree_of([rectangle(0.0, 0.0, 0.1, 0.022, 0.3)], noise=10.0, seed=s)) for s in range(5)}
+    sizes = {
+        len(tree_of([rectangle(0.0, 0.0, 0.1, 0.022, 0.3)], noise=10.0, seed=s)) for s in range(5)
+    }
     assert sizes == {3}
 
 
@@ -44,7 +46,7 @@ def test_edit_distance_hand_worked():
     a = tree([-1, 0, 0], [0.0, 1.0, 2.0])
     assert mat.edit_distance(a, a) == 0.0
     assert mat.edit_distance(a, tree([-1, 0, 0], [0.0, 1.0, 3.0])) == pytest.approx(1.0)
-    assert mat.edit_distance(a, tree([-1, 0], [0.0, 1.0])) == pytest.approx(2.0)       # delete a leaf
+    assert mat.edit_distance(a, tree([-1, 0], [0.0, 1.0])) == pytest.approx(2.0)  # delete a leaf
     # insert a node between root and a leaf: cost of its length
     assert mat.edit_distance(a, tree([-1, 0, 1, 0], [0.0, 0.5, 1.0, 2.0])) == pytest.approx(0.5)
     # order matters: swapping the children of an ordered tree costs
@@ -65,13 +67,16 @@ def test_edit_distance_is_symmetric_and_obeys_the_triangle_inequality():
             assert np.all(d[i, j] <= d[i, :] + d[:, j] + 1e-12)
 
 
-@pytest.mark.parametrize('parent, length, message', [
-    ([], [], 'empty'),
-    ([0, 0], [0.0, 1.0], 'root'),
-    ([-1, 2, 1], [0.0, 1.0, 1.0], 'earlier node'),
-    ([-1, 0], [0.0, math.nan], 'finite'),
-    ([-1, 0], [0.0], 'branch lengths'),
-])
+@pytest.mark.parametrize(
+    'parent, length, message',
+    [
+        ([], [], 'empty'),
+        ([0, 0], [0.0, 1.0], 'root'),
+        ([-1, 2, 1], [0.0, 1.0, 1.0], 'earlier node'),
+        ([-1, 0], [0.0, math.nan], 'finite'),
+        ([-1, 0], [0.0], 'branch lengths'),
+    ],
+)
 def test_bad_trees_are_rejected(parent, length, message):
     with pytest.raises(mat.TreeError, match=message):
         mat.validate(parent, length)

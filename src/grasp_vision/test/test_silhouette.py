@@ -4,9 +4,9 @@ import math
 
 import numpy as np
 import pytest
+from synthetic import camera, rectangle, render
 
 from grasp_vision import silhouette
-from synthetic import camera, rectangle, render
 
 
 @pytest.mark.parametrize('method', ['depth', 'colour'])
@@ -14,24 +14,32 @@ from synthetic import camera, rectangle, render
 def test_centre_axis_and_area_of_a_rectangle(method, yaw, angle):
     cam = camera(yaw=yaw, x=0.01, y=-0.02)
     rgb, depth = render(cam, [rectangle(0.012, -0.015, 0.075, 0.022, angle)], noise=2.0)
-    s = silhouette.extract(rgb, depth if method == 'depth' else None, cam,
-                           silhouette.SilhouetteParameters(method=method))
+    s = silhouette.extract(
+        rgb,
+        depth if method == 'depth' else None,
+        cam,
+        silhouette.SilhouetteParameters(method=method),
+    )
     assert s.status == silhouette.STATUS_OK
     assert np.linalg.norm(s.centroid - [0.012, -0.015]) < 0.0005
     assert abs(silhouette.wrap_axis(s.axis_angle - angle)) < math.radians(0.5)
     assert s.area == pytest.approx(0.075 * 0.022, rel=0.03)
     assert s.major_length == pytest.approx(0.075, abs=0.002)
     assert s.top_height == pytest.approx(0.01, abs=0.001)
-    assert len(s.contour) <= 16                      # four sides, rounded corners, not hundreds
+    assert len(s.contour) <= 16  # four sides, rounded corners, not hundreds
 
 
-@pytest.mark.parametrize('colour', [(220, 160, 100), (30, 60, 200), (200, 200, 40), (250, 250, 250)])
+@pytest.mark.parametrize(
+    'colour', [(220, 160, 100), (30, 60, 200), (200, 200, 40), (250, 250, 250)]
+)
 @pytest.mark.parametrize('gain', [0.5, 1.0, 1.5])
 def test_colour_segmentation_holds_for_any_colour_and_lighting(colour, gain):
     cam = camera()
     table = tuple(min(255, int(c * gain)) for c in (90, 95, 100))
     lit = tuple(min(255, int(c * gain)) for c in colour)
-    rgb, _ = render(cam, [rectangle(0.0, 0.0, 0.05, 0.03, 0.4)], colour=lit, table=table, noise=3.0)
+    rgb, _ = render(
+        cam, [rectangle(0.0, 0.0, 0.05, 0.03, 0.4)], colour=lit, table=table, noise=3.0
+    )
     s = silhouette.extract(rgb, None, cam, silhouette.SilhouetteParameters(method='colour'))
     assert s.status == silhouette.STATUS_OK
     assert np.linalg.norm(s.centroid) < 0.0007
@@ -44,8 +52,9 @@ def test_holes_are_filled_and_noise_specks_ignored():
     rgb, depth = render(cam, [outer], noise=8.0)
     hole = render(cam, [rectangle(0.0, 0.0, 0.012, 0.012, 0.0)], colour=(90, 95, 100))[0]
     u, v = cam.project(np.array([[0.0, 0.0, 0.01]]))
-    rgb[int(v[0]) - 3:int(v[0]) + 4, int(u[0]) - 3:int(u[0]) + 4] = hole[int(v[0]) - 3:int(v[0]) + 4,
-                                                                       int(u[0]) - 3:int(u[0]) + 4]
+    rgb[int(v[0]) - 3 : int(v[0]) + 4, int(u[0]) - 3 : int(u[0]) + 4] = hole[
+        int(v[0]) - 3 : int(v[0]) + 4, int(u[0]) - 3 : int(u[0]) + 4
+    ]
     s = silhouette.extract(rgb, None, cam, silhouette.SilhouetteParameters(method='colour'))
     assert s.area == pytest.approx(0.075 * 0.022, rel=0.04)
 
@@ -53,7 +62,10 @@ def test_holes_are_filled_and_noise_specks_ignored():
 def test_statuses_for_bad_empty_and_cut_images():
     cam = camera()
     rgb, depth = render(cam, [rectangle(0.0, 0.0, 0.05, 0.02, 0.0)])
-    assert silhouette.extract(np.zeros((0, 0, 3), np.uint8), None, cam).status == silhouette.STATUS_BAD_IMAGE
+    assert (
+        silhouette.extract(np.zeros((0, 0, 3), np.uint8), None, cam).status
+        == silhouette.STATUS_BAD_IMAGE
+    )
     assert silhouette.extract(np.zeros_like(rgb), None, cam).status == silhouette.STATUS_BAD_IMAGE
     wrong = silhouette.extract(rgb[:100], None, cam)
     assert wrong.status == silhouette.STATUS_BAD_IMAGE and 'camera_info' in wrong.message

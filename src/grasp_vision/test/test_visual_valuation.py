@@ -7,9 +7,15 @@ import pytest
 from grasp_vision.visual_valuation import d_diff, theta_diff
 
 
-@pytest.mark.parametrize('before, after, expected', [
-    (0.1, 0.3, 0.2), (1.5, -1.5, math.pi - 3.0), (-0.2, 0.2, 0.4), (0.0, math.pi, 0.0),
-])
+@pytest.mark.parametrize(
+    'before, after, expected',
+    [
+        (0.1, 0.3, 0.2),
+        (1.5, -1.5, math.pi - 3.0),
+        (-0.2, 0.2, 0.4),
+        (0.0, math.pi, 0.0),
+    ],
+)
 def test_theta_diff_is_an_axis_difference(before, after, expected):
     assert theta_diff(before, after) == pytest.approx(expected)
 
