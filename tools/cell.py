@@ -133,6 +133,13 @@ def cmd_eval(args):
     return evaluation.main(args.args)
 
 
+def cmd_params(args):
+    from grasp_bringup import parameter_docs
+
+    os.environ.setdefault('CELL_ROOT', ROOT)
+    return parameter_docs.main(args.args)
+
+
 def cmd_objects(args):
     from grasp_sim import world_files
 
@@ -151,6 +158,8 @@ def main(argv):
         return cmd_eval(argparse.Namespace(args=rest))
     if command == 'objects':
         return cmd_objects(argparse.Namespace(args=rest))
+    if command == 'params':
+        return cmd_params(argparse.Namespace(args=rest))
     if command == 'experiment':
         return cmd_bench(argparse.Namespace(args=rest), 'experiments', 'experiment')
     if command == 'up':

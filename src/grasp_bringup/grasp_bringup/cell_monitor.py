@@ -5,29 +5,27 @@ wall time (a stopped /clock must not stop the report), and asks the simulator's
 ``sim/list_objects`` for the catalog it offers.
 """
 
-import rclpy
-from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile
 from rosgraph_msgs.msg import Clock as ClockMsg
 
+from grasp_common import node_main, parameters
+from grasp_common.parameters import Parameter
 from grasp_msgs.msg import CellStatus
 from grasp_msgs.srv import ListObjects
+
+PARAMETERS = (
+    Parameter('expected_nodes', ['sim'], 'names of the nodes the cell should have'),
+    Parameter('period', 1.0, 'of wall time between reports', 's', 0.01),
+)
 
 
 class CellMonitor(Node):
     def __init__(self):
         super().__init__('cell_monitor')
-        self.declare_parameter(
-            'expected_nodes',
-            ['sim'],
-            ParameterDescriptor(description='names of the nodes the cell should have'),
-        )
-        self.declare_parameter(
-            'period', 1.0, ParameterDescriptor(description='s of wall time between reports')
-        )
+        parameters.declare(self, PARAMETERS)
         self.add_on_set_parameters_callback(self._check_parameters)
         self._last_clock = None
         self._clock_at_last_report = None
@@ -92,15 +90,7 @@ class CellMonitor(Node):
 
 
 def main(args=None):
-    rclpy.init(args=args)
-    node = CellMonitor()
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    node_main.entry(CellMonitor, args=args)
 
 
 if __name__ == '__main__':

@@ -23,6 +23,7 @@ from grasp_learner.learner_core import ORIENTATION, POSITION, PersistentLearner
 from grasp_learner.store import Store
 from grasp_learner.supervisor_core import (
     AlgorithmParameters,
+    TrialSettings,
     grasp_from_record,
     initial_grasp,
     learn_grasp,
@@ -49,20 +50,6 @@ PHASES = {
     'hold': valuation_core.HOLD,
     'lower': valuation_core.LOWER,
 }
-
-
-@dataclasses.dataclass
-class TrialSettings:
-    """The supervisor's trial parameters (grasp_supervisor.yaml has the same defaults)."""
-
-    view_height: float = 0.40  # m
-    second_view_area: float = 3.0e-5  # m^2
-    approach_height: float = 0.10  # m
-    grasp_offset: float = 0.007  # m above half the object's height
-    gripper_force: float = 20.0  # N
-    hold_time: float = 0.8  # s
-    max_opening: float = 0.08  # m
-    search_view: tuple = (0.52, 0.0, 0.45)  # m: x, y, height to look for the object
 
 
 class Observation:

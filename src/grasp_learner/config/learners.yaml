@@ -1,5 +1,5 @@
-# orientation_learner and position_learner
+# Parameters of grasp_learner orientation_learner and position_learner. SI units, radians.
+# Only what the default cell sets differently from the node's defaults, each with the reason.
+# Every parameter, its default, range and meaning: docs/parameters.md (./cell params).
 /**:
-  ros__parameters:
-    store_path: ""            # empty: $CELL_STORE, else ./var/cell.db
-    seed: 0
+  ros__parameters: {}

@@ -10,19 +10,17 @@ Services:
 
 The knowledge base is loaded from the store at start, so a restarted node goes on where
 it was; a malformed one in the store stops the node with the reason rather than being
-overwritten. Parameters: grasp_learner.kamon.SchemeParameters' fields, ``store_path``,
-``seed``.
+overwritten.
 """
 
 import math
 import threading
 
 import numpy as np
-import rclpy
-from rcl_interfaces.msg import ParameterDescriptor
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
+from grasp_common import node_main, parameters
+from grasp_common.parameters import Parameter
 from grasp_learner import kamon
 from grasp_learner.learner_node import default_store_path
 from grasp_learner.store import Store
@@ -34,50 +32,60 @@ USABLE = (ObjectObservation.STATUS_OK, ObjectObservation.STATUS_CUT_BY_BORDER)
 KNOWLEDGE = 'kamon'
 
 
+_K = kamon.SchemeParameters()
+
+PARAMETERS = (
+    Parameter(
+        'estimator',
+        _K.estimator,
+        'the quality estimators a candidate must pass',
+        choices=tuple(kamon.ESTIMATORS),
+    ),
+    Parameter('success_grade', _K.success_grade, 'an estimate at least this is a go', '', 0, 100),
+    Parameter('store_grade', _K.store_grade, 'store a trial graded at least this', '', 0, 100),
+    Parameter(
+        'keep_grade', _K.keep_grade, 'delete an example whose average falls below', '', 0, 100
+    ),
+    Parameter(
+        'fail_grade',
+        _K.fail_grade,
+        'delete an example that matches a trial graded below',
+        '',
+        0,
+        100,
+    ),
+    Parameter('radius', _K.radius, 'initial matching radius (scaled quality space)', '', 1e-9),
+    Parameter(
+        'radius_shrink', _K.radius_shrink, 'radius factor after a failure it matched', '', 1e-9, 1
+    ),
+    Parameter(
+        'min_separation',
+        _K.min_separation,
+        'a new example is stored only this far from the others',
+        '',
+        0.0,
+    ),
+    Parameter('quality_scale', _K.quality_scale, 'weights of (a1, a2, d)', '', 0.0),
+    Parameter('margin_rate', _K.margin_rate, 'k of the ranges margins exp(-k n)', '', 0.0),
+    Parameter('rbf_width', _K.rbf_width, 'Gaussian width (scaled quality space)', '', 1e-9),
+    Parameter('f1_sigma', _K.f1_sigma, 'S3: f1 ~ N(0, sigma), in main-axis lengths', '', 0.0),
+    Parameter('f2_mean', _K.f2_mean, 'S3: f2 ~ N(mean, sigma), towards the centre of mass', 'rad'),
+    Parameter('f2_sigma', _K.f2_sigma, 'S3: sigma of f2', 'rad', 0.0),
+    Parameter(
+        'heuristic_tries', _K.heuristic_tries, 'S3 candidates before "not graspable"', '', 1
+    ),
+    Parameter('seed', 0, 'random draws of S3', '', 0),
+    Parameter('store_path', '', 'SQLite store; empty: $CELL_STORE or ./var/cell.db'),
+)
+
+
 class KamonLearner(Node):
     def __init__(self):
         super().__init__('kamon_learner')
-        d = kamon.SchemeParameters()
-
-        def p(name, default, text):
-            return self.declare_parameter(
-                name, default, ParameterDescriptor(description=text)
-            ).value
-
-        self.params = kamon.SchemeParameters(
-            success_grade=p('success_grade', d.success_grade, 'an estimate at least this is a go'),
-            store_grade=p('store_grade', d.store_grade, 'store a trial graded at least this'),
-            keep_grade=p(
-                'keep_grade', d.keep_grade, 'delete an example whose average falls below'
-            ),
-            fail_grade=p(
-                'fail_grade', d.fail_grade, 'delete an example matching a trial graded below'
-            ),
-            radius=p('radius', d.radius, 'initial matching radius (scaled quality space)'),
-            radius_shrink=p(
-                'radius_shrink', d.radius_shrink, 'radius factor after a failure it matched'
-            ),
-            min_separation=p(
-                'min_separation', d.min_separation, 'a new example is stored only this far away'
-            ),
-            quality_scale=tuple(
-                p('quality_scale', list(d.quality_scale), 'weights of (a1, a2, d)')
-            ),
-            margin_rate=p('margin_rate', d.margin_rate, 'k of the ranges margins exp(-k n)'),
-            rbf_width=p('rbf_width', d.rbf_width, 'Gaussian width (scaled quality space)'),
-            estimator=p('estimator', d.estimator, ', '.join(kamon.ESTIMATORS)),
-            f1_sigma=p('f1_sigma', d.f1_sigma, 'S3: f1 ~ N(0, sigma), main-axis lengths'),
-            f2_mean=p('f2_mean', d.f2_mean, 'S3: rad towards the centre of mass'),
-            f2_sigma=p('f2_sigma', d.f2_sigma, 'S3: rad'),
-            heuristic_tries=p(
-                'heuristic_tries', d.heuristic_tries, 'S3 candidates before "not graspable"'
-            ),
-        )
-        self.rng = np.random.default_rng(p('seed', 0, 'random draws of S3'))
-        self.store = Store(
-            p('store_path', '', 'SQLite store; empty: $CELL_STORE or ./var/cell.db')
-            or default_store_path()
-        )
+        values = parameters.declare(self, PARAMETERS)
+        self.params = parameters.build(kamon.SchemeParameters, values)
+        self.rng = np.random.default_rng(values['seed'])
+        self.store = Store(values['store_path'] or default_store_path())
         stored = self.store.load_knowledge(KNOWLEDGE)
         try:
             knowledge = (
@@ -97,6 +105,9 @@ class KamonLearner(Node):
         self.get_logger().info(
             f'knowledge base: {len(knowledge.examples)} examples after {knowledge.trials} trials'
         )
+
+    def close(self):
+        self.store.close()
 
     def _choose(self, request, response):
         obs = request.observation
@@ -181,18 +192,7 @@ class KamonLearner(Node):
 
 
 def main(args=None):
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = KamonLearner()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.store.close()
-            node.destroy_node()
-        rclpy.try_shutdown()
+    node_main.entry(KamonLearner, args=args, fatal=(ValueError, RuntimeError))
 
 
 if __name__ == '__main__':

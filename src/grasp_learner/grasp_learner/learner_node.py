@@ -10,11 +10,10 @@ Bad requests (unknown ids, wrong sizes, NaN) get success=false and a message.
 
 import os
 
-import rclpy
-from rcl_interfaces.msg import ParameterDescriptor
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
+from grasp_common import node_main, parameters
+from grasp_common.parameters import Parameter
 from grasp_learner.learner_core import ORIENTATION, POSITION, PersistentLearner
 from grasp_learner.store import Store
 from grasp_msgs.srv import CreateLearner, LearnTrail, LearnTransition, SelectAction
@@ -24,23 +23,19 @@ def default_store_path():
     return os.environ.get('CELL_STORE', os.path.join(os.getcwd(), 'var', 'cell.db'))
 
 
+PARAMETERS = (
+    Parameter('store_path', '', 'SQLite store; empty: $CELL_STORE or ./var/cell.db'),
+    Parameter('seed', 0, 'exploration seed', '', 0),
+)
+
+
 class LearnerNode(Node):
     def __init__(self, kind):
         super().__init__(f'{kind}_learner')
         self.kind = kind
-        path = (
-            self.declare_parameter(
-                'store_path',
-                '',
-                ParameterDescriptor(
-                    description='SQLite store; empty: $CELL_STORE or ./var/cell.db'
-                ),
-            ).value
-            or default_store_path()
-        )
-        self.seed = self.declare_parameter(
-            'seed', 0, ParameterDescriptor(description='exploration seed')
-        ).value
+        values = parameters.declare(self, PARAMETERS)
+        path = values['store_path'] or default_store_path()
+        self.seed = values['seed']
         self.store = Store(path)
         self.learners = {}
         if kind == ORIENTATION:
@@ -63,6 +58,9 @@ class LearnerNode(Node):
                 self.store, learner_id, self.kind, seed=self.seed
             )
         return self.learners[learner_id]
+
+    def close(self):
+        self.store.close()
 
     def _select(self, request, response):
         try:
@@ -129,25 +127,9 @@ class LearnerNode(Node):
         return response
 
 
-def _main(kind, args=None):
-    rclpy.init(args=args)
-    node = LearnerNode(kind)
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except RuntimeError:
-        if rclpy.ok():  # a take racing the shutdown on SIGINT is not an error
-            raise
-    finally:
-        node.store.close()
-        node.destroy_node()
-        rclpy.try_shutdown()
-
-
 def orientation_main(args=None):
-    _main(ORIENTATION, args)
+    node_main.entry(lambda: LearnerNode(ORIENTATION), args=args)
 
 
 def position_main(args=None):
-    _main(POSITION, args)
+    node_main.entry(lambda: LearnerNode(POSITION), args=args)

@@ -9,12 +9,11 @@ vision/observation, and publishes grasp_msgs/GraspValuation on self_valuation/va
 import collections
 
 import numpy as np
-import rclpy
 from geometry_msgs.msg import WrenchStamped
-from rcl_interfaces.msg import ParameterDescriptor
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
+from grasp_common import node_main, parameters
+from grasp_common.parameters import Parameter
 from grasp_learner import valuation
 from grasp_msgs.msg import GraspValuation, ObjectObservation, TrialPhase
 
@@ -25,38 +24,37 @@ def seconds(stamp):
     return stamp.sec + stamp.nanosec * 1e-9
 
 
+_D = valuation.ValuationParameters()
+WRENCH_RATE_BOUND = 250  # Hz: the buffer holds buffer_seconds of a wrench stream up to this
+
+PARAMETERS = (
+    Parameter('tare_window', _D.tare_window, 'before the descent: the free-hand tare', 's', 0.0),
+    Parameter('hold_skip', _D.hold_skip, 'of the hold skipped before averaging', 's', 0.0),
+    Parameter('lift_threshold', _D.lift_threshold, 'force step that means lifted', 'N', 0.0),
+    Parameter('slip_fraction', _D.slip_fraction, 'loss of the step that means slipped', '', 0, 1),
+    Parameter('d_scale', _D.d_scale, 'weighting of D_diff against Theta_diff', '1/m', 0.0),
+    Parameter('p_const', _D.p_const, 'orientation penalty of a failed grip', '', 0.0),
+    Parameter('torque_scale', _D.torque_scale, 'torque per unit of position penalty', 'N m', 0.0),
+    Parameter('position_const', _D.position_const, 'position penalty of a failed grip', '', 0.0),
+    Parameter(
+        'isotropic_ratio',
+        _D.isotropic_ratio,
+        'minor / major extent above which the least-inertia axis is undefined and Theta_diff '
+        'is not counted',
+        '',
+        0.0,
+        1.0,
+    ),
+    Parameter('buffer_seconds', 120.0, 'of wrench kept', 's', 1.0),
+)
+
+
 class SelfValuation(Node):
     def __init__(self):
         super().__init__('self_valuation')
-        d = valuation.ValuationParameters()
-        p = self._param
-        self.params = valuation.ValuationParameters(
-            tare_window=p(
-                'tare_window', d.tare_window, 's before the descent: the free-hand tare'
-            ),
-            hold_skip=p('hold_skip', d.hold_skip, 's of the hold skipped before averaging'),
-            lift_threshold=p(
-                'lift_threshold', d.lift_threshold, 'N of force step that means lifted'
-            ),
-            slip_fraction=p(
-                'slip_fraction', d.slip_fraction, 'loss of the step that means slipped'
-            ),
-            d_scale=p('d_scale', d.d_scale, '1/m weighting D_diff against Theta_diff'),
-            p_const=p('p_const', d.p_const, 'orientation penalty of a failed grip'),
-            torque_scale=p('torque_scale', d.torque_scale, 'N m per unit of position penalty'),
-            position_const=p(
-                'position_const', d.position_const, 'position penalty of a failed grip'
-            ),
-            isotropic_ratio=p(
-                'isotropic_ratio',
-                d.isotropic_ratio,
-                'minor / major extent above which the '
-                'least-inertia axis is undefined and Theta_diff is not counted',
-            ),
-        )
-        self.wrench = collections.deque(
-            maxlen=int(p('buffer_seconds', 120.0, 's of wrench kept') * 250)
-        )
+        values = parameters.declare(self, PARAMETERS)
+        self.params = parameters.build(valuation.ValuationParameters, values)
+        self.wrench = collections.deque(maxlen=int(values['buffer_seconds'] * WRENCH_RATE_BOUND))
         self.observations = collections.deque(maxlen=50)
         self.trials = {}
         self.create_subscription(
@@ -65,11 +63,6 @@ class SelfValuation(Node):
         self.create_subscription(TrialPhase, 'grasp_executor/phase', self._on_phase, 50)
         self.create_subscription(ObjectObservation, 'vision/observation', self._on_observation, 10)
         self.publisher = self.create_publisher(GraspValuation, 'self_valuation/valuation', 10)
-
-    def _param(self, name, default, description):
-        return self.declare_parameter(
-            name, default, ParameterDescriptor(description=description)
-        ).value
 
     def _on_wrench(self, msg):
         f, t = msg.wrench.force, msg.wrench.torque
@@ -156,18 +149,7 @@ class SelfValuation(Node):
 
 
 def main(args=None):
-    rclpy.init(args=args)
-    node = SelfValuation()
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except RuntimeError:
-        if rclpy.ok():  # a take racing the shutdown on SIGINT is not an error
-            raise
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    node_main.entry(SelfValuation, args=args)
 
 
 if __name__ == '__main__':

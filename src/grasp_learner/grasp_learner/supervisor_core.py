@@ -160,6 +160,20 @@ def continue_axis(axis, previous):
 # ------------------------------------------------------------------ Algorithm 1
 # What an episode that missed its goal hands on to the next one: its last grasp (Algorithm
 # 1 as written), the last grasp that held stably when the last one did not, or its best.
+@dataclasses.dataclass
+class TrialSettings:
+    """How the supervisor looks and grasps: the node's parameters and the in-process cell's."""
+
+    view_height: float = 0.40  # m
+    second_view_area: float = 3.0e-5  # m^2
+    approach_height: float = 0.10  # m
+    grasp_offset: float = 0.007  # m above half the object's height
+    gripper_force: float = 20.0  # N
+    hold_time: float = 0.8  # s
+    max_opening: float = 0.08  # m
+    search_view: tuple = (0.52, 0.0, 0.45)  # m: x, y, height to look for the object
+
+
 HAND_ON = ('last', 'stable', 'best')
 
 

@@ -20,20 +20,21 @@ import math
 import threading
 import time
 
-import rclpy
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
 from std_srvs.srv import Trigger
 
+from grasp_common import node_main, parameters
+from grasp_common.parameters import Parameter
 from grasp_learner.learner_node import default_store_path
 from grasp_learner.store import Store
 from grasp_learner.strategies import STRATEGIES, SUCCESS_GRADE
 from grasp_learner.supervisor_core import (
+    HAND_ON,
     AlgorithmParameters,
     ObjectGrasp,
+    TrialSettings,
     grasp_from_record,
     initial_grasp,
     learn_grasp,
@@ -67,99 +68,116 @@ class Failure(Exception):
     pass
 
 
+_A = AlgorithmParameters()
+_T = TrialSettings()
+
+PARAMETERS = (
+    Parameter(
+        'strategy',
+        'zhang',
+        "zhang (the two learners), hybrid (Kamon's proposal refined by them), kamon, "
+        'heuristic or centroid (one trial each); a goal may name its own',
+        choices=tuple(STRATEGIES),
+    ),
+    # Algorithm 1 (supervisor_core.AlgorithmParameters)
+    Parameter('steps_max', _A.steps_max, 'trials per learn_grasp goal at most', '', 1),
+    Parameter('orientation_steps', _A.orientation_steps, 'per orientation episode at most', '', 1),
+    Parameter('position_steps', _A.position_steps, 'per position episode at most', '', 1),
+    Parameter(
+        'orientation_tolerance',
+        _A.orientation_tolerance,
+        'locally optimal: orientation penalty above -this',
+        '',
+        0.0,
+    ),
+    Parameter('torque_threshold', _A.torque_threshold, 'globally optimal below', 'N m', 0.0),
+    Parameter(
+        'grasp_limit', _A.grasp_limit, 'the grasp point stays this close to the centre', 'm', 0.0
+    ),
+    Parameter(
+        'start_on_part',
+        _A.start_on_part,
+        'the first grasp on the medial axis when the centre of area is off the silhouette',
+    ),
+    Parameter(
+        'position_unstable',
+        _A.position_unstable,
+        'a position episode ends after this many grips in a row that did not hold; 0: never',
+        '',
+        0,
+    ),
+    Parameter(
+        'optimal_after_orientation',
+        _A.optimal_after_orientation,
+        "Algorithm 1's final test also after the orientation episode (a locally optimal "
+        'grip that held with |T| under the threshold ends the goal)',
+    ),
+    Parameter(
+        'optimal_needs_both',
+        _A.optimal_needs_both,
+        'the final test needs the local criterion too (the object did not move), not only a '
+        'stable grip with |T| under the threshold',
+    ),
+    Parameter(
+        'hand_on',
+        _A.hand_on,
+        'what an episode that misses its goal hands on: last, stable (the last grasp that '
+        'held, when the last did not) or best (highest penalty)',
+        choices=HAND_ON,
+    ),
+    Parameter(
+        'start_from_learned',
+        _A.start_from_learned,
+        "a known object's goal starts from its learned grasp (the best of its last goal), "
+        'tried as it is first',
+    ),
+    # looking and grasping (supervisor_core.TrialSettings)
+    Parameter('search_view', _T.search_view, 'x, y, height to look for the object', 'm'),
+    Parameter('view_height', _T.view_height, 'above the table for observations', 'm', 0.05),
+    Parameter(
+        'second_view_area',
+        _T.second_view_area,
+        'hidden behind tall parts above which to look again from over them',
+        'm^2',
+        0.0,
+    ),
+    Parameter('max_opening', _T.max_opening, 'gripper opening for a grasp', 'm', 0.0),
+    Parameter('gripper_force', _T.gripper_force, 'closing force', 'N', 0.0),
+    Parameter('hold_time', _T.hold_time, 'lifted hold the valuation averages over', 's', 0.0),
+    Parameter('approach_height', _T.approach_height, 'above the grasp, and lift height', 'm', 0.0),
+    Parameter('grasp_offset', _T.grasp_offset, "above half the object's height", 'm'),
+    Parameter('finger_reach', 0.012, 'the fingertips end this far below the tool frame', 'm'),
+    Parameter(
+        'use_similarity',
+        True,
+        'pick the position learner by tree distance '
+        '(object_similarity); false: one fresh learner per object name',
+    ),
+    Parameter('call_timeout', 120.0, 'of wall time for one call', 's', 0.1),
+    Parameter('side_view_timeout', 10.0, 'of wall time to wait for the side view', 's', 0.1),
+    Parameter('store_path', '', 'SQLite store; empty: $CELL_STORE or ./var/cell.db'),
+)
+
+
 class Supervisor(Node):
     def __init__(self):
         super().__init__('grasp_supervisor')
-        p = self._param
-        self.algorithm = AlgorithmParameters(
-            steps_max=p('steps_max', 30, 'trials per learn_grasp goal at most'),
-            orientation_steps=p('orientation_steps', 4, 'steps per orientation episode at most'),
-            position_steps=p('position_steps', 6, 'steps per position episode at most'),
-            orientation_tolerance=p('orientation_tolerance', 0.3, 'locally optimal above -this'),
-            torque_threshold=p('torque_threshold', 0.002, 'N m: globally optimal below'),
-            grasp_limit=p(
-                'grasp_limit', 0.06, 'm: the grasp point stays this close to the centre'
-            ),
-            start_on_part=p(
-                'start_on_part',
-                True,
-                'first grasp on the medial axis when the centre of area is off the silhouette',
-            ),
-            position_unstable=p(
-                'position_unstable',
-                0,
-                'a position episode ends after this many grips in a row '
-                'that did not hold; 0: never',
-            ),
-            optimal_after_orientation=p(
-                'optimal_after_orientation',
-                True,
-                "Algorithm 1's final test also after "
-                'the orientation episode (a locally optimal grip that held with |T| under '
-                'the threshold ends the goal)',
-            ),
-            optimal_needs_both=p(
-                'optimal_needs_both',
-                True,
-                'the final test needs the local criterion too (the '
-                'object did not move), not only a stable grip with |T| under the threshold',
-            ),
-            hand_on=p(
-                'hand_on',
-                'stable',
-                'what an episode that misses its goal hands on: last, stable (the last grasp '
-                'that held when the last one did not) or best',
-            ),
-            start_from_learned=p(
-                'start_from_learned',
-                True,
-                "a known object's goal starts from its learned grasp "
-                '(the best of its last goal), tried as it is first',
-            ),
-        )
-        self.search_view = p(
-            'search_view', [0.52, 0.0, 0.45], 'm: x, y, height to look for the object'
-        )
-        self.view_height = p('view_height', 0.40, 'm above the table for observations')
-        self.second_view_area = p(
-            'second_view_area',
-            3.0e-5,
-            'm^2 hidden behind tall parts above which to look again from over them',
-        )
-        self.max_opening = p('max_opening', 0.08, 'm')
-        self.grasp_force = p('gripper_force', 20.0, 'N')
-        self.hold_time = p('hold_time', 0.8, 's')
-        self.approach_height = p('approach_height', 0.10, 'm')
-        self.grasp_offset = p(
-            'grasp_offset', 0.007, 'm: grasp frame height above half the object height'
-        )
-        self.timeout = p('call_timeout', 120.0, 's of wall time for one call')
-        self.use_similarity = p(
-            'use_similarity',
-            True,
-            'pick the position learner by tree distance '
-            '(object_similarity); false: one fresh learner per object name',
-        )
-        self.strategy = p(
-            'strategy',
-            'zhang',
-            "zhang (the two learners), hybrid (Kamon's proposal refined by "
-            'them), kamon, heuristic or centroid (one trial each); a goal may name its own',
-        )
-        if self.strategy not in STRATEGIES:
-            raise ValueError(
-                f"strategy must be one of {', '.join(STRATEGIES)}, not '{self.strategy}'"
-            )
-        self.finger_reach = p(
-            'finger_reach', 0.012, 'm: the fingertips end this far below the tool frame'
-        )
-        self.side_view_timeout = p(
-            'side_view_timeout', 10.0, 's of wall time to wait for the side view'
-        )
-        path = (
-            p('store_path', '', 'SQLite store; empty: $CELL_STORE or ./var/cell.db')
-            or default_store_path()
-        )
+        v = parameters.declare(self, PARAMETERS)
+        self.algorithm = parameters.build(AlgorithmParameters, v)
+        self.search_view = v['search_view']
+        self.view_height = v['view_height']
+        self.second_view_area = v['second_view_area']
+        self.max_opening = v['max_opening']
+        self.grasp_force = v['gripper_force']
+        self.hold_time = v['hold_time']
+        self.approach_height = v['approach_height']
+        self.grasp_offset = v['grasp_offset']
+        self.timeout = v['call_timeout']
+        self.use_similarity = v['use_similarity']
+        self.strategy = v['strategy']
+        self.finger_reach = v['finger_reach']
+        self.side_view_timeout = v['side_view_timeout']
+        path = v['store_path'] or default_store_path()
         self.store = Store(path)
         group = ReentrantCallbackGroup()
         self._observations = []
@@ -227,10 +245,8 @@ class Supervisor(Node):
             cancel_callback=lambda _g: CancelResponse.ACCEPT,
         )
 
-    def _param(self, name, default, description):
-        return self.declare_parameter(
-            name, default, ParameterDescriptor(description=description)
-        ).value
+    def close(self):
+        self.store.close()
 
     # -------------------------------------------------------------- plumbing
     def _on_observation(self, msg):
@@ -684,19 +700,7 @@ class Supervisor(Node):
 
 
 def main(args=None):
-    rclpy.init(args=args)
-    node = Supervisor()
-    executor = MultiThreadedExecutor(num_threads=4)
-    executor.add_node(node)
-    try:
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        executor.shutdown(timeout_sec=1.0)
-        node.store.close()
-        node.destroy_node()
-        rclpy.try_shutdown()
+    node_main.entry(Supervisor, args=args, threads=4)
 
 
 if __name__ == '__main__':

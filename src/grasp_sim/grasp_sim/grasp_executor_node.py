@@ -12,10 +12,8 @@ every hand-camera image, from forward kinematics of the joint state at that time
 
 import bisect
 import collections
-import faulthandler
 import math
 import os
-import signal
 import threading
 import time
 
@@ -23,26 +21,22 @@ import numpy as np
 import pybullet_data
 import rclpy
 from geometry_msgs.msg import PoseStamped, WrenchStamped
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.duration import Duration
-from rclpy.executors import (
-    ExternalShutdownException,
-    MultiThreadedExecutor,
-    SingleThreadedExecutor,
-)
 from rclpy.node import Node
 from rclpy.time_source import TimeSource
 from sensor_msgs.msg import CameraInfo, JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
+from grasp_common import node_main, parameters
+from grasp_common.parameters import Parameter
 from grasp_msgs.action import ExecuteGrasp, GripperCommand, MoveHandCamera
 from grasp_msgs.msg import TrialPhase
 from grasp_sim import grasp_plan
 from grasp_sim.action_client import SafeActionClient
 from grasp_sim.arm_kinematics import ArmKinematics, KinematicsError
-from grasp_sim.cell_sim import quaternion_from_matrix
+from grasp_sim.cell_sim import SimConfig, quaternion_from_matrix
 from grasp_sim.trajectory import minimum_jerk
 
 
@@ -58,87 +52,110 @@ def stamp_seconds(stamp):
     return stamp.sec + stamp.nanosec * 1e-9
 
 
+_T = grasp_plan.Timing()
+_MOUNT = SimConfig()
+
+PARAMETERS = (
+    Parameter('robot_description_file', '', "the arm's URDF; empty: pybullet_data's Franka Panda"),
+    Parameter('base_link', 'panda_link0', 'arm base (= table frame)'),
+    Parameter('tip_link', 'panda_grasptarget', 'tool frame between the finger pads'),
+    Parameter('table_frame', 'table', 'frame of grasp goals'),
+    # the motions' timing (grasp_plan.Timing, shared with the in-process trial)
+    Parameter(
+        'max_joint_speed', _T.max_joint_speed, 'peak joint speed of planned motions', 'rad/s', 1e-3
+    ),
+    Parameter(
+        'max_joint_acceleration',
+        _T.max_joint_acceleration,
+        'peak joint acceleration of planned motions; 0: no limit',
+        'rad/s^2',
+        0.0,
+    ),
+    Parameter('min_motion_time', _T.min_motion_time, 'a planned motion takes at least', 's', 0.0),
+    Parameter(
+        'goal_tolerance', _T.goal_tolerance, 'joint error at which a motion is done', 'rad', 0.0
+    ),
+    Parameter(
+        'settle_speed', _T.settle_speed, 'joint speed below which the arm is settled', 'rad/s', 0.0
+    ),
+    Parameter(
+        'settle_timeout', _T.settle_timeout, 'of sim time to wait for it after a motion', 's', 0.0
+    ),
+    Parameter(
+        'still_before_descent',
+        _T.still_before_descent,
+        'of sim time the hand stands still above the grasp (the free-hand tare)',
+        's',
+        0.0,
+    ),
+    Parameter(
+        'still_before_close',
+        _T.still_before_close,
+        'of sim time at the grasp before the fingers close',
+        's',
+        0.0,
+    ),
+    Parameter(
+        'still_before_hold',
+        _T.still_before_hold,
+        'of sim time after the lift before the hold (the part comes to rest)',
+        's',
+        0.0,
+    ),
+    Parameter('motion_timeout_margin', 2.0, 'beyond the planned duration', 's', 0.0),
+    Parameter('gripper_timeout', 5.0, 'for a gripper goal', 's', 0.0),
+    Parameter('wall_timeout', 120.0, 'of wall time a wait may take (stalled clock)', 's', 0.1),
+    Parameter('min_wall_wait', 2.0, 'of wall time before a sim-time timeout counts', 's', 0.0),
+    Parameter('gripper.open_position', 0.08, 'finger gap when open', 'm', 0.0),
+    Parameter('gripper.open_effort', 20.0, 'force of opening', 'N', 0.0),
+    Parameter('trajectory_points', 10, 'points per planned motion', '', 2),
+    Parameter(
+        'contact_force',
+        10.0,
+        "a descent stops when the wrist force moves this far from the free hand's; 0: no guard",
+        'N',
+        0.0,
+    ),
+    Parameter(
+        'contact_window',
+        0.1,
+        "of sim time before the descent that give the free hand's force",
+        's',
+        0.0,
+    ),
+    Parameter(
+        'finger_joints',
+        ['panda_finger_joint1', 'panda_finger_joint2'],
+        'joints whose positions add up to the finger gap',
+    ),
+    Parameter('hand_camera.xyz', _MOUNT.hand_camera_xyz, 'optical frame in the tool frame', 'm'),
+    Parameter('hand_camera.rpy', _MOUNT.hand_camera_rpy, 'optical frame in the tool frame', 'rad'),
+)
+
+
 class GraspExecutor(Node):
     def __init__(self):
         super().__init__('grasp_executor')
-        p = self._param
-        urdf = p(
-            'robot_description_file', '', "the arm's URDF; empty: pybullet_data's Franka Panda"
+        v = parameters.declare(self, PARAMETERS)
+        urdf = v['robot_description_file'] or os.path.join(
+            pybullet_data.getDataPath(), 'franka_panda', 'panda.urdf'
         )
-        urdf = urdf or os.path.join(pybullet_data.getDataPath(), 'franka_panda', 'panda.urdf')
-        self.kinematics = ArmKinematics(
-            urdf,
-            p('base_link', 'panda_link0', 'arm base (= table frame)'),
-            p('tip_link', 'panda_grasptarget', 'tool frame between the pads'),
-        )
-        self.table_frame = p('table_frame', 'table', 'frame of grasp goals')
-        d = grasp_plan.Timing()
-        self.timing = grasp_plan.Timing(
-            max_joint_speed=p(
-                'max_joint_speed', d.max_joint_speed, 'rad/s, peak joint speed of planned motions'
-            ),
-            max_joint_acceleration=p(
-                'max_joint_acceleration',
-                d.max_joint_acceleration,
-                'rad/s^2, peak joint acceleration of planned motions; 0: no limit',
-            ),
-            min_motion_time=p(
-                'min_motion_time', d.min_motion_time, 's a planned motion takes at least'
-            ),
-            goal_tolerance=p(
-                'goal_tolerance', d.goal_tolerance, 'rad, joint error at which a motion is done'
-            ),
-            settle_speed=p(
-                'settle_speed', d.settle_speed, 'rad/s below which the arm counts as settled'
-            ),
-            settle_timeout=p(
-                'settle_timeout', d.settle_timeout, 's of sim time to wait for it after a motion'
-            ),
-            still_before_descent=p(
-                'still_before_descent',
-                d.still_before_descent,
-                's of sim time the hand stands still above the grasp (the free-hand tare)',
-            ),
-            still_before_close=p(
-                'still_before_close',
-                d.still_before_close,
-                's of sim time at the grasp before the fingers close',
-            ),
-            still_before_hold=p(
-                'still_before_hold',
-                d.still_before_hold,
-                's of sim time after the lift before the hold (the part comes to rest)',
-            ),
-        )
-        self.timeout_margin = p('motion_timeout_margin', 2.0, 's beyond the planned duration')
-        self.gripper_timeout = p('gripper_timeout', 5.0, 's for a gripper goal')
-        self.wall_timeout = p(
-            'wall_timeout', 120.0, 's of wall time a wait may take (stalled clock)'
-        )
-        self.min_wait = p('min_wall_wait', 2.0, 's of wall time before a sim-time timeout counts')
-        self.open_position = p('gripper.open_position', 0.08, 'm, finger gap when open')
-        self.open_effort = p('gripper.open_effort', 20.0, 'N')
-        self.points = p('trajectory_points', 10, 'points per planned motion')
-        self.contact_force = p(
-            'contact_force',
-            10.0,
-            'N: a descent stops when the wrist force moves this far '
-            "from the free hand's; 0: no guard",
-        )
-        self.contact_window = p(
-            'contact_window',
-            0.1,
-            "s of sim time before the descent that give the free hand's force",
-        )
-        self.finger_joints = p(
-            'finger_joints',
-            ['panda_finger_joint1', 'panda_finger_joint2'],
-            'joints whose positions add up to the finger gap',
-        )
+        self.kinematics = ArmKinematics(urdf, v['base_link'], v['tip_link'])
+        self.table_frame = v['table_frame']
+        self.timing = parameters.build(grasp_plan.Timing, v)
+        self.timeout_margin = v['motion_timeout_margin']
+        self.gripper_timeout = v['gripper_timeout']
+        self.wall_timeout = v['wall_timeout']
+        self.min_wait = v['min_wall_wait']
+        self.open_position = v['gripper.open_position']
+        self.open_effort = v['gripper.open_effort']
+        self.points = v['trajectory_points']
+        self.contact_force = v['contact_force']
+        self.contact_window = v['contact_window']
+        self.finger_joints = v['finger_joints']
         self._gap = None
         self.mount = grasp_plan.CameraMount(
-            tuple(p('hand_camera.xyz', [0.07, 0.0, -0.105], 'm')),
-            tuple(p('hand_camera.rpy', [0.0, 0.0, 0.0], 'rad')),
+            tuple(v['hand_camera.xyz']), tuple(v['hand_camera.rpy'])
         )
         self._joint_lock = threading.Lock()
         self._joint_history = collections.deque(maxlen=300)
@@ -212,11 +229,6 @@ class GraspExecutor(Node):
                 goal_callback=self._accept_if_idle,
                 cancel_callback=lambda _g: CancelResponse.ACCEPT,
             )
-
-    def _param(self, name, default, description):
-        return self.declare_parameter(
-            name, default, ParameterDescriptor(description=description)
-        ).value
 
     # ---------------------------------------------------------------- state
     def _on_joints(self, msg):
@@ -636,24 +648,13 @@ class GraspExecutor(Node):
 
 
 def main(args=None):
-    faulthandler.register(signal.SIGUSR1)  # kill -USR1 <pid>: print every thread's stack
-    rclpy.init(args=args)
-    node = GraspExecutor()
-    executor = MultiThreadedExecutor(num_threads=4)
-    executor.add_node(node)
-    intake = SingleThreadedExecutor()
-    intake.add_node(node.intake)
-    threading.Thread(target=intake.spin, daemon=True).start()
-    try:
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        executor.shutdown(timeout_sec=1.0)
-        intake.shutdown(timeout_sec=1.0)
-        node.intake.destroy_node()
-        node.destroy_node()
-        rclpy.try_shutdown()
+    node_main.entry(
+        GraspExecutor,
+        args=args,
+        threads=4,
+        fatal=(ValueError, KinematicsError),
+        side_nodes=lambda node: [node.intake],
+    )
 
 
 if __name__ == '__main__':

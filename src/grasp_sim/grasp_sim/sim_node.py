@@ -18,10 +18,8 @@ import rclpy
 from ament_index_python.packages import get_package_share_directory
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import WrenchStamped
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
@@ -29,6 +27,8 @@ from sensor_msgs.msg import CameraInfo, Image, JointState
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory
 
+from grasp_common import node_main, parameters
+from grasp_common.parameters import Parameter
 from grasp_msgs.action import GripperCommand
 from grasp_msgs.srv import GetObjectState, ListObjects, RemoveObject, ResetObject, SpawnObject
 from grasp_sim import cell_sim
@@ -85,27 +85,108 @@ class GripperGoal:
         self.canceled = False
 
 
+_D = SimConfig()
+
+
+def _camera_parameters(name, camera):
+    return (
+        Parameter(f'{name}.width', camera.width, 'image width', 'px', 8, 4096),
+        Parameter(f'{name}.height', camera.height, 'image height', 'px', 8, 4096),
+        Parameter(
+            f'{name}.vertical_fov', camera.vertical_fov, 'vertical field of view', 'rad', 0.01, 3.0
+        ),
+        Parameter(
+            f'{name}.noise_std', camera.noise_std, 'Gaussian sensor noise', 'grey levels', 0.0
+        ),
+        Parameter(f'{name}.rate', camera.rate, 'of sim time; 0: only on trigger', 'Hz', 0.0),
+    )
+
+
+PARAMETERS = (
+    Parameter('seed', _D.seed, 'seed of every random draw (poses, sensor noise)', '', 0),
+    Parameter('time_step', _D.time_step, 'of sim time per physics step', 's', 1e-4, 0.05),
+    Parameter('solver_iterations', _D.solver_iterations, 'contact solver iterations', '', 1),
+    Parameter('real_time_factor', 0.0, 'sim s per wall s; 0: as fast as possible', '', 0.0),
+    Parameter('arm_urdf', '', "the arm's URDF; empty: pybullet_data's Franka Panda"),
+    Parameter(
+        'reflex_force',
+        _D.reflex_force,
+        'a moving arm stops when the contact forces on hand and fingers sum to more '
+        '(collision reflex); 0: off',
+        'N',
+        0.0,
+    ),
+    Parameter('gripper.max_force', _D.gripper_max_force, 'per finger', 'N', 0.0),
+    Parameter('gripper.speed', _D.gripper_speed, 'of finger gap', 'm/s', 1e-4),
+    Parameter('gripper.finger_friction', _D.finger_friction, 'Coulomb coefficient', '', 0.0),
+    Parameter('gripper_timeout', 5.0, 'of sim time a gripper goal may take', 's', 0.0),
+    Parameter('ft.noise_force', _D.ft_noise_force, 'std of the force noise', 'N', 0.0),
+    Parameter('ft.noise_torque', _D.ft_noise_torque, 'std of the torque noise', 'N m', 0.0),
+    Parameter('ft.bias_force', _D.ft_bias_force, 'force bias', 'N'),
+    Parameter('ft.bias_torque', _D.ft_bias_torque, 'torque bias', 'N m'),
+    Parameter('table_frame', 'table', 'frame of the table (= world)'),
+    Parameter('ft_frame', 'ft_sensor', 'frame of the wrist F/T sensor'),
+    Parameter(
+        'ft_rate',
+        100.0,
+        "of sim time: the wrench topic (a 100 Hz controller manager's broadcaster)",
+        'Hz',
+        1.0,
+    ),
+    Parameter(
+        'clock_rate',
+        100.0,
+        'of sim time: /clock (every node with use_sim_time takes each message)',
+        'Hz',
+        1.0,
+    ),
+    Parameter('joint_state_rate', 100.0, 'of sim time: joint_states', 'Hz', 1.0),
+    Parameter('publish_depth', True, 'publish depth images too'),
+    Parameter('catalog_file', '', 'object catalog; empty: the package one'),
+    Parameter(
+        'object_dirs',
+        [],
+        "directories URDF objects may be loaded from; empty: pybullet_data's and the "
+        "package's objects",
+        element=str,
+    ),
+    Parameter('spawn_x', _D.spawn_x, 'range of random x', 'm'),
+    Parameter('spawn_y', _D.spawn_y, 'range of random y', 'm'),
+    Parameter('hand_camera.xyz', _D.hand_camera_xyz, 'optical frame in the tool frame', 'm'),
+    Parameter('hand_camera.rpy', _D.hand_camera_rpy, 'optical frame in the tool frame', 'rad'),
+    *_camera_parameters('hand_camera', _D.hand_camera),
+    Parameter('side_camera.eye', _D.side_camera_eye, 'fixed side camera position', 'm'),
+    Parameter('side_camera.target', _D.side_camera_target, 'a point on its optical axis', 'm'),
+    *_camera_parameters('side_camera', _D.side_camera),
+)
+_CONFIG_NAMES = {
+    'gripper.max_force': 'gripper_max_force',
+    'gripper.speed': 'gripper_speed',
+    'gripper.finger_friction': 'finger_friction',
+    'ft.noise_force': 'ft_noise_force',
+    'ft.noise_torque': 'ft_noise_torque',
+    'ft.bias_force': 'ft_bias_force',
+    'ft.bias_torque': 'ft_bias_torque',
+    'hand_camera.xyz': 'hand_camera_xyz',
+    'hand_camera.rpy': 'hand_camera_rpy',
+    'side_camera.eye': 'side_camera_eye',
+    'side_camera.target': 'side_camera_target',
+}
+
+
 class SimNode(Node):
     def __init__(self):
         super().__init__('sim')
-        self.config = self._read_config()
-        self.real_time_factor = self._param(
-            'real_time_factor', 0.0, 'sim s per wall s; 0: as fast as possible'
-        )
-        self.table_frame = self._param('table_frame', 'table', 'frame of the table (= world)')
-        self.ft_frame = self._param('ft_frame', 'ft_sensor', 'frame of the wrist F/T sensor')
-        self.ft_rate = self._param('ft_rate', 240.0, 'Hz (sim time) of the wrench topic')
-        self.clock_rate = self._param(
-            'clock_rate',
-            100.0,
-            'Hz (sim time) of /clock: every node with '
-            'use_sim_time takes each message, so keep it modest',
-        )
-        self.joint_state_rate = self._param('joint_state_rate', 100.0, 'Hz (sim time)')
-        self.publish_depth = self._param('publish_depth', True, 'publish depth images too')
-        self.gripper_timeout = self._param(
-            'gripper_timeout', 5.0, 's (sim) a gripper goal may take'
-        )
+        values = parameters.declare(self, PARAMETERS)
+        self.config = self._config(values)
+        self.real_time_factor = values['real_time_factor']
+        self.table_frame = values['table_frame']
+        self.ft_frame = values['ft_frame']
+        self.ft_rate = values['ft_rate']
+        self.clock_rate = values['clock_rate']
+        self.joint_state_rate = values['joint_state_rate']
+        self.publish_depth = values['publish_depth']
+        self.gripper_timeout = values['gripper_timeout']
         self.lock = SimLock()
         self.sim = CellSim(self.config)
         self.get_logger().info(
@@ -166,78 +247,24 @@ class SimNode(Node):
             self.create_service(srv, name, handler, callback_group=self._callbacks)
 
     # ------------------------------------------------------------- parameters
-    def _param(self, name, default, description):
-        return self.declare_parameter(
-            name, default, ParameterDescriptor(description=description)
-        ).value
+    def close(self):
+        self.sim.close()
 
-    def _read_config(self):
-        d = SimConfig()
-        share = get_package_share_directory('grasp_sim')
+    @staticmethod
+    def _config(values):
         import pybullet_data
 
-        c = SimConfig(
-            seed=self._param('seed', 0, 'seed of every random draw (poses, sensor noise)'),
-            time_step=self._param('time_step', d.time_step, 's of sim time per physics step'),
-            solver_iterations=self._param(
-                'solver_iterations', d.solver_iterations, 'contact solver iterations'
-            ),
-            arm_urdf=self._param(
-                'arm_urdf', '', "the arm's URDF; empty: pybullet_data's Franka Panda"
-            )
-            or d.arm_urdf,
-            reflex_force=self._param(
-                'reflex_force',
-                d.reflex_force,
-                'N: a moving arm stops when the contact '
-                'forces on hand and fingers sum to more (collision reflex); 0: off',
-            ),
-            gripper_max_force=self._param(
-                'gripper.max_force', d.gripper_max_force, 'N per finger'
-            ),
-            gripper_speed=self._param('gripper.speed', d.gripper_speed, 'm/s of finger gap'),
-            finger_friction=self._param(
-                'gripper.finger_friction', d.finger_friction, 'Coulomb coefficient'
-            ),
-            ft_noise_force=self._param(
-                'ft.noise_force', d.ft_noise_force, 'N, std of the force noise'
-            ),
-            ft_noise_torque=self._param(
-                'ft.noise_torque', d.ft_noise_torque, 'N m, std of the torque noise'
-            ),
-            ft_bias_force=tuple(self._param('ft.bias_force', list(d.ft_bias_force), 'N')),
-            ft_bias_torque=tuple(self._param('ft.bias_torque', list(d.ft_bias_torque), 'N m')),
-            catalog_file=self._param('catalog_file', '', 'object catalog; empty: the package one')
-            or os.path.join(share, 'objects', 'catalog.yaml'),
-            object_dirs=tuple(
-                self._param(
-                    'object_dirs',
-                    [pybullet_data.getDataPath(), os.path.join(share, 'objects')],
-                    'directories URDF objects may be loaded from',
-                )
-            ),
-            spawn_x=tuple(self._param('spawn_x', list(d.spawn_x), 'm, range of random x')),
-            spawn_y=tuple(self._param('spawn_y', list(d.spawn_y), 'm, range of random y')),
-            hand_camera_xyz=tuple(
-                self._param(
-                    'hand_camera.xyz',
-                    list(d.hand_camera_xyz),
-                    'm, optical frame in the tool frame',
-                )
-            ),
-            hand_camera_rpy=tuple(self._param('hand_camera.rpy', list(d.hand_camera_rpy), 'rad')),
-            side_camera_eye=tuple(self._param('side_camera.eye', list(d.side_camera_eye), 'm')),
-            side_camera_target=tuple(
-                self._param('side_camera.target', list(d.side_camera_target), 'm')
-            ),
+        share = get_package_share_directory('grasp_sim')
+        renamed = {_CONFIG_NAMES.get(name, name): value for name, value in values.items()}
+        c = parameters.build(SimConfig, renamed)
+        c.arm_urdf = values['arm_urdf'] or _D.arm_urdf
+        c.catalog_file = values['catalog_file'] or os.path.join(share, 'objects', 'catalog.yaml')
+        c.object_dirs = tuple(
+            values['object_dirs'] or (pybullet_data.getDataPath(), os.path.join(share, 'objects'))
         )
         for name, camera in (('hand_camera', c.hand_camera), ('side_camera', c.side_camera)):
-            defaults = d.hand_camera if name == 'hand_camera' else d.side_camera
-            camera.width = self._param(f'{name}.width', defaults.width, 'px')
-            camera.height = self._param(f'{name}.height', defaults.height, 'px')
-            camera.vertical_fov = self._param(f'{name}.vertical_fov', defaults.vertical_fov, 'rad')
-            camera.noise_std = self._param(f'{name}.noise_std', defaults.noise_std, 'grey levels')
-            camera.rate = self._param(f'{name}.rate', defaults.rate, 'Hz of sim time; 0: off')
+            for field in ('width', 'height', 'vertical_fov', 'noise_std', 'rate'):
+                setattr(camera, field, values[f'{name}.{field}'])
         return c
 
     # ------------------------------------------------------------ the loop
@@ -516,26 +543,7 @@ class SimNode(Node):
 
 
 def main(args=None):
-    rclpy.init(args=args)
-    try:
-        node = SimNode()
-    except (SimError, ValueError) as error:
-        rclpy.logging.get_logger('sim').fatal(str(error))
-        rclpy.try_shutdown()
-        raise SystemExit(1) from None
-    executor = MultiThreadedExecutor(num_threads=4)
-    executor.add_node(node)
-    spinner = threading.Thread(target=executor.spin, daemon=True)
-    spinner.start()
-    try:
-        node.run()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        executor.shutdown(timeout_sec=1.0)
-        node.sim.close()
-        node.destroy_node()
-        rclpy.try_shutdown()
+    node_main.entry(SimNode, args=args, threads=4, fatal=(SimError, ValueError), loop=SimNode.run)
 
 
 if __name__ == '__main__':

@@ -12,38 +12,37 @@ lengths) are rejected with the reason; the node keeps running.
 
 import time
 
-import rclpy
-from rcl_interfaces.msg import ParameterDescriptor
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
+from grasp_common import node_main, parameters
+from grasp_common.parameters import Parameter
 from grasp_learner.learner_node import default_store_path
 from grasp_learner.store import Store, StoreError
 from grasp_msgs.srv import QuerySimilarObject, StoreObject
 from grasp_similarity.library import CASE_NAMES, TreeLibrary
 from grasp_similarity.tree_distance import TreeError
 
+PARAMETERS = (
+    Parameter(
+        'distance',
+        'edit',
+        'tree distance: edit (Zhang-Shasha) or alignment (Jiang-Wang-Zhang)',
+        choices=('edit', 'alignment'),
+    ),
+    Parameter('d_min', 0.015, 'case A (reuse the learner) within this tree distance', 'm', 0.0),
+    Parameter('d_max', 0.075, 'case B (start from a copy) within this; case C beyond', 'm', 0.0),
+    Parameter('store_path', '', 'SQLite store; empty: $CELL_STORE or ./var/cell.db'),
+)
+
 
 class ObjectSimilarity(Node):
     def __init__(self):
         super().__init__('object_similarity')
-
-        def p(name, default, description):
-            return self.declare_parameter(
-                name, default, ParameterDescriptor(description=description)
-            ).value
-
-        distance = p(
-            'distance',
-            'edit',
-            'tree distance: edit (Zhang-Shasha) or alignment (Jiang-Wang-Zhang)',
-        )
-        d_min = p('d_min', 0.015, 'm: case A (reuse) within this tree distance')
-        d_max = p('d_max', 0.075, 'm: case B (copy) within this, case C beyond')
-        path = (
-            p('store_path', '', 'SQLite store; empty: $CELL_STORE or ./var/cell.db')
-            or default_store_path()
-        )
+        values = parameters.declare(self, PARAMETERS)
+        distance, d_min, d_max = values['distance'], values['d_min'], values['d_max']
+        if d_max < d_min:
+            raise ValueError(f'd_max {d_max} m is below d_min {d_min} m')
+        path = values['store_path'] or default_store_path()
         self.library = TreeLibrary(distance, d_min, d_max)
         self.store = Store(path)
         for name, parent, length, learner_id in self.store.objects():
@@ -57,6 +56,9 @@ class ObjectSimilarity(Node):
             f'store {path}: {len(self.library)} objects; {distance} distance, '
             f'D_min {d_min * 1000:.0f} mm, D_max {d_max * 1000:.0f} mm'
         )
+
+    def close(self):
+        self.store.close()
 
     def _query(self, request, response):
         try:
@@ -98,16 +100,7 @@ class ObjectSimilarity(Node):
 
 
 def main(args=None):
-    rclpy.init(args=args)
-    node = ObjectSimilarity()
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.store.close()
-        node.destroy_node()
-        rclpy.try_shutdown()
+    node_main.entry(ObjectSimilarity, args=args)
 
 
 if __name__ == '__main__':

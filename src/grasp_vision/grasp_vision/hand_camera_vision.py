@@ -6,17 +6,15 @@ Subscribes hand_camera/{image_raw, camera_info, depth/image_raw} and hand_camera
 Bad images get an observation with a status and a logged warning; the node goes on.
 """
 
-import faulthandler
-import signal
+import inspect
 
 import numpy as np
-import rclpy
 from geometry_msgs.msg import Point, PoseStamped
-from rcl_interfaces.msg import ParameterDescriptor
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from sensor_msgs.msg import CameraInfo, Image
 
+from grasp_common import node_main, parameters
+from grasp_common.parameters import Parameter
 from grasp_msgs.msg import MedialAxisTree, ObjectObservation
 from grasp_msgs.srv import ComputeGraspFeatures
 from grasp_vision import grasp_features, medial_axis_tree, silhouette
@@ -58,41 +56,80 @@ def key(stamp):
     return (stamp.sec, stamp.nanosec)
 
 
+_S = silhouette.SilhouetteParameters()
+_TREE = {
+    name: p.default
+    for name, p in inspect.signature(medial_axis_tree.medial_axis_tree).parameters.items()
+}
+
+PARAMETERS = (
+    Parameter(
+        'segmentation.method',
+        _S.method,
+        'auto: depth when there is a depth image, else colour distance from the table',
+        choices=('auto', 'depth', 'colour'),
+    ),
+    Parameter('segmentation.height_threshold', _S.height_threshold, 'above the table', 'm', 0.0),
+    Parameter(
+        'segmentation.colour_min_contrast',
+        _S.colour_min_contrast,
+        'least colour distance from the table',
+        'grey levels',
+        0.0,
+    ),
+    Parameter('segmentation.min_area_px', _S.min_area_px, 'smallest silhouette', 'px', 1),
+    Parameter('table_height', _S.table_height, 'table top in the table frame', 'm'),
+    Parameter('object_height', _S.object_height, 'top height assumed without depth', 'm', 0.0),
+    Parameter('metric_resolution', _S.resolution, 'cell of the top-view grid', 'm', 1e-5, 0.01),
+    Parameter(
+        'contour_tolerance', _S.contour_tolerance, 'straight-segment simplification', 'm', 0.0
+    ),
+    Parameter(
+        'tree.smoothing', _TREE['smoothing'], 'outline smoothing before the skeleton', 'm', 0.0
+    ),
+    Parameter(
+        'tree.spur_ratio',
+        _TREE['spur_ratio'],
+        'end branches shorter than this times the local half-width are pruned',
+        '',
+        0.0,
+    ),
+    Parameter(
+        'tree.min_spur_fraction',
+        _TREE['min_spur_fraction'],
+        'and end branches shorter than this times the object size',
+        '',
+        0.0,
+    ),
+    Parameter('tree.min_branch', _TREE['min_branch'], 'shorter branches are merged', 'm', 0.0),
+    Parameter('use_depth', True, 'wait for the depth image of each colour image'),
+    Parameter('table_frame', 'table', 'frame of the metric fields'),
+)
+_SILHOUETTE_NAMES = {
+    'method': 'segmentation.method',
+    'height_threshold': 'segmentation.height_threshold',
+    'colour_min_contrast': 'segmentation.colour_min_contrast',
+    'min_area_px': 'segmentation.min_area_px',
+    'table_height': 'table_height',
+    'object_height': 'object_height',
+    'resolution': 'metric_resolution',
+    'contour_tolerance': 'contour_tolerance',
+}
+
+
 class HandCameraVision(Node):
     def __init__(self):
         super().__init__('hand_camera_vision')
-        p = self._param
-        d = silhouette.SilhouetteParameters()
+        values = parameters.declare(self, PARAMETERS)
         self.params = silhouette.SilhouetteParameters(
-            method=p(
-                'segmentation.method', d.method, 'auto (depth when present), depth or colour'
-            ),
-            height_threshold=p(
-                'segmentation.height_threshold', d.height_threshold, 'm above the table'
-            ),
-            colour_min_contrast=p(
-                'segmentation.colour_min_contrast', d.colour_min_contrast, 'grey levels'
-            ),
-            table_height=p('table_height', d.table_height, 'm'),
-            object_height=p(
-                'object_height', d.object_height, 'm, top height assumed without depth'
-            ),
-            min_area_px=p('segmentation.min_area_px', d.min_area_px, 'px'),
-            resolution=p('metric_resolution', d.resolution, 'm per cell of the top-view grid'),
-            contour_tolerance=p('contour_tolerance', d.contour_tolerance, 'm'),
+            **{field: values[name] for field, name in _SILHOUETTE_NAMES.items()}
         )
-        self.tree_params = dict(
-            smoothing=p('tree.smoothing', 0.001, 'm, outline smoothing before the skeleton'),
-            spur_ratio=p(
-                'tree.spur_ratio', 1.6, 'spurs shorter than this x the local half-width go'
-            ),
-            min_spur_fraction=p(
-                'tree.min_spur_fraction', 0.08, 'and spurs shorter than this x object size'
-            ),
-            min_branch=p('tree.min_branch', 0.002, 'm, shorter branches are merged'),
-        )
-        self.use_depth = p('use_depth', True, 'wait for the depth image of each colour image')
-        self.table_frame = p('table_frame', 'table', 'frame of the metric fields')
+        self.tree_params = {
+            name: values[f'tree.{name}']
+            for name in ('smoothing', 'spur_ratio', 'min_spur_fraction', 'min_branch')
+        }
+        self.use_depth = values['use_depth']
+        self.table_frame = values['table_frame']
         self._pending = {}
         self._latest = None
         self.create_subscription(
@@ -109,11 +146,6 @@ class HandCameraVision(Node):
         )
         self.publisher = self.create_publisher(ObjectObservation, 'vision/observation', 10)
         self.create_service(ComputeGraspFeatures, 'vision/compute_grasp_features', self._features)
-
-    def _param(self, name, default, description):
-        return self.declare_parameter(
-            name, default, ParameterDescriptor(description=description)
-        ).value
 
     def _store(self, msg, kind):
         k = key(msg.header.stamp)
@@ -225,19 +257,7 @@ class HandCameraVision(Node):
 
 
 def main(args=None):
-    faulthandler.register(signal.SIGUSR1)  # kill -USR1 <pid>: print every thread's stack
-    rclpy.init(args=args)
-    node = HandCameraVision()
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except RuntimeError:
-        if rclpy.ok():  # a take racing the shutdown on SIGINT is not an error
-            raise
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    node_main.entry(HandCameraVision, args=args)
 
 
 if __name__ == '__main__':

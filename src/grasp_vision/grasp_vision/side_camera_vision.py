@@ -8,13 +8,12 @@ calibration, given as parameters (eye and target, as the camera was mounted).
 """
 
 import numpy as np
-import rclpy
 from geometry_msgs.msg import PoseStamped
-from rcl_interfaces.msg import ParameterDescriptor
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from sensor_msgs.msg import CameraInfo, Image
 
+from grasp_common import node_main, parameters
+from grasp_common.parameters import Parameter
 from grasp_msgs.msg import SideView
 from grasp_vision.camera_model import PinholeCamera
 from grasp_vision.hand_camera_vision import image_to_array, key
@@ -30,22 +29,32 @@ def look_at(eye, target):
     return eye, np.column_stack([x, np.cross(z, x), z])
 
 
+_V = SideViewParameters()
+
+PARAMETERS = (
+    Parameter('camera.eye', [0.5, -0.55, 0.20], "the camera's calibrated position", 'm'),
+    Parameter('camera.target', [0.5, 0.0, 0.15], 'a point on its optical axis', 'm'),
+    Parameter('radius', _V.radius, "around the tool's vertical axis", 'm', 0.0),
+    Parameter('table_height', _V.table_height, 'table top in the table frame', 'm'),
+    Parameter(
+        'min_height_above_table',
+        _V.min_height_above_table,
+        'the table and what lies on it are lower',
+        'm',
+        0.0,
+    ),
+    Parameter('finger_reach', _V.finger_reach, 'below the tool frame', 'm', 0.0),
+    Parameter('table_frame', 'table', 'frame of the tool pose'),
+)
+
+
 class SideCameraVision(Node):
     def __init__(self):
         super().__init__('side_camera_vision')
-        p = lambda n, d, t: self.declare_parameter(n, d, ParameterDescriptor(description=t)).value  # noqa: E731
-        self.eye, self.rotation = look_at(
-            p('camera.eye', [0.5, -0.55, 0.20], 'm, calibrated position'),
-            p('camera.target', [0.5, 0.0, 0.15], 'm, point on the optical axis'),
-        )
-        d = SideViewParameters()
-        self.params = SideViewParameters(
-            radius=p('radius', d.radius, 'm around the tool axis'),
-            table_height=p('table_height', d.table_height, 'm'),
-            min_height_above_table=p('min_height_above_table', d.min_height_above_table, 'm'),
-            finger_reach=p('finger_reach', d.finger_reach, 'm below the tool frame'),
-        )
-        self.table_frame = p('table_frame', 'table', 'frame of the tool pose')
+        values = parameters.declare(self, PARAMETERS)
+        self.eye, self.rotation = look_at(values['camera.eye'], values['camera.target'])
+        self.params = parameters.build(SideViewParameters, values)
+        self.table_frame = values['table_frame']
         self._pending = {}
         self.create_subscription(
             Image, 'side_camera/depth/image_raw', lambda m: self._store(m, 'depth'), 5
@@ -88,18 +97,7 @@ class SideCameraVision(Node):
 
 
 def main(args=None):
-    rclpy.init(args=args)
-    node = SideCameraVision()
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except RuntimeError:
-        if rclpy.ok():
-            raise
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    node_main.entry(SideCameraVision, args=args)
 
 
 if __name__ == '__main__':
