@@ -45,7 +45,7 @@ DEFAULTS = {
         # Q of a new learner, flat: below a grip that reached the goal (penalties -0.3..0),
         # above a failed one (-3), so that the learner keeps to the first action it saw
         # reach the goal instead of trying every untried one first (Q = 0 lies above every
-        # penalty). Measured in the learn sequence: 147 trials against 181 (Results)
+        # penalty; docs/results/learn_initial_q measures it)
         'initial_q': -1.0,
     },
     POSITION: {

@@ -1,0 +1,84 @@
+"""The README is short, and every command it shows exists and takes the flags it shows."""
+
+import os
+import re
+import subprocess
+
+import pytest
+from cell_testing import CELL, ROOT
+
+README = os.path.join(ROOT, 'README.md')
+# what prints a command's flags: ./cell ARGS
+HELP = {
+    'learn': ['learn', '--help'],
+    'eval': ['eval', '--help'],
+    'objects': ['objects', 'generate', '--help'],
+    'up': ['up', '--help'],
+}
+
+
+def readme():
+    with open(README) as f:
+        return f.read()
+
+
+def commands():
+    """Every `./cell ...` command of the README: in inline code and in shell blocks."""
+    text = readme()
+    found = re.findall(r'`(\./cell [^`]+)`', text)
+    for block in re.findall(r'```sh\n(.*?)```', text, re.S):
+        found += [line.split('#')[0].strip() for line in block.splitlines()]
+    return sorted({c for c in found if c.startswith('./cell')})
+
+
+def cell_subcommands():
+    with open(CELL) as f:
+        script = f.read()
+    names = set()
+    for pattern in re.findall(r'^\s+([a-z|]+)\)', script, re.M):
+        names.update(pattern.split('|'))
+    return names
+
+
+def test_readme_is_at_most_200_lines():
+    assert len(readme().splitlines()) <= 200
+
+
+def test_readme_links_resolve():
+    for target in re.findall(r'\]\(([^)#]+)\)', readme()):
+        if '://' not in target:
+            assert os.path.exists(os.path.join(ROOT, target)), target
+
+
+@pytest.mark.parametrize('command', commands())
+def test_readme_command_exists_and_takes_its_flags(command):
+    words = command.split()
+    sub = words[1]
+    assert sub in cell_subcommands(), f'{command}: ./cell has no {sub}'
+    if sub in ('bench', 'experiment') and len(words) > 2 and words[2].islower():
+        directory = 'benchmarks' if sub == 'bench' else 'experiments'
+        assert os.path.isfile(os.path.join(ROOT, directory, words[2] + '.py')), command
+    if sub == 'run' and len(words) > 3 and not words[2].startswith(('-', '[')):
+        from grasp_bringup import runner
+
+        assert os.access(runner.find_executable(words[2], words[3]), os.X_OK), command
+        return  # what follows are the node's own ROS arguments
+    flags = {re.sub(r'[^a-z-]', '', w) for w in words if w.lstrip('[').startswith('--')}
+    if not flags or sub not in HELP:
+        return
+    result = subprocess.run(
+        [CELL, *HELP[sub]], capture_output=True, text=True, timeout=120, cwd=ROOT
+    )
+    assert result.returncode == 0, result.stderr
+    accepted = set(re.findall(r'--[a-z-]+', result.stdout + result.stderr))
+    assert flags <= accepted, f'{command}: {sorted(flags - accepted)} not accepted'
+
+
+@pytest.mark.parametrize(
+    'sub, directory', [('bench', 'benchmarks'), ('experiment', 'experiments')]
+)
+def test_readme_names_every_script_and_only_scripts(sub, directory):
+    row = next(line for line in readme().splitlines() if line.startswith(f'| `./cell {sub} '))
+    named = set(re.findall(r'`([a-z_0-9]+)`', row.split('|')[2]))
+    present = {f[:-3] for f in os.listdir(os.path.join(ROOT, directory)) if f.endswith('.py')}
+    assert named == present
