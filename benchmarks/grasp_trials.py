@@ -28,7 +28,7 @@ from grasp_msgs.srv import ResetObject, SpawnObject  # noqa: E402
 from grasp_sim.arm_kinematics import ArmKinematics  # noqa: E402
 from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig  # noqa: E402
 from grasp_sim.grasp_plan import CameraMount  # noqa: E402
-from grasp_sim.plain_trial import PlainTrial  # noqa: E402
+from grasp_sim.in_process_trial import InProcessTrial  # noqa: E402
 
 CATALOG = os.path.join(get_package_share_directory('grasp_sim'), 'objects', 'catalog.yaml')
 POSE = (0.5, 0.0, 0.0)
@@ -117,11 +117,11 @@ def ros_trials(count, real_time_factor=None):
         return count / elapsed, result
 
 
-def plain_trials(count):
+def in_process_trials(count):
     sim = CellSim(SimConfig(catalog_file=CATALOG))
     kinematics = ArmKinematics(PANDA_URDF, 'panda_link0', 'panda_grasptarget')
     object_id = sim.spawn('ledge_3', POSE)
-    driver = PlainTrial(sim, kinematics, object_id)
+    driver = InProcessTrial(sim, kinematics, object_id)
     mount = CameraMount(sim.config.hand_camera_xyz, sim.config.hand_camera_rpy)
     view = kinematics.inverse(
         *mount.tool_pose_for_view(POSE[0], POSE[1], 0.40, 0.0), sim.arm_positions()
@@ -152,7 +152,7 @@ def main():
         "sim.yaml's",
     )
     args = parser.parse_args()
-    plain, sim_seconds = plain_trials(args.trials)
+    plain, sim_seconds = in_process_trials(args.trials)
     graph, _ = ros_trials(args.trials, args.real_time_factor)
     print(f'grasp trials (view, grasp, view) on ledge_3, {args.trials} each:')
     print(f'  plain pybullet process : {plain:6.3f} trials/s')

@@ -19,7 +19,7 @@ from ament_index_python.packages import get_package_share_directory  # noqa: E40
 from grasp_sim.arm_kinematics import ArmKinematics  # noqa: E402
 from grasp_sim.cell_sim import PANDA_URDF, CameraConfig, CellSim, SimConfig  # noqa: E402
 from grasp_sim.grasp_plan import CameraMount  # noqa: E402
-from grasp_sim.plain_trial import PlainTrial  # noqa: E402
+from grasp_sim.in_process_trial import InProcessTrial  # noqa: E402
 from grasp_vision import medial_axis_tree, silhouette  # noqa: E402
 from grasp_vision.camera_model import PinholeCamera  # noqa: E402
 
@@ -34,7 +34,7 @@ def images(width, height, count):
         )
     )
     kinematics = ArmKinematics(PANDA_URDF, 'panda_link0', 'panda_grasptarget')
-    driver = PlainTrial(sim, kinematics)
+    driver = InProcessTrial(sim, kinematics)
     mount = CameraMount(sim.config.hand_camera_xyz, sim.config.hand_camera_rpy)
     fx, fy, cx, cy = sim.config.hand_camera.intrinsics()
     out = []

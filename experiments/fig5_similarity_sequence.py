@@ -14,7 +14,7 @@ import os
 import sys
 import tempfile
 
-from grasp_bringup.plain_cell import PlainCell, grasp_error
+from grasp_bringup.in_process_cell import InProcessCell, grasp_error
 from grasp_similarity.library import CASE_NAMES
 
 SEQUENCE = ['ledge_5', 'ledge_3', 't_shape', 't_shape_short']
@@ -23,7 +23,7 @@ SEQUENCE = ['ledge_5', 'ledge_3', 't_shape', 't_shape_short']
 def run(sequence, steps, seed, report=print):
     rows = []
     with tempfile.TemporaryDirectory(prefix='fig5-') as directory:
-        cell = PlainCell(os.path.join(directory, 'cell.db'), seed=seed)
+        cell = InProcessCell(os.path.join(directory, 'cell.db'), seed=seed)
         try:
             for name in sequence:
                 cell.present(name)

@@ -22,7 +22,7 @@ import time
 
 import numpy as np
 
-from grasp_bringup.plain_cell import PlainCell
+from grasp_bringup.in_process_cell import InProcessCell
 from grasp_learner.supervisor_core import (
     AlgorithmParameters,
     LearningOutcome,
@@ -50,7 +50,7 @@ def episode(cell, rng, max_steps, tolerance):
 def run(job):
     seed, condition, args = job
     with tempfile.TemporaryDirectory(prefix='fig9-') as directory:
-        cell = PlainCell(os.path.join(directory, 'cell.db'), seed=seed)
+        cell = InProcessCell(os.path.join(directory, 'cell.db'), seed=seed)
         try:
             started = time.monotonic()
             trained = []

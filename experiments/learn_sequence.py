@@ -5,7 +5,7 @@ Per seed: a fresh store; ``--rounds`` rounds, each presenting every object of
 ``--objects`` once (in that order, as ``./cell learn`` does) at a random pose; one
 Algorithm 1 goal of at most ``--steps`` trials per presentation, the similarity library
 choosing the position learner (A/B/C). The same physics, images, vision, valuation and
-learners as the node graph (``plain_cell.PlainCell``), without DDS, so a seed's run is
+learners as the node graph (``in_process_cell.InProcessCell``), without DDS, so a seed's run is
 reproducible. Learner settings can be overridden to compare representations
 (``--orientation-phi`` and ``--position-x``: intervals,order of the action dimension).
 
@@ -27,7 +27,7 @@ import time
 
 import numpy as np
 
-from grasp_bringup.plain_cell import PlainCell, grasp_error
+from grasp_bringup.in_process_cell import InProcessCell, grasp_error
 from grasp_learner.learner_core import DEFAULTS, ORIENTATION, POSITION
 from grasp_learner.supervisor_core import AlgorithmParameters
 
@@ -58,7 +58,7 @@ def run(job):
     seed, args = job
     rows = []
     with tempfile.TemporaryDirectory(prefix='learn-sequence-') as directory:
-        cell = PlainCell(
+        cell = InProcessCell(
             os.path.join(directory, 'cell.db'),
             seed=seed,
             learner_configs=learner_configs(args),

@@ -24,14 +24,14 @@ import time
 
 import numpy as np
 
-from grasp_bringup.plain_cell import PlainCell, grasp_error
+from grasp_bringup.in_process_cell import InProcessCell, grasp_error
 from grasp_similarity.library import CASE_NAMES
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def learn_new(store, seed, args, similarity):
-    cell = PlainCell(store, seed=seed + 100)  # the same simulator seed for both conditions
+    cell = InProcessCell(store, seed=seed + 100)  # the same simulator seed for both conditions
     try:
         poses = np.random.default_rng(3000 + seed)
         trials = []
@@ -65,7 +65,7 @@ def run(job):
     started = time.monotonic()
     with tempfile.TemporaryDirectory(prefix='transfer-') as directory:
         trained = os.path.join(directory, 'trained.db')
-        cell = PlainCell(trained, seed=seed)
+        cell = InProcessCell(trained, seed=seed)
         training = []
         try:
             for _ in range(args.presentations):

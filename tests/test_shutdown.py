@@ -1,4 +1,4 @@
-"""Ctrl-C under `ros2 launch`: every node of the cell ends cleanly, exit code 0.
+"""Ctrl-C under `ros2 launch`, or SIGTERM: every node of the cell ends cleanly, exit code 0.
 
 ros2 launch is not on PyPI; this does what it does on Ctrl-C: the terminal's SIGINT to
 the process group, then launch's own SIGINT to each node shortly after. Every node runs
@@ -33,8 +33,16 @@ def ros_node():
     rclpy.try_shutdown()
 
 
-def test_every_node_ends_with_exit_code_0_on_launch_style_sigint(tmp_path, ros_node):
+@pytest.mark.parametrize(
+    'first, second',
+    [(signal.SIGINT, signal.SIGINT), (signal.SIGTERM, None)],
+    ids=['launch-ctrl-c', 'sigterm'],
+)
+def test_every_node_ends_with_exit_code_0_on_a_stop_signal(tmp_path, ros_node, first, second):
     description = cell_description.load(CELL)
+    names = {spec.name for spec in description.nodes}
+    gone = spin_until(ros_node, lambda: not names & set(ros_node.get_node_names()), 30.0)
+    assert gone, 'nodes of an earlier test are still in the graph'
     env = dict(os.environ, CELL_STORE=str(tmp_path / 'cell.db'))
     group = None
     processes = {}
@@ -56,11 +64,11 @@ def test_every_node_ends_with_exit_code_0_on_launch_style_sigint(tmp_path, ros_n
         assert up, f'not up: {expected - set(ros_node.get_node_names())}'
         exited = {n: p.poll() for n, p in processes.items() if p.poll() is not None}
         assert not exited, f'ended before the signal: {exited}'
-        os.killpg(group, signal.SIGINT)
+        os.killpg(group, first)
         time.sleep(0.2)
         for p in processes.values():
-            if p.poll() is None:
-                p.send_signal(signal.SIGINT)
+            if second is not None and p.poll() is None:
+                p.send_signal(second)
         codes, errors = {}, {}
         for name, p in processes.items():
             try:
@@ -69,10 +77,9 @@ def test_every_node_ends_with_exit_code_0_on_launch_style_sigint(tmp_path, ros_n
                 p.kill()
                 _, stderr = p.communicate()
             codes[name] = p.returncode
-            if 'Traceback' in stderr or 'Segmentation' in stderr:
-                errors[name] = stderr[-2000:]
-        assert codes == {name: 0 for name in processes}, codes
-        assert errors == {}
+            if p.returncode != 0 or 'Traceback' in stderr or 'Segmentation' in stderr:
+                errors[name] = (p.returncode, stderr[-3000:])
+        assert errors == {}, '\n'.join(f'{n} ({c}):\n{e}' for n, (c, e) in errors.items())
     finally:
         for p in processes.values():
             if p.poll() is None:

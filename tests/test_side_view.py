@@ -9,7 +9,7 @@ from ament_index_python.packages import get_package_share_directory
 
 from grasp_sim.arm_kinematics import ArmKinematics
 from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig
-from grasp_sim.plain_trial import PlainTrial
+from grasp_sim.in_process_trial import InProcessTrial
 from grasp_vision.camera_model import PinholeCamera
 from grasp_vision.side_view import held_object_min_height
 
@@ -33,7 +33,7 @@ def hold_and_look(dx, force):
         seen['view'] = held_object_min_height(image.depth, camera, tool)
         seen['truth'] = pb_lowest(s, object_id) - tool[2]
 
-    PlainTrial(sim, kinematics, object_id).run(
+    InProcessTrial(sim, kinematics, object_id).run(
         0.5 + dx, 0.0, math.pi / 2, gripper_force=force, lift_height=0.2, on_hold=look
     )
     sim.close()

@@ -13,7 +13,7 @@ from footprint import TrueSilhouette
 from grasp_sim.arm_kinematics import ArmKinematics
 from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig
 from grasp_sim.grasp_plan import CameraMount, solve_view
-from grasp_sim.plain_trial import PlainTrial
+from grasp_sim.in_process_trial import InProcessTrial
 from grasp_vision import medial_axis_tree, silhouette, visual_valuation
 from grasp_vision.camera_model import PinholeCamera
 from grasp_vision.grasp_features import compute
@@ -30,7 +30,7 @@ class Viewer:
         self.sim = CellSim(SimConfig(catalog_file=CATALOG, seed=seed))
         self.sim.config.hand_camera.noise_std = noise_std
         self.kinematics = ArmKinematics(PANDA_URDF, 'panda_link0', 'panda_grasptarget')
-        self.driver = PlainTrial(self.sim, self.kinematics)
+        self.driver = InProcessTrial(self.sim, self.kinematics)
         self.mount = CameraMount(self.sim.config.hand_camera_xyz, self.sim.config.hand_camera_rpy)
 
     def look(self, x, y, yaw=0.0, height=0.40):

@@ -23,11 +23,11 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
-            'orientation_learner = grasp_learner.learner_node:orientation_main',
-            'position_learner = grasp_learner.learner_node:position_main',
-            'self_valuation = grasp_learner.self_valuation_node:main',
-            'grasp_supervisor = grasp_learner.supervisor_node:main',
-            'kamon_learner = grasp_learner.kamon_node:main',
+            'orientation_learner = grasp_learner.orientation_learner:main',
+            'position_learner = grasp_learner.position_learner:main',
+            'self_valuation = grasp_learner.self_valuation:main',
+            'grasp_supervisor = grasp_learner.grasp_supervisor:main',
+            'kamon_learner = grasp_learner.kamon_learner:main',
         ],
     },
 )

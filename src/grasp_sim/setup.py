@@ -24,7 +24,7 @@ setup(
     entry_points={
         'console_scripts': [
             'sim_node = grasp_sim.sim_node:main',
-            'grasp_executor = grasp_sim.grasp_executor_node:main',
+            'grasp_executor = grasp_sim.grasp_executor:main',
         ],
     },
 )

@@ -26,7 +26,7 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
-            'object_similarity = grasp_similarity.similarity_node:main',
+            'object_similarity = grasp_similarity.object_similarity:main',
         ],
     },
 )

@@ -46,7 +46,7 @@ import time
 
 import numpy as np
 
-from grasp_bringup.plain_cell import PlainCell, TrialSettings
+from grasp_bringup.in_process_cell import InProcessCell, TrialSettings
 from grasp_learner.strategies import (
     STRATEGIES,
     SUCCESS_GRADE,
@@ -76,7 +76,7 @@ def run_job(job):
     strategy, seed, args = job
     rows = []
     with tempfile.TemporaryDirectory(prefix=f'eval-{strategy}-') as directory:
-        cell = PlainCell(
+        cell = InProcessCell(
             os.path.join(directory, 'cell.db'),
             seed=seed,
             object_dirs=args.object_dirs,

@@ -14,7 +14,7 @@ import math
 
 import pytest
 
-from grasp_bringup.plain_cell import PlainCell
+from grasp_bringup.in_process_cell import InProcessCell
 from grasp_sim.cell_sim import rotation_matrix
 
 
@@ -25,7 +25,7 @@ def yaw_of(quaternion):
 
 @pytest.mark.parametrize('pose', [(0.52, 0.05, 0.4), (0.50, -0.05, -2.2), (0.56, 0.0, 1.9)])
 def test_the_first_grasp_on_an_l_lifts_it_unturned(tmp_path, pose):
-    cell = PlainCell(str(tmp_path / 'cell.db'), seed=3)
+    cell = InProcessCell(str(tmp_path / 'cell.db'), seed=3)
     try:
         cell.present('l_shape', pose)
         obs = cell.first_look()

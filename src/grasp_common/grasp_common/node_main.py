@@ -21,8 +21,8 @@ def run(make_node, args=None, *, threads=1, loop=None, fatal=(ValueError,), side
     threads: 1 for a SingleThreadedExecutor, more for a MultiThreadedExecutor.
     loop(node): a blocking body for the main thread (the simulator's stepping); the
         executor then spins in a thread of its own.
-    side_nodes(node): [node, ...] of the same process, each spun by a SingleThreadedExecutor
-        in a thread of its own (high-rate subscriptions kept off the main executor).
+    side_nodes(node): [node, ...] of the same process, spun by a SingleThreadedExecutor in
+        a thread of its own (high-rate subscriptions kept off the main executor).
     """
     import rclpy
     from rclpy.executors import (
@@ -32,28 +32,49 @@ def run(make_node, args=None, *, threads=1, loop=None, fatal=(ValueError,), side
     )
 
     faulthandler.register(signal.SIGUSR1)  # kill -USR1 <pid>: every thread's stack
+    # rclpy's handler shuts the context down and then calls the handler it replaced; a
+    # Python handler that does nothing keeps KeyboardInterrupt from cutting into rclpy's
+    # own code (a half-made Task, a destroy_node): the shutdown ends spinning instead.
+    _STOP.clear()
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, _stop_requested)
     rclpy.init(args=args)
-    try:
-        node = make_node()
-    except fatal as error:
-        rclpy.logging.get_logger('node_main').fatal(f'cannot start: {error}')
+    if _STOP.is_set():  # a signal before rclpy's handler was there: stop now
+        _ignore_signals()
         rclpy.try_shutdown()
-        return 1
+        return 0
+    # the executors first: one made while a signal shuts the context down fails half-built
     executor = MultiThreadedExecutor(num_threads=threads) if threads > 1 else None
     executor = executor or SingleThreadedExecutor()
-    executor.add_node(node)
-    side = []
-    for extra in side_nodes(node) if side_nodes else ():
-        side_executor = SingleThreadedExecutor()
-        side_executor.add_node(extra)
-        threading.Thread(target=side_executor.spin, daemon=True).start()
-        side.append((side_executor, extra))
-    code = 0
+    side_executor = SingleThreadedExecutor() if side_nodes else None
     try:
+        node = make_node()
+    except BaseException as error:
+        stopped = isinstance(error, KeyboardInterrupt) or not rclpy.ok()
+        if stopped:  # a signal while starting: a stop, not a failure
+            _ignore_signals()
+        elif isinstance(error, fatal):
+            rclpy.logging.get_logger('node_main').fatal(f'cannot start: {error}')
+        for ex in (executor, side_executor):
+            if ex is not None:
+                ex.shutdown(timeout_sec=1.0)
+        rclpy.try_shutdown()
+        if stopped:
+            return 0
+        if isinstance(error, fatal):
+            return 1
+        raise
+    side, code = side_nodes(node) if side_nodes else [], 0
+    try:
+        executor.add_node(node)
+        if side:
+            for extra in side:
+                side_executor.add_node(extra)
+            threading.Thread(target=_spin, args=(side_executor,), daemon=True).start()
         if loop is None:
             executor.spin()
         else:
-            threading.Thread(target=executor.spin, daemon=True).start()
+            threading.Thread(target=_spin, args=(executor,), daemon=True).start()
             loop(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
@@ -62,19 +83,47 @@ def run(make_node, args=None, *, threads=1, loop=None, fatal=(ValueError,), side
             code = 1
             raise
     finally:
-        for sig in (signal.SIGINT, signal.SIGTERM):
-            signal.signal(sig, signal.SIG_IGN)
-        for ex, _ in side:
-            ex.shutdown(timeout_sec=1.0)
+        _ignore_signals()
+        if side_executor is not None:
+            side_executor.shutdown(timeout_sec=1.0)
         executor.shutdown(timeout_sec=1.0)
         close = getattr(node, 'close', None)
         if close is not None:
             close()
-        for _, extra in side:
+        for extra in side:
             extra.destroy_node()
         node.destroy_node()
         rclpy.try_shutdown()
     return code
+
+
+_STOP = threading.Event()
+
+
+def _stop_requested(signum, frame):
+    """Python's part of a SIGINT/SIGTERM: rclpy's part has shut the context down; before
+    rclpy.init installed it, run() sees the mark and stops."""
+    _STOP.set()
+
+
+def _ignore_signals():
+    """From here on the process is ending: later SIGINT/SIGTERM must not cut its clean-up."""
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, signal.SIG_IGN)
+
+
+def _spin(executor):
+    """An executor's spin in a thread of its own; the context's shutdown ends it quietly."""
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+
+    try:
+        executor.spin()
+    except ExternalShutdownException:
+        pass
+    except Exception:
+        if rclpy.ok():  # an error while running, not the wait set of a context shut down
+            raise
 
 
 def entry(make_node, **options):

@@ -8,20 +8,13 @@ store (SQLite, WAL) before the response is sent; a restarted node continues from
 Bad requests (unknown ids, wrong sizes, NaN) get success=false and a message.
 """
 
-import os
-
 from rclpy.node import Node
 
-from grasp_common import node_main, parameters
+from grasp_common import parameters
 from grasp_common.parameters import Parameter
 from grasp_learner.learner_core import ORIENTATION, POSITION, PersistentLearner
-from grasp_learner.store import Store
+from grasp_learner.store import Store, default_store_path
 from grasp_msgs.srv import CreateLearner, LearnTrail, LearnTransition, SelectAction
-
-
-def default_store_path():
-    return os.environ.get('CELL_STORE', os.path.join(os.getcwd(), 'var', 'cell.db'))
-
 
 PARAMETERS = (
     Parameter('store_path', '', 'SQLite store; empty: $CELL_STORE or ./var/cell.db'),
@@ -125,11 +118,3 @@ class LearnerNode(Node):
         except (KeyError, ValueError) as error:
             response.success, response.message = False, str(error)
         return response
-
-
-def orientation_main(args=None):
-    node_main.entry(lambda: LearnerNode(ORIENTATION), args=args)
-
-
-def position_main(args=None):
-    node_main.entry(lambda: LearnerNode(POSITION), args=args)

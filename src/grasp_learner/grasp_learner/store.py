@@ -48,6 +48,12 @@ CREATE TABLE IF NOT EXISTS knowledge (
 """
 
 
+def default_store_path():
+    """The store every knowledge node opens unless told otherwise: $CELL_STORE, else
+    ./var/cell.db."""
+    return os.environ.get('CELL_STORE', os.path.join(os.getcwd(), 'var', 'cell.db'))
+
+
 class StoreError(RuntimeError):
     """The store file cannot be opened or holds something unexpected."""
 

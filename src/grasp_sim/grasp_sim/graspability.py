@@ -5,7 +5,7 @@ simple grasp lifts is redrawn, so that a strategy's failure on the test split sa
 something about the strategy, not about an object no parallel gripper can hold. The
 check knows the object's true centre of mass and footprint (it is not a learner): it
 tries lines through points of the footprint nearest the centre of mass, at the yaws
-where the fingers span the part, and runs the same trial as the cell (``PlainTrial``).
+where the fingers span the part, and runs the same trial as the cell (``InProcessTrial``).
 """
 
 import math
@@ -126,11 +126,11 @@ class Checker:
     def __init__(self, gripper_force=20.0):
         from grasp_sim.arm_kinematics import ArmKinematics
         from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig
-        from grasp_sim.plain_trial import PlainTrial
+        from grasp_sim.in_process_trial import InProcessTrial
 
         self.directory = tempfile.mkdtemp(prefix='graspability-')
         self.sim = CellSim(SimConfig(object_dirs=(self.directory,)))
-        self.driver = PlainTrial(
+        self.driver = InProcessTrial(
             self.sim, ArmKinematics(PANDA_URDF, 'panda_link0', 'panda_grasptarget')
         )
         self.gripper_force = gripper_force

@@ -12,7 +12,7 @@ import pytest
 from grasp_sim import grasp_plan
 from grasp_sim.arm_kinematics import ArmKinematics, KinematicsError
 from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig, SimError
-from grasp_sim.plain_trial import PlainTrial
+from grasp_sim.in_process_trial import InProcessTrial
 
 CATALOG = os.path.join(os.path.dirname(__file__), '..', 'objects', 'catalog.yaml')
 ACROSS_X = math.pi / 2  # fingers close along y: across a part lying along x
@@ -30,7 +30,7 @@ def make_sim(**overrides):
 def trial(kinematics, name, dx=0.0, dy=0.0, yaw=ACROSS_X, seed=0, **grasp):
     sim = make_sim(seed=seed)
     object_id = sim.spawn(name, (0.5, 0.0, 0.0))
-    record = PlainTrial(sim, kinematics, object_id).run(0.5 + dx, dy, yaw, **grasp)
+    record = InProcessTrial(sim, kinematics, object_id).run(0.5 + dx, dy, yaw, **grasp)
     truth = sim.object_state(object_id)
     sim.close()
     return record, truth
@@ -106,7 +106,7 @@ def test_a_descent_onto_an_object_wider_than_the_opening_stops_and_backs_off(kin
 def test_the_arm_reflex_stops_a_descent_nothing_else_guards(kinematics):
     sim = make_sim()
     object_id = sim.spawn('ledge_7', (0.5, 0.0, 0.0))
-    record = PlainTrial(sim, kinematics, object_id, contact_force=0.0).run(0.5, 0.0, 0.0)
+    record = InProcessTrial(sim, kinematics, object_id, contact_force=0.0).run(0.5, 0.0, 0.0)
     s = record.phase_start
     assert not record.aborted
     assert sim.reflexes and s['descend'] < sim.reflexes[0][0] < s['close']
@@ -115,7 +115,7 @@ def test_the_arm_reflex_stops_a_descent_nothing_else_guards(kinematics):
     # out of the contact it stopped in (the hand still pressing): the way up is not stopped
     sim = make_sim()
     sim.spawn('ledge_7', (0.5, 0.0, 0.0))
-    driver = PlainTrial(sim, kinematics, contact_force=0.0)
+    driver = InProcessTrial(sim, kinematics, contact_force=0.0)
     _, above, at, _ = grasp_plan.plan_grasp(
         kinematics, 0.5, 0.0, 0.0, 0.10, 0.002, 0.10, sim.arm_positions()
     )
@@ -130,7 +130,7 @@ def test_the_arm_reflex_stops_a_descent_nothing_else_guards(kinematics):
     sim.close()
     quiet = make_sim()
     object_id = quiet.spawn('ledge_3', (0.5, 0.0, 0.0))
-    PlainTrial(quiet, kinematics, object_id).run(0.5, 0.0, ACROSS_X)  # a normal grasp and lift
+    InProcessTrial(quiet, kinematics, object_id).run(0.5, 0.0, ACROSS_X)  # a normal grasp and lift
     assert quiet.reflexes == []
     quiet.close()
 
@@ -166,7 +166,7 @@ def test_hand_camera_intrinsics_match_the_rendering(kinematics):
         )
     )
     object_id = sim.spawn('cube', (0.5, 0.02, 0.0))
-    trial = PlainTrial(sim, kinematics)
+    trial = InProcessTrial(sim, kinematics)
     from grasp_sim.grasp_plan import CameraMount
 
     position, rotation = CameraMount(

@@ -1,12 +1,12 @@
 """The cell in one process, for experiments over many seeds. No rclpy.
 
 The same pieces as the node graph -- the pybullet cell (``CellSim``, driven through a
-grasp trial by ``PlainTrial``), hand-camera images, the vision (``silhouette``,
+grasp trial by ``InProcessTrial``), hand-camera images, the vision (``silhouette``,
 ``grasp_features``, ``medial_axis_tree``), the self-valuation (``valuation``), the
 persistent learners and Algorithm 1 (``supervisor_core.learn_grasp``) -- called directly
 instead of over DDS, so that a trial costs about a third of the wall time. The learning
 loop still sees only images and the wrist wrench; the simulator's ground truth is read
-only by :meth:`PlainCell.truth`, for reports.
+only by :meth:`InProcessCell.truth`, for reports.
 """
 
 import dataclasses
@@ -35,7 +35,7 @@ from grasp_learner.supervisor_core import (
 from grasp_sim.arm_kinematics import ArmKinematics, KinematicsError
 from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig
 from grasp_sim.grasp_plan import CameraMount, solve_view
-from grasp_sim.plain_trial import PlainTrial
+from grasp_sim.in_process_trial import InProcessTrial
 from grasp_similarity.library import TreeLibrary
 from grasp_vision import medial_axis_tree, silhouette
 from grasp_vision.camera_model import PinholeCamera
@@ -82,7 +82,7 @@ class Observation:
         return medial_axis_tree.medial_axis_tree(self.silhouette)
 
 
-class PlainCell:
+class InProcessCell:
     """Algorithm 1's ``cell`` (see supervisor_core.learn_grasp) in-process."""
 
     def __init__(
@@ -104,7 +104,7 @@ class PlainCell:
             SimConfig(catalog_file=catalog_file, seed=seed, object_dirs=tuple(object_dirs))
         )
         self.kinematics = ArmKinematics(PANDA_URDF, 'panda_link0', 'panda_grasptarget')
-        self.driver = PlainTrial(self.sim, self.kinematics)
+        self.driver = InProcessTrial(self.sim, self.kinematics)
         self.mount = CameraMount(self.sim.config.hand_camera_xyz, self.sim.config.hand_camera_rpy)
         self.settings = settings or TrialSettings()
         self.algorithm = algorithm or AlgorithmParameters()

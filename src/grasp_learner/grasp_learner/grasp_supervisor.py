@@ -27,8 +27,7 @@ from std_srvs.srv import Trigger
 
 from grasp_common import node_main, parameters
 from grasp_common.parameters import Parameter
-from grasp_learner.learner_node import default_store_path
-from grasp_learner.store import Store
+from grasp_learner.store import Store, default_store_path
 from grasp_learner.strategies import STRATEGIES, SUCCESS_GRADE
 from grasp_learner.supervisor_core import (
     HAND_ON,

@@ -36,7 +36,7 @@ class TrialRecord:
         return self.force[rows].mean(axis=0), self.torque[rows].mean(axis=0)
 
 
-class PlainTrial:
+class InProcessTrial:
     """Drives a :class:`CellSim` through grasp trials, stepping it directly, with the
     executor's timing (:class:`grasp_plan.Timing`) and the gripper's own end-of-goal rule
     (:class:`cell_sim.GripperWatch`)."""
