@@ -8,27 +8,24 @@ down, view it again (one image) -- what a learner's trial needs.
 import argparse
 import math
 import os
-import sys
 import threading
 import time
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'tests'))
+import rclpy
+from ament_index_python.packages import get_package_share_directory
+from rclpy.action import ActionClient
+from sensor_msgs.msg import Image
+from std_srvs.srv import Trigger
 
-import rclpy  # noqa: E402
-from ament_index_python.packages import get_package_share_directory  # noqa: E402
-from cell_testing import EXECUTOR_NODE, SIM_NODE, call_service, spin_until  # noqa: E402
-from rclpy.action import ActionClient  # noqa: E402
-from sensor_msgs.msg import Image  # noqa: E402
-from std_srvs.srv import Trigger  # noqa: E402
-
-from grasp_bringup import cell_description, runner  # noqa: E402
-from grasp_msgs.action import ExecuteGrasp, MoveHandCamera  # noqa: E402
-from grasp_msgs.msg import GraspPose2D  # noqa: E402
-from grasp_msgs.srv import ResetObject, SpawnObject  # noqa: E402
-from grasp_sim.arm_kinematics import ArmKinematics  # noqa: E402
-from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig  # noqa: E402
-from grasp_sim.grasp_plan import CameraMount  # noqa: E402
-from grasp_sim.in_process_trial import InProcessTrial  # noqa: E402
+from grasp_bringup import cell_description, runner
+from grasp_bringup.testing import EXECUTOR_NODE, SIM_NODE, call_service, spin_until
+from grasp_msgs.action import ExecuteGrasp, MoveHandCamera
+from grasp_msgs.msg import GraspPose2D
+from grasp_msgs.srv import ResetObject, SpawnObject
+from grasp_sim.arm_kinematics import ArmKinematics
+from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig
+from grasp_sim.grasp_plan import CameraMount
+from grasp_sim.in_process_trial import InProcessTrial
 
 CATALOG = os.path.join(get_package_share_directory('grasp_sim'), 'objects', 'catalog.yaml')
 POSE = (0.5, 0.0, 0.0)

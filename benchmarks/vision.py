@@ -7,21 +7,17 @@ the observation (segmentation, metric silhouette, contour) and the medial-axis t
 
 import argparse
 import os
-import sys
 import time
 
 import numpy as np
+from ament_index_python.packages import get_package_share_directory
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'tests'))
-
-from ament_index_python.packages import get_package_share_directory  # noqa: E402
-
-from grasp_sim.arm_kinematics import ArmKinematics  # noqa: E402
-from grasp_sim.cell_sim import PANDA_URDF, CameraConfig, CellSim, SimConfig  # noqa: E402
-from grasp_sim.grasp_plan import CameraMount  # noqa: E402
-from grasp_sim.in_process_trial import InProcessTrial  # noqa: E402
-from grasp_vision import medial_axis_tree, silhouette  # noqa: E402
-from grasp_vision.camera_model import PinholeCamera  # noqa: E402
+from grasp_sim.arm_kinematics import ArmKinematics
+from grasp_sim.cell_sim import PANDA_URDF, CameraConfig, CellSim, SimConfig
+from grasp_sim.grasp_plan import CameraMount
+from grasp_sim.in_process_trial import InProcessTrial
+from grasp_vision import medial_axis_tree, silhouette
+from grasp_vision.camera_model import PinholeCamera
 
 CATALOG = os.path.join(get_package_share_directory('grasp_sim'), 'objects', 'catalog.yaml')
 OBJECTS = ['ledge_3', 'ledge_7', 'l_shape', 't_shape', 'ledge_bolt']

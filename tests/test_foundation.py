@@ -7,7 +7,10 @@ import subprocess
 import threading
 
 import pytest
-from cell_testing import (
+from rclpy.qos import DurabilityPolicy, QoSProfile
+
+from grasp_bringup import cell_description, isolation, runner
+from grasp_bringup.testing import (
     CELL,
     MONITOR_NODE,
     SIM_NODE,
@@ -17,9 +20,6 @@ from cell_testing import (
     spin_until,
     write_cell,
 )
-from rclpy.qos import DurabilityPolicy, QoSProfile
-
-from grasp_bringup import cell_description, isolation, runner
 from grasp_msgs.msg import CellStatus
 from grasp_msgs.srv import ListObjects, SpawnObject
 

@@ -7,13 +7,19 @@ import math
 
 import numpy as np
 import pytest
-from cell_testing import EXECUTOR_NODE, PACED_SIM_NODE, call_service, running_cell, spin_until
 from geometry_msgs.msg import PoseStamped, WrenchStamped
 from rclpy.action import ActionClient
 from sensor_msgs.msg import CameraInfo, JointState
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
+from grasp_bringup.testing import (
+    EXECUTOR_NODE,
+    PACED_SIM_NODE,
+    call_service,
+    running_cell,
+    spin_until,
+)
 from grasp_msgs.action import ExecuteGrasp, GripperCommand, MoveHandCamera
 from grasp_msgs.msg import GraspPose2D, TrialPhase
 from grasp_msgs.srv import GetObjectState, ListObjects, RemoveObject, SpawnObject

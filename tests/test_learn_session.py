@@ -7,8 +7,8 @@ import subprocess
 import time
 
 import numpy as np
-from cell_testing import CELL, descendants
 
+from grasp_bringup.testing import CELL, descendants
 from grasp_learner.store import Store
 
 LEARNERS = ('lib/grasp_learner/orientation_learner', 'lib/grasp_learner/position_learner')

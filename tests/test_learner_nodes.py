@@ -8,9 +8,15 @@ import threading
 
 import numpy as np
 import pytest
-from cell_testing import ORIENTATION_NODE, POSITION_NODE, call_service, spin_until, write_cell
 
 from grasp_bringup import cell_description, runner
+from grasp_bringup.testing import (
+    ORIENTATION_NODE,
+    POSITION_NODE,
+    call_service,
+    spin_until,
+    write_cell,
+)
 from grasp_learner.store import Store
 from grasp_msgs.srv import CreateLearner, LearnTransition, SelectAction
 

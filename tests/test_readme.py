@@ -5,7 +5,8 @@ import re
 import subprocess
 
 import pytest
-from cell_testing import CELL, ROOT
+
+from grasp_bringup.testing import CELL, ROOT
 
 README = os.path.join(ROOT, 'README.md')
 # what prints a command's flags: ./cell ARGS

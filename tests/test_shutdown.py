@@ -11,9 +11,9 @@ import time
 
 import pytest
 import rclpy
-from cell_testing import spin_until
 
 from grasp_bringup import cell_description, runner
+from grasp_bringup.testing import spin_until
 
 CELL = os.path.join(
     os.path.dirname(os.path.dirname(os.path.abspath(__file__))),

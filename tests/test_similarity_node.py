@@ -5,9 +5,8 @@ import math
 import os
 import threading
 
-from cell_testing import call_service, spin_until, write_cell
-
 from grasp_bringup import cell_description, runner
+from grasp_bringup.testing import call_service, spin_until, write_cell
 from grasp_msgs.msg import MedialAxisTree
 from grasp_msgs.srv import QuerySimilarObject, StoreObject
 

@@ -2,16 +2,20 @@
 C for the first ledge, B from it for a similar ledge, C for a very different aggregate,
 B from that aggregate for its variant."""
 
+import importlib.util
 import os
-import sys
 
-sys.path.insert(
-    0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), 'experiments')
+from grasp_similarity.library import CASE_B, CASE_C
+
+EXPERIMENT = os.path.join(
+    os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+    'experiments',
+    'fig5_similarity_sequence.py',
 )
-
-from fig5_similarity_sequence import SEQUENCE, run  # noqa: E402
-
-from grasp_similarity.library import CASE_B, CASE_C  # noqa: E402
+_spec = importlib.util.spec_from_file_location('fig5_similarity_sequence', EXPERIMENT)
+fig5 = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(fig5)
+SEQUENCE, run = fig5.SEQUENCE, fig5.run
 
 
 def test_the_fig5_sequence_of_decisions():

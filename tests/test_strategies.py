@@ -5,8 +5,7 @@ grade and keeps its knowledge base in the store across sessions."""
 import csv
 import subprocess
 
-from cell_testing import CELL
-
+from grasp_bringup.testing import CELL
 from grasp_learner.kamon import KnowledgeBase
 from grasp_learner.store import Store
 
@@ -98,9 +97,8 @@ def test_the_kamon_node_rejects_bad_requests_and_keeps_what_it_learned(tmp_path,
     import os
     import threading
 
-    from cell_testing import call_service, write_cell
-
     from grasp_bringup import cell_description, runner
+    from grasp_bringup.testing import call_service, write_cell
     from grasp_msgs.srv import KamonChoose, KamonLearn
 
     store_path = str(tmp_path / 'cell.db')

@@ -4,7 +4,11 @@ pose the executor reports, grasp features on request, bad images rejected."""
 import math
 
 import pytest
-from cell_testing import (
+from rclpy.action import ActionClient
+from sensor_msgs.msg import Image
+from std_srvs.srv import Trigger
+
+from grasp_bringup.testing import (
     EXECUTOR_NODE,
     PACED_SIM_NODE,
     SIDE_VISION_NODE,
@@ -13,10 +17,6 @@ from cell_testing import (
     running_cell,
     spin_until,
 )
-from rclpy.action import ActionClient
-from sensor_msgs.msg import Image
-from std_srvs.srv import Trigger
-
 from grasp_msgs.action import MoveHandCamera
 from grasp_msgs.msg import GraspPose2D, ObjectObservation, SideView
 from grasp_msgs.srv import ComputeGraspFeatures, GetObjectState, SpawnObject

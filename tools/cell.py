@@ -65,7 +65,7 @@ def cmd_run(args):
 def cmd_test(args):
     isolation.isolate_or_continue([sys.executable, *sys.orig_argv[1:]])
     with isolation.DomainLease() as lease:
-        env = dict(os.environ)
+        env = dict(os.environ, CELL_ROOT=ROOT)
         if 'ROS_DOMAIN_ID' not in os.environ:
             env['ROS_DOMAIN_ID'] = str(lease.domain_id)
         print(
@@ -112,7 +112,7 @@ def cmd_bench(args, directory='benchmarks', what='bench'):
     if not os.path.isfile(script):
         fail(f"no script '{args.args[0]}' in {directory}/")
     with isolation.DomainLease() as lease:
-        env = dict(os.environ)
+        env = dict(os.environ, CELL_ROOT=ROOT)
         env.setdefault('ROS_DOMAIN_ID', str(lease.domain_id))
         return subprocess.run(
             [sys.executable, script, *args.args[1:]], cwd=ROOT, env=env

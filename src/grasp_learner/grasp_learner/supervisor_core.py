@@ -8,6 +8,7 @@ with it.
 
 import dataclasses
 import math
+import typing
 
 import numpy as np
 
@@ -304,24 +305,56 @@ def orientation_state(features):
     return [features.length, features.theta1, features.theta2, features.theta3, features.theta4]
 
 
+@typing.runtime_checkable
+class Cell(typing.Protocol):
+    """What Algorithm 1 (:func:`learn_grasp`) drives: the sensors, the executor and the
+    learners. The supervisor node implements it through ROS, the in-process cell
+    (grasp_bringup.in_process_cell) without DDS, the unit tests with scripted valuations."""
+
+    def initial_grasp(self, obs) -> 'ObjectGrasp':
+        """The first grasp on the object seen in ``obs`` (see :func:`initial_grasp`)."""
+
+    def features(self, grasp, obs):
+        """The vision's grasp features (``length``, ``theta1..4``, ``distance``) of an
+        :class:`ObjectGrasp` on the object seen in ``obs``."""
+
+    def select(self, kind, learner_id, state) -> list:
+        """An action of learner ``kind`` ('orientation' or 'position') for ``state``."""
+
+    def learn(
+        self,
+        kind,
+        learner_id,
+        state,
+        action,
+        reward,
+        next_state,
+        next_action,
+        terminal,
+        episode_start=False,
+    ):
+        """One Sarsa transition, committed before it returns."""
+
+    def learn_trail(self, kind, learner_id, first_state, actions, final_reward):
+        """An episode's composed actions from its first state (accumulating trails)."""
+
+    def trial(self, grasp, obs, kind, episode, step) -> tuple:
+        """One grasp trial: ``(valuation, obs_after, torque)``: the valuation's ``stable``,
+        ``orientation_penalty``, ``position_penalty``, ``hold_torque`` (sensor frame), and
+        ``torque`` in the position learner's frame (:func:`position_torque`)."""
+
+    def report(self, outcome, kind, penalty):
+        """Called after every step."""
+
+    def cancelled(self) -> bool:
+        """Whether the goal was cancelled."""
+
+
 def learn_grasp(cell, observation, learner_id, params, grasp=None, try_first=False):
     """Zhang & Roessler's Algorithm 1 on one object.
 
-    ``cell`` provides the sensors, the executor and the learners (the supervisor node
-    through ROS; an experiment in-process):
-
-    - ``features(grasp, obs)``: the vision's grasp features (``length``, ``theta1..4``,
-      ``distance``) of an :class:`ObjectGrasp` on the object seen in ``obs``;
-    - ``select(kind, learner_id, state)`` -> action; ``learn(kind, learner_id, state,
-      action, reward, next_state, next_action, terminal, episode_start=)``; ``learn_trail(kind,
-      learner_id, first_state, actions, final_reward)``;
-    - ``trial(grasp, obs, kind, episode, step)`` -> ``(valuation, obs_after, torque)``
-      with the valuation's ``stable``, ``orientation_penalty``, ``position_penalty`` and
-      ``hold_torque`` (sensor frame) and ``torque`` in the position learner's frame
-      (:func:`position_torque`);
-    - ``report(outcome, kind, penalty)`` after every step; ``cancelled()`` -> bool;
-    - optionally ``initial_grasp(obs)`` -> the first :class:`ObjectGrasp` (see
-      :func:`initial_grasp`; used with ``params.start_on_part``), else the centre of area.
+    ``cell``: a :class:`Cell`. With ``params.start_on_part`` the first grasp is the cell's
+    ``initial_grasp``, else the centre of area across the least-inertia axis.
 
     Orientation episodes run until the grip is locally optimal (stable, the object did not
     move) or ``orientation_steps``; position episodes until globally optimal (stable, hold
@@ -342,11 +375,7 @@ def learn_grasp(cell, observation, learner_id, params, grasp=None, try_first=Fal
     cell's own valuation (:func:`grasp_score`), not of its last (``last_grasp``).
     """
     if grasp is None:
-        grasp = (
-            cell.initial_grasp(observation)
-            if params.start_on_part and hasattr(cell, 'initial_grasp')
-            else ObjectGrasp()
-        )
+        grasp = cell.initial_grasp(observation) if params.start_on_part else ObjectGrasp()
     out = LearningOutcome(grasp=grasp, observation=observation)
     if try_first and params.steps_max > 0 and not cell.cancelled():
         if first_trial(cell, out, params):

@@ -146,6 +146,9 @@ class ScriptedCell:
         self.torques = None if torques is None else list(torques)
         self.learned, self.kinds = [], []
 
+    def initial_grasp(self, obs):
+        return ObjectGrasp()
+
     def features(self, grasp, obs):
         from types import SimpleNamespace
 

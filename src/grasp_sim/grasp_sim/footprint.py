@@ -1,4 +1,5 @@
-"""Ground truth of a catalog object's top-view silhouette, for vision tests only.
+"""Ground truth of a catalog object's top-view silhouette, for tests and evaluation only
+(never the learning loop).
 
 Rasterizes the primitives' footprints (boxes turned about z, upright cylinders) at
 0.1 mm in the object frame, fills holes, and places the result at the object's pose.

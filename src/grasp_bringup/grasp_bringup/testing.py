@@ -1,10 +1,11 @@
-"""Helpers of the cross-package tests: spinning, service calls, cell commands and files."""
+"""Helpers of the cross-package tests and the benchmarks: spinning, service calls, cell
+commands, cell files and node specs (an installed module, so that both import it)."""
 
 import os
 import subprocess
 import time
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.environ.get('CELL_ROOT', os.getcwd())  # the repository: ./cell runs from there
 CELL = os.path.join(ROOT, 'cell')
 
 
