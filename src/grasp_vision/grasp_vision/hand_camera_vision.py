@@ -8,7 +8,6 @@ Bad images get an observation with a status and a logged warning; the node goes 
 
 import inspect
 
-import numpy as np
 from geometry_msgs.msg import Point, PoseStamped
 from rclpy.node import Node
 from sensor_msgs.msg import CameraInfo, Image
@@ -19,42 +18,11 @@ from grasp_msgs.msg import MedialAxisTree, ObjectObservation
 from grasp_msgs.srv import ComputeGraspFeatures
 from grasp_vision import grasp_features, medial_axis_tree, silhouette
 from grasp_vision.camera_model import PinholeCamera
-
-
-def image_to_array(msg):
-    """rgb8/bgr8 or 32FC1 Image to a numpy array; ValueError with the reason if not."""
-    if msg.height == 0 or msg.width == 0 or not msg.data:
-        raise ValueError('empty image')
-    if msg.encoding in ('rgb8', 'bgr8'):
-        channels, dtype = 3, np.uint8
-    elif msg.encoding == '32FC1':
-        channels, dtype = 1, np.dtype('<f4') if not msg.is_bigendian else np.dtype('>f4')
-    else:
-        raise ValueError(f"unsupported encoding '{msg.encoding}' (rgb8, bgr8, 32FC1)")
-    row = msg.width * channels * np.dtype(dtype).itemsize
-    if msg.step < row or len(msg.data) < msg.step * msg.height:
-        raise ValueError('image data shorter than height x step')
-    raw = np.frombuffer(bytes(msg.data), dtype=np.uint8).reshape(msg.height, msg.step)[:, :row]
-    array = raw.copy().view(dtype).reshape(msg.height, msg.width, channels)
-    if msg.encoding == 'bgr8':
-        array = array[:, :, ::-1]
-    return array if channels == 3 else array[:, :, 0].astype(np.float32)
-
-
-def rotation_from_quaternion(q):
-    x, y, z, w = q.x, q.y, q.z, q.w
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-        ]
-    )
-
-
-def key(stamp):
-    return (stamp.sec, stamp.nanosec)
-
+from grasp_vision.image_messages import (
+    StampMatcher,
+    image_to_array,
+    rotation_from_quaternion,
+)
 
 _S = silhouette.SilhouetteParameters()
 _TREE = {
@@ -130,38 +98,28 @@ class HandCameraVision(Node):
         }
         self.use_depth = values['use_depth']
         self.table_frame = values['table_frame']
-        self._pending = {}
+        needed = {'rgb', 'info', 'pose'} | ({'depth'} if self.use_depth else set())
+        self._matcher = StampMatcher(needed, self._process, self._dropped)
         self._latest = None
         self.create_subscription(
-            Image, 'hand_camera/image_raw', lambda m: self._store(m, 'rgb'), 5
+            Image, 'hand_camera/image_raw', lambda m: self._matcher.add(m, 'rgb'), 5
         )
         self.create_subscription(
-            CameraInfo, 'hand_camera/camera_info', lambda m: self._store(m, 'info'), 5
+            CameraInfo, 'hand_camera/camera_info', lambda m: self._matcher.add(m, 'info'), 5
         )
         self.create_subscription(
-            Image, 'hand_camera/depth/image_raw', lambda m: self._store(m, 'depth'), 5
+            Image, 'hand_camera/depth/image_raw', lambda m: self._matcher.add(m, 'depth'), 5
         )
         self.create_subscription(
-            PoseStamped, 'hand_camera/pose', lambda m: self._store(m, 'pose'), 5
+            PoseStamped, 'hand_camera/pose', lambda m: self._matcher.add(m, 'pose'), 5
         )
         self.publisher = self.create_publisher(ObjectObservation, 'vision/observation', 10)
         self.create_service(ComputeGraspFeatures, 'vision/compute_grasp_features', self._features)
 
-    def _store(self, msg, kind):
-        k = key(msg.header.stamp)
-        entry = self._pending.setdefault(k, {})
-        entry[kind] = msg
-        needed = {'rgb', 'info', 'pose'} | ({'depth'} if self.use_depth else set())
-        if needed <= set(entry):
-            del self._pending[k]
-            for old in [s for s in self._pending if s < k]:  # older images will not complete
-                missing = ', '.join(sorted(needed - set(self._pending.pop(old))))
-                self.get_logger().warning(
-                    f'image at {old[0]}.{old[1]:09d} dropped: no {missing} arrived'
-                )
-            self._process(entry)
-        elif len(self._pending) > 20:
-            self._pending.pop(min(self._pending))
+    def _dropped(self, stamp, missing):
+        self.get_logger().warning(
+            f'image at {stamp[0]}.{stamp[1]:09d} dropped: no {", ".join(missing)} arrived'
+        )
 
     def _process(self, entry):
         rgb_msg, info = entry['rgb'], entry['info']

@@ -16,7 +16,7 @@ from grasp_common import node_main, parameters
 from grasp_common.parameters import Parameter
 from grasp_msgs.msg import SideView
 from grasp_vision.camera_model import PinholeCamera
-from grasp_vision.hand_camera_vision import image_to_array, key
+from grasp_vision.image_messages import StampMatcher, image_to_array
 from grasp_vision.side_view import SideViewParameters, held_object_min_height
 
 
@@ -55,27 +55,17 @@ class SideCameraVision(Node):
         self.eye, self.rotation = look_at(values['camera.eye'], values['camera.target'])
         self.params = parameters.build(SideViewParameters, values)
         self.table_frame = values['table_frame']
-        self._pending = {}
+        self._matcher = StampMatcher({'depth', 'info', 'tool'}, self._process)
         self.create_subscription(
-            Image, 'side_camera/depth/image_raw', lambda m: self._store(m, 'depth'), 5
+            Image, 'side_camera/depth/image_raw', lambda m: self._matcher.add(m, 'depth'), 5
         )
         self.create_subscription(
-            CameraInfo, 'side_camera/camera_info', lambda m: self._store(m, 'info'), 5
+            CameraInfo, 'side_camera/camera_info', lambda m: self._matcher.add(m, 'info'), 5
         )
         self.create_subscription(
-            PoseStamped, 'grasp_executor/tool_pose', lambda m: self._store(m, 'tool'), 5
+            PoseStamped, 'grasp_executor/tool_pose', lambda m: self._matcher.add(m, 'tool'), 5
         )
         self.publisher = self.create_publisher(SideView, 'vision/side_view', 10)
-
-    def _store(self, msg, kind):
-        k = key(msg.header.stamp)
-        entry = self._pending.setdefault(k, {})
-        entry[kind] = msg
-        if {'depth', 'info', 'tool'} <= set(entry):
-            del self._pending[k]
-            for old in [s for s in self._pending if s < k]:
-                del self._pending[old]
-            self._process(entry)
 
     def _process(self, entry):
         view = SideView()

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from sensor_msgs.msg import Image
 
-from grasp_vision.hand_camera_vision import image_to_array
+from grasp_vision.image_messages import image_to_array
 
 
 def test_rgb8_bgr8_and_padded_rows():
