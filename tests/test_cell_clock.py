@@ -24,14 +24,17 @@ WALL_TIME = {
 
 
 def entry_points():
-    """{(package, executable): module path} from every package's setup.py."""
+    """{(package, executable): module path} from every package's setup.cfg or setup.py."""
     found = {}
     for package in os.listdir(os.path.join(ROOT, 'src')):
-        setup = os.path.join(ROOT, 'src', package, 'setup.py')
-        if not os.path.exists(setup):
-            continue
-        for exe, module in re.findall(r"'(\w+) = ([\w.]+):\w+'", open(setup).read()):
-            found[(package, exe)] = os.path.join(ROOT, 'src', package, *module.split('.')) + '.py'
+        for name in ('setup.cfg', 'setup.py'):
+            setup = os.path.join(ROOT, 'src', package, name)
+            if not os.path.exists(setup):
+                continue
+            pattern = r"^\s*'?(\w+) = ([\w.]+):\w+'?,?$"
+            for exe, module in re.findall(pattern, open(setup).read(), re.M):
+                path = os.path.join(ROOT, 'src', package, *module.split('.')) + '.py'
+                found[(package, exe)] = path
     return found
 
 

@@ -83,3 +83,29 @@ def test_readme_names_every_script_and_only_scripts(sub, directory):
     named = set(re.findall(r'`([a-z_0-9]+)`', row.split('|')[2]))
     present = {f[:-3] for f in os.listdir(os.path.join(ROOT, directory)) if f.endswith('.py')}
     assert named == present
+
+
+def test_headline_results_are_what_the_result_files_say():
+    from grasp_bringup import headline
+
+    assert headline.current(readme()) == headline.render(ROOT), (
+        'the README headline results are stale: run ./cell results'
+    )
+
+
+def test_headline_results_follow_a_new_eval(tmp_path):
+    import shutil
+
+    from grasp_bringup import headline
+
+    for source in headline.SOURCES:
+        shutil.copytree(os.path.join(ROOT, source), tmp_path / source)
+    shutil.copy(README, tmp_path / 'README.md')
+    rows = (tmp_path / headline.EVAL_TEST / 'presentations.csv').read_text().splitlines()
+    flipped = [rows[0]] + [
+        r.replace(',True,True,', ',False,True,', 1) if r.startswith('zhang,') else r
+        for r in rows[1:]
+    ]
+    (tmp_path / headline.EVAL_TEST / 'presentations.csv').write_text('\n'.join(flipped) + '\n')
+    assert headline.refresh(str(tmp_path))
+    assert '`zhang` 0.00 / 0.96' in (tmp_path / 'README.md').read_text()

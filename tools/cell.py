@@ -121,6 +121,7 @@ def cmd_bench(args, directory='benchmarks', what='bench'):
 
 def cmd_learn(args):
     isolation.isolate_or_continue([sys.executable, *sys.orig_argv[1:]])
+    os.environ.setdefault('CELL_ROOT', ROOT)
     from grasp_bringup import learn_job
 
     return learn_job.main(args.args)
@@ -128,6 +129,7 @@ def cmd_learn(args):
 
 def cmd_eval(args):
     isolation.isolate_or_continue([sys.executable, *sys.orig_argv[1:]])
+    os.environ.setdefault('CELL_ROOT', ROOT)
     from grasp_bringup import evaluation
 
     return evaluation.main(args.args)
@@ -138,6 +140,13 @@ def cmd_params(args):
 
     os.environ.setdefault('CELL_ROOT', ROOT)
     return parameter_docs.main(args.args)
+
+
+def cmd_results(args):
+    from grasp_bringup import headline
+
+    os.environ.setdefault('CELL_ROOT', ROOT)
+    return headline.main(args.args)
 
 
 def cmd_objects(args):
@@ -160,6 +169,8 @@ def main(argv):
         return cmd_objects(argparse.Namespace(args=rest))
     if command == 'params':
         return cmd_params(argparse.Namespace(args=rest))
+    if command == 'results':
+        return cmd_results(argparse.Namespace(args=rest))
     if command == 'experiment':
         return cmd_bench(argparse.Namespace(args=rest), 'experiments', 'experiment')
     if command == 'up':

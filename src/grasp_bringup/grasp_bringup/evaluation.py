@@ -46,6 +46,7 @@ import time
 
 import numpy as np
 
+from grasp_bringup import headline
 from grasp_bringup.in_process_cell import InProcessCell, TrialSettings
 from grasp_learner.strategies import (
     STRATEGIES,
@@ -738,6 +739,8 @@ def main(argv=None):
     print(
         f'wrote {args.out}/report.md, summary.json, presentations.csv, trials.csv and success.png'
     )
+    if os.environ.get('CELL_ROOT') and headline.refresh(os.environ['CELL_ROOT']):
+        print('README.md headline results updated from it')
     return 0
 
 

@@ -21,7 +21,7 @@ from ament_index_python.packages import get_package_share_directory
 from rclpy.action import ActionClient
 from rclpy.qos import DurabilityPolicy, QoSProfile
 
-from grasp_bringup import cell_description, runner
+from grasp_bringup import cell_description, headline, runner
 from grasp_learner.supervisor_core import distance_from_line
 from grasp_msgs.action import LearnGrasp
 from grasp_msgs.msg import CellStatus
@@ -318,4 +318,6 @@ def main(argv):
     if rows:
         plot_curves(rows, os.path.join(args.out, 'learning_curves.png'))
     print(f'cell: wrote {args.out}/learn.csv and learning_curves.png')
+    if os.environ.get('CELL_ROOT') and headline.refresh(os.environ['CELL_ROOT']):
+        print('cell: README.md headline results updated from it')
     return 0

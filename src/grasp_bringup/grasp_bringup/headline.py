@@ -1,0 +1,107 @@
+"""The README's headline results, generated from the result files of ./cell eval and learn.
+
+The README holds a small table between two markers; this module renders it from the
+committed outputs named in SOURCES (each written by `./cell eval ... --out DIR` or
+`./cell learn --out DIR`). `./cell eval` and `./cell learn` call `refresh` when they end,
+so a run that writes into one of these directories updates the README;
+`./cell results` does the same by hand, and tests/test_readme.py fails when the table is
+not what the files say.
+"""
+
+import csv
+import json
+import os
+
+BEGIN = '<!-- headline results: made by ./cell results from the files named; do not edit -->'
+END = '<!-- end of headline results -->'
+EVAL_TEST = 'docs/results/eval_heldout/test'
+EVAL_TRAIN = 'docs/results/eval_heldout/train'
+LEARN = 'docs/results/learn_fast'
+SOURCES = (EVAL_TEST, EVAL_TRAIN, LEARN)
+
+
+def _read_csv(path):
+    with open(path, newline='') as f:
+        return list(csv.DictReader(f))
+
+
+def final_success(directory):
+    """{strategy: share of presentations whose reported grasp succeeded} of an eval run."""
+    by = {}
+    for row in _read_csv(os.path.join(directory, 'presentations.csv')):
+        by.setdefault(row['strategy'], []).append(row['final_success'] == 'True')
+    return {s: sum(v) / len(v) for s, v in by.items()}
+
+
+def _summary(directory):
+    with open(os.path.join(directory, 'summary.json')) as f:
+        return json.load(f)
+
+
+def render(root):
+    """The table (with its markers) from the result files under ``root``."""
+    lines = [BEGIN, '', '| study | result | source |', '|---|---|---|']
+    test_dir, train_dir = os.path.join(root, EVAL_TEST), os.path.join(root, EVAL_TRAIN)
+    if os.path.isdir(test_dir) and os.path.isdir(train_dir):
+        test, train = final_success(test_dir), final_success(train_dir)
+        summary = _summary(test_dir)
+        figures = ', '.join(
+            f'`{s}` {test[s]:.2f} / {train[s]:.2f}' for s in summary['strategies'] if s in train
+        )
+        p = next(
+            (
+                w['p']
+                for w in summary['wilcoxon_final_grade']
+                if {w['a'], w['b']} == {'zhang', 'heuristic'}
+            ),
+            None,
+        )
+        wilcoxon = f'; zhang against heuristic on the test split p = {p:.2g}' if p else ''
+        lines.append(
+            f'| held-out objects: final success, test / train split ({summary["objects"]} '
+            f'test objects never tuned on) | {figures}{wilcoxon} | [{EVAL_TEST}]({EVAL_TEST}/'
+            f'report.md) (`{summary["command"]}`, {summary["commit"]}) |'
+        )
+    learn_csv = os.path.join(root, LEARN, 'learn.csv')
+    if os.path.isfile(learn_csv):
+        rows = _read_csv(learn_csv)
+        optimal = sum(r['success'] == 'True' for r in rows)
+        trials = sum(int(r['trials']) for r in rows)
+        wall = sum(float(r['wall_s']) for r in rows)
+        lines.append(
+            f'| `./cell learn` (defaults) | {optimal} of {len(rows)} presentations optimal, '
+            f'{trials} trials in {wall:.0f} s of learning | [{LEARN}]({LEARN}/learn.csv) |'
+        )
+    lines += ['', END]
+    return '\n'.join(lines)
+
+
+def current(readme_text):
+    """The table as the README has it (markers included), or None."""
+    if BEGIN not in readme_text or END not in readme_text:
+        return None
+    start = readme_text.index(BEGIN)
+    return readme_text[start : readme_text.index(END, start) + len(END)]
+
+
+def refresh(root):
+    """Rewrite the README's table from the files; True when it changed."""
+    path = os.path.join(root, 'README.md')
+    with open(path) as f:
+        text = f.read()
+    old = current(text)
+    if old is None:
+        return False
+    new = render(root)
+    if new == old:
+        return False
+    with open(path, 'w') as f:
+        f.write(text.replace(old, new))
+    return True
+
+
+def main(argv=None):
+    root = os.environ.get('CELL_ROOT', os.getcwd())
+    changed = refresh(root)
+    print('README.md: headline results ' + ('updated' if changed else 'unchanged'))
+    return 0
