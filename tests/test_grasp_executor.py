@@ -183,7 +183,11 @@ def test_a_blocked_descent_stops_on_contact_and_backs_off(cell, ros_node):
     ros_node.create_subscription(
         JointState,
         'joint_states',  # kept, see above
-        lambda m: joints.update(q=dict(zip(m.name, m.position, strict=True))),
+        lambda m: (
+            joints.update(q=dict(zip(m.name, m.position, strict=True)))
+            if len(m.name) == len(m.position)  # a later test sends a malformed one
+            else None
+        ),
         5,
     )
     assert spin_until(ros_node, lambda: 'q' in joints, 10.0)
@@ -241,7 +245,10 @@ def test_bad_requests_are_rejected_and_the_nodes_keep_running(cell, ros_node):
     assert not call_service(ros_node, remover, RemoveObject.Request(object_id='nothing')).success
     joints = {}
     ros_node.create_subscription(
-        JointState, 'joint_states', lambda m: joints.update(q=list(m.position)), 5
+        JointState,
+        'joint_states',
+        lambda m: joints.update(q=list(m.position)) if m.position else None,
+        5,
     )
     assert spin_until(ros_node, lambda: 'q' in joints, 10.0)
     before = joints['q'][:7]
@@ -249,7 +256,17 @@ def test_bad_requests_are_rejected_and_the_nodes_keep_running(cell, ros_node):
     bad.points.append(JointTrajectoryPoint(positions=[math.nan] * 7))
     bad.points[0].time_from_start.sec = 1
     publisher = ros_node.create_publisher(JointTrajectory, 'arm_controller/joint_trajectory', 10)
+    assert spin_until(ros_node, lambda: publisher.get_subscription_count() >= 1, 10.0)
     publisher.publish(bad)
+    empty_point = JointTrajectory(joint_names=bad.joint_names)  # ended the sim's services once
+    empty_point.points.append(JointTrajectoryPoint())
+    empty_point.points[0].time_from_start.sec = 1
+    publisher.publish(empty_point)
+    names_only = JointState(name=bad.joint_names)  # no positions: ended the executor once
+    joint_publisher = ros_node.create_publisher(JointState, 'joint_states', 10)
+    # the test's own subscription and the executor's
+    assert spin_until(ros_node, lambda: joint_publisher.get_subscription_count() >= 2, 10.0)
+    joint_publisher.publish(names_only)
     joints.clear()
     spin_until(ros_node, lambda: False, 1.0)
     assert spin_until(ros_node, lambda: 'q' in joints, 10.0)

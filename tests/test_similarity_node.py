@@ -7,6 +7,8 @@ import threading
 
 from grasp_bringup import cell_description, runner
 from grasp_bringup.testing import call_service, spin_until, write_cell
+from grasp_learner.learner_core import POSITION, PersistentLearner
+from grasp_learner.store import Store
 from grasp_msgs.msg import MedialAxisTree
 from grasp_msgs.srv import QuerySimilarObject, StoreObject
 
@@ -43,6 +45,7 @@ def query(node, tree):
 
 def test_store_query_reject_and_restart(ros_node, tmp_path):
     store_path = str(tmp_path / 'cell.db')
+    PersistentLearner(Store(store_path), 'ledge_5', POSITION)  # what a stored object names
     cell, thread = start(tmp_path, store_path, ros_node)
     try:
         empty = query(ros_node, LEDGE_5)
@@ -52,6 +55,13 @@ def test_store_query_reject_and_restart(ros_node, tmp_path):
             and empty.decision == QuerySimilarObject.Request.CASE_C
         )
         store = ros_node.create_client(StoreObject, 'object_similarity/store')
+        unknown = call_service(
+            ros_node,
+            store,
+            StoreObject.Request(object_name='ledge_5', tree=LEDGE_5, learner_id='nobody'),
+        )
+        assert not unknown.success and "no position learner 'nobody'" in unknown.message
+        assert not query(ros_node, LEDGE_5).found  # nothing of it kept
         stored = call_service(
             ros_node,
             store,

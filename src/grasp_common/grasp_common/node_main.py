@@ -11,6 +11,7 @@ import faulthandler
 import signal
 import sys
 import threading
+import traceback
 
 
 def run(make_node, args=None, *, threads=1, loop=None, fatal=(ValueError,), side_nodes=None):
@@ -36,6 +37,7 @@ def run(make_node, args=None, *, threads=1, loop=None, fatal=(ValueError,), side
     # Python handler that does nothing keeps KeyboardInterrupt from cutting into rclpy's
     # own code (a half-made Task, a destroy_node): the shutdown ends spinning instead.
     _STOP.clear()
+    _FAILED.clear()
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, _stop_requested)
     rclpy.init(args=args)
@@ -94,10 +96,11 @@ def run(make_node, args=None, *, threads=1, loop=None, fatal=(ValueError,), side
             extra.destroy_node()
         node.destroy_node()
         rclpy.try_shutdown()
-    return code
+    return 1 if _FAILED.is_set() else code
 
 
 _STOP = threading.Event()
+_FAILED = threading.Event()
 
 
 def _stop_requested(signum, frame):
@@ -123,7 +126,10 @@ def _spin(executor):
         pass
     except Exception:
         if rclpy.ok():  # an error while running, not the wait set of a context shut down
-            raise
+            # a thread's executor gone is a broken node: end the process (exit 1), named
+            traceback.print_exc()
+            _FAILED.set()
+            rclpy.try_shutdown()
 
 
 def entry(make_node, **options):

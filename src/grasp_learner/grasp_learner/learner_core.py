@@ -88,6 +88,20 @@ def merged_config(kind, overrides=None):
     return config
 
 
+MAX_REWARD = 1e6  # |reward| above this is no penalty of the valuation's (they are O(1..10))
+
+
+def _check_reward(reward):
+    try:
+        reward = float(reward)
+    except (TypeError, ValueError):
+        raise ValueError('reward must be finite') from None
+    if not math.isfinite(reward):
+        raise ValueError('reward must be finite')
+    if abs(reward) > MAX_REWARD:
+        raise ValueError(f'|reward| {abs(reward):.3g} is above {MAX_REWARD:g}: refused')
+
+
 class PersistentLearner:
     """A Sarsa learner whose weights and traces live in the store."""
 
@@ -153,12 +167,33 @@ class PersistentLearner:
         state, action = self._check(state, action)
         if not terminal:
             next_state, next_action = self._check(next_state, next_action)
-        delta = self.sarsa.learn(
-            state, action, reward, next_state, next_action, terminal, episode_start
+        _check_reward(reward)
+        delta = self._finite_update(
+            lambda: self.sarsa.learn(
+                state, action, reward, next_state, next_action, terminal, episode_start
+            )
         )
         self.steps += 1
         self.save()
         return delta
+
+    def _finite_update(self, update):
+        """Run a Sarsa update; if it leaves a weight or trace non-finite, put both back as
+        they were and refuse it (ValueError): nothing that is not finite is committed."""
+        weights, traces = self.sarsa.q.weights.copy(), self.sarsa.traces.copy()
+        with np.errstate(over='ignore', invalid='ignore'):
+            delta = update()
+        if (
+            np.all(np.isfinite(self.sarsa.q.weights))
+            and np.all(np.isfinite(self.sarsa.traces))
+            and math.isfinite(delta)
+        ):
+            return delta
+        self.sarsa.q.weights[:] = weights
+        self.sarsa.traces[:] = traces
+        raise ValueError(
+            'the update would make the weights non-finite: refused, learner unchanged'
+        )
 
     def learn_trail(self, first_state, actions, final_reward):
         """Learn an episode's composed actions from its first state (``actions``: a flat
@@ -170,10 +205,11 @@ class PersistentLearner:
             raise ValueError(
                 f'trail actions must be a non-empty multiple of {size} finite numbers'
             )
-        if not math.isfinite(final_reward):
-            raise ValueError('reward must be finite')
-        delta = self.sarsa.learn_trail(
-            first_state, list(actions.reshape(-1, size)), final_reward, self.compose
+        _check_reward(final_reward)
+        delta = self._finite_update(
+            lambda: self.sarsa.learn_trail(
+                first_state, list(actions.reshape(-1, size)), final_reward, self.compose
+            )
         )
         self.save()
         return delta

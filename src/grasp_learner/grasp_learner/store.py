@@ -96,7 +96,10 @@ class Store:
         self._db.close()
 
     def save_learner(self, learner_id, kind, config, weights, traces, steps):
-        """Write a learner's whole state in one transaction."""
+        """Write a learner's whole state in one transaction; non-finite weights or traces
+        are refused (StoreError), never stored."""
+        if not (np.all(np.isfinite(weights)) and np.all(np.isfinite(traces))):
+            raise StoreError(f"learner '{learner_id}': non-finite weights or traces, not stored")
         with self._lock:
             self._db.execute('BEGIN IMMEDIATE')
             try:
@@ -166,11 +169,19 @@ class Store:
 
     # ------------------------------------------------------------ object library
     def save_object(self, object_name, parent, length, learner_id):
-        """Store (or replace) an object's medial-axis tree and position learner id."""
+        """Store (or replace) an object's medial-axis tree and position learner id; the
+        learner must be a stored position learner (StoreError otherwise)."""
         tree = json.dumps(
             {'parent': [int(p) for p in parent], 'length': [float(v) for v in length]}
         )
         with self._lock:
+            row = self._db.execute(
+                'SELECT kind FROM learners WHERE learner_id = ?', (learner_id,)
+            ).fetchone()
+            if row is None or row[0] != 'position':
+                raise StoreError(
+                    f"object '{object_name}': no position learner '{learner_id}' in the store"
+                )
             self._db.execute(
                 'INSERT INTO objects VALUES (?, ?, ?, ?) ON CONFLICT(object_name) DO UPDATE SET '
                 'tree = excluded.tree, learner_id = excluded.learner_id, updated = '

@@ -146,3 +146,48 @@ def test_learned_grasps_round_trip_and_refuse_what_is_not_finite(tmp_path):
         store.save_grasp('x', {'u': 0.0})
     dropped = TrialScore(ObjectGrasp(), (0, 0, -math.inf, -math.inf), False, 0.0, -3.0, 1, False)
     assert learned_grasp_record(dropped) is None
+
+
+@pytest.mark.parametrize('reward', [1.7e308, -1e300, float('inf'), float('nan'), 2e6])
+def test_a_learn_that_would_poison_the_weights_is_refused_and_nothing_changes(tmp_path, reward):
+    path = str(tmp_path / 'cell.db')
+    learner = PersistentLearner(Store(path), 'ledge', POSITION, seed=2)
+    state, action = [0.01, 0.001], list(learner.select([0.01, 0.001])[0])
+    learner.learn(state, action, -1.0, state, action, False)
+    weights, steps = learner.sarsa.q.weights.copy(), learner.steps
+    with pytest.raises(ValueError):
+        learner.learn(state, action, reward, state, action, False)
+    with pytest.raises(ValueError):
+        learner.learn_trail(state, [action], reward)
+    assert np.array_equal(learner.sarsa.q.weights, weights) and learner.steps == steps
+    reopened = PersistentLearner(Store(path), 'ledge', POSITION)
+    assert np.array_equal(reopened.sarsa.q.weights, weights)
+    assert reopened.select(state)[0] is not None
+
+
+def test_a_huge_but_accepted_reward_that_overflows_is_refused(tmp_path, monkeypatch):
+    from grasp_learner import learner_core
+
+    monkeypatch.setattr(learner_core, 'MAX_REWARD', float('inf'))
+    path = str(tmp_path / 'cell.db')
+    learner = PersistentLearner(Store(path), 'ledge', POSITION, seed=2)
+    state, action = [0.01, 0.001], list(learner.select([0.01, 0.001])[0])
+    refused = 0
+    for _ in range(5):  # 1.7e308 steps overflow the weights within a few updates
+        before = learner.sarsa.q.weights.copy()
+        try:
+            learner.learn(state, action, 1.7e308, state, action, False)
+        except ValueError as error:
+            assert 'non-finite' in str(error)
+            assert np.array_equal(learner.sarsa.q.weights, before)
+            refused += 1
+        assert np.all(np.isfinite(learner.sarsa.q.weights))
+    assert refused >= 1
+    assert np.all(np.isfinite(PersistentLearner(Store(path), 'ledge', POSITION).sarsa.q.weights))
+
+
+def test_the_store_refuses_non_finite_weights(tmp_path):
+    store = Store(str(tmp_path / 'cell.db'))
+    with pytest.raises(StoreError, match='non-finite'):
+        store.save_learner('x', POSITION, {}, np.array([1.0, np.nan]), np.zeros(2), 0)
+    assert store.load_learner('x') is None

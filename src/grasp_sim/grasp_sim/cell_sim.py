@@ -406,6 +406,12 @@ class CellSim:
         if sorted(joint_names) != sorted(order):
             raise SimError(f'trajectory joints {list(joint_names)} are not the arm joints {order}')
         perm = [list(joint_names).index(n) for n in order]
+        if any(len(p) != len(order) for p in positions):
+            raise SimError(f'every trajectory point needs {len(order)} positions, one per joint')
+        if velocities is not None and any(len(v) not in (0, len(order)) for v in velocities):
+            raise SimError(f'trajectory velocities must be empty or {len(order)} per point')
+        if not np.all(np.isfinite(np.asarray(positions, dtype=float))):
+            raise SimError('trajectory positions must be finite')
         positions = np.asarray(positions, dtype=float)[:, perm] if len(positions) else positions
         if velocities is not None and len(velocities):
             velocities = np.asarray(velocities, dtype=float)[:, perm]

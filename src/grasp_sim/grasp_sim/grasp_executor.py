@@ -235,6 +235,12 @@ class GraspExecutor(Node):
         index = {n: i for i, n in enumerate(msg.name)}
         if not all(n in index for n in self.kinematics.joint_names):
             return
+        if len(msg.position) != len(msg.name):
+            self.get_logger().warning(
+                f'joint_states rejected: {len(msg.name)} names, {len(msg.position)} positions',
+                throttle_duration_sec=5.0,
+            )
+            return
         q = np.array([msg.position[index[n]] for n in self.kinematics.joint_names])
         if not np.all(np.isfinite(q)):
             self.get_logger().warning('joint_states with NaN rejected')

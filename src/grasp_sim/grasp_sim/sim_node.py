@@ -402,7 +402,7 @@ class SimNode(Node):
                     velocities if has_velocities else None,
                     start_time=start if start > 0 else None,
                 )
-        except (SimError, ValueError) as error:
+        except (SimError, ValueError, TypeError, IndexError) as error:
             self.get_logger().error(f'trajectory rejected: {error}')
 
     # ------------------------------------------------------------ the gripper

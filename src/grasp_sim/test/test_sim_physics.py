@@ -255,3 +255,27 @@ def test_a_camera_view_takes_the_turn_nearer_the_arm(kinematics):
         except KinematicsError:
             pass
     assert np.max(np.abs(q - seed)) == pytest.approx(min(np.max(np.abs(b - seed)) for b in both))
+
+
+@pytest.mark.parametrize(
+    'positions, velocities, reason',
+    [
+        ([[]], None, 'needs 7 positions'),  # killed the simulator's service thread before
+        ([[0.0] * 6], None, 'needs 7 positions'),
+        ([[math.nan] * 7], None, 'finite'),
+        ([[0.0, -0.5, 0.0, -2.2, 0.0, 1.7, 0.785]], [[0.0] * 3], 'velocities'),
+    ],
+)
+def test_malformed_trajectories_are_refused_and_the_arm_keeps_its_target(
+    positions, velocities, reason
+):
+    sim = make_sim()
+    try:
+        before = sim.arm_positions()
+        with pytest.raises(SimError, match=reason):
+            sim.follow(list(sim.config.arm_joints), [1.0], positions, velocities)
+        for _ in range(50):
+            sim.step()
+        assert np.allclose(sim.arm_positions(), before, atol=1e-3)
+    finally:
+        sim.close()

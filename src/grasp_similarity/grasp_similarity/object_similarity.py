@@ -18,6 +18,7 @@ from grasp_common import node_main, parameters
 from grasp_common.parameters import Parameter
 from grasp_learner.store import Store, StoreError, default_store_path
 from grasp_msgs.srv import QuerySimilarObject, StoreObject
+from grasp_similarity import tree_distance
 from grasp_similarity.library import CASE_NAMES, TreeLibrary
 from grasp_similarity.tree_distance import TreeError
 
@@ -86,8 +87,11 @@ class ObjectSimilarity(Node):
     def _store(self, request, response):
         try:
             tree = (list(request.tree.parent), list(request.tree.branch_length))
-            self.library.add(request.object_name, tree, request.learner_id)
+            tree_distance.prepare(tree)  # a bad tree: TreeError before anything is stored
+            if not request.object_name or not request.learner_id:
+                raise ValueError('object name and learner id must not be empty')
             self.store.save_object(request.object_name, *tree, request.learner_id)
+            self.library.add(request.object_name, tree, request.learner_id)
             response.success = True
             response.message = (
                 f"'{request.object_name}' stored with learner '{request.learner_id}'"

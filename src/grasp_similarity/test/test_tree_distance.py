@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from grasp_learner.store import Store
+from grasp_learner.learner_core import POSITION, PersistentLearner
+from grasp_learner.store import Store, StoreError
 from grasp_similarity import tree_distance as td
 from grasp_similarity.library import CASE_A, CASE_B, CASE_C, TreeLibrary, decide
 
@@ -163,6 +164,9 @@ def test_decisions_and_persistence(tmp_path):
     assert match.found and match.object_name == 'ledge' and match.decision == CASE_A
     assert match.distance == pytest.approx(0.005)
     store = Store(str(tmp_path / 'cell.db'))
+    with pytest.raises(StoreError, match="no position learner 'ledge'"):
+        store.save_object('ledge', [-1, 0, 0], [0.0, 0.05, 0.05], 'ledge')
+    PersistentLearner(store, 'ledge', POSITION)
     store.save_object('ledge', [-1, 0, 0], [0.0, 0.05, 0.05], 'ledge')
     store.save_object('ledge', [-1, 0, 0], [0.0, 0.06, 0.05], 'ledge')  # replaced, not doubled
     store.close()
@@ -171,3 +175,22 @@ def test_decisions_and_persistence(tmp_path):
     ]
     with pytest.raises(ValueError, match='unknown tree distance'):
         TreeLibrary('euclid')
+
+
+def test_a_deep_chain_is_measured_without_recursion_and_bigger_trees_are_refused():
+    from grasp_vision.medial_axis_tree import MAX_TREE_NODES
+
+    n = MAX_TREE_NODES
+    chain = (list(range(-1, n - 1)), [0.0] + [0.001] * (n - 1))
+    library = TreeLibrary('edit', 0.015, 0.075)
+    library.add('chain', chain, 'chain')
+    match = library.nearest(([-1, 0, 0], [0.0, 0.05, 0.05]))
+    assert match.found and math.isfinite(match.distance)
+    assert td.zhang_shasha_python(td.prepare(chain), td.prepare(chain)) == 0.0
+    with pytest.raises(td.TreeError, match='more than'):
+        td.prepare((list(range(-1, n)), [0.0] * (n + 1)))
+
+
+def test_absurd_branch_lengths_are_refused():
+    with pytest.raises(td.TreeError, match='at most'):
+        td.prepare(([-1, 0], [0.0, 1.5e308]))

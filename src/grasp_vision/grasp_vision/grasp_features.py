@@ -78,6 +78,8 @@ def compute(contour, centroid, major_length, centre, yaw, max_opening, flank=0.0
         raise ValueError('contour needs at least 3 finite vertices')
     if not (math.isfinite(yaw) and np.all(np.isfinite(centre)) and max_opening > 0):
         raise ValueError('grasp needs a finite centre and yaw and a positive opening')
+    if not (np.all(np.isfinite(centroid)) and math.isfinite(major_length) and major_length > 0):
+        raise ValueError('the object needs a finite centre of area and a positive length')
     direction = np.array([math.cos(yaw), math.sin(yaw)])
     normal_to_line = np.array([-direction[1], direction[0]])
     crossings = _crossings(contour, centre, direction)

@@ -49,11 +49,17 @@ class TreeError(ValueError):
     """A tree whose parent indices or lengths are not a valid rooted ordered tree."""
 
 
+MAX_TREE_NODES = 1000  # a part's medial-axis tree has tens of nodes; bounds the work per query
+MAX_BRANCH_LENGTH = 10.0  # m: no branch of a graspable part is longer
+
+
 def validate(parent, length):
-    """Check a tree given as preorder parent indices and branch lengths."""
+    """Check a tree given as preorder parent indices and branch lengths (m)."""
     n = len(parent)
     if n == 0:
         raise TreeError('empty tree')
+    if n > MAX_TREE_NODES:
+        raise TreeError(f'{n} nodes: more than {MAX_TREE_NODES}')
     if len(length) != n:
         raise TreeError(f'{n} parents but {len(length)} branch lengths')
     if parent[0] != -1:
@@ -64,8 +70,10 @@ def validate(parent, length):
                 f'node {node}: parent {parent[node]} is not an earlier node '
                 '(preorder; cycles and dangling parents are not trees)'
             )
-    if not all(math.isfinite(v) and v >= 0 for v in length):
-        raise TreeError('branch lengths must be finite and non-negative')
+    if not all(math.isfinite(v) and 0 <= v <= MAX_BRANCH_LENGTH for v in length):
+        raise TreeError(
+            f'branch lengths must be finite, non-negative and at most {MAX_BRANCH_LENGTH:g} m'
+        )
 
 
 # --------------------------------------------------------------- skeleton graph
@@ -295,19 +303,22 @@ def postorder(tree):
     Zhang-Shasha algorithm wants them."""
     kids = tree.children()
     order, leftmost = [], {}
-
-    def walk(node):
-        for child in kids[node]:
-            walk(child)
-        order.append(node)
-        leftmost[node] = leftmost[kids[node][0]] if kids[node] else node
-
-    walk(0)
+    stack = [(0, False)]  # iterative: a deep chain must not exhaust Python's stack
+    while stack:
+        node, expanded = stack.pop()
+        if expanded:
+            order.append(node)
+            leftmost[node] = leftmost[kids[node][0]] if kids[node] else node
+        else:
+            stack.append((node, True))
+            stack.extend((child, False) for child in reversed(kids[node]))
     index = {node: k for k, node in enumerate(order)}
     lml = [index[leftmost[node]] for node in order]
     labels = [tree.length[node] for node in order]
-    keyroots = sorted({max(k for k in range(len(order)) if lml[k] == m) for m in set(lml)})
-    return labels, lml, keyroots
+    last = {}
+    for k, m in enumerate(lml):
+        last[m] = k  # the keyroot of each leftmost leaf: its highest node
+    return labels, lml, sorted(last.values())
 
 
 def edit_distance(a, b):

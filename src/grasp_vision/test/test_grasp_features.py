@@ -71,3 +71,7 @@ def test_bad_input_is_rejected():
         compute(RECT[:2], (0, 0), 0.06, (0, 0), 0.0, 0.08)
     with pytest.raises(ValueError):
         compute(RECT, (0, 0), 0.06, (0, 0), math.nan, 0.08)
+    with pytest.raises(ValueError, match='centre of area'):  # answered NaN features before
+        compute(RECT, (math.nan, 0.0), 0.06, (0, 0), 0.0, 0.08)
+    with pytest.raises(ValueError, match='centre of area'):
+        compute(RECT, (0, 0), 0.0, (0, 0), 0.0, 0.08)
