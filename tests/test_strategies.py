@@ -124,6 +124,14 @@ def test_the_kamon_node_rejects_bad_requests_and_keeps_what_it_learned(tmp_path,
             KamonLearn.Request(location=chosen.location, quality=chosen.quality, grade=math.nan),
         )
         assert not bad.success and 'finite' in bad.message
+        # absurd but finite quality parameters with a top grade were stored once, and then
+        # every later choose said "not graspable"
+        absurd = call_service(
+            ros_node,
+            learn,
+            KamonLearn.Request(location=[0.0, 0.0], quality=[50.0, -3.0, 1e9], grade=100.0),
+        )
+        assert not absurd.success and 'quality' in absurd.message
         empty = rectangle_observation()
         empty.contour = []
         assert (

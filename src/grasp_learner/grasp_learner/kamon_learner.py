@@ -31,6 +31,24 @@ USABLE = (ObjectObservation.STATUS_OK, ObjectObservation.STATUS_CUT_BY_BORDER)
 KNOWLEDGE = 'kamon'
 
 
+MAX_F1 = 10.0  # main-axis lengths: a candidate's location lies on or near the object
+MAX_D = 2.0  # main-axis lengths: the centre of mass lies within the object
+
+
+def learn_request_problem(location, quality, grade):
+    """Why a kamon_learner/learn request must not reach the knowledge base, or ''."""
+    values = [*location, *quality, grade]
+    if not all(math.isfinite(v) for v in values) or not 0 <= grade <= 100:
+        return 'location, quality and grade (0..100) must be finite'
+    f1, f2 = location
+    a1, a2, d = quality
+    if abs(f1) > MAX_F1 or abs(f2) > math.pi:
+        return f'location (f1, f2) must lie in [-{MAX_F1:g}, {MAX_F1:g}] x [-pi, pi]'
+    if not (0 <= a1 <= math.pi and 0 <= a2 <= math.pi and 0 <= d <= MAX_D):
+        return f'quality (a1, a2, d) must lie in [0, pi] x [0, pi] x [0, {MAX_D:g}]'
+    return ''
+
+
 _K = kamon.SchemeParameters()
 
 PARAMETERS = (
@@ -162,13 +180,10 @@ class KamonLearner(Node):
         return response
 
     def _learn(self, request, response):
-        values = [*request.location, *request.quality, request.grade]
-        if not all(math.isfinite(v) for v in values) or not 0 <= request.grade <= 100:
-            response.success, response.message = (
-                False,
-                'location, quality and grade (0..100) must be finite',
-            )
-            self.get_logger().warning(f'learn rejected: {response.message}')
+        reason = learn_request_problem(request.location, request.quality, request.grade)
+        if reason:
+            response.success, response.message = False, reason
+            self.get_logger().warning(f'learn rejected: {reason}')
             return response
         with self._lock:
             # learn on a copy and commit it; only a committed knowledge base replaces the old one

@@ -25,11 +25,11 @@ from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.duration import Duration
 from rclpy.node import Node
-from rclpy.time_source import TimeSource
 from sensor_msgs.msg import CameraInfo, JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from grasp_common import node_main, parameters
+from grasp_common.clock import CheckedTimeSource
 from grasp_common.parameters import Parameter
 from grasp_msgs.action import ExecuteGrasp, GripperCommand, MoveHandCamera
 from grasp_msgs.msg import TrialPhase
@@ -190,7 +190,7 @@ class GraspExecutor(Node):
         # switched off here (the clock stays on sim time through the intake's).
         sim_time = self.get_parameter('use_sim_time').value
         self._time_source.ros_time_is_active = False
-        self.clock_source = TimeSource(node=self.intake)
+        self.clock_source = CheckedTimeSource(node=self.intake)
         self.clock_source.ros_time_is_active = bool(sim_time)
         self.clock_source.attach_clock(self.get_clock())
         self.create_subscription(

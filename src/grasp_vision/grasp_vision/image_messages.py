@@ -1,6 +1,8 @@
 """Camera messages without rclpy: sensor_msgs/Image to arrays, poses to rotations, and the
 matching of the messages that belong to one image by their stamp."""
 
+import math
+
 import numpy as np
 
 
@@ -25,7 +27,13 @@ def image_to_array(msg):
 
 
 def rotation_from_quaternion(q):
+    """The rotation matrix of a geometry_msgs/Quaternion; ValueError unless it is a unit
+    quaternion (norm within 1 %, then normalized)."""
     x, y, z, w = q.x, q.y, q.z, q.w
+    norm = math.sqrt(x * x + y * y + z * z + w * w)
+    if not (math.isfinite(norm) and abs(norm - 1.0) <= 0.01):
+        raise ValueError(f'camera pose orientation is not a unit quaternion (norm {norm:.3g})')
+    x, y, z, w = x / norm, y / norm, z / norm, w / norm
     return np.array(
         [
             [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],

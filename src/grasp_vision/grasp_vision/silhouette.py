@@ -24,6 +24,9 @@ from skimage import measure
 STATUS_OK, STATUS_NO_OBJECT, STATUS_CUT_BY_BORDER, STATUS_BAD_IMAGE = 0, 1, 2, 3
 
 
+MAX_VIEW_EXTENT = 1.0  # m: a part's top view is far smaller; bounds the top-view grid
+
+
 @dataclasses.dataclass
 class SilhouetteParameters:
     method: str = 'auto'  # auto (depth if given), depth, colour
@@ -195,6 +198,11 @@ def _metric(result, score, threshold, component, camera, params, from_depth):
     corners = camera.to_plane(corners_u, corners_v, result.top_height)
     x0, y0 = corners[:, 0].min() - 0.003, corners[:, 1].min() - 0.003
     x1, y1 = corners[:, 0].max() + 0.003, corners[:, 1].max() + 0.003
+    if not (np.all(np.isfinite(corners)) and max(x1 - x0, y1 - y0) <= MAX_VIEW_EXTENT):
+        raise ValueError(
+            f"the object's view spans more than {MAX_VIEW_EXTENT:g} m of the table (or the "
+            'horizon): the camera does not look down at it'
+        )
     xs = x0 + r * np.arange(int(math.ceil((x1 - x0) / r)) + 1)
     ys = y0 + r * np.arange(int(math.ceil((y1 - y0) / r)) + 1)
     gx, gy = np.meshgrid(xs, ys)

@@ -75,3 +75,31 @@ def test_statuses_for_bad_empty_and_cut_images():
     cut_rgb, cut_depth = render(cam, [rectangle(0.2, 0.0, 0.1, 0.02, 0.0)])
     cut = silhouette.extract(cut_rgb, cut_depth, cam)
     assert cut.status == silhouette.STATUS_CUT_BY_BORDER and cut.centroid is not None
+
+
+def test_a_camera_that_sees_the_horizon_is_refused_not_gridded():
+    from types import SimpleNamespace
+
+    from grasp_vision.camera_model import PinholeCamera
+    from grasp_vision.image_messages import rotation_from_quaternion
+
+    cam = camera()
+    rgb, depth = render(cam, [rectangle(0.0, 0.0, 0.075, 0.022, 0.3)], noise=2.0)
+    # the same image, as if taken by a camera tilted to look along the table
+    tilted = PinholeCamera(
+        cam.fx, cam.fy, cam.cx, cam.cy, cam.width, cam.height,
+        np.array([0.0, 0.0, 0.4]),
+        rotation_from_quaternion(SimpleNamespace(x=0.6915, y=0.0, z=0.0, w=0.7223)),
+    )  # fmt: skip
+    with pytest.raises(ValueError, match='does not look down'):
+        silhouette.extract(rgb, None, tilted, silhouette.SilhouetteParameters(method='colour'))
+
+
+@pytest.mark.parametrize('q', [(0.0, 0.0, 0.0, 0.0), (1.0, 1.0, 0.0, 0.0), (math.nan, 0, 0, 1)])
+def test_a_camera_orientation_that_is_no_unit_quaternion_is_refused(q):
+    from types import SimpleNamespace
+
+    from grasp_vision.image_messages import rotation_from_quaternion
+
+    with pytest.raises(ValueError, match='unit quaternion'):
+        rotation_from_quaternion(SimpleNamespace(x=q[0], y=q[1], z=q[2], w=q[3]))
