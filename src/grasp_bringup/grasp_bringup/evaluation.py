@@ -403,6 +403,13 @@ def commit():
         return 'unknown'
 
 
+def write_csv(path, fields, rows):
+    with open(path, 'w', newline='') as f:
+        writer = csv.DictWriter(f, fields, extrasaction='ignore')
+        writer.writeheader()
+        writer.writerows(rows)
+
+
 def write_report(rows, args, strategies, seconds):
     import matplotlib
 
@@ -411,49 +418,17 @@ def write_report(rows, args, strategies, seconds):
 
     os.makedirs(args.out, exist_ok=True)
     trials = [t for r in rows for t in r['trial_log']]
-    presentation_fields = [
-        'strategy',
-        'seed',
-        'iteration',
-        'object',
-        'family',
-        'trials',
-        'success_within_budget',
-        'first_success_trial',
-        'final_grade',
-        'final_success',
-        'final_held',
-        'com_line_mm',
-        'similarity',
-        'similar_object',
-        'similar_family',
-        'note',
-    ]
-    with open(os.path.join(args.out, 'presentations.csv'), 'w', newline='') as f:
-        w = csv.DictWriter(f, presentation_fields, extrasaction='ignore')
-        w.writeheader()
-        w.writerows(rows)
-    trial_fields = [
-        'strategy',
-        'seed',
-        'iteration',
-        'object',
-        'family',
-        'trial',
-        'kind',
-        'grade',
-        'stable',
-        'local',
-        'held_truth',
-        'torque',
-        'moved_truth_mm',
-        'turned_truth_deg',
-        'aborted',
-    ]
-    with open(os.path.join(args.out, 'trials.csv'), 'w', newline='') as f:
-        w = csv.DictWriter(f, trial_fields, extrasaction='ignore')
-        w.writeheader()
-        w.writerows(trials)
+    presentation_fields = (
+        'strategy seed iteration object family trials success_within_budget '
+        'first_success_trial final_grade final_success final_held com_line_mm similarity '
+        'similar_object similar_family note'
+    ).split()
+    write_csv(os.path.join(args.out, 'presentations.csv'), presentation_fields, rows)
+    trial_fields = (
+        'strategy seed iteration object family trial kind grade stable local held_truth '
+        'torque moved_truth_mm turned_truth_deg aborted'
+    ).split()
+    write_csv(os.path.join(args.out, 'trials.csv'), trial_fields, trials)
     table = summarize(rows, strategies)
     by_presentation = by_group(rows, strategies, 'iteration')
     by_family = by_group(rows, strategies, 'family')

@@ -321,33 +321,27 @@ class GraspExecutor(Node):
         return min(candidates, key=lambda h: abs(h[0] - t))[1]
 
     def _on_camera_info(self, msg):
-        q = self._joints_at(stamp_seconds(msg.header.stamp))
-        if q is None:
-            return
-        position, rotation = self.mount.camera_pose(*self.kinematics.forward(q))
-        pose = PoseStamped()
-        pose.header.stamp, pose.header.frame_id = msg.header.stamp, self.table_frame
-        pose.pose.position.x, pose.pose.position.y, pose.pose.position.z = (
-            float(v) for v in position
-        )
-        o = pose.pose.orientation
-        o.x, o.y, o.z, o.w = (float(v) for v in quaternion_from_matrix(rotation))
-        self.camera_pose_pub.publish(pose)
+        """The hand camera's pose at the stamp of each hand-camera image (for the vision)."""
+        self._publish_pose_at(msg.header.stamp, self.camera_pose_pub, self.mount.camera_pose)
 
     def _on_side_camera_info(self, msg):
         """The tool pose at the stamp of each side-camera image (for the side view)."""
-        q = self._joints_at(stamp_seconds(msg.header.stamp))
+        self._publish_pose_at(msg.header.stamp, self.tool_pose_pub, lambda p, r: (p, r))
+
+    def _publish_pose_at(self, stamp, publisher, frame):
+        """Publish ``frame(tool position, rotation)`` at the joint states nearest ``stamp``."""
+        q = self._joints_at(stamp_seconds(stamp))
         if q is None:
             return
-        position, rotation = self.kinematics.forward(q)
+        position, rotation = frame(*self.kinematics.forward(q))
         pose = PoseStamped()
-        pose.header.stamp, pose.header.frame_id = msg.header.stamp, self.table_frame
+        pose.header.stamp, pose.header.frame_id = stamp, self.table_frame
         pose.pose.position.x, pose.pose.position.y, pose.pose.position.z = (
             float(v) for v in position
         )
         o = pose.pose.orientation
         o.x, o.y, o.z, o.w = (float(v) for v in quaternion_from_matrix(rotation))
-        self.tool_pose_pub.publish(pose)
+        publisher.publish(pose)
 
     def now(self):
         return self.get_clock().now().nanoseconds * 1e-9
