@@ -265,21 +265,8 @@ class InProcessCell:
     def select(self, kind, learner_id, state):
         return self.learner(kind, learner_id).select(state)[0]
 
-    def learn(
-        self,
-        kind,
-        learner_id,
-        state,
-        action,
-        reward,
-        next_state,
-        next_action,
-        terminal,
-        episode_start=False,
-    ):
-        self.learner(kind, learner_id).learn(
-            state, action, reward, next_state, next_action, terminal, episode_start
-        )
+    def learn(self, kind, learner_id, transition):
+        self.learner(kind, learner_id).learn(*transition)
 
     def learn_trail(self, kind, learner_id, first_state, actions, final_reward):
         self.learner(kind, learner_id).learn_trail(first_state, actions, final_reward)

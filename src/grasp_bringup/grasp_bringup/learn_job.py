@@ -105,20 +105,11 @@ def plot_curves(rows, path):
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
     for row in rows:
         label = f'{row["object"]} #{row["presentation"]}'
-        if row['orientation_penalties']:
-            axes[0].plot(
-                range(1, len(row['orientation_penalties']) + 1),
-                row['orientation_penalties'],
-                marker='o',
-                label=label,
-            )
-        if row['position_penalties']:
-            axes[1].plot(
-                range(1, len(row['position_penalties']) + 1),
-                row['position_penalties'],
-                marker='o',
-                label=label,
-            )
+        for axis, penalties in zip(
+            axes, (row['orientation_penalties'], row['position_penalties']), strict=True
+        ):
+            if penalties:
+                axis.plot(range(1, len(penalties) + 1), penalties, marker='o', label=label)
     axes[0].set(
         title='orientation learner', xlabel='orientation step', ylabel='penalty -(Θdiff + Ddiff)'
     )

@@ -619,32 +619,9 @@ class Supervisor(Node):
             f'{kind} select',
         ).action
 
-    def learn(
-        self,
-        kind,
-        learner_id,
-        state,
-        action,
-        reward,
-        next_state,
-        next_action,
-        terminal,
-        episode_start=False,
-    ):
-        self._call(
-            self.learns[kind],
-            LearnTransition.Request(
-                learner_id=learner_id,
-                state=state,
-                action=action,
-                reward=reward,
-                next_state=next_state,
-                next_action=next_action,
-                terminal=terminal,
-                episode_start=episode_start,
-            ),
-            f'{kind} learn',
-        )
+    def learn(self, kind, learner_id, transition):
+        request = LearnTransition.Request(learner_id=learner_id, **transition._asdict())
+        self._call(self.learns[kind], request, f'{kind} learn')
 
     def learn_trail(self, kind, learner_id, first_state, actions, final_reward):
         request = LearnTrail.Request(

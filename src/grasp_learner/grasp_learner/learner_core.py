@@ -24,23 +24,25 @@ from grasp_learner.sarsa import (
 ORIENTATION = 'orientation'
 POSITION = 'position'
 
+# Sarsa(lambda) of both learners (the paper's alpha, gamma, lambda, epsilon)
+SARSA = {
+    'alpha': 0.5,
+    'gamma': 0.9,
+    'lam': 0.7,
+    'epsilon': 0.1,
+    'trace': 'replacing',
+    'step': 'normalized',
+}
+
 DEFAULTS = {
     ORIENTATION: {
-        # L (m), Theta1..4 (rad, directed: [0, pi)), phi (rad). (phi quadratic on 60 deg
-        # knots narrowed the Fig. 9 gain: trained 3.08 vs fresh 3.80 steps, linear 3.08
-        # vs 4.12, Results)
+        # L (m), Theta1..4 (rad, directed: [0, pi)), phi (rad); phi linear (quadratic on 60
+        # deg knots narrowed the Fig. 9 gain: docs/results/fig9_phi_quadratic)
         'dimensions': [[0.0, 0.08, 2, 2]]
         + [[0.0, math.pi, 2, 2]] * 4
         + [[-math.pi / 2, math.pi / 2, 6, 2]],
         'actions': [[a] for a in np.linspace(-math.pi / 2, math.pi / 2, 13)],
-        'sarsa': {
-            'alpha': 0.5,
-            'gamma': 0.9,
-            'lam': 0.7,
-            'epsilon': 0.1,
-            'trace': 'replacing',
-            'step': 'normalized',
-        },
+        'sarsa': dict(SARSA),
         'mirror': [],
         # Q of a new learner, flat: below a grip that reached the goal (penalties -0.3..0),
         # above a failed one (-3), so that the learner keeps to the first action it saw
@@ -62,14 +64,7 @@ DEFAULTS = {
             [-0.03, 0.03, 6, 2],
         ],
         'actions': [[x, 0.0] for x in np.linspace(-0.03, 0.03, 7)],
-        'sarsa': {
-            'alpha': 0.5,
-            'gamma': 0.9,
-            'lam': 0.7,
-            'epsilon': 0.1,
-            'trace': 'replacing',
-            'step': 'normalized',
-        },
+        'sarsa': dict(SARSA),
         # the least-inertia axis has no direction: the object frame turned by pi flips T,
         # x and y together (x runs at a fixed angle to the axis) and changes nothing else,
         # so Q is symmetric under that flip

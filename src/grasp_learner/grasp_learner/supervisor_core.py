@@ -305,6 +305,20 @@ def orientation_state(features):
     return [features.length, features.theta1, features.theta2, features.theta3, features.theta4]
 
 
+class Transition(typing.NamedTuple):
+    """One Sarsa step of a learner: (s, a, r, s', a'); ``terminal`` ends the episode,
+    ``episode_start`` marks its first step (the learner clears what an episode cut short
+    left in its traces)."""
+
+    state: list
+    action: list
+    reward: float
+    next_state: list
+    next_action: list
+    terminal: bool
+    episode_start: bool = False
+
+
 @typing.runtime_checkable
 class Cell(typing.Protocol):
     """What Algorithm 1 (:func:`learn_grasp`) drives: the sensors, the executor and the
@@ -321,18 +335,7 @@ class Cell(typing.Protocol):
     def select(self, kind, learner_id, state) -> list:
         """An action of learner ``kind`` ('orientation' or 'position') for ``state``."""
 
-    def learn(
-        self,
-        kind,
-        learner_id,
-        state,
-        action,
-        reward,
-        next_state,
-        next_action,
-        terminal,
-        episode_start=False,
-    ):
+    def learn(self, kind, learner_id, transition: 'Transition'):
         """One Sarsa transition, committed before it returns."""
 
     def learn_trail(self, kind, learner_id, first_state, actions, final_reward):
@@ -444,13 +447,7 @@ def orientation_episode(cell, out, params, max_steps):
         cell.learn(
             'orientation',
             '',
-            state,
-            action,
-            penalty,
-            next_state,
-            next_action,
-            local,
-            episode_start=len(trail) == 1,
+            Transition(state, action, penalty, next_state, next_action, local, len(trail) == 1),
         )
         cell.report(out, 'orientation', penalty)
         if local:
@@ -492,13 +489,7 @@ def position_episode(cell, out, learner_id, params, max_steps):
         cell.learn(
             'position',
             learner_id,
-            state,
-            action,
-            penalty,
-            next_state,
-            next_action,
-            optimal,
-            episode_start=len(trail) == 1,
+            Transition(state, action, penalty, next_state, next_action, optimal, len(trail) == 1),
         )
         cell.report(out, 'position', penalty)
         if optimal:

@@ -174,8 +174,8 @@ class ScriptedCell:
         )
         return v, obs, v.hold_torque
 
-    def learn(self, *args, episode_start=False):
-        self.learned.append(args + (episode_start,))
+    def learn(self, kind, learner_id, transition):
+        self.learned.append((kind, learner_id, *transition))
 
     def learn_trail(self, *args):
         pass

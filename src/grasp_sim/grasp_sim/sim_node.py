@@ -85,6 +85,20 @@ class GripperGoal:
         self.canceled = False
 
 
+def image_message(header, encoding, pixels):
+    """A sensor_msgs/Image of a (height, width[, channels]) array, row-major, little-endian."""
+    height, width = pixels.shape[:2]
+    return Image(
+        header=header,
+        height=height,
+        width=width,
+        encoding=encoding,
+        is_bigendian=0,
+        step=pixels[0].nbytes,
+        data=pixels.tobytes(),
+    )
+
+
 _D = SimConfig()
 
 
@@ -351,28 +365,11 @@ class SimNode(Node):
             p=[fx, 0.0, cx, 0.0, 0.0, fy, cy, 0.0, 0.0, 0.0, 1.0, 0.0],
         )
         info.header.stamp, info.header.frame_id = stamp, cam['frame']
-        rgb = Image(
-            height=config.height,
-            width=config.width,
-            encoding='rgb8',
-            is_bigendian=0,
-            step=config.width * 3,
-            data=image.rgb.tobytes(),
-        )
-        rgb.header = info.header
-        cam['image'].publish(rgb)
+        cam['image'].publish(image_message(info.header, 'rgb8', image.rgb))
         cam['info'].publish(info)
         if self.publish_depth:
-            depth = Image(
-                height=config.height,
-                width=config.width,
-                encoding='32FC1',
-                is_bigendian=0,
-                step=config.width * 4,
-                data=image.depth.astype('<f4').tobytes(),
-            )
-            depth.header = info.header
-            cam['depth'].publish(depth)
+            depth = image.depth.astype('<f4')
+            cam['depth'].publish(image_message(info.header, '32FC1', depth))
 
     def _trigger(self, name, response):
         """Software trigger: one image at the next physics step (as trigger-mode cameras do)."""
