@@ -56,7 +56,7 @@ def render(root):
             ),
             None,
         )
-        wilcoxon = f'; zhang against heuristic on the test split p = {p:.2g}' if p else ''
+        wilcoxon = '' if p is None else f'; zhang against heuristic on the test split p = {p:.2g}'
         lines.append(
             f'| held-out objects: final success, test / train split ({summary["objects"]} '
             f'test objects never tuned on) | {figures}{wilcoxon} | [{EVAL_TEST}]({EVAL_TEST}/'
