@@ -89,9 +89,27 @@ def running_cell(directory, nodes, node=None):
     thread.start()
     if node is not None:
         spin_until(node, lambda: node.count_publishers('/clock') >= 1, 30.0)
+        _wait_until_the_simulator_serves(node)
     yield cell
     cell.request_stop('tests over')
     thread.join(30.0)
+
+
+def _wait_until_the_simulator_serves(node, attempts=6):
+    """Until sim/list_objects answers: /clock shows the simulator's publisher, not that its
+    services are matched and served yet (a request sent too early can go unanswered on a
+    loaded machine). The call is harmless to repeat."""
+    from grasp_msgs.srv import ListObjects
+
+    # the client is kept, not destroyed: destroying entities on a test's long-lived node
+    # and creating new ones once deadlocked rclpy's create_client (test_grasp_executor)
+    client = node.create_client(ListObjects, 'sim/list_objects')
+    for _ in range(attempts):
+        if not client.wait_for_service(timeout_sec=5.0):
+            continue
+        future = client.call_async(ListObjects.Request())
+        if spin_until(node, future.done, 5.0):
+            return
 
 
 def descendants(pid):
