@@ -100,6 +100,42 @@ def test_up_stops_the_cell_and_names_the_node_that_died(ros_node, tmp_path):
     assert not [pid for pid, command in descendants(up.pid)]
 
 
+def test_up_stops_a_cell_whose_node_hangs_and_names_it(ros_node, tmp_path):
+    """A stopped process stays in the process table and on the graph: only its silence
+    tells. cell_monitor names it from its heartbeats and ends the cell."""
+    quick = tmp_path / 'monitor_quick.yaml'
+    quick.write_text('/**:\n  ros__parameters:\n    heartbeat_timeout: 3.0\n')
+    monitor = dict(MONITOR_NODE, parameters=MONITOR_NODE['parameters'] + [str(quick)])
+    path = write_cell(tmp_path, [SIM_NODE, monitor])
+    up = subprocess.Popen(
+        [CELL, 'up', path],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        stdin=subprocess.DEVNULL,
+    )
+    try:
+        latest = status_listener(ros_node)
+        assert spin_until(ros_node, lambda: cell_ready(latest), 60.0), latest.get('msg')
+        assert not latest['msg'].unresponsive
+        sims = [pid for pid, command in descendants(up.pid) if 'sim_node' in command]
+        assert sims, descendants(up.pid)
+        os.kill(sims[0], signal.SIGSTOP)
+
+        def reported():
+            return any('/sim: no heartbeat' in line for line in latest['msg'].unresponsive)
+
+        assert spin_until(ros_node, reported, 60.0), latest['msg']
+        out, err = up.communicate(timeout=60)
+    finally:
+        if up.poll() is None:
+            up.kill()
+    assert up.returncode == 1
+    assert "node 'cell_monitor' exited with code 3" in err, err
+    assert 'unresponsive: /sim: no heartbeat for' in err, err
+    assert not [pid for pid, command in descendants(up.pid)]
+
+
 @pytest.mark.parametrize(
     'args, message',
     [

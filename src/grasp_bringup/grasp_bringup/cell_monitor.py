@@ -1,9 +1,15 @@
-"""cell_monitor: reports which nodes of the cell are alive and whether sim time runs.
+"""cell_monitor: reports which nodes of the cell are alive, answering, and whether sim time runs.
 
 Publishes grasp_msgs/CellStatus on ``cell/status`` (latched) every ``period`` seconds of
 wall time (a stopped /clock must not stop the report), and asks the simulator's
-``sim/list_objects`` for the catalog it offers.
+``sim/list_objects`` for the catalog it offers. It watches every node's heartbeat
+(``/cell/heartbeat``, sent by grasp_common.node_main): a node still on the graph whose beats
+stop, or one of whose threads stops running, is reported as unresponsive and, with
+``stop_on_unresponsive``, the monitor exits with code 3, naming it: ``./cell up`` and the
+launch file then stop the cell as they do when a node dies.
 """
+
+import time
 
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
@@ -12,14 +18,32 @@ from rclpy.qos import DurabilityPolicy, QoSProfile
 from rosgraph_msgs.msg import Clock as ClockMsg
 
 from grasp_common import node_main, parameters
+from grasp_common.heartbeat import TOPIC as HEARTBEAT_TOPIC
+from grasp_common.heartbeat import HealthBook
 from grasp_common.parameters import Parameter
-from grasp_msgs.msg import CellStatus
+from grasp_msgs.msg import CellStatus, Heartbeat
 from grasp_msgs.srv import ListObjects
 
 PARAMETERS = (
     Parameter('expected_nodes', ['sim'], 'names of the nodes the cell should have'),
     Parameter('period', 1.0, 'of wall time between reports', 's', 0.01),
+    Parameter(
+        'heartbeat_timeout',
+        10.0,
+        'of steady time without a beat (or a thread of a node not running) before the node'
+        ' is unresponsive',
+        's',
+        1.0,
+        600.0,
+    ),
+    Parameter(
+        'stop_on_unresponsive',
+        True,
+        'exit with code 3 when a node is unresponsive, so that the runner stops the cell',
+    ),
 )
+
+EXIT_UNRESPONSIVE = 3
 
 
 class CellMonitor(Node):
@@ -31,7 +55,10 @@ class CellMonitor(Node):
         self._clock_at_last_report = None
         self._catalog = []
         self._pending = None
+        self._health = HealthBook(self.get_parameter('heartbeat_timeout').value)
+        self._rejected_beats = 0
         self.create_subscription(ClockMsg, '/clock', self._on_clock, 10)
+        self.create_subscription(Heartbeat, HEARTBEAT_TOPIC, self._on_heartbeat, 50)
         self._publisher = self.create_publisher(
             CellStatus,
             'cell/status',
@@ -56,6 +83,12 @@ class CellMonitor(Node):
     def _on_clock(self, msg):
         self._last_clock = msg.clock.sec + msg.clock.nanosec * 1e-9
 
+    def _on_heartbeat(self, msg):
+        reason = self._health.record(msg.node, msg.threads, msg.silent, time.monotonic())
+        if reason:
+            self._rejected_beats += 1
+            self.get_logger().warning(f'ignored: {reason}', throttle_duration_sec=10.0)
+
     def _on_catalog(self, future):
         self._pending = None
         response = future.result()
@@ -75,6 +108,11 @@ class CellMonitor(Node):
         msg.header.stamp = self.get_clock().now().to_msg()
         msg.nodes = names
         msg.missing = [n for n in expected if n not in alive]
+        for node in self._health.nodes():  # gone from the graph: dead, not hung (the runner's)
+            if node not in names:
+                self._health.forget(node)
+        unresponsive = self._health.unresponsive(time.monotonic())
+        msg.unresponsive = [f'{node}: {what}' for node, what in unresponsive]
         msg.clock_running = (
             self._last_clock is not None and self._last_clock != self._clock_at_last_report
         )
@@ -87,6 +125,10 @@ class CellMonitor(Node):
                 self.get_logger().info(f'waiting for {", ".join(msg.missing)}')
             else:
                 self.get_logger().info('every expected node is up')
+        if unresponsive and self.get_parameter('stop_on_unresponsive').value:
+            for line in msg.unresponsive:
+                self.get_logger().fatal(f'unresponsive: {line}')
+            node_main.stop(EXIT_UNRESPONSIVE)
 
 
 def main(args=None):

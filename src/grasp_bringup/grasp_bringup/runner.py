@@ -53,6 +53,7 @@ def _die_with_parent():
 class _Child:
     def __init__(self, name, argv, env, output):
         self.name = name
+        self.last_line = ''  # what the node said last: why it ended, when it says so
         self.process = subprocess.Popen(
             argv,
             env=env,
@@ -68,6 +69,8 @@ class _Child:
     def _forward(self, output):
         prefix = f'[{self.name}] '.encode()
         for line in iter(self.process.stdout.readline, b''):
+            if line.strip():
+                self.last_line = line.decode(errors='replace').strip()
             output.write(prefix + line)
             output.flush()
 
@@ -124,14 +127,18 @@ class Cell:
             for child in self.children:
                 code = child.process.poll()
                 if code is not None:
-                    dead = (child.name, code)
+                    child.join_output()
+                    dead = (child.name, code, child.last_line)
                     break
             if dead:
                 break
             self._stop.wait(poll_period)
         self.stop(stop_timeout)
         if dead:
-            return 1, f"node '{dead[0]}' exited with code {dead[1]}; stopped the others"
+            name, code, last = dead
+            # a node that ended itself says why last; one killed by a signal said nothing of it
+            said = f' (it said: {last})' if last and code > 0 else ''
+            return 1, f"node '{name}' exited with code {code}{said}; stopped the others"
         return 0, self.reason or 'stopped'
 
     def stop(self, timeout=10.0):

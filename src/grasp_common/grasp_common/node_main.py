@@ -13,6 +13,9 @@ import sys
 import threading
 import traceback
 
+from grasp_common.heartbeat import TOPIC as HEARTBEAT_TOPIC
+from grasp_common.heartbeat import Beats
+
 
 def run(make_node, args=None, *, threads=1, loop=None, fatal=(ValueError,), side_nodes=None):
     """Run one node process; returns (and, from an entry point, exits with) 0 on a signal.
@@ -38,6 +41,7 @@ def run(make_node, args=None, *, threads=1, loop=None, fatal=(ValueError,), side
     # own code (a half-made Task, a destroy_node): the shutdown ends spinning instead.
     _STOP.clear()
     _FAILED.clear()
+    _EXIT_CODE[0] = 0
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, _stop_requested)
     rclpy.init(args=args)
@@ -68,6 +72,7 @@ def run(make_node, args=None, *, threads=1, loop=None, fatal=(ValueError,), side
         raise
     side, code = side_nodes(node) if side_nodes else [], 0
     try:
+        _start_heartbeat(node, side)
         executor.add_node(node)
         if side:
             for extra in side:
@@ -96,11 +101,61 @@ def run(make_node, args=None, *, threads=1, loop=None, fatal=(ValueError,), side
             extra.destroy_node()
         node.destroy_node()
         rclpy.try_shutdown()
-    return 1 if _FAILED.is_set() else code
+    return 1 if _FAILED.is_set() else (_EXIT_CODE[0] or code)
 
 
 _STOP = threading.Event()
 _FAILED = threading.Event()
+_EXIT_CODE = [0]
+_BEATS = Beats()
+HEARTBEAT_PERIOD = 0.5  # s of steady time between a node's beats
+
+
+def beat(thread):
+    """Mark that `thread` of this process still runs: call it from every turn of a loop
+    that node_main does not spin itself (the simulator's stepping loop calls beat('loop'))."""
+    _BEATS.beat(thread)
+
+
+def stop(code):
+    """End this node process with exit code `code`, as a signal would: spinning stops, the
+    node is closed and destroyed (cell_monitor ends the cell this way when a node hangs)."""
+    import rclpy
+
+    _EXIT_CODE[0] = code
+    rclpy.try_shutdown()
+
+
+def _start_heartbeat(node, side):
+    """Beat on /cell/heartbeat from a steady timer of the main executor, with the silence of
+    every other thread of the process (a side executor's own timer, the loop's beat())."""
+    from rclpy.clock import Clock, ClockType
+
+    from grasp_msgs.msg import Heartbeat
+
+    _BEATS.clear()
+    steady = Clock(clock_type=ClockType.STEADY_TIME)
+    system = Clock(clock_type=ClockType.SYSTEM_TIME)  # beats are about the process, not sim time
+    publisher = node.create_publisher(Heartbeat, HEARTBEAT_TOPIC, 10)
+    name = node.get_fully_qualified_name()
+
+    def send():
+        _BEATS.beat('executor')
+        silent = _BEATS.silent()
+        msg = Heartbeat()
+        msg.header.stamp = system.now().to_msg()
+        msg.node = name
+        msg.threads = list(silent)
+        msg.silent = [float(s) for s in silent.values()]
+        publisher.publish(msg)
+
+    node.create_timer(HEARTBEAT_PERIOD, send, clock=steady)
+    def side_beat():
+        _BEATS.beat('side')
+
+    if side:
+        side_beat()
+        side[0].create_timer(HEARTBEAT_PERIOD, side_beat, clock=steady)
 
 
 def _stop_requested(signum, frame):

@@ -288,6 +288,7 @@ class SimNode(Node):
         self._reflexes_logged = len(self.sim.reflexes)
         wall_start, sim_start = time.monotonic(), self.sim.time
         while rclpy.ok():
+            node_main.beat('loop')
             with self.lock:
                 self.sim.step()
                 now = self.sim.time

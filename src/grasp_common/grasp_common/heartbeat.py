@@ -1,0 +1,90 @@
+"""Signs of life: which threads of a node still run, and which nodes stopped answering.
+
+The process table sees a node die, not a node that hangs: an executor stuck in a callback,
+the simulator's stepping loop blocked on a lock, a process stopped. Each node process beats
+(`grasp_common.node_main` sends grasp_msgs/Heartbeat on ``/cell/heartbeat`` from a timer of
+its main executor, with how long each of its other threads has been silent), and
+`cell_monitor` keeps a `HealthBook` of the beats. No rclpy here: the rules are unit-tested.
+"""
+
+import math
+import threading
+import time
+
+# the topic every node beats on (absolute: one for the whole graph of a namespace-less cell)
+TOPIC = '/cell/heartbeat'
+
+
+class Beats:
+    """A node's own record of when each of its threads last ran (steady clock, s).
+
+    `beat(thread)` is cheap (one dict store under a lock); call it from every turn of a
+    thread's loop. `silent()` gives, per thread, the seconds since its last beat.
+    """
+
+    def __init__(self, clock=time.monotonic):
+        self._clock = clock
+        self._last = {}
+        self._lock = threading.Lock()
+
+    def beat(self, thread):
+        with self._lock:
+            self._last[thread] = self._clock()
+
+    def clear(self):
+        with self._lock:
+            self._last.clear()
+
+    def silent(self):
+        now = self._clock()
+        with self._lock:
+            return {name: max(0.0, now - at) for name, at in sorted(self._last.items())}
+
+
+class HealthBook:
+    """What `cell_monitor` knows of every node that has ever beaten.
+
+    A node is unresponsive when no beat arrived for `timeout` seconds (its main executor
+    stopped: a hung callback, a stopped process), or when a beat says one of its threads has
+    been silent for longer than `timeout` (the simulator's loop, a side executor).
+    """
+
+    def __init__(self, timeout):
+        if not (timeout > 0.0 and math.isfinite(timeout)):
+            raise ValueError(f'timeout must be a positive finite number of seconds, got {timeout}')
+        self.timeout = timeout
+        self._nodes = {}  # node -> (time received, {thread: silent s at that time})
+
+    def record(self, node, threads, silent, now):
+        """Record one beat received at `now` (the monitor's steady clock, s).
+
+        Returns the reason when the beat is malformed (it is then ignored), else ''.
+        """
+        if not node:
+            return 'a heartbeat without a node name'
+        if len(threads) != len(silent):
+            return f'heartbeat of {node}: {len(threads)} threads but {len(silent)} ages'
+        if not all(math.isfinite(s) and s >= 0.0 for s in silent):
+            return f'heartbeat of {node}: thread ages must be finite and >= 0'
+        self._nodes[node] = (now, dict(zip(threads, silent, strict=True)))
+        return ''
+
+    def forget(self, node):
+        self._nodes.pop(node, None)
+
+    def nodes(self):
+        return sorted(self._nodes)
+
+    def unresponsive(self, now):
+        """[(node, what stopped answering), ...] for the nodes that stopped, by name."""
+        found = []
+        for node, (received, threads) in sorted(self._nodes.items()):
+            quiet = now - received
+            if quiet > self.timeout:
+                found.append((node, f'no heartbeat for {quiet:.1f} s (its executor is stuck)'))
+                continue
+            late = [(t, s + quiet) for t, s in threads.items() if s + quiet > self.timeout]
+            if late:
+                what = ', '.join(f'its {t} thread has not run for {s:.1f} s' for t, s in late)
+                found.append((node, what))
+        return found
