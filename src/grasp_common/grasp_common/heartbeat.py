@@ -53,7 +53,7 @@ class HealthBook:
         if not (timeout > 0.0 and math.isfinite(timeout)):
             raise ValueError(f'timeout must be a positive finite number of seconds, got {timeout}')
         self.timeout = timeout
-        self._nodes = {}  # node -> (time received, {thread: silent s at that time})
+        self._nodes = {}  # node -> (last beat received, {thread: when it last ran})
 
     def record(self, node, threads, silent, now):
         """Record one beat received at `now` (the monitor's steady clock, s).
@@ -66,7 +66,12 @@ class HealthBook:
             return f'heartbeat of {node}: {len(threads)} threads but {len(silent)} ages'
         if not all(math.isfinite(s) and s >= 0.0 for s in silent):
             return f'heartbeat of {node}: thread ages must be finite and >= 0'
-        self._nodes[node] = (now, dict(zip(threads, silent, strict=True)))
+        # when each thread was last known to run: the latest evidence wins, so that one stale
+        # or forged beat claiming a long silence cannot outweigh the node's own fresh beats
+        _, ran = self._nodes.get(node, (now, {}))
+        for thread, quiet in zip(threads, silent, strict=True):
+            ran[thread] = max(ran.get(thread, -math.inf), now - quiet)
+        self._nodes[node] = (now, ran)
         return ''
 
     def forget(self, node):
@@ -78,12 +83,12 @@ class HealthBook:
     def unresponsive(self, now):
         """[(node, what stopped answering), ...] for the nodes that stopped, by name."""
         found = []
-        for node, (received, threads) in sorted(self._nodes.items()):
+        for node, (received, ran) in sorted(self._nodes.items()):
             quiet = now - received
             if quiet > self.timeout:
                 found.append((node, f'no heartbeat for {quiet:.1f} s (its executor is stuck)'))
                 continue
-            late = [(t, s + quiet) for t, s in threads.items() if s + quiet > self.timeout]
+            late = [(t, now - at) for t, at in ran.items() if now - at > self.timeout]
             if late:
                 what = ', '.join(f'its {t} thread has not run for {s:.1f} s' for t, s in late)
                 found.append((node, what))

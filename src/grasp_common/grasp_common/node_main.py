@@ -150,6 +150,7 @@ def _start_heartbeat(node, side):
         publisher.publish(msg)
 
     node.create_timer(HEARTBEAT_PERIOD, send, clock=steady)
+
     def side_beat():
         _BEATS.beat('side')
 

@@ -46,6 +46,13 @@ def test_a_thread_that_stopped_running_names_the_thread():
     assert book.unresponsive(now=12.2) == []
 
 
+def test_one_beat_claiming_a_long_silence_does_not_outweigh_fresh_ones():
+    book = HealthBook(timeout=5.0)
+    book.record('/sim', ['executor', 'loop'], [0.0, 0.0], now=10.0)
+    book.record('/sim', ['executor', 'loop'], [0.0, 1e300], now=10.1)  # stale or forged
+    assert book.unresponsive(now=10.2) == []
+
+
 def test_forgotten_nodes_are_not_reported():
     book = HealthBook(timeout=1.0)
     book.record('/a', ['executor'], [0.0], now=0.0)
