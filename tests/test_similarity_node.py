@@ -21,9 +21,9 @@ NODE = {
 LEDGE_5 = MedialAxisTree(parent=[-1, 0, 0], branch_length=[0.0, 0.052, 0.052])
 
 
-def start(tmp_path, store, node):
+def start(tmp_path, store, node, spec=NODE):
     cell = runner.Cell(
-        cell_description.load(write_cell(tmp_path, [NODE])), env=dict(os.environ, CELL_STORE=store)
+        cell_description.load(write_cell(tmp_path, [spec])), env=dict(os.environ, CELL_STORE=store)
     )
     outcome = {}
     thread = threading.Thread(target=lambda: outcome.update(result=cell.run()), daemon=True)
@@ -103,6 +103,25 @@ def test_store_query_reject_and_restart(ros_node, tmp_path):
     try:
         again = query(ros_node, LEDGE_5)
         assert again.found and again.object_name == 'ledge_5' and again.distance == 0.0
+    finally:
+        cell.request_stop('test over')
+        thread.join(30.0)
+
+
+def test_tree_limits_are_parameters(ros_node, tmp_path):
+    limits = tmp_path / 'limits.yaml'
+    limits.write_text(
+        '/**:\n  ros__parameters:\n    max_tree_nodes: 10\n    max_branch_length: 0.5\n'
+    )
+    spec = dict(NODE, parameters=NODE['parameters'] + [str(limits)])
+    cell, thread = start(tmp_path, str(tmp_path / 'cell.db'), ros_node, spec)
+    try:
+        chain = MedialAxisTree(parent=[-1] + list(range(11)), branch_length=[0.0] + [0.01] * 11)
+        big = query(ros_node, chain)
+        assert not big.success and '12 nodes: more than max_tree_nodes 10' in big.message
+        long = query(ros_node, MedialAxisTree(parent=[-1, 0], branch_length=[0.0, 0.6]))
+        assert not long.success and 'max_branch_length 0.5 m' in long.message
+        assert query(ros_node, LEDGE_5).success
     finally:
         cell.request_stop('test over')
         thread.join(30.0)

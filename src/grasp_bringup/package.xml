@@ -17,6 +17,7 @@
   <exec_depend>grasp_similarity</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-hypothesis</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

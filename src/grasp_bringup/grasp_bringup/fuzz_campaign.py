@@ -27,7 +27,6 @@ import time
 import rclpy
 from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import seed as hypothesis_seed
-from rclpy.action import ActionClient
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
@@ -35,6 +34,7 @@ from grasp_bringup import fuzz
 from grasp_common.heartbeat import TOPIC as HEARTBEAT_TOPIC
 from grasp_common.heartbeat import HealthBook
 from grasp_msgs.msg import Heartbeat
+from grasp_sim.action_client import SafeActionClient
 
 # rclpy's own services on every node: not the cell's interfaces
 SKIPPED_SERVICE_TYPES = ('rcl_interfaces/', 'type_description_interfaces/')
@@ -200,7 +200,9 @@ class Campaign:
         return act
 
     def _action(self, name, cls):
-        client = ActionClient(self.node, cls, name)
+        # rclpy's ActionClient loses a goal response that arrives before send_goal_async has
+        # registered it (the executor runs in another thread); SafeActionClient does not
+        client = SafeActionClient(self.node, cls, name)
         self._entities.append(client)
         client.wait_for_server(timeout_sec=self.call_timeout)
 

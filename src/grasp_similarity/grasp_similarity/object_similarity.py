@@ -21,6 +21,7 @@ from grasp_msgs.srv import QuerySimilarObject, StoreObject
 from grasp_similarity import tree_distance
 from grasp_similarity.library import CASE_NAMES, TreeLibrary
 from grasp_similarity.tree_distance import TreeError
+from grasp_vision.medial_axis_tree import MAX_BRANCH_LENGTH, MAX_TREE_NODES
 
 PARAMETERS = (
     Parameter(
@@ -32,6 +33,23 @@ PARAMETERS = (
     Parameter('d_min', 0.015, 'case A (reuse the learner) within this tree distance', 'm', 0.0),
     Parameter('d_max', 0.075, 'case B (start from a copy) within this; case C beyond', 'm', 0.0),
     Parameter('store_path', '', 'SQLite store; empty: $CELL_STORE or ./var/cell.db'),
+    Parameter(
+        'max_tree_nodes',
+        MAX_TREE_NODES,
+        'trees with more nodes are rejected (a part has tens; a 1,000-node query takes'
+        ' about 0.15 s, docs/results/fuzz)',
+        '',
+        2,
+        MAX_TREE_NODES,
+    ),
+    Parameter(
+        'max_branch_length',
+        MAX_BRANCH_LENGTH,
+        'trees with a longer branch are rejected',
+        'm',
+        0.001,
+        MAX_BRANCH_LENGTH,
+    ),
 )
 
 
@@ -43,6 +61,7 @@ class ObjectSimilarity(Node):
         if d_max < d_min:
             raise ValueError(f'd_max {d_max} m is below d_min {d_min} m')
         path = values['store_path'] or default_store_path()
+        self.max_nodes, self.max_branch = values['max_tree_nodes'], values['max_branch_length']
         self.library = TreeLibrary(distance, d_min, d_max)
         self.store = Store(path)
         for name, parent, length, learner_id in self.store.objects():
@@ -60,12 +79,19 @@ class ObjectSimilarity(Node):
     def close(self):
         self.store.close()
 
+    def _tree(self, msg):
+        """(parent, length) of a tree message within this node's limits, else TreeError."""
+        parent, length = list(msg.parent), list(msg.branch_length)
+        if len(parent) > self.max_nodes:
+            raise TreeError(f'{len(parent)} nodes: more than max_tree_nodes {self.max_nodes}')
+        if any(v > self.max_branch for v in length):
+            raise TreeError(f'a branch longer than max_branch_length {self.max_branch:g} m')
+        return parent, length
+
     def _query(self, request, response):
         try:
             started = time.perf_counter()
-            match = self.library.nearest(
-                (list(request.tree.parent), list(request.tree.branch_length))
-            )
+            match = self.library.nearest(self._tree(request.tree))
             response.success, response.found = True, match.found
             response.decision = match.decision
             if match.found:
@@ -86,7 +112,7 @@ class ObjectSimilarity(Node):
 
     def _store(self, request, response):
         try:
-            tree = (list(request.tree.parent), list(request.tree.branch_length))
+            tree = self._tree(request.tree)
             tree_distance.prepare(tree)  # a bad tree: TreeError before anything is stored
             if not request.object_name or not request.learner_id:
                 raise ValueError('object name and learner id must not be empty')
