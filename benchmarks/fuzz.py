@@ -53,7 +53,7 @@ def main():
     parser.add_argument('--examples', type=int, default=100)
     parser.add_argument('--action-examples', type=int, default=12)
     parser.add_argument('--seeds', type=int, nargs='+', default=[0, 1])
-    parser.add_argument('--out', help='directory for README-table.md and the cell log')
+    parser.add_argument('--out', help='directory for README-table.md')
     args = parser.parse_args()
     tally = fuzz.Tally()
     start = time.monotonic()
@@ -61,7 +61,7 @@ def main():
     lines = []
     if args.out:
         os.makedirs(args.out, exist_ok=True)
-    log_path = os.path.join(args.out or tempfile.gettempdir(), 'fuzz_cell.log')
+    log_path = os.path.join(tempfile.gettempdir(), 'fuzz_cell.log')  # ~0.4 MB of rejections
     with open(log_path, 'wb') as log:
         for seed in args.seeds:
             dead, findings, store_problems = one_seed(seed, args, tally, log)
