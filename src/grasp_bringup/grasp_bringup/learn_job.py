@@ -22,6 +22,7 @@ from rclpy.action import ActionClient
 from rclpy.qos import DurabilityPolicy, QoSProfile
 
 from grasp_bringup import cell_description, headline, runner
+from grasp_common import node_main
 from grasp_learner.supervisor_core import distance_from_line
 from grasp_msgs.action import LearnGrasp
 from grasp_msgs.msg import CellStatus
@@ -216,7 +217,7 @@ def main(argv):
                 )
                 state = call(node, truth, GetObjectState.Request(object_id=spawned.object_id))
                 com = state.center_of_mass
-                from grasp_learner.store import Store
+                from grasp_common.store import Store
 
                 trials = Store(store).trials(name)
                 centre = trials[-1]['centre_of_area'] if trials else {'x': math.nan, 'y': math.nan}
@@ -272,7 +273,7 @@ def main(argv):
         print(f'\ncell: {error}', file=sys.stderr)
         return 1
     finally:
-        node.destroy_node()
+        node_main.destroy_node(node)
         rclpy.try_shutdown()
         cell.request_stop('learn job finished')
         thread.join()

@@ -71,17 +71,20 @@ def run(make_node, args=None, *, threads=1, loop=None, fatal=(ValueError,), side
             return 1
         raise
     side, code = side_nodes(node) if side_nodes else [], 0
+    spinners = []
     try:
         _start_heartbeat(node, side)
         executor.add_node(node)
         if side:
             for extra in side:
                 side_executor.add_node(extra)
-            threading.Thread(target=_spin, args=(side_executor,), daemon=True).start()
+            spinners.append(threading.Thread(target=_spin, args=(side_executor,), daemon=True))
+            spinners[-1].start()
         if loop is None:
             executor.spin()
         else:
-            threading.Thread(target=_spin, args=(executor,), daemon=True).start()
+            spinners.append(threading.Thread(target=_spin, args=(executor,), daemon=True))
+            spinners[-1].start()
             loop(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
@@ -97,9 +100,13 @@ def run(make_node, args=None, *, threads=1, loop=None, fatal=(ValueError,), side
         close = getattr(node, 'close', None)
         if close is not None:
             close()
+        # the actions' handles only once no executor thread can be inside a wait on them
+        for spinner in spinners:
+            spinner.join(timeout=2.0)
+        with_actions = not any(spinner.is_alive() for spinner in spinners)
         for extra in side:
-            extra.destroy_node()
-        node.destroy_node()
+            destroy_node(extra, with_actions)
+        destroy_node(node, with_actions)
         rclpy.try_shutdown()
     return 1 if _FAILED.is_set() else (_EXIT_CODE[0] or code)
 
@@ -109,6 +116,23 @@ _FAILED = threading.Event()
 _EXIT_CODE = [0]
 _BEATS = Beats()
 HEARTBEAT_PERIOD = 0.5  # s of steady time between a node's beats
+
+
+def destroy_node(node, with_actions=True):
+    """Destroy a node with its action clients and servers. rclpy's destroy_node leaves them
+    (they are waitables) to the garbage collector, which may run after rclpy's shutdown, at
+    the interpreter's exit: there Fast DDS's destruction of their readers waited forever
+    (measured: ./cell learn hung at exit after writing its report). Call it only when no
+    executor thread still spins the node (destroying an action under a running wait froze
+    the process, GIL held): with_actions=False leaves them, as rclpy does."""
+    for waitable in list(node.waitables) if with_actions else ():
+        destroy = getattr(waitable, 'destroy', None)
+        if destroy is not None:
+            try:
+                destroy()
+            except Exception:  # already gone with a context shut down: nothing left to free
+                pass
+    node.destroy_node()
 
 
 def beat(thread):
