@@ -13,6 +13,8 @@ import time
 
 import rclpy
 from ament_index_python.packages import get_package_share_directory
+from grasp_executor.arm_kinematics import ArmKinematics
+from grasp_executor.grasp_plan import CameraMount
 from rclpy.action import ActionClient
 from sensor_msgs.msg import Image
 from std_srvs.srv import Trigger
@@ -22,9 +24,7 @@ from grasp_bringup.testing import EXECUTOR_NODE, SIM_NODE, call_service, spin_un
 from grasp_msgs.action import ExecuteGrasp, MoveHandCamera
 from grasp_msgs.msg import GraspPose2D
 from grasp_msgs.srv import ResetObject, SpawnObject
-from grasp_sim.arm_kinematics import ArmKinematics
 from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig
-from grasp_sim.grasp_plan import CameraMount
 from grasp_sim.in_process_trial import InProcessTrial
 
 CATALOG = os.path.join(get_package_share_directory('grasp_sim'), 'objects', 'catalog.yaml')

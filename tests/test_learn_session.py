@@ -9,7 +9,7 @@ import time
 import numpy as np
 
 from grasp_bringup.testing import CELL, descendants
-from grasp_learner.store import Store
+from grasp_common.store import Store
 
 LEARNERS = ('lib/grasp_learner/orientation_learner', 'lib/grasp_learner/position_learner')
 

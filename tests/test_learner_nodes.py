@@ -17,7 +17,7 @@ from grasp_bringup.testing import (
     spin_until,
     write_cell,
 )
-from grasp_learner.store import Store
+from grasp_common.store import Store
 from grasp_msgs.srv import CreateLearner, LearnTransition, SelectAction
 
 STATE = [0.022, 1.4, 1.5, 1.5, 1.3]

@@ -7,8 +7,8 @@ import threading
 
 from grasp_bringup import cell_description, runner
 from grasp_bringup.testing import call_service, spin_until, write_cell
+from grasp_common.store import Store
 from grasp_learner.learner_core import POSITION, PersistentLearner
-from grasp_learner.store import Store
 from grasp_msgs.msg import MedialAxisTree
 from grasp_msgs.srv import QuerySimilarObject, StoreObject
 

@@ -6,8 +6,8 @@ import csv
 import subprocess
 
 from grasp_bringup.testing import CELL
+from grasp_common.store import Store
 from grasp_learner.kamon import KnowledgeBase
-from grasp_learner.store import Store
 
 
 def learn(out, *extra):
@@ -98,7 +98,7 @@ def test_the_kamon_node_rejects_bad_requests_and_keeps_what_it_learned(tmp_path,
     import threading
 
     from grasp_bringup import cell_description, runner
-    from grasp_bringup.testing import call_service, write_cell
+    from grasp_bringup.testing import call_idempotent, call_service, write_cell
     from grasp_msgs.srv import KamonChoose, KamonLearn
 
     store_path = str(tmp_path / 'cell.db')
@@ -112,7 +112,8 @@ def test_the_kamon_node_rejects_bad_requests_and_keeps_what_it_learned(tmp_path,
         choose = ros_node.create_client(KamonChoose, 'kamon_learner/choose')
         learn = ros_node.create_client(KamonLearn, 'kamon_learner/learn')
         obs = rectangle_observation()
-        chosen = call_service(
+        # the first request to the node just started: repeated until it is answered
+        chosen = call_idempotent(
             ros_node, choose, KamonChoose.Request(observation=obs, max_opening=0.08)
         )
         assert chosen.success and chosen.found and chosen.source == 'heuristic', chosen.message

@@ -11,7 +11,6 @@
   <exec_depend>grasp_common</exec_depend>
   <exec_depend>grasp_msgs</exec_depend>
   <exec_depend>grasp_vision</exec_depend>
-  <exec_depend>grasp_sim</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>

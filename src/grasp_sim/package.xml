@@ -3,7 +3,7 @@
 <package format="3">
   <name>grasp_sim</name>
   <version>0.1.0</version>
-  <description>A pybullet grasping cell behind real-driver interfaces, its object catalog, and the robot-agnostic grasp executor.</description>
+  <description>A pybullet grasping cell behind real-driver interfaces (arm and gripper controllers, cameras, wrist F/T) and its object world.</description>
   <maintainer email="cell@example.org">Grasp cell developers</maintainer>
   <license>Apache-2.0</license>
 
@@ -11,6 +11,7 @@
   <exec_depend>grasp_common</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
   <exec_depend>grasp_msgs</exec_depend>
+  <exec_depend>grasp_executor</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
@@ -18,6 +19,9 @@
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
+  <exec_depend>python3-pybullet</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -11,10 +11,10 @@
   <exec_depend>grasp_common</exec_depend>
   <exec_depend>grasp_msgs</exec_depend>
   <exec_depend>grasp_vision</exec_depend>
-  <exec_depend>grasp_learner</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
+  <test_depend>grasp_learner</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

@@ -18,9 +18,9 @@ nodes:
     parameters: [cell_monitor.yaml]
     use_sim_time: false          # reports on wall time; subscribes to /clock itself
   - name: grasp_executor
-    package: grasp_sim
+    package: grasp_executor
     executable: grasp_executor
-    parameters: [package://grasp_sim/config/grasp_executor.yaml]
+    parameters: [package://grasp_executor/config/grasp_executor.yaml]
   - name: hand_camera_vision
     package: grasp_vision
     executable: hand_camera_vision

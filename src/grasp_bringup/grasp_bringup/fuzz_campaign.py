@@ -31,10 +31,11 @@ from rclpy.executors import MultiThreadedExecutor
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from grasp_bringup import fuzz
+from grasp_common import node_main
+from grasp_common.action_client import SafeActionClient
 from grasp_common.heartbeat import TOPIC as HEARTBEAT_TOPIC
 from grasp_common.heartbeat import HealthBook
 from grasp_msgs.msg import Heartbeat
-from grasp_sim.action_client import SafeActionClient
 
 # rclpy's own services on every node: not the cell's interfaces
 SKIPPED_SERVICE_TYPES = ('rcl_interfaces/', 'type_description_interfaces/')
@@ -81,8 +82,9 @@ class Campaign:
         self._entities = []  # kept to the end: destroying and creating again can deadlock
 
     def close(self):
-        self._executor.shutdown(timeout_sec=2.0)
-        self.node.destroy_node()
+        self._executor.shutdown(timeout_sec=5.0)
+        self._spinner.join(timeout=5.0)
+        node_main.destroy_node(self.node, with_actions=not self._spinner.is_alive())
 
     # -------------------------------------------------------------- the graph
     def _on_heartbeat(self, msg):
@@ -301,7 +303,7 @@ def check_store(path):
 
     import numpy as np
 
-    from grasp_learner.store import Store
+    from grasp_common.store import Store
 
     problems = []
     Store(path).close()  # the schema, for a cell that never wrote

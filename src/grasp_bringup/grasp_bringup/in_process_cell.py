@@ -17,10 +17,12 @@ import types
 
 import numpy as np
 from ament_index_python.packages import get_package_share_directory
+from grasp_executor.arm_kinematics import ArmKinematics, KinematicsError
+from grasp_executor.grasp_plan import CameraMount, solve_view
 
+from grasp_common.store import Store
 from grasp_learner import valuation as valuation_core
 from grasp_learner.learner_core import ORIENTATION, POSITION, PersistentLearner
-from grasp_learner.store import Store
 from grasp_learner.supervisor_core import (
     AlgorithmParameters,
     TrialSettings,
@@ -32,9 +34,7 @@ from grasp_learner.supervisor_core import (
     position_learner_for,
     position_torque,
 )
-from grasp_sim.arm_kinematics import ArmKinematics, KinematicsError
 from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig
-from grasp_sim.grasp_plan import CameraMount, solve_view
 from grasp_sim.in_process_trial import InProcessTrial
 from grasp_similarity.library import TreeLibrary
 from grasp_vision import medial_axis_tree, silhouette

@@ -64,9 +64,9 @@ PACED_SIM_NODE = dict(
 )
 EXECUTOR_NODE = {
     'name': 'grasp_executor',
-    'package': 'grasp_sim',
+    'package': 'grasp_executor',
     'executable': 'grasp_executor',
-    'parameters': ['package://grasp_sim/config/grasp_executor.yaml'],
+    'parameters': ['package://grasp_executor/config/grasp_executor.yaml'],
 }
 
 
@@ -96,20 +96,29 @@ def running_cell(directory, nodes, node=None):
 
 
 def _wait_until_the_simulator_serves(node, attempts=6):
-    """Until sim/list_objects answers: /clock shows the simulator's publisher, not that its
-    services are matched and served yet (a request sent too early can go unanswered on a
-    loaded machine). The call is harmless to repeat."""
+    """Until sim/list_objects answers (see call_idempotent)."""
     from grasp_msgs.srv import ListObjects
 
     # the client is kept, not destroyed: destroying entities on a test's long-lived node
     # and creating new ones once deadlocked rclpy's create_client (test_grasp_executor)
     client = node.create_client(ListObjects, 'sim/list_objects')
+    call_idempotent(node, client, ListObjects.Request(), attempts, must=False)
+
+
+def call_idempotent(node, client, request, attempts=6, must=True):
+    """Call a service whose request is harmless to repeat, until it answers: a node's
+    services show on the graph before their responses reach a new client, so on a loaded
+    machine the first request to a node just started can go unanswered. Returns the
+    response (None, or an AssertionError with must, after `attempts` tries of 5 s)."""
     for _ in range(attempts):
         if not client.wait_for_service(timeout_sec=5.0):
             continue
-        future = client.call_async(ListObjects.Request())
+        future = client.call_async(request)
         if spin_until(node, future.done, 5.0):
-            return
+            return future.result()
+        client.remove_pending_request(future)
+    assert not must, f'{client.srv_name} did not answer {attempts} requests'
+    return None
 
 
 def descendants(pid):

@@ -1,4 +1,4 @@
-# Parameters of grasp_sim grasp_executor. SI units, radians.
+# Parameters of grasp_executor grasp_executor. SI units, radians.
 # Only what the default cell sets differently from the node's defaults, each with the reason.
 # Every parameter, its default, range and meaning: docs/parameters.md (./cell params).
 /**:

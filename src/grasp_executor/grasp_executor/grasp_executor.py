@@ -1,8 +1,9 @@
 """grasp_executor: performs a commanded grasp trial on any arm that offers the
 interfaces of joint_trajectory_controller, a GripperCommand action and joint_states.
 
-It knows the robot only from its URDF (kinematics with ikpy, grasp_sim.arm_kinematics)
-and never reads simulator state, so the same node drives a real arm.
+It needs no simulator: it knows the robot only from its URDF (kinematics with ikpy,
+grasp_executor.arm_kinematics) and never reads simulator state, so the same node drives a
+real arm (pybullet is imported only for its Panda URDF, when robot_description_file is empty).
 
 Actions: ``execute_grasp`` (grasp_msgs/ExecuteGrasp), ``move_hand_camera``
 (grasp_msgs/MoveHandCamera). Publishes ``grasp_executor/phase`` (TrialPhase, stamped at
@@ -18,7 +19,6 @@ import threading
 import time
 
 import numpy as np
-import pybullet_data
 import rclpy
 from geometry_msgs.msg import PoseStamped, WrenchStamped
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
@@ -28,16 +28,15 @@ from rclpy.node import Node
 from sensor_msgs.msg import CameraInfo, JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from grasp_common import node_main, parameters
+from grasp_common import interfaces, node_main, parameters
+from grasp_common.action_client import SafeActionClient
 from grasp_common.clock import CheckedTimeSource
 from grasp_common.parameters import Parameter
-from grasp_msgs.action import ExecuteGrasp, GripperCommand, MoveHandCamera
+from grasp_executor import grasp_plan
+from grasp_executor.arm_kinematics import ArmKinematics, KinematicsError
+from grasp_executor.trajectory import minimum_jerk
+from grasp_msgs.action import ExecuteGrasp, MoveHandCamera
 from grasp_msgs.msg import TrialPhase
-from grasp_sim import grasp_plan
-from grasp_sim.action_client import SafeActionClient
-from grasp_sim.arm_kinematics import ArmKinematics, KinematicsError
-from grasp_sim.cell_sim import SimConfig, quaternion_from_matrix
-from grasp_sim.trajectory import minimum_jerk
 
 
 class Abort(Exception):
@@ -53,9 +52,16 @@ def stamp_seconds(stamp):
 
 
 _T = grasp_plan.Timing()
-_MOUNT = SimConfig()
+_MOUNT = grasp_plan.CameraMount()
 
 PARAMETERS = (
+    Parameter(
+        'gripper_action_type',
+        'auto',
+        "GripperCommand type of the gripper's controller: control_msgs where installed (auto),"
+        ' or the mirror',
+        choices=interfaces.CHOICES,
+    ),
     Parameter('robot_description_file', '', "the arm's URDF; empty: pybullet_data's Franka Panda"),
     Parameter('base_link', 'panda_link0', 'arm base (= table frame)'),
     Parameter('tip_link', 'panda_grasptarget', 'tool frame between the finger pads'),
@@ -128,18 +134,33 @@ PARAMETERS = (
         ['panda_finger_joint1', 'panda_finger_joint2'],
         'joints whose positions add up to the finger gap',
     ),
-    Parameter('hand_camera.xyz', _MOUNT.hand_camera_xyz, 'optical frame in the tool frame', 'm'),
-    Parameter('hand_camera.rpy', _MOUNT.hand_camera_rpy, 'optical frame in the tool frame', 'rad'),
+    Parameter('hand_camera.xyz', _MOUNT.xyz, 'optical frame in the tool frame', 'm'),
+    Parameter('hand_camera.rpy', _MOUNT.rpy, 'optical frame in the tool frame', 'rad'),
 )
+
+
+def default_robot_description():
+    """The Franka Panda of pybullet's data (the simulated cell's arm). A real cell names its
+    arm's URDF in robot_description_file and needs no pybullet."""
+    try:
+        import pybullet_data
+    except ImportError:
+        raise ValueError(
+            'robot_description_file is empty and pybullet (whose Panda URDF is the default) '
+            "is not installed: set it to your arm's URDF"
+        ) from None
+    return os.path.join(pybullet_data.getDataPath(), 'franka_panda', 'panda.urdf')
 
 
 class GraspExecutor(Node):
     def __init__(self):
         super().__init__('grasp_executor')
         v = parameters.declare(self, PARAMETERS)
-        urdf = v['robot_description_file'] or os.path.join(
-            pybullet_data.getDataPath(), 'franka_panda', 'panda.urdf'
+        self.gripper_type, gripper_package = interfaces.gripper_command_type(
+            v['gripper_action_type']
         )
+        urdf = v['robot_description_file'] or default_robot_description()
+        self.get_logger().info(f'arm {urdf}; gripper {gripper_package}/action/GripperCommand')
         self.kinematics = ArmKinematics(urdf, v['base_link'], v['tip_link'])
         self.table_frame = v['table_frame']
         self.timing = parameters.build(grasp_plan.Timing, v)
@@ -214,7 +235,7 @@ class GraspExecutor(Node):
         self.phase_pub = self.create_publisher(TrialPhase, 'grasp_executor/phase', 20)
         self.camera_pose_pub = self.create_publisher(PoseStamped, 'hand_camera/pose', 10)
         self.gripper = SafeActionClient(
-            self, GripperCommand, 'gripper_controller/gripper_cmd', callback_group=callbacks
+            self, self.gripper_type, 'gripper_controller/gripper_cmd', callback_group=callbacks
         )
         for action, name, execute in (
             (ExecuteGrasp, 'execute_grasp', self._execute_grasp),
@@ -340,7 +361,7 @@ class GraspExecutor(Node):
             float(v) for v in position
         )
         o = pose.pose.orientation
-        o.x, o.y, o.z, o.w = (float(v) for v in quaternion_from_matrix(rotation))
+        o.x, o.y, o.z, o.w = (float(v) for v in grasp_plan.quaternion_from_matrix(rotation))
         publisher.publish(pose)
 
     def now(self):
@@ -435,7 +456,7 @@ class GraspExecutor(Node):
     def command_gripper(self, position, effort, goal_handle, what):
         if not self.gripper.wait_for_server(timeout_sec=2.0):
             raise Abort(ExecuteGrasp.Result.GRIPPER_TIMEOUT, 'gripper action server not available')
-        goal = GripperCommand.Goal()
+        goal = self.gripper_type.Goal()
         goal.command.position, goal.command.max_effort = float(position), float(effort)
         sent = self.gripper.send_goal_async(goal)
         try:
@@ -460,7 +481,7 @@ class GraspExecutor(Node):
             self.get_logger().warning(
                 f'{what}: no gripper result; finger gap {gap * 1000:.1f} mm from joint_states'
             )
-            return GripperCommand.Result(
+            return self.gripper_type.Result(
                 position=float(gap),
                 effort=0.0,
                 stalled=gap > position + 0.002,
@@ -634,7 +655,7 @@ class GraspExecutor(Node):
                 p = result.camera_pose.pose
                 p.position.x, p.position.y, p.position.z = (float(v) for v in position)
                 p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w = (
-                    float(v) for v in quaternion_from_matrix(rotation)
+                    float(v) for v in grasp_plan.quaternion_from_matrix(rotation)
                 )
                 result.success, result.message = True, 'camera in place'
                 goal_handle.succeed()

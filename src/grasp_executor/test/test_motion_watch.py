@@ -2,8 +2,7 @@
 
 import numpy as np
 import pytest
-
-from grasp_sim.grasp_plan import MotionWatch
+from grasp_executor.grasp_plan import MotionWatch
 
 START, GOAL = np.array([0.0, 0.5]), np.array([0.3, 0.2])
 DURATION, WINDOW, RATE = 0.8, 0.1, 100.0

@@ -4,8 +4,7 @@ import math
 
 import numpy as np
 import pytest
-
-from grasp_sim.trajectory import JointTrajectory, TrajectoryError, minimum_jerk
+from grasp_executor.trajectory import JointTrajectory, TrajectoryError, minimum_jerk
 
 
 def test_linear_segments_start_from_the_current_state():

@@ -26,8 +26,9 @@ from rclpy.node import Node
 from std_srvs.srv import Trigger
 
 from grasp_common import node_main, parameters
+from grasp_common.action_client import SafeActionClient
 from grasp_common.parameters import Parameter
-from grasp_learner.store import Store, default_store_path
+from grasp_common.store import Store, default_store_path
 from grasp_learner.strategies import STRATEGIES, SUCCESS_GRADE
 from grasp_learner.supervisor_core import (
     HAND_ON,
@@ -57,7 +58,6 @@ from grasp_msgs.srv import (
     SelectAction,
     StoreObject,
 )
-from grasp_sim.action_client import SafeActionClient
 from grasp_vision.side_view import side_view_grade
 
 USABLE = (ObjectObservation.STATUS_OK, ObjectObservation.STATUS_CUT_BY_BORDER)

@@ -21,8 +21,8 @@ from rclpy.node import Node
 
 from grasp_common import node_main, parameters
 from grasp_common.parameters import Parameter
+from grasp_common.store import Store, default_store_path
 from grasp_learner import kamon
-from grasp_learner.store import Store, default_store_path
 from grasp_learner.strategies import ImageSearch, scheme_for
 from grasp_msgs.msg import ObjectObservation
 from grasp_msgs.srv import KamonChoose, KamonLearn

@@ -12,8 +12,8 @@ from rclpy.node import Node
 
 from grasp_common import parameters
 from grasp_common.parameters import Parameter
+from grasp_common.store import Store, default_store_path
 from grasp_learner.learner_core import ORIENTATION, POSITION, PersistentLearner
-from grasp_learner.store import Store, default_store_path
 from grasp_msgs.srv import CreateLearner, LearnTrail, LearnTransition, SelectAction
 
 PARAMETERS = (

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
+from grasp_common.store import Store, StoreError
 from grasp_learner.learner_core import ORIENTATION, POSITION, PersistentLearner
-from grasp_learner.store import Store, StoreError
 
 
 def test_a_reopened_learner_continues_exactly(tmp_path):

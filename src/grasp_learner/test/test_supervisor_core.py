@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
+from grasp_common.store import Store
 from grasp_learner.learner_core import ORIENTATION, PersistentLearner
-from grasp_learner.store import Store
 from grasp_learner.supervisor_core import (
     ObjectGrasp,
     continue_axis,

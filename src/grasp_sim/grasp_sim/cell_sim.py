@@ -15,9 +15,10 @@ import tempfile
 import numpy as np
 import pybullet as pb
 import pybullet_data
+from grasp_executor.grasp_plan import CameraMount
+from grasp_executor.trajectory import JointTrajectory
 
 from grasp_sim import catalog as catalog_module
-from grasp_sim.trajectory import JointTrajectory
 
 PANDA_URDF = os.path.join(pybullet_data.getDataPath(), 'franka_panda', 'panda.urdf')
 
@@ -87,49 +88,11 @@ class SimConfig:
     )
     tool_link: str = 'panda_grasptarget'  # between the finger pads
     # hand camera optical frame (z along the view, x right, y down) in the tool frame
-    hand_camera_xyz: tuple = (0.07, 0.0, -0.105)
-    hand_camera_rpy: tuple = (0.0, 0.0, 0.0)
+    hand_camera_xyz: tuple = CameraMount.xyz  # the executor's mount: one home
+    hand_camera_rpy: tuple = CameraMount.rpy
     side_camera: CameraConfig = dataclasses.field(default_factory=lambda: CameraConfig(rate=2.0))
     side_camera_eye: tuple = (0.5, -0.55, 0.20)  # m
     side_camera_target: tuple = (0.5, 0.0, 0.15)  # m
-
-
-def quaternion_from_matrix(r):
-    """``(x, y, z, w)`` of a rotation matrix."""
-    t = np.trace(r)
-    if t > 0:
-        s = math.sqrt(t + 1.0) * 2
-        w, x, y, z = (
-            0.25 * s,
-            (r[2, 1] - r[1, 2]) / s,
-            (r[0, 2] - r[2, 0]) / s,
-            (r[1, 0] - r[0, 1]) / s,
-        )
-    elif r[0, 0] > r[1, 1] and r[0, 0] > r[2, 2]:
-        s = math.sqrt(1.0 + r[0, 0] - r[1, 1] - r[2, 2]) * 2
-        w, x, y, z = (
-            (r[2, 1] - r[1, 2]) / s,
-            0.25 * s,
-            (r[0, 1] + r[1, 0]) / s,
-            (r[0, 2] + r[2, 0]) / s,
-        )
-    elif r[1, 1] > r[2, 2]:
-        s = math.sqrt(1.0 + r[1, 1] - r[0, 0] - r[2, 2]) * 2
-        w, x, y, z = (
-            (r[0, 2] - r[2, 0]) / s,
-            (r[0, 1] + r[1, 0]) / s,
-            0.25 * s,
-            (r[1, 2] + r[2, 1]) / s,
-        )
-    else:
-        s = math.sqrt(1.0 + r[2, 2] - r[0, 0] - r[1, 1]) * 2
-        w, x, y, z = (
-            (r[1, 0] - r[0, 1]) / s,
-            (r[0, 2] + r[2, 0]) / s,
-            (r[1, 2] + r[2, 1]) / s,
-            0.25 * s,
-        )
-    return (x, y, z, w)
 
 
 def rotation_matrix(quaternion):

@@ -124,7 +124,8 @@ class Checker:
     """A pybullet cell kept for checking many objects: ``checker(world_object)`` -> ''."""
 
     def __init__(self, gripper_force=20.0):
-        from grasp_sim.arm_kinematics import ArmKinematics
+        from grasp_executor.arm_kinematics import ArmKinematics
+
         from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig
         from grasp_sim.in_process_trial import InProcessTrial
 

@@ -18,6 +18,7 @@ import rclpy
 from ament_index_python.packages import get_package_share_directory
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import WrenchStamped
+from grasp_executor.grasp_plan import quaternion_from_matrix
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.node import Node
@@ -27,11 +28,9 @@ from sensor_msgs.msg import CameraInfo, Image, JointState
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory
 
-from grasp_common import node_main, parameters
+from grasp_common import interfaces, node_main, parameters
 from grasp_common.parameters import Parameter
-from grasp_msgs.action import GripperCommand
 from grasp_msgs.srv import GetObjectState, ListObjects, RemoveObject, ResetObject, SpawnObject
-from grasp_sim import cell_sim
 from grasp_sim.cell_sim import CellSim, GripperWatch, SimConfig, SimError
 
 
@@ -46,7 +45,7 @@ def from_time(msg):
 
 def fill_pose(pose, position, rotation):
     pose.position.x, pose.position.y, pose.position.z = (float(v) for v in position)
-    q = cell_sim.quaternion_from_matrix(rotation)
+    q = quaternion_from_matrix(rotation)
     pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w = (
         float(v) for v in q
     )
@@ -117,6 +116,12 @@ def _camera_parameters(name, camera):
 
 
 PARAMETERS = (
+    Parameter(
+        'gripper_action_type',
+        'auto',
+        'GripperCommand type served: control_msgs where installed (auto), or the mirror',
+        choices=interfaces.CHOICES,
+    ),
     Parameter('seed', _D.seed, 'seed of every random draw (poses, sensor noise)', '', 0),
     Parameter('time_step', _D.time_step, 'of sim time per physics step', 's', 1e-4, 0.05),
     Parameter('solver_iterations', _D.solver_iterations, 'contact solver iterations', '', 1),
@@ -192,6 +197,9 @@ class SimNode(Node):
     def __init__(self):
         super().__init__('sim')
         values = parameters.declare(self, PARAMETERS)
+        self.gripper_type, gripper_package = interfaces.gripper_command_type(
+            values['gripper_action_type']
+        )
         self.config = self._config(values)
         self.real_time_factor = values['real_time_factor']
         self.table_frame = values['table_frame']
@@ -205,7 +213,8 @@ class SimNode(Node):
         self.sim = CellSim(self.config)
         self.get_logger().info(
             f'cell simulated: {len(self.sim.catalog)} catalog objects, step '
-            f'{self.config.time_step * 1000:.2f} ms, seed {self.config.seed}'
+            f'{self.config.time_step * 1000:.2f} ms, seed {self.config.seed}; gripper action '
+            f'{gripper_package}/action/GripperCommand'
         )
         self._gripper_goal = None
         self._callbacks = ReentrantCallbackGroup()
@@ -244,7 +253,7 @@ class SimNode(Node):
         )
         self.gripper_server = ActionServer(
             self,
-            GripperCommand,
+            self.gripper_type,
             'gripper_controller/gripper_cmd',
             self._gripper_execute,
             goal_callback=self._gripper_goal_callback,
@@ -420,7 +429,7 @@ class SimNode(Node):
             target = self.sim.command_gripper(command.position, command.max_effort)
             goal = GripperGoal(target, command.max_effort, self.sim.time, self.gripper_timeout)
             self._gripper_goal = goal
-        feedback = GripperCommand.Feedback()
+        feedback = self.gripper_type.Feedback()
         while not goal.done.wait(0.02):
             if goal_handle.is_cancel_requested:
                 with self.lock:
@@ -444,9 +453,8 @@ class SimNode(Node):
             goal_handle.abort()
         return result
 
-    @staticmethod
-    def _gripper_result(position, effort, stalled, reached):
-        return GripperCommand.Result(
+    def _gripper_result(self, position, effort, stalled, reached):
+        return self.gripper_type.Result(
             position=float(position),
             effort=float(effort),
             stalled=bool(stalled),

@@ -8,9 +8,9 @@ import os
 import numpy as np
 import pybullet as pb
 import pytest
+from grasp_executor.arm_kinematics import ArmKinematics, KinematicsError
 
-from grasp_sim import grasp_plan
-from grasp_sim.arm_kinematics import ArmKinematics, KinematicsError
+from grasp_executor import grasp_plan
 from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig, SimError
 from grasp_sim.in_process_trial import InProcessTrial
 
@@ -167,7 +167,7 @@ def test_hand_camera_intrinsics_match_the_rendering(kinematics):
     )
     object_id = sim.spawn('cube', (0.5, 0.02, 0.0))
     trial = InProcessTrial(sim, kinematics)
-    from grasp_sim.grasp_plan import CameraMount
+    from grasp_executor.grasp_plan import CameraMount
 
     position, rotation = CameraMount(
         sim.config.hand_camera_xyz, sim.config.hand_camera_rpy
@@ -214,7 +214,7 @@ def test_bad_objects_get_clear_errors_and_the_sim_goes_on(tmp_path):
 
 
 def test_unreachable_grasps_are_reported(kinematics):
-    from grasp_sim.grasp_plan import plan_grasp
+    from grasp_executor.grasp_plan import plan_grasp
 
     with pytest.raises(KinematicsError, match='unreachable'):
         plan_grasp(kinematics, 1.5, 0.0, 0.0, 0.10, 0.012, 0.10, np.zeros(7))
@@ -223,7 +223,7 @@ def test_unreachable_grasps_are_reported(kinematics):
 def test_a_folded_arm_still_finds_a_reachable_pose(kinematics):
     # from this configuration (an arm left folded) ikpy's search alone ends 100+ mm away;
     # the restart from the middle of the joint ranges reaches the pose
-    from grasp_sim.grasp_plan import tool_rotation
+    from grasp_executor.grasp_plan import tool_rotation
 
     folded = [0.81, -0.84, -2.72, -3.09, 1.86, 3.48, 0.63]
     target = ([0.5, 0.0, 0.1], tool_rotation(0.3))

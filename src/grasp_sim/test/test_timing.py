@@ -5,10 +5,10 @@ import math
 
 import numpy as np
 import pytest
+from grasp_executor.grasp_plan import Timing, joint_speed, motion_duration
+from grasp_executor.trajectory import minimum_jerk
 
 from grasp_sim.cell_sim import GripperWatch
-from grasp_sim.grasp_plan import Timing, joint_speed, motion_duration
-from grasp_sim.trajectory import minimum_jerk
 
 
 @pytest.mark.parametrize('distance', [0.05, 0.3, 0.8, 2.0])

@@ -16,7 +16,7 @@ from rclpy.node import Node
 
 from grasp_common import node_main, parameters
 from grasp_common.parameters import Parameter
-from grasp_learner.store import Store, StoreError, default_store_path
+from grasp_common.store import Store, StoreError, default_store_path
 from grasp_msgs.srv import QuerySimilarObject, StoreObject
 from grasp_similarity import tree_distance
 from grasp_similarity.library import CASE_NAMES, TreeLibrary

@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
+from grasp_common.store import Store, StoreError
 from grasp_learner.learner_core import POSITION, PersistentLearner
-from grasp_learner.store import Store, StoreError
 from grasp_similarity import tree_distance as td
 from grasp_similarity.library import CASE_A, CASE_B, CASE_C, TreeLibrary, decide
 

@@ -1,0 +1,60 @@
+"""The GripperCommand type: the mirror equals control_msgs' field for field; the choice."""
+
+import types
+
+import pytest
+
+from grasp_common import interfaces
+from grasp_msgs.action import GripperCommand as Mirror
+
+
+def expected_shape():
+    shape = dict(interfaces.CONTROL_MSGS_GRIPPER_COMMAND)
+    shape['Goal'] = tuple((n, t.split('/')[-1]) for n, t in shape['Goal'])
+    return shape
+
+
+def test_the_mirror_has_control_msgs_fields_in_order():
+    assert interfaces.fields(Mirror) == expected_shape()
+
+
+def test_control_msgs_where_installed_has_the_same_fields():
+    control_msgs = pytest.importorskip('control_msgs.action')  # on a ROS install
+    assert interfaces.fields(control_msgs.GripperCommand) == interfaces.fields(Mirror)
+
+
+def importer(with_control_msgs):
+    fake = types.SimpleNamespace(GripperCommand='control_msgs GripperCommand')
+
+    def import_module(name):
+        if name == 'control_msgs.action':
+            if with_control_msgs:
+                return fake
+            raise ModuleNotFoundError("No module named 'control_msgs'")
+        return __import__(name, fromlist=['GripperCommand'])
+
+    return import_module
+
+
+@pytest.mark.parametrize(
+    ('choice', 'installed', 'chosen'),
+    [
+        ('auto', True, 'control_msgs'),
+        ('auto', False, 'grasp_msgs'),
+        ('control_msgs', True, 'control_msgs'),
+        ('grasp_msgs', True, 'grasp_msgs'),
+        ('grasp_msgs', False, 'grasp_msgs'),
+    ],
+)
+def test_the_choice(choice, installed, chosen):
+    action, name = interfaces.gripper_command_type(choice, importer(installed))
+    assert name == chosen
+    assert (action is Mirror) == (chosen == 'grasp_msgs')
+
+
+@pytest.mark.parametrize(
+    ('choice', 'reason'), [('control_msgs', 'not installed'), ('x', 'one of')]
+)
+def test_bad_choices_say_why(choice, reason):
+    with pytest.raises(ValueError, match=reason):
+        interfaces.gripper_command_type(choice, importer(False))
