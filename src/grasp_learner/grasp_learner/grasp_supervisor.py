@@ -134,6 +134,13 @@ PARAMETERS = (
     Parameter('search_view', _T.search_view, 'x, y, height to look for the object', 'm'),
     Parameter('view_height', _T.view_height, 'above the table for observations', 'm', 0.05),
     Parameter(
+        'camera_trigger',
+        True,
+        'trigger the hand camera for each look (hand_camera/trigger, as the simulator offers);'
+        ' false: a streaming camera, each look takes the first observation of an image stamped'
+        ' at or after the camera came to rest',
+    ),
+    Parameter(
         'second_view_area',
         _T.second_view_area,
         'hidden behind tall parts above which to look again from over them',
@@ -165,6 +172,7 @@ class Supervisor(Node):
         self.algorithm = parameters.build(AlgorithmParameters, v)
         self.search_view = v['search_view']
         self.view_height = v['view_height']
+        self.camera_trigger = v['camera_trigger']
         self.second_view_area = v['second_view_area']
         self.max_opening = v['max_opening']
         self.grasp_force = v['gripper_force']
@@ -304,6 +312,18 @@ class Supervisor(Node):
         result = self._action(self.camera, goal, 'move_hand_camera')
         if not result.success:
             raise Failure(f'camera: {result.message}')
+        if not self.camera_trigger:  # streaming: an image taken once the camera was at rest
+            at_rest = result.camera_pose.header.stamp
+            at_rest = at_rest.sec + at_rest.nanosec * 1e-9
+
+            def seen():
+                last = self._observations[-1].header.stamp if self._observations else None
+                return last is not None and last.sec + last.nanosec * 1e-9 >= at_rest
+
+            with self._cond:
+                if not self._cond.wait_for(seen, 10.0):
+                    raise Failure('no observation of an image taken after the camera came to rest')
+                return self._usable(self._observations[-1])
         for attempt in range(3):  # an image can be lost on a busy machine: trigger again
             with self._cond:
                 count = self._observation_count
@@ -318,6 +338,10 @@ class Supervisor(Node):
             raise Failure('no observation after three triggers')
         with self._cond:
             obs = self._observations[-1]
+        return self._usable(obs)
+
+    @staticmethod
+    def _usable(obs):
         if obs.status not in USABLE:
             raise Failure(f'vision: {obs.status_message}')
         return obs

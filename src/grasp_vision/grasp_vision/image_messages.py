@@ -7,15 +7,19 @@ import numpy as np
 
 
 def image_to_array(msg):
-    """rgb8/bgr8 or 32FC1 Image to a numpy array; ValueError with the reason if not."""
+    """rgb8/bgr8, 32FC1 (depth, m) or 16UC1 (depth, mm: most depth cameras' drivers) Image
+    to a numpy array, depth in metres with NaN where there is no reading (REP 118: 0 in
+    16UC1); ValueError with the reason if not."""
     if msg.height == 0 or msg.width == 0 or not msg.data:
         raise ValueError('empty image')
     if msg.encoding in ('rgb8', 'bgr8'):
         channels, dtype = 3, np.uint8
     elif msg.encoding == '32FC1':
         channels, dtype = 1, np.dtype('<f4') if not msg.is_bigendian else np.dtype('>f4')
+    elif msg.encoding == '16UC1':
+        channels, dtype = 1, np.dtype('<u2') if not msg.is_bigendian else np.dtype('>u2')
     else:
-        raise ValueError(f"unsupported encoding '{msg.encoding}' (rgb8, bgr8, 32FC1)")
+        raise ValueError(f"unsupported encoding '{msg.encoding}' (rgb8, bgr8, 32FC1, 16UC1)")
     row = msg.width * channels * np.dtype(dtype).itemsize
     if msg.step < row or len(msg.data) < msg.step * msg.height:
         raise ValueError('image data shorter than height x step')
@@ -23,6 +27,9 @@ def image_to_array(msg):
     array = raw.copy().view(dtype).reshape(msg.height, msg.width, channels)
     if msg.encoding == 'bgr8':
         array = array[:, :, ::-1]
+    if msg.encoding == '16UC1':
+        millimetres = array[:, :, 0].astype(np.float32)
+        return np.where(millimetres > 0, millimetres * 0.001, np.nan).astype(np.float32)
     return array if channels == 3 else array[:, :, 0].astype(np.float32)
 
 

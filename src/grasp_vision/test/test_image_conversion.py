@@ -23,6 +23,14 @@ def test_depth_32fc1():
     assert np.array_equal(image_to_array(msg), depth)
 
 
+def test_depth_16uc1_in_millimetres_with_no_reading_as_nan():
+    raw = np.array([[500, 0, 1250]], '<u2')
+    msg = Image(height=1, width=3, encoding='16UC1', step=6, data=raw.tobytes())
+    depth = image_to_array(msg)
+    assert depth.dtype == np.float32
+    assert np.allclose(depth[0, [0, 2]], [0.5, 1.25]) and np.isnan(depth[0, 1])
+
+
 @pytest.mark.parametrize(
     'msg, message',
     [

@@ -1,0 +1,22 @@
+# The parameters of a real cell (cell_real.yaml) that differ from the nodes' defaults, one
+# section per node; each with its reason. Every parameter: docs/parameters.md.
+cell_monitor:
+  ros__parameters:
+    # the nodes of cell_real.yaml (no simulator; no side camera: the zhang strategy values
+    # its trials from the wrist and the hand camera alone)
+    expected_nodes: [cell_monitor, grasp_executor, hand_camera_vision, self_valuation,
+                     orientation_learner, position_learner, object_similarity,
+                     grasp_supervisor, kamon_learner]
+grasp_executor:
+  ros__parameters:
+    # your arm's URDF (e.g. xacro fr3.urdf.xacro > fr3.urdf); the kinematics need its joints
+    robot_description_file: /etc/grasp_cell/fr3.urdf
+    base_link: fr3_link0                # the table frame: grasp goals are given in it
+    tip_link: fr3_hand_tcp              # between the finger pads
+    finger_joints: [fr3_finger_joint1, fr3_finger_joint2]
+    # where the camera's optical frame sits in the tool frame (measure or calibrate it)
+    hand_camera.xyz: [0.05, 0.0, -0.09]
+    hand_camera.rpy: [0.0, 0.0, 0.0]
+grasp_supervisor:
+  ros__parameters:
+    camera_trigger: false               # the driver streams; it has no trigger service

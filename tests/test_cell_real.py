@@ -1,0 +1,52 @@
+"""The real-cell description (config/cell_real.yaml) is complete and means what it says:
+no simulator, wall time, a monitor that expects exactly its nodes, remappings of names the
+nodes really use, and parameters the nodes really declare."""
+
+import importlib
+import os
+import re
+
+import yaml
+
+from grasp_bringup import cell_description
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+CONFIG = os.path.join(ROOT, 'src', 'grasp_bringup', 'config')
+REAL = os.path.join(CONFIG, 'cell_real.yaml')
+PARAMS = os.path.join(CONFIG, 'cell_real_params.yaml')
+
+
+def entry_module(package, executable):
+    """The module of PKG's console script EXE (setup.cfg, or setup.py for C extensions)."""
+    for name in ('setup.cfg', 'setup.py'):
+        path = os.path.join(ROOT, 'src', package, name)
+        text = open(path).read() if os.path.exists(path) else ''
+        found = re.search(rf"^\s*'?{executable} = ([\w.]+):main'?,?$", text, re.M)
+        if found:
+            return found.group(1)
+    raise AssertionError(f'{package} has no executable {executable}')
+
+
+def test_the_real_cell_has_every_node_but_the_simulator_on_wall_time():
+    real = cell_description.load(REAL)
+    default = cell_description.load(os.path.join(CONFIG, 'cell.yaml'))
+    assert 'grasp_sim' not in {n.package for n in real.nodes}
+    assert all(not n.use_sim_time for n in real.nodes)  # a real arm has no /clock
+    optional = {'side_camera_vision'}  # a side camera is for Kamon's grade only
+    assert {n.name for n in real.nodes} == {n.name for n in default.nodes} - {'sim'} - optional
+    expected = yaml.safe_load(open(PARAMS))['cell_monitor']['ros__parameters']['expected_nodes']
+    assert sorted(expected) == sorted(n.name for n in real.nodes)
+
+
+def test_remappings_name_what_the_nodes_use_and_parameters_are_declared():
+    real = cell_description.load(REAL)
+    sections = yaml.safe_load(open(PARAMS))
+    for node in real.nodes:
+        module = importlib.import_module(entry_module(node.package, node.executable))
+        source = open(module.__file__).read()
+        for name in node.remappings:
+            assert f"'{name}'" in source, f'{node.name} uses no name {name!r}: a remap of nothing'
+        declared = {p.name for p in module.PARAMETERS}
+        for key in sections.get(node.name, {}).get('ros__parameters', {}):
+            assert key in declared, f'{node.name} declares no parameter {key!r}'
+    assert set(sections) <= {n.name for n in real.nodes}
