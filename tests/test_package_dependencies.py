@@ -31,6 +31,7 @@ KEYS = {
     'ikpy': 'python3-ikpy',
     'matplotlib': 'python3-matplotlib',
     'pytest': 'python3-pytest',
+    'mcap': 'python3-mcap',
 }
 # ROS packages imported by their own name
 ROS = {

@@ -73,6 +73,10 @@ def nodes(cell=DEFAULT_CELL):
     return out
 
 
+# nodes that no default cell starts, documented all the same: (package, executable)
+OPTIONAL_NODES = (('grasp_bringup', 'cell_recorder'),)
+
+
 def render(cell=DEFAULT_CELL):
     parts = [HEADER]
     for spec, table, files in nodes(cell):
@@ -83,6 +87,14 @@ def render(cell=DEFAULT_CELL):
         parts.append(
             f'## {spec.name}\n\n`ros2 run {spec.package} {spec.executable}`; YAML: {where}\n\n'
             + parameters.markdown(spec.name, table, overrides)
+            + '\n'
+        )
+    for package, executable in OPTIONAL_NODES:
+        table = node_module(package, executable).PARAMETERS
+        parts.append(
+            f'## {executable} (not in the default cell: add it to a cell description)\n\n'
+            f'`ros2 run {package} {executable}`\n\n'
+            + parameters.markdown(executable, table, {})
             + '\n'
         )
     return '\n'.join(parts)
