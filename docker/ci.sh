@@ -1,6 +1,11 @@
 #!/usr/bin/env bash
-# Build the CI image from this checkout and run the tests in it.
+# Build the CI image from this checkout and run the tests in it, with no network.
+#   docker/ci.sh                                    (a machine with Docker Hub)
+#   ../shared/tools/docker-engine                   (here: a local engine and base image)
+#   DOCKER_BUILD_ARGS="$(../shared/tools/docker-engine ca-args)" docker/ci.sh
+# DOCKER_BUILD_ARGS is passed to docker build as written (e.g. --build-arg BASE_IMAGE=...).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-docker build -f docker/Dockerfile.ci -t grasp-cell-ci .
-docker run --rm --network none grasp-cell-ci
+DOCKER=${DOCKER:-docker}
+eval "$DOCKER build --network host ${DOCKER_BUILD_ARGS:-} -f docker/Dockerfile.ci -t grasp-cell-ci ."
+exec "$DOCKER" run --rm --network none grasp-cell-ci
