@@ -122,6 +122,25 @@ def plot_curves(rows, path):
     fig.savefig(path, dpi=100)
 
 
+def recorder_node(path):
+    """A cell_recorder for the cell, writing the session to `path` (its parameter file next
+    to it)."""
+    import yaml
+
+    settings = os.path.splitext(path)[0] + '_recorder.yaml'
+    with open(settings, 'w') as f:
+        yaml.safe_dump({'/**': {'ros__parameters': {'path': os.path.abspath(path)}}}, f)
+    return cell_description.NodeSpec(
+        name='cell_recorder',
+        package='grasp_bringup',
+        executable='cell_recorder',
+        parameters=[settings],
+        use_sim_time=False,
+        arguments=[],
+        remappings={},
+    )
+
+
 def main(argv):
     parser = argparse.ArgumentParser(prog='./cell learn')
     share = get_package_share_directory('grasp_bringup')
@@ -156,6 +175,11 @@ def main(argv):
     parser.add_argument(
         '--timeout', type=float, default=120.0, help='s (wall) to wait for the cell'
     )
+    parser.add_argument(
+        '--record',
+        action='store_true',
+        help="record the session's sensor and trial topics to OUT/session.mcap (cell_recorder)",
+    )
     args = parser.parse_args(argv)
     os.makedirs(args.out, exist_ok=True)
     store = args.store or os.path.join(args.out, 'cell.db')
@@ -165,9 +189,10 @@ def main(argv):
                 os.remove(store + suffix)
     os.environ['CELL_STORE'] = os.path.abspath(store)
     try:
-        cell = runner.Cell(
-            cell_description.load(args.cell), output=open(os.path.join(args.out, 'cell.log'), 'wb')
-        )
+        description = cell_description.load(args.cell)
+        if args.record:
+            description.nodes.append(recorder_node(os.path.join(args.out, 'session.mcap')))
+        cell = runner.Cell(description, output=open(os.path.join(args.out, 'cell.log'), 'wb'))
         cell.commands()
     except (cell_description.CellDescriptionError, runner.RunnerError) as error:
         print(f'cell: {error}', file=sys.stderr)
@@ -310,6 +335,11 @@ def main(argv):
     if rows:
         plot_curves(rows, os.path.join(args.out, 'learning_curves.png'))
     print(f'cell: wrote {args.out}/learn.csv and learning_curves.png')
+    recorded = os.path.join(args.out, 'session.mcap')
+    if args.record and os.path.exists(recorded) and total:
+        size = os.path.getsize(recorded)
+        per_trial = size / total / 1e3
+        print(f'cell: recorded {recorded}: {size / 1e6:.1f} MB, {per_trial:.0f} kB a trial')
     if os.environ.get('CELL_ROOT') and headline.refresh(os.environ['CELL_ROOT']):
         print('cell: README.md headline results updated from it')
     return 0

@@ -1,0 +1,36 @@
+"""./cell learn --record: the session's topics in an MCAP file, one valuation per trial."""
+
+import subprocess
+
+from mcap.reader import make_reader
+from rclpy.serialization import deserialize_message
+
+from grasp_bringup.testing import CELL
+from grasp_common.store import Store
+from grasp_msgs.msg import GraspValuation
+
+
+def test_a_recorded_session_holds_one_valuation_per_stored_trial(tmp_path):
+    job = subprocess.run(
+        [CELL, 'learn', '--out', str(tmp_path), '--objects', 'ledge_3']
+        + ['--presentations', '1', '--steps', '3', '--record'],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        stdin=subprocess.DEVNULL,
+        text=True,
+        timeout=600,
+    )
+    assert job.returncode == 0, job.stdout[-3000:]
+    assert 'kB a trial' in job.stdout
+    trials = Store(str(tmp_path / 'cell.db')).trials()
+    with open(tmp_path / 'session.mcap', 'rb') as f:
+        reader = make_reader(f)
+        summary = reader.get_summary()
+        topics = {c.topic for c in summary.channels.values()}
+        assert {'/joint_states', '/grasp_executor/phase', '/self_valuation/valuation'} <= topics
+        valuations = [
+            deserialize_message(m.data, GraspValuation)
+            for _, _, m in reader.iter_messages(topics=['/self_valuation/valuation'])
+        ]
+    assert len(trials) >= 1 and len(valuations) == len(trials)
+    assert [v.trial_id for v in valuations] == [t['trial_id'] for t in trials]
