@@ -75,8 +75,9 @@ def test_topic_and_service_cross_between_two_runner_processes(ros_node, tmp_path
     assert all(code is not None for code in cell.exit_codes().values())
 
 
-def test_up_stops_the_cell_and_names_the_node_that_died(ros_node, tmp_path):
-    path = write_cell(tmp_path, [SIM_NODE, MONITOR_NODE])
+def up_until_ready(ros_node, path):
+    """``./cell up PATH`` once its monitor reports it ready: (process, latest status, the
+    simulator's pid)."""
     up = subprocess.Popen(
         [CELL, 'up', path],
         stdout=subprocess.PIPE,
@@ -84,12 +85,19 @@ def test_up_stops_the_cell_and_names_the_node_that_died(ros_node, tmp_path):
         text=True,
         stdin=subprocess.DEVNULL,
     )
+    latest = status_listener(ros_node)
+    ready = spin_until(ros_node, lambda: cell_ready(latest), 60.0)
+    sims = [pid for pid, command in descendants(up.pid) if 'sim_node' in command]
+    if not (ready and sims):
+        up.kill()
+        raise AssertionError(f'the cell did not come up: {latest.get("msg")}')
+    return up, latest, sims[0]
+
+
+def test_up_stops_the_cell_and_names_the_node_that_died(ros_node, tmp_path):
+    up, _, sim = up_until_ready(ros_node, write_cell(tmp_path, [SIM_NODE, MONITOR_NODE]))
     try:
-        latest = status_listener(ros_node)
-        assert spin_until(ros_node, lambda: cell_ready(latest), 60.0), latest.get('msg')
-        sims = [pid for pid, command in descendants(up.pid) if 'sim_node' in command]
-        assert sims, descendants(up.pid)
-        os.kill(sims[0], signal.SIGKILL)
+        os.kill(sim, signal.SIGKILL)
         out, err = up.communicate(timeout=60)
     finally:
         if up.poll() is None:
@@ -106,21 +114,10 @@ def test_up_stops_a_cell_whose_node_hangs_and_names_it(ros_node, tmp_path):
     quick = tmp_path / 'monitor_quick.yaml'
     quick.write_text('/**:\n  ros__parameters:\n    heartbeat_timeout: 3.0\n')
     monitor = dict(MONITOR_NODE, parameters=MONITOR_NODE['parameters'] + [str(quick)])
-    path = write_cell(tmp_path, [SIM_NODE, monitor])
-    up = subprocess.Popen(
-        [CELL, 'up', path],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        stdin=subprocess.DEVNULL,
-    )
+    up, latest, sim = up_until_ready(ros_node, write_cell(tmp_path, [SIM_NODE, monitor]))
     try:
-        latest = status_listener(ros_node)
-        assert spin_until(ros_node, lambda: cell_ready(latest), 60.0), latest.get('msg')
         assert not latest['msg'].unresponsive
-        sims = [pid for pid, command in descendants(up.pid) if 'sim_node' in command]
-        assert sims, descendants(up.pid)
-        os.kill(sims[0], signal.SIGSTOP)
+        os.kill(sim, signal.SIGSTOP)
 
         def reported():
             return any('/sim: no heartbeat' in line for line in latest['msg'].unresponsive)

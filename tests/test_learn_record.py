@@ -1,26 +1,28 @@
 """./cell learn --record: the session's topics in an MCAP file, one valuation per trial."""
 
-import subprocess
-
 from mcap.reader import make_reader
 from rclpy.serialization import deserialize_message
 
-from grasp_bringup.testing import CELL
+from grasp_bringup.testing import run_cell_command
 from grasp_common.store import Store
 from grasp_msgs.msg import GraspValuation
 
 
 def test_a_recorded_session_holds_one_valuation_per_stored_trial(tmp_path):
-    job = subprocess.run(
-        [CELL, 'learn', '--out', str(tmp_path), '--objects', 'ledge_3']
-        + ['--presentations', '1', '--steps', '3', '--record'],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.STDOUT,
-        stdin=subprocess.DEVNULL,
-        text=True,
+    job = run_cell_command(
+        'learn',
+        '--out',
+        str(tmp_path),
+        '--objects',
+        'ledge_3',
+        '--presentations',
+        '1',
+        '--steps',
+        '3',
+        '--record',
         timeout=600,
     )
-    assert job.returncode == 0, job.stdout[-3000:]
+    assert job.returncode == 0, (job.stdout + job.stderr)[-3000:]
     assert 'kB a trial' in job.stdout
     trials = Store(str(tmp_path / 'cell.db')).trials()
     with open(tmp_path / 'session.mcap', 'rb') as f:

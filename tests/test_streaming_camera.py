@@ -3,11 +3,10 @@ supervisor takes the first observation of an image taken after the camera came t
 
 import csv
 import os
-import subprocess
 
 import yaml
 
-from grasp_bringup.testing import CELL, ROOT
+from grasp_bringup.testing import ROOT, run_cell_command
 
 DEFAULT = os.path.join(ROOT, 'src', 'grasp_bringup', 'config', 'cell.yaml')
 
@@ -37,16 +36,21 @@ def streaming_cell(tmp_path):
 
 
 def test_a_streaming_hand_camera_needs_no_trigger(tmp_path):
-    job = subprocess.run(
-        [CELL, 'learn', '--cell', streaming_cell(tmp_path), '--out', str(tmp_path)]
-        + ['--objects', 'ledge_3', '--presentations', '1', '--strategy', 'centroid'],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.STDOUT,
-        stdin=subprocess.DEVNULL,
-        text=True,
+    job = run_cell_command(
+        'learn',
+        '--cell',
+        streaming_cell(tmp_path),
+        '--out',
+        str(tmp_path),
+        '--objects',
+        'ledge_3',
+        '--presentations',
+        '1',
+        '--strategy',
+        'centroid',
         timeout=600,
     )
-    assert job.returncode == 0, job.stdout[-3000:]
+    assert job.returncode == 0, (job.stdout + job.stderr)[-3000:]
     with open(tmp_path / 'learn.csv') as f:
         rows = list(csv.DictReader(f))
     assert [r['trials'] for r in rows] == ['1'], rows
