@@ -11,6 +11,7 @@ from ament_index_python.packages import get_package_share_directory
 from grasp_executor.arm_kinematics import ArmKinematics
 from grasp_executor.grasp_plan import CameraMount, solve_view
 
+from grasp_common.angles import wrap_half_turn
 from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig
 from grasp_sim.footprint import TrueSilhouette
 from grasp_sim.in_process_trial import InProcessTrial
@@ -82,7 +83,7 @@ def test_centre_axis_and_grasp_length_against_ground_truth():
             assert (first is not seen) == (name == 'ledge_bolt'), (name, first.occluded_area)
             first_errors.append(float(np.linalg.norm(first.centroid - truth.centroid)))
             centre_error = float(np.linalg.norm(seen.centroid - truth.centroid))
-            axis_error = abs(silhouette.wrap_axis(seen.axis_angle - truth.axis_angle))
+            axis_error = abs(wrap_half_turn(seen.axis_angle - truth.axis_angle))
             across = truth.axis_angle + math.pi / 2
             true_length = truth.chord(truth.centroid, across)
             length = compute(

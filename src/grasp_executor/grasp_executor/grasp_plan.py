@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 
+from grasp_common.angles import wrap_half_turn
 from grasp_executor.arm_kinematics import KinematicsError
 
 
@@ -58,16 +59,6 @@ class CameraMount:
         tool_rot = camera_rot @ rpy_matrix(self.rpy).T
         tool_position = np.array([x, y, height]) - tool_rot @ np.asarray(self.xyz)
         return tool_position, tool_rot
-
-
-def wrap_half_turn(angle):
-    """Wrap to (-pi/2, pi/2]: a parallel gripper at yaw and yaw + pi is the same grasp."""
-    angle = math.fmod(angle, math.pi)
-    if angle <= -math.pi / 2:
-        angle += math.pi
-    elif angle > math.pi / 2:
-        angle -= math.pi
-    return angle
 
 
 def solve_view(kinematics, mount, x, y, height, yaw, seed):

@@ -21,6 +21,8 @@ import numpy as np
 from scipy import ndimage
 from skimage import measure
 
+from grasp_common.angles import wrap_half_turn
+
 STATUS_OK, STATUS_NO_OBJECT, STATUS_CUT_BY_BORDER, STATUS_BAD_IMAGE = 0, 1, 2, 3
 
 
@@ -80,23 +82,13 @@ class Silhouette:
         )
 
 
-def wrap_axis(angle):
-    """An axis angle in (-pi/2, pi/2]."""
-    angle = math.fmod(angle, math.pi)
-    if angle <= -math.pi / 2:
-        angle += math.pi
-    elif angle > math.pi / 2:
-        angle -= math.pi
-    return angle
-
-
 def second_moments_axis(points, weights=None):
     """Least-inertia axis angle of a point set (image moments)."""
     centred = points - points.mean(axis=0)
     mu20 = np.mean(centred[:, 0] ** 2)
     mu02 = np.mean(centred[:, 1] ** 2)
     mu11 = np.mean(centred[:, 0] * centred[:, 1])
-    return wrap_axis(0.5 * math.atan2(2 * mu11, mu20 - mu02))
+    return wrap_half_turn(0.5 * math.atan2(2 * mu11, mu20 - mu02))
 
 
 def check_image(rgb, camera):
@@ -170,7 +162,7 @@ def extract(rgb, depth, camera, params=None):
     m = cv2.moments(component.astype(np.uint8), binaryImage=True)
     result.area_px = float(m['m00'])
     result.centroid_px = (m['m10'] / m['m00'], m['m01'] / m['m00'])
-    result.axis_angle_px = wrap_axis(0.5 * math.atan2(2 * m['mu11'], m['mu20'] - m['mu02']))
+    result.axis_angle_px = wrap_half_turn(0.5 * math.atan2(2 * m['mu11'], m['mu20'] - m['mu02']))
     result.bbox_px = (u0, v0, w, h)
     contours, _ = cv2.findContours(
         component.astype(np.uint8), cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from synthetic import camera, rectangle, render
 
+from grasp_common.angles import wrap_half_turn
 from grasp_vision import silhouette
 
 
@@ -22,7 +23,7 @@ def test_centre_axis_and_area_of_a_rectangle(method, yaw, angle):
     )
     assert s.status == silhouette.STATUS_OK
     assert np.linalg.norm(s.centroid - [0.012, -0.015]) < 0.0005
-    assert abs(silhouette.wrap_axis(s.axis_angle - angle)) < math.radians(0.5)
+    assert abs(wrap_half_turn(s.axis_angle - angle)) < math.radians(0.5)
     assert s.area == pytest.approx(0.075 * 0.022, rel=0.03)
     assert s.major_length == pytest.approx(0.075, abs=0.002)
     assert s.top_height == pytest.approx(0.01, abs=0.001)
