@@ -122,7 +122,9 @@ def test_up_stops_a_cell_whose_node_hangs_and_names_it(ros_node, tmp_path):
         def reported():
             return any('/sim: no heartbeat' in line for line in latest['msg'].unresponsive)
 
-        assert spin_until(ros_node, reported, 60.0), latest['msg']
+        # the monitor publishes the status one period before it ends the cell
+        assert spin_until(ros_node, lambda: reported() or up.poll() is not None, 90.0)
+        assert reported(), latest['msg']
         out, err = up.communicate(timeout=60)
     finally:
         if up.poll() is None:

@@ -70,6 +70,8 @@ class CellMonitor(Node):
             period, self._report, clock=Clock(clock_type=ClockType.STEADY_TIME)
         )
         self._last_missing = None
+        self._stopping = []  # the unresponsive nodes reported: stop at the next report
+        self._seen = set()  # every node name seen on the graph
         self.get_logger().info(
             f'watching for nodes {", ".join(self.get_parameter("expected_nodes").value)}'
         )
@@ -108,10 +110,12 @@ class CellMonitor(Node):
         msg.header.stamp = self.get_clock().now().to_msg()
         msg.nodes = names
         msg.missing = [n for n in expected if n not in alive]
-        for node in self._health.nodes():  # gone from the graph: dead, not hung (the runner's)
-            if node not in names:
-                self._health.forget(node)
-        unresponsive = self._health.unresponsive(time.monotonic())
+        now = time.monotonic()
+        for node in self._health.nodes():  # gone from the graph soon after its last beat:
+            if node not in names:  # it ended (the runner's business), it did not hang
+                self._health.forget_if_left(node, now)
+        self._seen.update(names)  # a beat in a name never on the graph is not a node's
+        unresponsive = [(n, w) for n, w in self._health.unresponsive(now) if n in self._seen]
         msg.unresponsive = [f'{node}: {what}' for node, what in unresponsive]
         msg.clock_running = (
             self._last_clock is not None and self._last_clock != self._clock_at_last_report
@@ -125,10 +129,14 @@ class CellMonitor(Node):
                 self.get_logger().info(f'waiting for {", ".join(msg.missing)}')
             else:
                 self.get_logger().info('every expected node is up')
-        if unresponsive and self.get_parameter('stop_on_unresponsive').value:
-            for line in msg.unresponsive:
+        if self._stopping:  # reported a period ago: every subscriber had time to hear it
+            for line in self._stopping:  # the last words, which the runner repeats
                 self.get_logger().fatal(f'unresponsive: {line}')
             node_main.stop(EXIT_UNRESPONSIVE)
+        elif unresponsive and self.get_parameter('stop_on_unresponsive').value:
+            self._stopping = list(msg.unresponsive)
+            for line in self._stopping:
+                self.get_logger().error(f'unresponsive: {line}; ending the cell')
 
 
 def main(args=None):

@@ -77,6 +77,17 @@ class HealthBook:
     def forget(self, node):
         self._nodes.pop(node, None)
 
+    def forget_if_left(self, node, now):
+        """Forget a node that is no longer on the graph if it left while still beating (its
+        last beat less than half the timeout ago): a node that ends leaves the graph at
+        once, one that hangs leaves it only when its DDS lease runs out, long after its last
+        beat, and stays watched (so it is reported). True when forgotten."""
+        received, _ = self._nodes.get(node, (None, None))
+        if received is not None and now - received < self.timeout / 2:
+            del self._nodes[node]
+            return True
+        return False
+
     def nodes(self):
         return sorted(self._nodes)
 

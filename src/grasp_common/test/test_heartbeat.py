@@ -53,6 +53,15 @@ def test_one_beat_claiming_a_long_silence_does_not_outweigh_fresh_ones():
     assert book.unresponsive(now=10.2) == []
 
 
+def test_a_node_that_leaves_the_graph_beating_is_forgotten_one_that_hung_is_not():
+    book = HealthBook(timeout=4.0)
+    book.record('/ended', ['executor'], [0.0], now=10.0)
+    book.record('/hung', ['executor'], [0.0], now=7.0)
+    assert book.forget_if_left('/ended', now=11.0)  # gone 1 s after its last beat
+    assert not book.forget_if_left('/hung', now=11.0)  # silent 4 s before it went
+    assert [n for n, _ in book.unresponsive(now=11.5)] == ['/hung']
+
+
 def test_forgotten_nodes_are_not_reported():
     book = HealthBook(timeout=1.0)
     book.record('/a', ['executor'], [0.0], now=0.0)
