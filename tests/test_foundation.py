@@ -75,11 +75,11 @@ def test_topic_and_service_cross_between_two_runner_processes(ros_node, tmp_path
     assert all(code is not None for code in cell.exit_codes().values())
 
 
-def up_until_ready(ros_node, path):
-    """``./cell up PATH`` once its monitor reports it ready: (process, latest status, the
-    simulator's pid)."""
+def up_until_ready(ros_node, path, *extra):
+    """``./cell up PATH [EXTRA]`` once its monitor reports it ready: (process, latest status,
+    the simulator's pid)."""
     up = subprocess.Popen(
-        [CELL, 'up', path],
+        [CELL, 'up', path, *extra],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
@@ -106,6 +106,28 @@ def test_up_stops_the_cell_and_names_the_node_that_died(ros_node, tmp_path):
     assert "node 'sim' exited with code -9; stopped the others" in err
     assert '[cell_monitor]' in out  # logs are prefixed with the node name
     assert not [pid for pid, command in descendants(up.pid)]
+
+
+def test_up_records_the_cell_to_mcap_when_asked(ros_node, tmp_path):
+    from mcap.reader import make_reader
+
+    path = tmp_path / 'up.mcap'
+    up, _, _ = up_until_ready(
+        ros_node, write_cell(tmp_path, [SIM_NODE, MONITOR_NODE]), '--record', str(path)
+    )
+    try:
+        assert spin_until(ros_node, lambda: path.exists() and path.stat().st_size > 20000, 60.0)
+        up.send_signal(signal.SIGINT)
+        up.communicate(timeout=60)
+    finally:
+        if up.poll() is None:
+            up.kill()
+    assert up.returncode == 0
+    with open(path, 'rb') as f:
+        summary = make_reader(f).get_summary()  # the index: written on the stop
+    counts = summary.statistics.channel_message_counts
+    topics = {summary.channels[c].topic: n for c, n in counts.items()}
+    assert topics.get('/joint_states', 0) > 10 and '/cell/status' in topics
 
 
 def test_up_stops_a_cell_whose_node_hangs_and_names_it(ros_node, tmp_path):

@@ -29,10 +29,15 @@ def resolve_cell_file(path):
     return path
 
 
-def run_cell(path):
-    """Bring a cell up until Ctrl-C/SIGTERM or until one of its nodes dies."""
+def run_cell(path, record=''):
+    """Bring a cell up until Ctrl-C/SIGTERM or until one of its nodes dies; with `record`, a
+    cell_recorder writes the session's topics to that MCAP file."""
     try:
         description = cell_description.load(resolve_cell_file(path))
+        if record:
+            from grasp_bringup import learn_job
+
+            description.nodes.append(learn_job.recorder_node(record))
         cell = runner.Cell(description)
         cell.commands()
     except (cell_description.CellDescriptionError, runner.RunnerError) as error:
@@ -49,7 +54,7 @@ def run_cell(path):
 def cmd_up(args):
     if args.isolated:
         isolation.isolate_or_continue([sys.executable, *sys.orig_argv[1:]])
-    return run_cell(args.cell)
+    return run_cell(args.cell, args.record)
 
 
 def cmd_run(args):
@@ -180,6 +185,12 @@ def main(argv):
             '--isolated',
             action='store_true',
             help='run in a private network namespace (unreachable by other nodes)',
+        )
+        parser.add_argument(
+            '--record',
+            metavar='FILE.mcap',
+            default='',
+            help="record the cell's sensor and trial topics to this MCAP file (cell_recorder)",
         )
         return cmd_up(parser.parse_args(rest))
     if command == 'run':
