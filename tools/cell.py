@@ -35,9 +35,7 @@ def run_cell(path, record=''):
     try:
         description = cell_description.load(resolve_cell_file(path))
         if record:
-            from grasp_bringup import learn_job
-
-            description.nodes.append(learn_job.recorder_node(record))
+            description.nodes.append(cell_description.recorder_node(record))
         cell = runner.Cell(description)
         cell.commands()
     except (cell_description.CellDescriptionError, runner.RunnerError) as error:

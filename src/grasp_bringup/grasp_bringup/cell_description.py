@@ -171,3 +171,20 @@ def load(path):
         at = f' at line {mark.line + 1}' if mark else ''
         raise CellDescriptionError(f'{path} is not valid YAML{at}') from None
     return parse(data, os.path.dirname(os.path.abspath(path)))
+
+
+def recorder_node(path):
+    """A cell_recorder node for a cell, writing its topics to the MCAP file `path` (its
+    parameter file is written next to it); ./cell learn --record and ./cell up --record."""
+    settings = os.path.splitext(path)[0] + '_recorder.yaml'
+    with open(settings, 'w') as f:
+        yaml.safe_dump({'/**': {'ros__parameters': {'path': os.path.abspath(path)}}}, f)
+    return NodeSpec(
+        name='cell_recorder',
+        package='grasp_bringup',
+        executable='cell_recorder',
+        parameters=[settings],
+        use_sim_time=False,
+        arguments=[],
+        remappings={},
+    )

@@ -122,25 +122,6 @@ def plot_curves(rows, path):
     fig.savefig(path, dpi=100)
 
 
-def recorder_node(path):
-    """A cell_recorder for the cell, writing the session to `path` (its parameter file next
-    to it)."""
-    import yaml
-
-    settings = os.path.splitext(path)[0] + '_recorder.yaml'
-    with open(settings, 'w') as f:
-        yaml.safe_dump({'/**': {'ros__parameters': {'path': os.path.abspath(path)}}}, f)
-    return cell_description.NodeSpec(
-        name='cell_recorder',
-        package='grasp_bringup',
-        executable='cell_recorder',
-        parameters=[settings],
-        use_sim_time=False,
-        arguments=[],
-        remappings={},
-    )
-
-
 def main(argv):
     parser = argparse.ArgumentParser(prog='./cell learn')
     share = get_package_share_directory('grasp_bringup')
@@ -191,7 +172,9 @@ def main(argv):
     try:
         description = cell_description.load(args.cell)
         if args.record:
-            description.nodes.append(recorder_node(os.path.join(args.out, 'session.mcap')))
+            description.nodes.append(
+                cell_description.recorder_node(os.path.join(args.out, 'session.mcap'))
+            )
         cell = runner.Cell(description, output=open(os.path.join(args.out, 'cell.log'), 'wb'))
         cell.commands()
     except (cell_description.CellDescriptionError, runner.RunnerError) as error:

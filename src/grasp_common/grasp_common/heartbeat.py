@@ -74,9 +74,6 @@ class HealthBook:
         self._nodes[node] = (now, ran)
         return ''
 
-    def forget(self, node):
-        self._nodes.pop(node, None)
-
     def forget_if_left(self, node, now):
         """Forget a node that is no longer on the graph if it left while still beating (its
         last beat less than half the timeout ago): a node that ends leaves the graph at

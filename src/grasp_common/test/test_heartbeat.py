@@ -66,7 +66,7 @@ def test_forgotten_nodes_are_not_reported():
     book = HealthBook(timeout=1.0)
     book.record('/a', ['executor'], [0.0], now=0.0)
     book.record('/b', ['executor'], [0.0], now=0.0)
-    book.forget('/a')
+    assert book.forget_if_left('/a', now=0.2)
     assert book.nodes() == ['/b']
     assert [n for n, _ in book.unresponsive(now=3.0)] == ['/b']
 
