@@ -151,6 +151,9 @@ def test_up_stops_a_cell_whose_node_hangs_and_names_it(ros_node, tmp_path):
     finally:
         if up.poll() is None:
             up.kill()
+        # a stopped process ignores its parent's death: never leave it behind
+        if any(pid == sim and 'sim_node' in command for pid, command in descendants(1)):
+            os.kill(sim, signal.SIGKILL)
     assert up.returncode == 1
     assert "node 'cell_monitor' exited with code 3" in err, err
     assert 'unresponsive: /sim: no heartbeat for' in err, err
