@@ -11,6 +11,8 @@ must speak the same type; `ros2 action info` shows which one a node offers.
 
 import importlib
 
+from grasp_common.parameters import Parameter
+
 CHOICES = ('auto', 'control_msgs', 'grasp_msgs')
 
 # control_msgs/action/GripperCommand and control_msgs/msg/GripperCommand of ROS 2 Jazzy
@@ -61,3 +63,15 @@ def gripper_command_type(choice='auto', import_module=importlib.import_module):
                     '(use auto or grasp_msgs, or install ros-jazzy-control-msgs)'
                 ) from None
     return import_module('grasp_msgs.action').GripperCommand, 'grasp_msgs'
+
+
+def gripper_action_type_parameter(side):
+    """The ``gripper_action_type`` parameter of a node on ``side`` 'server' (the
+    simulator, standing in for the gripper's controller) or 'client' (the executor)."""
+    who = {'server': 'served', 'client': "of the gripper's controller"}[side]
+    return Parameter(
+        'gripper_action_type',
+        'auto',
+        f'GripperCommand type {who}: control_msgs where installed (auto), or the mirror',
+        choices=CHOICES,
+    )

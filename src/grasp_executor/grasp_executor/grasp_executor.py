@@ -55,13 +55,7 @@ _T = grasp_plan.Timing()
 _MOUNT = grasp_plan.CameraMount()
 
 PARAMETERS = (
-    Parameter(
-        'gripper_action_type',
-        'auto',
-        "GripperCommand type of the gripper's controller: control_msgs where installed (auto),"
-        ' or the mirror',
-        choices=interfaces.CHOICES,
-    ),
+    interfaces.gripper_action_type_parameter('client'),
     Parameter('robot_description_file', '', "the arm's URDF; empty: pybullet_data's Franka Panda"),
     Parameter('base_link', 'panda_link0', 'arm base (= table frame)'),
     Parameter('tip_link', 'panda_grasptarget', 'tool frame between the finger pads'),

@@ -116,12 +116,7 @@ def _camera_parameters(name, camera):
 
 
 PARAMETERS = (
-    Parameter(
-        'gripper_action_type',
-        'auto',
-        'GripperCommand type served: control_msgs where installed (auto), or the mirror',
-        choices=interfaces.CHOICES,
-    ),
+    interfaces.gripper_action_type_parameter('server'),
     Parameter('seed', _D.seed, 'seed of every random draw (poses, sensor noise)', '', 0),
     Parameter('time_step', _D.time_step, 'of sim time per physics step', 's', 1e-4, 0.05),
     Parameter('solver_iterations', _D.solver_iterations, 'contact solver iterations', '', 1),
