@@ -5,7 +5,7 @@ from rclpy.serialization import deserialize_message
 
 from grasp_bringup.testing import run_cell_command
 from grasp_common.store import Store
-from grasp_msgs.msg import GraspValuation
+from grasp_msgs.msg import GraspValuation, TrialPhase
 
 
 def test_a_recorded_session_holds_one_valuation_per_stored_trial(tmp_path):
@@ -34,5 +34,20 @@ def test_a_recorded_session_holds_one_valuation_per_stored_trial(tmp_path):
             deserialize_message(m.data, GraspValuation)
             for _, _, m in reader.iter_messages(topics=['/self_valuation/valuation'])
         ]
+        phases = [
+            deserialize_message(m.data, TrialPhase)
+            for _, _, m in reader.iter_messages(topics=['/grasp_executor/phase'])
+        ]
     assert len(trials) >= 1 and len(valuations) == len(trials)
     assert [v.trial_id for v in valuations] == [t['trial_id'] for t in trials]
+    # each stored trial names its span on the recording's clock: its valuation ends it, and
+    # every phase of that trial lies within it
+    for trial, valuation in zip(trials, valuations, strict=True):
+        start, end = trial['stamps']['start'], trial['stamps']['end']
+        assert end == seconds(valuation.header.stamp) and start < end
+        mine = [seconds(p.header.stamp) for p in phases if p.trial_id == trial['trial_id']]
+        assert mine and all(start <= t <= end for t in mine)
+
+
+def seconds(stamp):
+    return stamp.sec + stamp.nanosec * 1e-9

@@ -63,6 +63,17 @@ from grasp_vision.side_view import side_view_grade
 USABLE = (ObjectObservation.STATUS_OK, ObjectObservation.STATUS_CUT_BY_BORDER)
 
 
+def seconds(stamp):
+    return stamp.sec + stamp.nanosec * 1e-9
+
+
+def trial_span(phase_stamps, valuation_stamp):
+    """``{'start', 'end'}`` (s): the earliest nonzero phase stamp of a trial (its phases
+    that ran) and its valuation's stamp; start None when no phase ran."""
+    started = [seconds(t) for t in phase_stamps if t.sec or t.nanosec]
+    return {'start': min(started) if started else None, 'end': seconds(valuation_stamp)}
+
+
 class Failure(Exception):
     pass
 
@@ -449,6 +460,10 @@ class Supervisor(Node):
                 'position_penalty': valuation.position_penalty,
                 'centre_of_area': {'x': obs.centroid.x, 'y': obs.centroid.y},
                 'grade': self.last_grade,
+                # the trial's span on the clock of the header stamps (sim time under /clock):
+                # from its first phase to the view its valuation was made from; in a recording
+                # its phases also carry trial_id
+                'stamps': trial_span(result.phase_stamps, valuation.header.stamp),
             },
         )
         return valuation, after, torque
