@@ -252,7 +252,12 @@ class InProcessCell:
         tree = obs.tree
         match = self.library.nearest((tree.parent, tree.length))
         learner_id = position_learner_for(
-            name, match.found, match.decision, match.learner_id, self.create_position_learner
+            name,
+            match.found,
+            match.decision,
+            match.learner_id,
+            self.create_position_learner,
+            self.algorithm.shared_position_learner,
         )
         return learner_id, match
 

@@ -102,6 +102,14 @@ PARAMETERS = (
     ),
     Parameter('torque_threshold', _A.torque_threshold, 'globally optimal below', 'N m', 0.0),
     Parameter(
+        'lever_threshold',
+        _A.lever_threshold,
+        'globally optimal also needs |T| / lift force step (the centre of mass from the grasp '
+        'line) below; 0: off',
+        'm',
+        0.0,
+    ),
+    Parameter(
         'grasp_limit', _A.grasp_limit, 'the grasp point stays this close to the centre', 'm', 0.0
     ),
     Parameter(
@@ -140,6 +148,18 @@ PARAMETERS = (
         _A.start_from_learned,
         "a known object's goal starts from its learned grasp (the best of its last goal), "
         'tried as it is first',
+    ),
+    Parameter(
+        'shared_position_learner',
+        _A.shared_position_learner,
+        'a learner id: one position learner for every object; empty: one per object or family, '
+        'chosen by tree distance (case A/B/C)',
+    ),
+    Parameter(
+        'reorient_local',
+        _A.reorient_local,
+        'an orientation episode also when the grasp it starts from was locally optimal in its '
+        'last trial (false: the episode has met its goal, the trial goes to the position learner)',
     ),
     # looking and grasping (supervisor_core.TrialSettings)
     Parameter('search_view', _T.search_view, 'x, y, height to look for the object', 'm'),
@@ -645,7 +665,9 @@ class Supervisor(Node):
             )
             self.get_logger().info(f'{name}: position learner {created.message}')
 
-        return position_learner_for(name, found, decision, similar_learner, create)
+        return position_learner_for(
+            name, found, decision, similar_learner, create, self.algorithm.shared_position_learner
+        )
 
     # the cell as Algorithm 1 sees it (supervisor_core.learn_grasp)
     def features(self, grasp, obs):

@@ -185,6 +185,8 @@ class AlgorithmParameters:
     position_steps: int = 6  # per position episode at most
     orientation_tolerance: float = 0.3  # locally optimal: orientation penalty above -this
     torque_threshold: float = 0.002  # N m: globally optimal below
+    lever_threshold: float = 0.0  # m: globally optimal also needs |T| / lift force step (the
+    # centre of mass's distance from the grasp line, whatever the part weighs) below; 0: off
     grasp_limit: float = 0.06  # m: the grasp point stays this close to the centre
     hand_on: str = 'stable'  # what an episode that misses its goal hands on: HAND_ON
     start_on_part: bool = (
@@ -205,6 +207,13 @@ class AlgorithmParameters:
     start_from_learned: bool = (
         True  # a known object's goal starts from its learned grasp, tried as it is first
     )
+    shared_position_learner: str = ''  # a learner id: one position learner for every object
+    # (its state (D, T) holds what the move depends on); '': one per object or family, chosen
+    # by tree distance (Zhang & Roessler section 6)
+    reorient_local: bool = True  # an orientation episode also when the grasp it starts from
+    # was locally optimal in its last trial; False: the episode has met its goal with no
+    # step, and the trial goes to the position learner (no gain measured on the train split:
+    # docs/results/position_learner)
 
     def __post_init__(self):
         if self.hand_on not in HAND_ON:
@@ -224,7 +233,8 @@ class LearningOutcome:
     orientation_penalties: list = dataclasses.field(default_factory=list)
     position_penalties: list = dataclasses.field(default_factory=list)
     orientation_steps_per_episode: list = dataclasses.field(default_factory=list)
-    stable_grasp: tuple = None  # (grasp, hold torque) of the last trial that held stably
+    stable_grasp: tuple = None  # (grasp, hold torque, local) of the last trial that held stably
+    local: bool = False  # the last trial of ``grasp`` was locally optimal (held, not moved)
     optimal: bool = False  # the last trial was optimal by both criteria (local and global)
     best: 'TrialScore' = None  # the goal's best trial by the cell's own valuation (grasp_score)
     last_grasp: ObjectGrasp = None  # the grasp of the goal's last trial
@@ -274,18 +284,18 @@ def _score(out, params, valuation):
 def _remember(out, params, best, grasp, penalty, stable):
     """After a trial: note the last stable grasp; return the episode's best so far."""
     if stable:
-        out.stable_grasp = (grasp, out.hold_torque)
+        out.stable_grasp = (grasp, out.hold_torque, out.local)
     if params.hand_on == 'best' and (best is None or penalty > best[0]):
-        return (penalty, grasp, out.hold_torque)
+        return (penalty, grasp, out.hold_torque, out.local)
     return best
 
 
 def _hand_on(out, params, best, last_stable):
     """An episode missed its goal: set what the next one starts from."""
     if params.hand_on == 'best' and best is not None:
-        _, out.grasp, out.hold_torque = best
+        _, out.grasp, out.hold_torque, out.local = best
     elif params.hand_on == 'stable' and not last_stable and out.stable_grasp is not None:
-        out.grasp, out.hold_torque = out.stable_grasp
+        out.grasp, out.hold_torque, out.local = out.stable_grasp
 
 
 def _locally_optimal(valuation, params):
@@ -297,8 +307,20 @@ def _locally_optimal(valuation, params):
 
 
 def _globally_optimal(valuation, params):
-    """The global criterion: the grip held with the hold torque under the threshold."""
-    return bool(valuation.stable) and abs(valuation.hold_torque) < params.torque_threshold
+    """The global criterion: the grip held with the hold torque under the threshold (and,
+    with ``lever_threshold``, the torque per unit of the part's weight, as the wrist felt
+    it when the part left the table: the centre of mass's distance from the grasp line)."""
+    if not valuation.stable or abs(valuation.hold_torque) >= params.torque_threshold:
+        return False
+    if params.lever_threshold <= 0.0:
+        return True
+    weight = float(getattr(valuation, 'lift_force_step', 0.0))
+    return weight > 0.0 and abs(valuation.hold_torque) < params.lever_threshold * weight
+
+
+def _position_state(cell, out):
+    """The position learner's state (D, T) of the grasp in ``out``."""
+    return [cell.features(out.grasp, out.observation).distance, out.hold_torque]
 
 
 def orientation_state(features):
@@ -386,6 +408,7 @@ def learn_grasp(cell, observation, learner_id, params, grasp=None, try_first=Fal
             return _finish(out)
     while out.steps < params.steps_max and not cell.cancelled():
         out.episodes += 1
+        steps_before = out.steps
         orientation_episode(
             cell, out, params, min(params.orientation_steps, params.steps_max - out.steps)
         )
@@ -397,6 +420,8 @@ def learn_grasp(cell, observation, learner_id, params, grasp=None, try_first=Fal
         ) and (out.optimal or not params.optimal_needs_both):
             out.success = True
             break
+        if out.steps == steps_before:  # no learner could act (position_steps 0, a skip)
+            break
     return _finish(out)
 
 
@@ -407,14 +432,25 @@ def _finish(out):
     return out
 
 
-def first_trial(cell, out, params):
-    """The start grasp tried as it is (see learn_grasp's ``try_first``); True when optimal."""
+def _valued_trial(cell, out, params, kind):
+    """One trial of ``out.grasp`` (a ``kind`` step); updates ``out`` (the observation after
+    it, the hold torque, the step count, whether it is locally and globally optimal, the
+    goal's best) and returns ``(valuation, globally optimal)``."""
+    episode = out.episodes if kind != 'start' else 0
     valuation, out.observation, out.hold_torque = cell.trial(
-        out.grasp, out.observation, 'start', 0, out.steps
+        out.grasp, out.observation, kind, episode, out.steps
     )
     out.steps += 1
-    out.optimal = _locally_optimal(valuation, params) and _globally_optimal(valuation, params)
+    out.local = _locally_optimal(valuation, params)
+    global_ = _globally_optimal(valuation, params)
+    out.optimal = out.local and global_
     _score(out, params, valuation)
+    return valuation, global_
+
+
+def first_trial(cell, out, params):
+    """The start grasp tried as it is (see learn_grasp's ``try_first``); True when optimal."""
+    valuation, _ = _valued_trial(cell, out, params, 'start')
     cell.report(out, 'start', float(valuation.position_penalty))
     return out.optimal
 
@@ -422,7 +458,11 @@ def first_trial(cell, out, params):
 def orientation_episode(cell, out, params, max_steps):
     """Orientation steps until the grip is locally optimal (stable, the object did not
     move) or ``max_steps``; updates ``out``; returns the number of steps taken and
-    whether the goal was reached."""
+    whether the goal was reached. A grasp whose last trial was locally optimal has met the
+    episode's goal already: no step (unless ``params.reorient_local``)."""
+    if out.local and not params.reorient_local:
+        out.orientation_steps_per_episode.append(0)
+        return 0, True
     trail, best, stable = [], None, True
     for _ in range(max(0, max_steps)):
         if cell.cancelled():
@@ -431,16 +471,10 @@ def orientation_episode(cell, out, params, max_steps):
         action = list(cell.select('orientation', '', state))
         out.grasp = out.grasp.rotated(action[0])
         trail.append((state, action))
-        valuation, out.observation, out.hold_torque = cell.trial(
-            out.grasp, out.observation, 'orientation', out.episodes, out.steps
-        )
-        out.steps += 1
+        valuation, _ = _valued_trial(cell, out, params, 'orientation')
         penalty = float(valuation.orientation_penalty)
         out.orientation_penalties.append(penalty)
-        stable = bool(valuation.stable)
-        local = _locally_optimal(valuation, params)
-        out.optimal = local and _globally_optimal(valuation, params)
-        _score(out, params, valuation)
+        stable, local = bool(valuation.stable), out.local
         best = _remember(out, params, best, out.grasp, penalty, stable)
         next_state = orientation_state(cell.features(out.grasp, out.observation))
         next_action = list(cell.select('orientation', '', next_state))
@@ -469,22 +503,16 @@ def position_episode(cell, out, learner_id, params, max_steps):
     for _ in range(max(0, max_steps)):
         if cell.cancelled():
             break
-        state = [cell.features(out.grasp, out.observation).distance, out.hold_torque]
+        state = _position_state(cell, out)
         action = list(cell.select('position', learner_id, state))
         out.grasp = out.grasp.translated(action[0], action[1], params.grasp_limit)
         trail.append((state, action))
-        valuation, out.observation, out.hold_torque = cell.trial(
-            out.grasp, out.observation, 'position', out.episodes, out.steps
-        )
-        out.steps += 1
+        valuation, optimal = _valued_trial(cell, out, params, 'position')
         penalty = float(valuation.position_penalty)
         out.position_penalties.append(penalty)
         stable = bool(valuation.stable)
-        optimal = _globally_optimal(valuation, params)
-        out.optimal = optimal and _locally_optimal(valuation, params)
-        _score(out, params, valuation)
         best = _remember(out, params, best, out.grasp, penalty, stable)
-        next_state = [cell.features(out.grasp, out.observation).distance, out.hold_torque]
+        next_state = _position_state(cell, out)
         next_action = list(cell.select('position', learner_id, next_state))
         cell.learn(
             'position',
@@ -560,11 +588,16 @@ def grasp_from_record(record):
 CASE_A, CASE_B, CASE_C = 0, 1, 2  # grasp_msgs/QuerySimilarObject
 
 
-def position_learner_for(name, found, decision, similar_learner, create):
+def position_learner_for(name, found, decision, similar_learner, create, shared=''):
     """Zhang & Roessler section 6: which position learner learns object ``name``, given
     the similarity library's answer. Case A reuses the nearest object's learner; B
     creates one for ``name`` as a copy of it; C (or nothing found) a fresh one.
-    ``create(learner_id, copy_from)`` makes the learner (keeping one that exists)."""
+    ``create(learner_id, copy_from)`` makes the learner (keeping one that exists). With
+    ``shared`` (a learner id: ``AlgorithmParameters.shared_position_learner``) every object
+    is learned by that one learner, whatever the library says."""
+    if shared:
+        create(shared, '')
+        return shared
     if found and decision == CASE_A:
         return similar_learner
     create(name, similar_learner if found and decision == CASE_B else '')

@@ -342,3 +342,72 @@ def test_distance_from_the_grasp_line_by_hand():
     # a line through (0.5, 0) closing along y (yaw pi/2): a point 20 mm along x is 20 mm off it
     assert distance_from_line((0.52, 0.3), 0.5, 0.0, math.pi / 2) == pytest.approx(0.02)
     assert distance_from_line((0.5, -0.1), 0.5, 0.0, math.pi / 2) == pytest.approx(0.0, abs=1e-12)
+
+
+@pytest.mark.parametrize(
+    'reorient, kinds', [(False, ['start', 'position']), (True, ['start', 'orientation'])]
+)
+def test_a_locally_optimal_start_grasp_goes_straight_to_the_position_learner(reorient, kinds):
+    from grasp_learner.supervisor_core import AlgorithmParameters, learn_grasp
+
+    # the start grasp held and did not move the part (-0.1), 4 mN m: the orientation
+    # episode's goal is met, so the next trial is the position learner's (or, with
+    # reorient_local, one more rotation first); the second trial is optimal either way
+    cell = ScriptedCell([0.0, 0.3, 0.3], [-0.1, -0.1], [True, True], [0.004, 0.001])
+    params = AlgorithmParameters(steps_max=4, reorient_local=reorient)
+    out = learn_grasp(cell, None, 'p', params, grasp=ObjectGrasp(0.01, 0.0), try_first=True)
+    assert out.success and cell.kinds == kinds
+    assert [learned[0] for learned in cell.learned] == [kinds[1]]
+
+
+def test_no_step_at_all_ends_the_goal_instead_of_looping():
+    from grasp_learner.supervisor_core import AlgorithmParameters, learn_grasp
+
+    # locally optimal start, not globally; no position step allowed: nothing can act
+    cell = ScriptedCell([0.0], [-0.1], [True], [0.004])
+    params = AlgorithmParameters(steps_max=4, position_steps=0, reorient_local=False)
+    out = learn_grasp(cell, None, 'p', params, grasp=ObjectGrasp(), try_first=True)
+    assert not out.success and out.steps == 1
+
+
+@pytest.mark.parametrize(
+    'lever_threshold, weight, optimal',
+    [
+        (0.0, 0.2, True),  # off: 1.5 mN m is under the 2 mN m threshold
+        (0.005, 0.2, False),  # a 20 g part: 1.5 mN m is 7.5 mm off its centre of mass
+        (0.01, 0.2, True),
+        (0.005, 0.5, True),  # a 51 g part: 3 mm
+        (0.005, 0.0, False),  # no weight felt: no lever known, not optimal
+    ],
+)
+def test_the_lever_threshold_judges_the_torque_by_the_parts_weight(
+    lever_threshold, weight, optimal
+):
+    from types import SimpleNamespace as V
+
+    from grasp_learner.supervisor_core import AlgorithmParameters, _globally_optimal
+
+    valuation = V(stable=True, hold_torque=-0.0015, lift_force_step=weight)
+    params = AlgorithmParameters(lever_threshold=lever_threshold)
+    assert _globally_optimal(valuation, params) is optimal
+
+
+@pytest.mark.parametrize(
+    'found, decision, shared, learner, created',
+    [
+        (True, 0, '', 'ledge_5', []),  # case A: the nearest object's learner as it is
+        (True, 1, '', 'new', [('new', 'ledge_5')]),  # B: a copy of it
+        (True, 2, '', 'new', [('new', '')]),  # C: a fresh one
+        (False, 0, '', 'new', [('new', '')]),  # an empty library: a fresh one
+        (True, 0, 'all', 'all', [('all', '')]),  # shared: one learner, whatever was found
+        (False, 2, 'all', 'all', [('all', '')]),
+    ],
+)
+def test_the_position_learner_by_case_or_shared(found, decision, shared, learner, created):
+    from grasp_learner.supervisor_core import position_learner_for
+
+    made = []
+    chosen = position_learner_for(
+        'new', found, decision, 'ledge_5', lambda *a: made.append(a), shared
+    )
+    assert chosen == learner and made == created
