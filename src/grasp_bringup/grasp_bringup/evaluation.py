@@ -35,6 +35,7 @@ presentation), OUT/summary.json, OUT/report.md and OUT/success.png.
 
 import argparse
 import csv
+import dataclasses
 import json
 import math
 import multiprocessing
@@ -82,9 +83,7 @@ def run_job(job):
             seed=seed,
             object_dirs=args.object_dirs,
             settings=TrialSettings(gripper_force=args.gripper_force),
-            algorithm=AlgorithmParameters(
-                hand_on=args.hand_on, start_on_part=args.start_at == 'part'
-            ),
+            algorithm=algorithm_of(args),
         )
         cell.grade_trials = True
         cell.side_view_stability = strategy == 'hybrid'
@@ -444,13 +443,16 @@ def write_report(rows, args, strategies, seconds):
             else ''
         )
         + f' --iterations {args.iterations} --seeds {" ".join(map(str, args.seeds))} --budget '
-        f'{args.budget}' + f' --strategies {" ".join(strategies)}'
+        f'{args.budget}'
+        + f' --strategies {" ".join(strategies)}'
+        + ''.join(f' --set {k}={v}' for k, v in sorted(args.algorithm.items()))
     )
     summary = dict(
         command=command,
         commit=args.commit,
         minutes=round(seconds / 60, 1),
         budget=args.budget,
+        algorithm=dataclasses.asdict(algorithm_of(args)),
         objects=len(args.objects),
         seeds=args.seeds,
         iterations=args.iterations,
@@ -536,31 +538,14 @@ def write_report(rows, args, strategies, seconds):
             )
             + ' |'
         )
-    lines += [
-        '',
-        'Final success by family:',
-        '',
-        '| strategy | ' + ' | '.join(families) + ' |',
-        '|---|' + '---|' * len(families),
-    ]
-    for s in table:
-        lines.append(
-            f'| {s} | '
-            + ' | '.join(f'{by_family[s].get(f, float("nan")):.2f}' for f in families)
-            + ' |'
-        )
-    lines += [
-        '',
+    lines += _family_table('Final success by family:', table, families, by_family, '.2f')
+    lines += _family_table(
         'True centre of mass to the reported grasp line, median (mm), by family:',
-        '',
-        '| strategy | ' + ' | '.join(families) + ' |',
-        '|---|' + '---|' * len(families),
-    ]
-    for s in table:
-        mm = summary['com_line_mm_median_by_family'][s]
-        lines.append(
-            f'| {s} | ' + ' | '.join(f'{mm.get(f, float("nan")):.1f}' for f in families) + ' |'
-        )
+        table,
+        families,
+        summary['com_line_mm_median_by_family'],
+        '.1f',
+    )
     lines += [
         '',
         'Pairwise: final grades on the same presentations; Wilcoxon signed-rank test (zero '
@@ -642,6 +627,55 @@ def objects_of(args, parser):
     args.labels = [os.path.basename(n).removesuffix('.urdf') for n in args.objects]
 
 
+def _family_table(title, strategies, families, values, number):
+    """A report's lines: ``title`` and a table of ``values[strategy][family]``."""
+    lines = ['', title, '', '| strategy | ' + ' | '.join(families) + ' |']
+    lines.append('|---|' + '---|' * len(families))
+    for s in strategies:
+        cells = ' | '.join(format(values[s].get(f, float('nan')), number) for f in families)
+        lines.append(f'| {s} | {cells} |')
+    return lines
+
+
+def algorithm_of(args):
+    """Algorithm 1's parameters of zhang and hybrid: the defaults, ``--set``, ``--hand-on``
+    and ``--start-at``."""
+    return AlgorithmParameters(
+        **dict(args.algorithm, hand_on=args.hand_on, start_on_part=args.start_at == 'part')
+    )
+
+
+def algorithm_settings(pairs):
+    """``NAME=VALUE`` pairs as AlgorithmParameters fields of their own type; ValueError
+    naming what is wrong (an unknown name, a value of the wrong type, hand_on and
+    start_on_part, which have flags of their own)."""
+    fields = {f.name: f for f in dataclasses.fields(AlgorithmParameters)}
+    settings = {}
+    for pair in pairs:
+        name, _, text = pair.partition('=')
+        if name in ('hand_on', 'start_on_part'):
+            raise ValueError(f'--set {name}: use --{name.replace("_", "-")} / --start-at')
+        if name not in fields or not text:
+            raise ValueError(
+                f'--set {pair!r}: need NAME=VALUE, NAME one of {", ".join(sorted(fields))}'
+            )
+        kind = type(getattr(AlgorithmParameters(), name))
+        try:
+            if kind is bool:
+                if text.lower() not in ('true', 'false'):
+                    raise ValueError
+                value = text.lower() == 'true'
+            else:
+                value = kind(text)
+        except ValueError:
+            raise ValueError(f'--set {name}: {text!r} is not a {kind.__name__}') from None
+        if isinstance(value, float) and not math.isfinite(value):
+            raise ValueError(f'--set {name}: {text!r} is not finite')
+        settings[name] = value
+    AlgorithmParameters(**settings)  # its own checks
+    return settings
+
+
 def main(argv=None):
     from grasp_sim.world_files import DEFAULT_DIR
 
@@ -688,9 +722,22 @@ def main(argv=None):
         help='zhang: the first grasp on the medial axis when the centre of area is off the part, '
         'or always at the centre of area',
     )
+    parser.add_argument(
+        '--set',
+        nargs='+',
+        default=[],
+        metavar='NAME=VALUE',
+        dest='algorithm',
+        help="zhang, hybrid: Algorithm 1's parameters (the supervisor's: docs/parameters.md), "
+        'e.g. --set torque_threshold=0.001 lever_threshold=0.005',
+    )
     parser.add_argument('--jobs', type=int, default=2)
     parser.add_argument('--out', default=os.path.join(ROOT, 'docs', 'results', 'eval'))
     args = parser.parse_args(argv)
+    try:
+        args.algorithm = algorithm_settings(args.algorithm)
+    except ValueError as error:
+        parser.error(str(error))
     if args.iterations < 1 or args.budget < 1:
         parser.error('--iterations and --budget must be at least 1')
     if not 0 < args.gripper_force <= 70:

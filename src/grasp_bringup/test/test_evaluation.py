@@ -142,6 +142,22 @@ def test_bad_arguments_are_refused(tmp_path, capsys):
         evaluation.main(['--iterations', '0'])
 
 
+def test_algorithm_settings_are_typed_and_checked():
+    assert evaluation.algorithm_settings(
+        ['lever_threshold=0.005', 'reorient_local=true', 'steps_max=9']
+    ) == {'lever_threshold': 0.005, 'reorient_local': True, 'steps_max': 9}
+    for pairs, message in [
+        (['no_such=1'], 'NAME one of'),
+        (['steps_max=1.5'], "'1.5' is not a int"),
+        (['reorient_local=yes'], "'yes' is not a bool"),
+        (['torque_threshold=nan'], 'not finite'),
+        (['hand_on=best'], '--hand-on'),
+        (['torque_threshold'], 'need NAME=VALUE'),
+    ]:
+        with pytest.raises(ValueError, match=message):
+            evaluation.algorithm_settings(pairs)
+
+
 BOX_URDF = """<?xml version="1.0"?>
 <robot name="user_bar">
   <link name="base">
