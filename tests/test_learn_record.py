@@ -13,13 +13,7 @@ def test_a_recorded_session_holds_one_valuation_per_stored_trial(tmp_path):
         'learn',
         '--out',
         str(tmp_path),
-        '--objects',
-        'ledge_3',
-        '--presentations',
-        '1',
-        '--steps',
-        '3',
-        '--record',
+        *'--objects ledge_3 --presentations 1 --steps 3 --record'.split(),
         timeout=600,
     )
     assert job.returncode == 0, (job.stdout + job.stderr)[-3000:]

@@ -42,12 +42,7 @@ def test_a_streaming_hand_camera_needs_no_trigger(tmp_path):
         streaming_cell(tmp_path),
         '--out',
         str(tmp_path),
-        '--objects',
-        'ledge_3',
-        '--presentations',
-        '1',
-        '--strategy',
-        'centroid',
+        *'--objects ledge_3 --presentations 1 --strategy centroid'.split(),
         timeout=600,
     )
     assert job.returncode == 0, (job.stdout + job.stderr)[-3000:]

@@ -143,27 +143,18 @@ def descendants(pid):
     return result
 
 
-VISION_NODE = {
-    'name': 'hand_camera_vision',
-    'package': 'grasp_vision',
-    'executable': 'hand_camera_vision',
-    'parameters': ['package://grasp_vision/config/hand_camera_vision.yaml'],
-}
-ORIENTATION_NODE = {
-    'name': 'orientation_learner',
-    'package': 'grasp_learner',
-    'executable': 'orientation_learner',
-    'parameters': ['package://grasp_learner/config/learners.yaml'],
-}
-POSITION_NODE = {
-    'name': 'position_learner',
-    'package': 'grasp_learner',
-    'executable': 'position_learner',
-    'parameters': ['package://grasp_learner/config/learners.yaml'],
-}
-SIDE_VISION_NODE = {
-    'name': 'side_camera_vision',
-    'package': 'grasp_vision',
-    'executable': 'side_camera_vision',
-    'parameters': ['package://grasp_vision/config/side_camera_vision.yaml'],
-}
+def node_entry(name, package, config):
+    """A cell description's entry for node ``name`` (its executable of the same name) with
+    its package's ``config`` YAML file."""
+    return {
+        'name': name,
+        'package': package,
+        'executable': name,
+        'parameters': [f'package://{package}/config/{config}'],
+    }
+
+
+VISION_NODE = node_entry('hand_camera_vision', 'grasp_vision', 'hand_camera_vision.yaml')
+ORIENTATION_NODE = node_entry('orientation_learner', 'grasp_learner', 'learners.yaml')
+POSITION_NODE = node_entry('position_learner', 'grasp_learner', 'learners.yaml')
+SIDE_VISION_NODE = node_entry('side_camera_vision', 'grasp_vision', 'side_camera_vision.yaml')
