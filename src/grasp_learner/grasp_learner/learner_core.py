@@ -55,12 +55,13 @@ DEFAULTS = {
         # least-inertia axis or, on an L's leg, the leg; supervisor_core.ObjectGrasp). T's knots
         # 5 mN m apart: a hold torque of +-2..7 mN m (a ledge held 1-3 cm off its centre of
         # mass) must weigh on different basis functions by its sign; beyond +-10 mN m (a
-        # heavy part) T is clipped, its sign kept. x quadratic over two intervals of 30 mm:
-        # a move learned good or bad says so of the moves next to it
+        # heavy part) T is clipped, its sign kept. x linear on knots at the actions (10 mm):
+        # each move has its own value (x quadratic over two 30 mm intervals smeared a 30 mm
+        # overshoot's value onto the 10 mm move: docs/results/position_learner)
         'dimensions': [
             [0.0, 0.06, 3, 2],
             [-0.01, 0.01, 4, 2],
-            [-0.03, 0.03, 2, 3],
+            [-0.03, 0.03, 6, 2],
             [-0.03, 0.03, 6, 2],
         ],
         'actions': [[x, 0.0] for x in np.linspace(-0.03, 0.03, 7)],
