@@ -49,6 +49,7 @@ import numpy as np
 
 from grasp_bringup import headline
 from grasp_bringup.in_process_cell import InProcessCell, TrialSettings
+from grasp_learner.learner_core import POSITION, merged_config
 from grasp_learner.strategies import (
     STRATEGIES,
     SUCCESS_GRADE,
@@ -84,6 +85,7 @@ def run_job(job):
             object_dirs=args.object_dirs,
             settings=TrialSettings(gripper_force=args.gripper_force),
             algorithm=algorithm_of(args),
+            learner_configs={'position': args.position} if args.position else None,
         )
         cell.grade_trials = True
         cell.side_view_stability = strategy == 'hybrid'
@@ -446,6 +448,7 @@ def write_report(rows, args, strategies, seconds):
         f'{args.budget}'
         + f' --strategies {" ".join(strategies)}'
         + ''.join(f' --set {k}={v}' for k, v in sorted(args.algorithm.items()))
+        + (f" --position '{json.dumps(args.position)}'" if args.position else '')
     )
     summary = dict(
         command=command,
@@ -453,6 +456,7 @@ def write_report(rows, args, strategies, seconds):
         minutes=round(seconds / 60, 1),
         budget=args.budget,
         algorithm=dataclasses.asdict(algorithm_of(args)),
+        position_learner=merged_config(POSITION, args.position),
         objects=len(args.objects),
         seeds=args.seeds,
         iterations=args.iterations,
@@ -731,11 +735,22 @@ def main(argv=None):
         help="zhang, hybrid: Algorithm 1's parameters (the supervisor's: docs/parameters.md), "
         'e.g. --set torque_threshold=0.001 lever_threshold=0.005',
     )
+    parser.add_argument(
+        '--position',
+        type=json.loads,
+        default=None,
+        metavar='JSON',
+        help="zhang, hybrid: new position learners' settings over learner_core.DEFAULTS, "
+        'e.g. \'{"initial_q": 0.0}\'',
+    )
     parser.add_argument('--jobs', type=int, default=2)
     parser.add_argument('--out', default=os.path.join(ROOT, 'docs', 'results', 'eval'))
     args = parser.parse_args(argv)
     try:
         args.algorithm = algorithm_settings(args.algorithm)
+        if args.position is not None and not isinstance(args.position, dict):
+            raise ValueError('--position: a JSON object of learner settings')
+        merged_config(POSITION, args.position)
     except ValueError as error:
         parser.error(str(error))
     if args.iterations < 1 or args.budget < 1:

@@ -140,6 +140,10 @@ def test_bad_arguments_are_refused(tmp_path, capsys):
     assert 'no URDF file' in capsys.readouterr().err
     with pytest.raises(SystemExit):
         evaluation.main(['--iterations', '0'])
+    for position, message in [('[1]', 'a JSON object'), ('{"no_such": 1}', 'no_such')]:
+        with pytest.raises(SystemExit):
+            evaluation.main(['--position', position])
+        assert message in capsys.readouterr().err
 
 
 def test_algorithm_settings_are_typed_and_checked():
