@@ -11,6 +11,8 @@ import time
 
 import numpy as np
 
+from grasp_common.parameters import Parameter
+
 SCHEMA = """
 CREATE TABLE IF NOT EXISTS learners (
     learner_id TEXT PRIMARY KEY,
@@ -52,6 +54,10 @@ def default_store_path():
     """The store every knowledge node opens unless told otherwise: $CELL_STORE, else
     ./var/cell.db."""
     return os.environ.get('CELL_STORE', os.path.join(os.getcwd(), 'var', 'cell.db'))
+
+
+# the ``store_path`` parameter of every node that opens the store
+STORE_PATH = Parameter('store_path', '', 'SQLite store; empty: $CELL_STORE or ./var/cell.db')
 
 
 class StoreError(RuntimeError):

@@ -28,7 +28,7 @@ from std_srvs.srv import Trigger
 from grasp_common import node_main, parameters
 from grasp_common.action_client import SafeActionClient
 from grasp_common.parameters import Parameter
-from grasp_common.store import Store, default_store_path
+from grasp_common.store import STORE_PATH, Store, default_store_path
 from grasp_learner.strategies import STRATEGIES, SUCCESS_GRADE
 from grasp_learner.supervisor_core import (
     HAND_ON,
@@ -192,7 +192,7 @@ PARAMETERS = (
     ),
     Parameter('call_timeout', 120.0, 'of wall time for one call', 's', 0.1),
     Parameter('side_view_timeout', 10.0, 'of wall time to wait for the side view', 's', 0.1),
-    Parameter('store_path', '', 'SQLite store; empty: $CELL_STORE or ./var/cell.db'),
+    STORE_PATH,
 )
 
 

@@ -12,12 +12,12 @@ from rclpy.node import Node
 
 from grasp_common import parameters
 from grasp_common.parameters import Parameter
-from grasp_common.store import Store, default_store_path
+from grasp_common.store import STORE_PATH, Store, default_store_path
 from grasp_learner.learner_core import ORIENTATION, POSITION, PersistentLearner
 from grasp_msgs.srv import CreateLearner, LearnTrail, LearnTransition, SelectAction
 
 PARAMETERS = (
-    Parameter('store_path', '', 'SQLite store; empty: $CELL_STORE or ./var/cell.db'),
+    STORE_PATH,
     Parameter('seed', 0, 'exploration seed', '', 0),
 )
 

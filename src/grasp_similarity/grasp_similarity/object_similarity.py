@@ -16,7 +16,7 @@ from rclpy.node import Node
 
 from grasp_common import node_main, parameters
 from grasp_common.parameters import Parameter
-from grasp_common.store import Store, StoreError, default_store_path
+from grasp_common.store import STORE_PATH, Store, StoreError, default_store_path
 from grasp_msgs.srv import QuerySimilarObject, StoreObject
 from grasp_similarity import tree_distance
 from grasp_similarity.library import CASE_NAMES, TreeLibrary
@@ -32,7 +32,7 @@ PARAMETERS = (
     ),
     Parameter('d_min', 0.015, 'case A (reuse the learner) within this tree distance', 'm', 0.0),
     Parameter('d_max', 0.075, 'case B (start from a copy) within this; case C beyond', 'm', 0.0),
-    Parameter('store_path', '', 'SQLite store; empty: $CELL_STORE or ./var/cell.db'),
+    STORE_PATH,
     Parameter(
         'max_tree_nodes',
         MAX_TREE_NODES,

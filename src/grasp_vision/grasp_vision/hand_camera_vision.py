@@ -101,18 +101,13 @@ class HandCameraVision(Node):
         needed = {'rgb', 'info', 'pose'} | ({'depth'} if self.use_depth else set())
         self._matcher = StampMatcher(needed, self._process, self._dropped)
         self._latest = None
-        self.create_subscription(
-            Image, 'hand_camera/image_raw', lambda m: self._matcher.add(m, 'rgb'), 5
-        )
-        self.create_subscription(
-            CameraInfo, 'hand_camera/camera_info', lambda m: self._matcher.add(m, 'info'), 5
-        )
-        self.create_subscription(
-            Image, 'hand_camera/depth/image_raw', lambda m: self._matcher.add(m, 'depth'), 5
-        )
-        self.create_subscription(
-            PoseStamped, 'hand_camera/pose', lambda m: self._matcher.add(m, 'pose'), 5
-        )
+        for msg_type, topic, kind in (
+            (Image, 'hand_camera/image_raw', 'rgb'),
+            (CameraInfo, 'hand_camera/camera_info', 'info'),
+            (Image, 'hand_camera/depth/image_raw', 'depth'),
+            (PoseStamped, 'hand_camera/pose', 'pose'),
+        ):
+            self._matcher.subscribe(self, msg_type, topic, kind)
         self.publisher = self.create_publisher(ObjectObservation, 'vision/observation', 10)
         self.create_service(ComputeGraspFeatures, 'vision/compute_grasp_features', self._features)
 

@@ -68,6 +68,10 @@ class StampMatcher:
         self.on_complete, self.on_dropped = on_complete, on_dropped
         self.pending = {}
 
+    def subscribe(self, node, msg_type, topic, kind, depth=5):
+        """Subscribe ``node`` to ``topic``, its messages added as ``kind``."""
+        return node.create_subscription(msg_type, topic, lambda m: self.add(m, kind), depth)
+
     def add(self, msg, kind):
         stamp = stamp_key(msg.header.stamp)
         entry = self.pending.setdefault(stamp, {})

@@ -56,15 +56,12 @@ class SideCameraVision(Node):
         self.params = parameters.build(SideViewParameters, values)
         self.table_frame = values['table_frame']
         self._matcher = StampMatcher({'depth', 'info', 'tool'}, self._process)
-        self.create_subscription(
-            Image, 'side_camera/depth/image_raw', lambda m: self._matcher.add(m, 'depth'), 5
-        )
-        self.create_subscription(
-            CameraInfo, 'side_camera/camera_info', lambda m: self._matcher.add(m, 'info'), 5
-        )
-        self.create_subscription(
-            PoseStamped, 'grasp_executor/tool_pose', lambda m: self._matcher.add(m, 'tool'), 5
-        )
+        for msg_type, topic, kind in (
+            (Image, 'side_camera/depth/image_raw', 'depth'),
+            (CameraInfo, 'side_camera/camera_info', 'info'),
+            (PoseStamped, 'grasp_executor/tool_pose', 'tool'),
+        ):
+            self._matcher.subscribe(self, msg_type, topic, kind)
         self.publisher = self.create_publisher(SideView, 'vision/side_view', 10)
 
     def _process(self, entry):
