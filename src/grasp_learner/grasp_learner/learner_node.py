@@ -55,19 +55,29 @@ class LearnerNode(Node):
     def close(self):
         self.store.close()
 
-    def _select(self, request, response):
+    def _answer(self, service, response, work):
+        """Fill ``response`` from ``work()`` (its message on success); a KeyError or
+        ValueError (an unknown learner, a malformed request) is answered as a refusal with
+        the reason and logged: nothing was learned."""
         try:
+            response.message = work()
+            response.success = True
+        except (KeyError, ValueError) as error:
+            response.success, response.message = False, str(error)
+            self.get_logger().warning(f'{service}: {error}')
+        return response
+
+    def _select(self, request, response):
+        def work():
             learner = self._learner(request.learner_id, create=False)
             action, q = learner.select(list(request.state), request.greedy)
             response.action, response.q_value = [float(a) for a in action], float(q)
-            response.success, response.message = True, 'ok'
-        except (KeyError, ValueError) as error:
-            response.success, response.message = False, str(error)
-            self.get_logger().warning(f'select_action: {error}')
-        return response
+            return 'ok'
+
+        return self._answer('select_action', response, work)
 
     def _learn(self, request, response):
-        try:
+        def work():
             learner = self._learner(request.learner_id, create=False)
             response.td_error = learner.learn(
                 list(request.state),
@@ -78,26 +88,19 @@ class LearnerNode(Node):
                 request.terminal,
                 request.episode_start,
             )
-            response.success, response.message = True, f'step {learner.steps} committed'
-        except (KeyError, ValueError) as error:
-            response.success, response.message = False, str(error)
-            self.get_logger().warning(f'learn: {error}')
-        return response
+            return f'step {learner.steps} committed'
+
+        return self._answer('learn', response, work)
 
     def _learn_trail(self, request, response):
-        try:
+        def work():
             learner = self._learner(request.learner_id, create=False)
             response.td_error = learner.learn_trail(
                 list(request.first_state), list(request.actions), request.final_reward
             )
-            response.success, response.message = (
-                True,
-                f'trail of {len(request.actions)} values committed',
-            )
-        except (KeyError, ValueError) as error:
-            response.success, response.message = False, str(error)
-            self.get_logger().warning(f'learn_trail: {error}')
-        return response
+            return f'trail of {len(request.actions)} values committed'
+
+        return self._answer('learn_trail', response, work)
 
     def _create(self, request, response):
         try:
