@@ -115,6 +115,14 @@ def run(job):
     return rows
 
 
+def write_csv(path, header, rows):
+    """``rows`` under the space-separated column names ``header``."""
+    with open(path, 'w', newline='') as f:
+        writer = csv.writer(f)
+        writer.writerow(header.split())
+        writer.writerows(rows)
+
+
 def rolling(values, window):
     values = np.asarray(values, float)
     return np.array([values[max(0, i - window + 1) : i + 1].mean() for i in range(len(values))])
@@ -168,19 +176,11 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix='position-sensor-') as directory:
         sensor = sensor_check(os.path.join(directory, 'cell.db'), args.objects)
-    with open(os.path.join(args.out, 'sensor.csv'), 'w', newline='') as f:
-        writer = csv.writer(f)
-        writer.writerow(
-            [
-                'object',
-                'move_mm',
-                'com_offset_mm',
-                'torque_mNm',
-                'weight_N',
-                'torque_per_weight_mm',
-            ]
-        )
-        writer.writerows(sensor)
+    write_csv(
+        os.path.join(args.out, 'sensor.csv'),
+        'object move_mm com_offset_mm torque_mNm weight_N torque_per_weight_mm',
+        sensor,
+    )
     for row in sensor:
         print(
             '  sensor: {} move {:+.0f} mm: offset {:+.1f} mm, T {:+.2f} mN m, '
@@ -189,12 +189,11 @@ def main():
     with multiprocessing.get_context('spawn').Pool(args.jobs) as pool:
         results = pool.map(run, [(seed, args) for seed in range(args.seeds)], chunksize=1)
     rows = [row for rows in results for row in rows]
-    with open(os.path.join(args.out, 'episodes.csv'), 'w', newline='') as f:
-        writer = csv.writer(f)
-        writer.writerow(
-            ['seed', 'presentation', 'object', 'trials', 'optimal', 'com_line_mm', 'torque_mNm']
-        )
-        writer.writerows(rows)
+    write_csv(
+        os.path.join(args.out, 'episodes.csv'),
+        'seed presentation object trials optimal com_line_mm torque_mNm',
+        rows,
+    )
     plot(rows, os.path.join(args.out, 'episodes.png'), args.window)
     third = max(1, args.presentations // 3)
     for name, part in (
