@@ -108,4 +108,5 @@ def test_headline_results_follow_a_new_eval(tmp_path):
     ]
     (tmp_path / headline.EVAL_TEST / 'presentations.csv').write_text('\n'.join(flipped) + '\n')
     assert headline.refresh(str(tmp_path))
-    assert '`zhang` 0.00 / 0.96' in (tmp_path / 'README.md').read_text()
+    train = headline.final_success(str(tmp_path / headline.EVAL_TRAIN))['zhang']
+    assert f'`zhang` 0.00 / {train:.2f}' in (tmp_path / 'README.md').read_text()
