@@ -16,7 +16,7 @@ BEGIN = '<!-- headline results: made by ./cell results from the files named; do 
 END = '<!-- end of headline results -->'
 EVAL_TEST = 'docs/results/eval_heldout/test'
 EVAL_TRAIN = 'docs/results/eval_heldout/train'
-LEARN = 'docs/results/learn_fast'
+LEARN = 'docs/results/learn_x_linear'
 SOURCES = (EVAL_TEST, EVAL_TRAIN, LEARN)
 
 
