@@ -32,6 +32,7 @@ from grasp_common import interfaces, node_main, parameters
 from grasp_common.action_client import SafeActionClient
 from grasp_common.clock import CheckedTimeSource
 from grasp_common.parameters import Parameter
+from grasp_common.stamps import seconds
 from grasp_executor import grasp_plan
 from grasp_executor.arm_kinematics import ArmKinematics, KinematicsError
 from grasp_executor.trajectory import minimum_jerk
@@ -45,10 +46,6 @@ class Abort(Exception):
     def __init__(self, code, message):
         super().__init__(message)
         self.code = code
-
-
-def stamp_seconds(stamp):
-    return stamp.sec + stamp.nanosec * 1e-9
 
 
 _T = grasp_plan.Timing()
@@ -261,7 +258,7 @@ class GraspExecutor(Node):
             self.get_logger().warning('joint_states with NaN rejected')
             return
         with self._joint_lock:
-            self._joint_history.append((stamp_seconds(msg.header.stamp), q))
+            self._joint_history.append((seconds(msg.header.stamp), q))
             if all(n in index for n in self.finger_joints):
                 self._gap = sum(msg.position[index[n]] for n in self.finger_joints)
 
@@ -270,7 +267,7 @@ class GraspExecutor(Node):
         force = np.array([f.x, f.y, f.z])
         if np.all(np.isfinite(force)):
             with self._joint_lock:
-                self._wrench_history.append((stamp_seconds(msg.header.stamp), force))
+                self._wrench_history.append((seconds(msg.header.stamp), force))
 
     def contact_guard(self):
         """A check for the coming descent, called with the motion's ``MotionWatch``:
@@ -345,7 +342,7 @@ class GraspExecutor(Node):
 
     def _publish_pose_at(self, stamp, publisher, frame):
         """Publish ``frame(tool position, rotation)`` at the joint states nearest ``stamp``."""
-        q = self._joints_at(stamp_seconds(stamp))
+        q = self._joints_at(seconds(stamp))
         if q is None:
             return
         position, rotation = frame(*self.kinematics.forward(q))

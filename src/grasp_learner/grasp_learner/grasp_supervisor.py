@@ -28,6 +28,7 @@ from std_srvs.srv import Trigger
 from grasp_common import node_main, parameters
 from grasp_common.action_client import SafeActionClient
 from grasp_common.parameters import Parameter
+from grasp_common.stamps import seconds
 from grasp_common.store import STORE_PATH, Store, default_store_path
 from grasp_learner.strategies import STRATEGIES, SUCCESS_GRADE
 from grasp_learner.supervisor_core import (
@@ -61,10 +62,6 @@ from grasp_msgs.srv import (
 from grasp_vision.side_view import side_view_grade
 
 USABLE = (ObjectObservation.STATUS_OK, ObjectObservation.STATUS_CUT_BY_BORDER)
-
-
-def seconds(stamp):
-    return stamp.sec + stamp.nanosec * 1e-9
 
 
 def trial_span(phase_stamps, valuation_stamp):
@@ -344,12 +341,11 @@ class Supervisor(Node):
         if not result.success:
             raise Failure(f'camera: {result.message}')
         if not self.camera_trigger:  # streaming: an image taken once the camera was at rest
-            at_rest = result.camera_pose.header.stamp
-            at_rest = at_rest.sec + at_rest.nanosec * 1e-9
+            at_rest = seconds(result.camera_pose.header.stamp)
 
             def seen():
                 last = self._observations[-1].header.stamp if self._observations else None
-                return last is not None and last.sec + last.nanosec * 1e-9 >= at_rest
+                return last is not None and seconds(last) >= at_rest
 
             with self._cond:
                 if not self._cond.wait_for(seen, 10.0):

@@ -14,14 +14,11 @@ from rclpy.node import Node
 
 from grasp_common import node_main, parameters
 from grasp_common.parameters import Parameter
+from grasp_common.stamps import seconds
 from grasp_learner import valuation
 from grasp_msgs.msg import GraspValuation, ObjectObservation, TrialPhase
 
 USABLE = (ObjectObservation.STATUS_OK, ObjectObservation.STATUS_CUT_BY_BORDER)
-
-
-def seconds(stamp):
-    return stamp.sec + stamp.nanosec * 1e-9
 
 
 _D = valuation.ValuationParameters()

@@ -30,6 +30,7 @@ from trajectory_msgs.msg import JointTrajectory
 
 from grasp_common import interfaces, node_main, parameters
 from grasp_common.parameters import Parameter
+from grasp_common.stamps import seconds
 from grasp_msgs.srv import GetObjectState, ListObjects, RemoveObject, ResetObject, SpawnObject
 from grasp_sim.cell_sim import CellSim, GripperWatch, SimConfig, SimError
 
@@ -37,10 +38,6 @@ from grasp_sim.cell_sim import CellSim, GripperWatch, SimConfig, SimError
 def to_time(t):
     sec = int(math.floor(t))
     return Time(sec=sec, nanosec=int(round((t - sec) * 1e9)) % 1000000000)
-
-
-def from_time(msg):
-    return msg.sec + msg.nanosec * 1e-9
 
 
 def fill_pose(pose, position, rotation):
@@ -391,11 +388,11 @@ class SimNode(Node):
                 self.sim.stop()
             return
         try:
-            times = [from_time(p.time_from_start) for p in msg.points]
+            times = [seconds(p.time_from_start) for p in msg.points]
             positions = [list(p.positions) for p in msg.points]
             velocities = [list(p.velocities) for p in msg.points]
             has_velocities = all(len(v) == len(msg.joint_names) for v in velocities)
-            start = from_time(msg.header.stamp)
+            start = seconds(msg.header.stamp)
             with self.lock:
                 self.sim.follow(
                     list(msg.joint_names),
