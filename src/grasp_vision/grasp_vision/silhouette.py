@@ -19,7 +19,11 @@ import math
 import cv2
 import numpy as np
 from scipy import ndimage
-from skimage import measure
+
+# imported by name at start, not through skimage's lazy loader: that imports
+# skimage.measure's modules at their first use, inside the first observation (seconds on a
+# loaded machine: the vision nodes of a fleet missed their heartbeats)
+from skimage.measure import approximate_polygon, find_contours
 
 from grasp_common.angles import wrap_half_turn
 
@@ -268,10 +272,10 @@ def _metric(result, score, threshold, component, camera, params, from_depth):
     filled = np.where(grid, np.maximum(field, level * 2.0), np.minimum(field, level))
     filled = ndimage.gaussian_filter(filled, pixel / r)
     filled = np.pad(filled, 1)
-    contours = measure.find_contours(filled, level)
+    contours = find_contours(filled, level)
     outline = max(contours, key=lambda c: _polygon_area(c))
     xy = np.column_stack([x0 + (outline[:, 1] - 1) * r, y0 + (outline[:, 0] - 1) * r])
-    simplified = measure.approximate_polygon(xy, params.contour_tolerance)
+    simplified = approximate_polygon(xy, params.contour_tolerance)
     if len(simplified) > 1 and np.allclose(simplified[0], simplified[-1]):
         simplified = simplified[:-1]
     result.contour = simplified
