@@ -32,6 +32,7 @@ KEYS = {
     'matplotlib': 'python3-matplotlib',
     'pytest': 'python3-pytest',
     'mcap': 'python3-mcap',
+    'psycopg': 'python3-psycopg',
 }
 # ROS packages imported by their own name
 ROS = {

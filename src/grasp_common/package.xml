@@ -3,7 +3,7 @@
 <package format="3">
   <name>grasp_common</name>
   <version>0.1.0</version>
-  <description>What every node of the cell shares: parameter declarations from one table, and the node main (spin, signals, clean shutdown).</description>
+  <description>What every node of the cell shares: parameter declarations from one table, the node main (spin, signals, clean shutdown), and the store (SQLite or PostgreSQL).</description>
   <maintainer email="cell@example.org">Grasp cell developers</maintainer>
   <license>Apache-2.0</license>
 
@@ -11,9 +11,10 @@
   <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>grasp_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-psycopg</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
-  <test_depend>rosgraph_msgs</test_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
 
   <export>
     <build_type>ament_python</build_type>

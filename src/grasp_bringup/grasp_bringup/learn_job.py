@@ -23,6 +23,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile
 
 from grasp_bringup import cell_description, headline, runner
 from grasp_common import node_main
+from grasp_common.store import POSTGRES_SCHEMES, sqlite_path
 from grasp_learner.supervisor_core import distance_from_line
 from grasp_msgs.action import LearnGrasp
 from grasp_msgs.msg import CellStatus
@@ -148,7 +149,10 @@ def main(argv):
         '--out', default=os.path.join(os.environ.get('CELL_ROOT', '.'), 'var', 'learn')
     )
     parser.add_argument(
-        '--store', default='', help='SQLite store (default: OUT/cell.db, made fresh)'
+        '--store',
+        default='',
+        help='the store: a SQLite path or URL (default: OUT/cell.db, made fresh) or '
+        'postgresql://... (with --keep-store)',
     )
     parser.add_argument(
         '--keep-store', action='store_true', help='continue learning in an existing store'
@@ -164,11 +168,16 @@ def main(argv):
     args = parser.parse_args(argv)
     os.makedirs(args.out, exist_ok=True)
     store = args.store or os.path.join(args.out, 'cell.db')
-    if not args.keep_store:
-        for suffix in ('', '-wal', '-shm'):
-            if os.path.exists(store + suffix):
-                os.remove(store + suffix)
-    os.environ['CELL_STORE'] = os.path.abspath(store)
+    if store.startswith(POSTGRES_SCHEMES):
+        if not args.keep_store:
+            parser.error('a PostgreSQL store is never emptied: add --keep-store')
+    else:
+        store = os.path.abspath(sqlite_path(store))
+        if not args.keep_store:
+            for suffix in ('', '-wal', '-shm'):
+                if os.path.exists(store + suffix):
+                    os.remove(store + suffix)
+    os.environ['CELL_STORE'] = store
     try:
         description = cell_description.load(args.cell)
         if args.record:

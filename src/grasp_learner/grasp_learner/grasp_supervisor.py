@@ -29,7 +29,7 @@ from grasp_common import node_main, parameters
 from grasp_common.action_client import SafeActionClient
 from grasp_common.parameters import Parameter
 from grasp_common.stamps import seconds
-from grasp_common.store import STORE_PATH, Store, default_store_path
+from grasp_common.store import STORE_URL, Store, default_store_url
 from grasp_learner.strategies import STRATEGIES, SUCCESS_GRADE
 from grasp_learner.supervisor_core import (
     HAND_ON,
@@ -189,7 +189,7 @@ PARAMETERS = (
     ),
     Parameter('call_timeout', 120.0, 'of wall time for one call', 's', 0.1),
     Parameter('side_view_timeout', 10.0, 'of wall time to wait for the side view', 's', 0.1),
-    STORE_PATH,
+    STORE_URL,
 )
 
 
@@ -212,7 +212,7 @@ class Supervisor(Node):
         self.strategy = v['strategy']
         self.finger_reach = v['finger_reach']
         self.side_view_timeout = v['side_view_timeout']
-        path = v['store_path'] or default_store_path()
+        path = v['store_url'] or default_store_url()
         self.store = Store(path)
         group = ReentrantCallbackGroup()
         self._observations = []
@@ -677,7 +677,11 @@ class Supervisor(Node):
         ).action
 
     def learn(self, kind, learner_id, transition):
-        request = LearnTransition.Request(learner_id=learner_id, **transition._asdict())
+        request = LearnTransition.Request(
+            learner_id=learner_id,
+            episode_id=self.get_fully_qualified_name(),  # its own traces (a fleet's cell)
+            **transition._asdict(),
+        )
         self._call(self.learns[kind], request, f'{kind} learn')
 
     def learn_trail(self, kind, learner_id, first_state, actions, final_reward):

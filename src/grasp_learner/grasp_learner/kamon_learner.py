@@ -21,7 +21,7 @@ from rclpy.node import Node
 
 from grasp_common import node_main, parameters
 from grasp_common.parameters import Parameter
-from grasp_common.store import STORE_PATH, Store, default_store_path
+from grasp_common.store import STORE_URL, Store, default_store_url
 from grasp_learner import kamon
 from grasp_learner.strategies import ImageSearch, scheme_for
 from grasp_msgs.msg import ObjectObservation
@@ -92,7 +92,7 @@ PARAMETERS = (
         'heuristic_tries', _K.heuristic_tries, 'S3 candidates before "not graspable"', '', 1
     ),
     Parameter('seed', 0, 'random draws of S3', '', 0),
-    STORE_PATH,
+    STORE_URL,
 )
 
 
@@ -102,7 +102,7 @@ class KamonLearner(Node):
         values = parameters.declare(self, PARAMETERS)
         self.params = parameters.build(kamon.SchemeParameters, values)
         self.rng = np.random.default_rng(values['seed'])
-        self.store = Store(values['store_path'] or default_store_path())
+        self.store = Store(values['store_url'] or default_store_url())
         stored = self.store.load_knowledge(KNOWLEDGE)
         try:
             knowledge = (

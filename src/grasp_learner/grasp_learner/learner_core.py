@@ -99,22 +99,33 @@ def _check_reward(reward):
 
 
 class PersistentLearner:
-    """A Sarsa learner whose weights and traces live in the store."""
+    """A Sarsa learner whose weights and traces live in the store.
+
+    Every update is applied to the learner's last committed state in the store and
+    committed in the same transaction (``Store.update_learner``), and a selection first
+    takes up any change another process committed since: any number of processes (the
+    cells of a fleet, replicas of a knowledge node) may learn one learner at once without
+    losing an update.
+    """
 
     def __init__(self, store, learner_id, kind, config=None, seed=0):
         self.store, self.learner_id, self.kind = store, learner_id, kind
-        saved = store.load_learner(learner_id)
-        if saved is not None:
-            kind_saved, config, weights, traces, self.steps = saved
-            if kind_saved != kind:
-                raise ValueError(f"learner '{learner_id}' is a {kind_saved} learner, not {kind}")
-        else:
-            config, weights, traces, self.steps = merged_config(kind, config), None, None, 0
+        saved = store.load_learner_versioned(learner_id)
+        if saved is None:
+            config = merged_config(kind, config)
+            q = BSplineApproximator([Dimension(*d) for d in config['dimensions']])
+            # a new learner: Q starts flat at initial_q (0, optimistic, for learners
+            # stored before the setting)
+            q.weights[:] = config.get('initial_q', 0.0)
+            store.create_learner(learner_id, kind, config, q.weights, np.zeros_like(q.weights))
+            saved = store.load_learner_versioned(learner_id)  # the one that was created
+        kind_saved, config, weights, traces, self.steps, self.version = saved
+        self.last_commit = None
+        if kind_saved != kind:
+            raise ValueError(f"learner '{learner_id}' is a {kind_saved} learner, not {kind}")
         self.config = config
         dimensions = [Dimension(*d) for d in config['dimensions']]
         q = BSplineApproximator(dimensions, weights)
-        if weights is None:  # a new learner: Q starts flat at initial_q (0, optimistic, for
-            q.weights[:] = config.get('initial_q', 0.0)  # learners stored before the setting)
         flipped = config.get('mirror', [])  # learners stored before it: none
         self.sarsa = SarsaLearner(
             q,
@@ -125,8 +136,6 @@ class PersistentLearner:
             mirror=q.mirror(flipped) if flipped else None,
         )
         self.compose = compose_rotations if kind == ORIENTATION else compose_translations
-        if saved is None:
-            self.save()
 
     @property
     def state_size(self):
@@ -146,9 +155,50 @@ class PersistentLearner:
                 )
         return state, action
 
+    def _take_up(self, weights, traces, steps):
+        if weights.shape != self.sarsa.q.weights.shape or traces.shape != weights.shape:
+            raise ValueError(
+                f"learner '{self.learner_id}': the store holds {weights.size} weights, "
+                f'this learner has {self.sarsa.q.weights.size}'
+            )
+        self.sarsa.q.weights[:] = weights
+        self.sarsa.traces[:] = traces
+        self.steps = steps
+
+    def refresh(self):
+        """Take up what another process committed since this learner last read or wrote
+        the store (one small query when nothing changed)."""
+        if self.store.learner_version(self.learner_id) == self.version:
+            return
+        _, _, weights, traces, steps, self.version = self.store.load_learner_versioned(
+            self.learner_id
+        )
+        self._take_up(weights, traces, steps)
+
     def select(self, state, greedy=False):
         state, _ = self._check(state)
+        self.refresh()
         return self.sarsa.select(state, greedy)
+
+    def _commit(self, update, step, episode=''):
+        """Run a Sarsa update on the learner's last committed state (and ``episode``'s
+        traces) and commit it in one transaction; ``step``: count it as a learning step."""
+
+        def apply(weights, traces, steps):
+            self._take_up(weights, traces, steps)
+            delta = self._finite_update(update)
+            return self.sarsa.q.weights, self.sarsa.traces, steps + step, delta
+
+        try:
+            delta, self.version = self.store.update_learner(self.learner_id, apply, episode)
+        except BaseException:
+            self.version = None  # what this process holds may be ahead of the store
+            raise
+        self.last_commit = self.version  # the store's version this update made
+        if episode:
+            self.version = None  # it holds the episode's traces, not the learner's own
+        self.steps += step
+        return delta
 
     def learn(
         self,
@@ -159,19 +209,21 @@ class PersistentLearner:
         next_action=None,
         terminal=False,
         episode_start=False,
+        episode='',
     ):
+        """One Sarsa step, committed; ``episode``: who runs the episode (a cell's name:
+        its eligibility traces are its own; empty: the learner's one set of traces)."""
         state, action = self._check(state, action)
         if not terminal:
             next_state, next_action = self._check(next_state, next_action)
         _check_reward(reward)
-        delta = self._finite_update(
+        return self._commit(
             lambda: self.sarsa.learn(
                 state, action, reward, next_state, next_action, terminal, episode_start
-            )
+            ),
+            step=1,
+            episode=episode,
         )
-        self.steps += 1
-        self.save()
-        return delta
 
     def _finite_update(self, update):
         """Run a Sarsa update; if it leaves a weight or trace non-finite, put both back as
@@ -202,16 +254,16 @@ class PersistentLearner:
                 f'trail actions must be a non-empty multiple of {size} finite numbers'
             )
         _check_reward(final_reward)
-        delta = self._finite_update(
+        return self._commit(
             lambda: self.sarsa.learn_trail(
                 first_state, list(actions.reshape(-1, size)), final_reward, self.compose
-            )
+            ),
+            step=0,
         )
-        self.save()
-        return delta
 
     def save(self):
-        self.store.save_learner(
+        """Write this learner's whole state over what the store holds."""
+        self.version = self.store.save_learner(
             self.learner_id,
             self.kind,
             self.config,
@@ -221,6 +273,7 @@ class PersistentLearner:
         )
 
     def copy_to(self, new_id):
+        self.refresh()
         self.store.save_learner(
             new_id,
             self.kind,

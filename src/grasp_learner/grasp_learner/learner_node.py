@@ -12,12 +12,12 @@ from rclpy.node import Node
 
 from grasp_common import parameters
 from grasp_common.parameters import Parameter
-from grasp_common.store import STORE_PATH, Store, default_store_path
+from grasp_common.store import STORE_URL, Store, default_store_url
 from grasp_learner.learner_core import ORIENTATION, POSITION, PersistentLearner
 from grasp_msgs.srv import CreateLearner, LearnTrail, LearnTransition, SelectAction
 
 PARAMETERS = (
-    STORE_PATH,
+    STORE_URL,
     Parameter('seed', 0, 'exploration seed', '', 0),
 )
 
@@ -27,7 +27,7 @@ class LearnerNode(Node):
         super().__init__(f'{kind}_learner')
         self.kind = kind
         values = parameters.declare(self, PARAMETERS)
-        path = values['store_path'] or default_store_path()
+        path = values['store_url'] or default_store_url()
         self.seed = values['seed']
         self.store = Store(path)
         self.learners = {}
@@ -39,7 +39,9 @@ class LearnerNode(Node):
         if kind == POSITION:
             self.create_service(CreateLearner, f'{self.get_name()}/create', self._create)
         known = self.store.learner_ids(kind)
-        self.get_logger().info(f'store {path}: {len(known)} {kind} learners ({", ".join(known)})')
+        self.get_logger().info(
+            f'store {self.store.path}: {len(known)} {kind} learners ({", ".join(known)})'
+        )
 
     def _learner(self, learner_id, create=True):
         if self.kind == ORIENTATION:
@@ -87,6 +89,7 @@ class LearnerNode(Node):
                 list(request.next_action) or None,
                 request.terminal,
                 request.episode_start,
+                request.episode_id,
             )
             return f'step {learner.steps} committed'
 

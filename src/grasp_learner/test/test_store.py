@@ -7,8 +7,8 @@ from grasp_common.store import Store, StoreError
 from grasp_learner.learner_core import ORIENTATION, POSITION, PersistentLearner
 
 
-def test_a_reopened_learner_continues_exactly(tmp_path):
-    path = str(tmp_path / 'cell.db')
+def test_a_reopened_learner_continues_exactly(store_location):
+    path = store_location
     store = Store(path)
     learner = PersistentLearner(store, 'orientation', ORIENTATION, seed=3)
     state = [0.022, 1.5, 1.5, 1.5, 1.5]
@@ -16,17 +16,16 @@ def test_a_reopened_learner_continues_exactly(tmp_path):
     learner.learn(state, action, -0.4, state, action)
     learner.learn(state, action, -0.1, terminal=True)
     weights = learner.sarsa.q.weights.copy()
+    greedy_q = learner.select(state, greedy=True)[1]
     store.close()
     again = PersistentLearner(Store(path), 'orientation', ORIENTATION, seed=3)
     assert again.steps == 2
     assert np.array_equal(again.sarsa.q.weights, weights)
-    assert again.select(state, greedy=True)[1] == pytest.approx(
-        learner.select(state, greedy=True)[1]
-    )
+    assert again.select(state, greedy=True)[1] == pytest.approx(greedy_q)
 
 
-def test_position_learners_by_id_and_copies(tmp_path):
-    store = Store(str(tmp_path / 'cell.db'))
+def test_position_learners_by_id_and_copies(store_location):
+    store = Store(store_location)
     first = PersistentLearner(store, 'ledge', POSITION)
     first.learn([0.01, 0.005], [0.01, 0.0], -0.5, terminal=True)
     copy = first.copy_to('ledge_b')
@@ -38,8 +37,8 @@ def test_position_learners_by_id_and_copies(tmp_path):
         PersistentLearner(store, 'ledge', ORIENTATION)
 
 
-def test_trials_are_recorded(tmp_path):
-    store = Store(str(tmp_path / 'cell.db'))
+def test_trials_are_recorded(store_location):
+    store = Store(store_location)
     store.add_trial('t1', 'ledge_3', 'orientation', {'penalty': -0.2})
     assert store.trials('ledge_3') == [
         {'trial_id': 't1', 'object_name': 'ledge_3', 'learner': 'orientation', 'penalty': -0.2}
@@ -53,10 +52,10 @@ def test_a_bad_store_file_is_a_clear_error(tmp_path):
         Store(str(path))
 
 
-def test_a_knowledge_base_survives_a_reopen(tmp_path):
+def test_a_knowledge_base_survives_a_reopen(store_location):
     from grasp_learner.kamon import Example, KnowledgeBase
 
-    path = str(tmp_path / 'cell.db')
+    path = store_location
     store = Store(path)
     kb = KnowledgeBase(examples=[Example((0.1, 0.05), (0.1, 0.2, 0.03), 95.0, 3, 0.1)], trials=7)
     store.save_knowledge('kamon', kb.to_dict())
@@ -77,15 +76,15 @@ def _open_and_close(path, barrier, results):
         results.put(str(error))
 
 
-def test_processes_opening_a_fresh_store_together_all_succeed(tmp_path):
+def test_processes_opening_a_fresh_store_together_all_succeed(fresh_store):
     # the cell starts both learners at once on a new file; 4 processes at a barrier
     # failed to open it in a third of the cases before the open retried "locked"
     import multiprocessing
 
     context = multiprocessing.get_context('spawn')
     outcomes = []
-    for attempt in range(8):
-        path = str(tmp_path / f'cell{attempt}.db')
+    for _ in range(8):
+        path = fresh_store()
         barrier, results = context.Barrier(4), context.Queue()
         processes = [
             context.Process(target=_open_and_close, args=(path, barrier, results))
@@ -99,8 +98,8 @@ def test_processes_opening_a_fresh_store_together_all_succeed(tmp_path):
     assert outcomes == ['ok'] * 32
 
 
-def test_a_new_learner_starts_flat_at_initial_q_and_keeps_to_what_reached_the_goal(tmp_path):
-    store = Store(str(tmp_path / 'cell.db'))
+def test_a_new_learner_starts_flat_at_initial_q_and_keeps_to_what_reached_the_goal(store_location):
+    store = Store(store_location)
     learner = PersistentLearner(store, 'orientation', ORIENTATION, seed=1)
     state = [0.022, 1.5, 1.5, 1.5, 1.5]
     assert learner.config['initial_q'] == -1.0
@@ -120,7 +119,7 @@ def test_a_new_learner_starts_flat_at_initial_q_and_keeps_to_what_reached_the_go
         PersistentLearner(store, 'bad', POSITION, config={'initial': -1.0})
 
 
-def test_learned_grasps_round_trip_and_refuse_what_is_not_finite(tmp_path):
+def test_learned_grasps_round_trip_and_refuse_what_is_not_finite(store_location):
     import math
 
     import pytest
@@ -132,12 +131,12 @@ def test_learned_grasps_round_trip_and_refuse_what_is_not_finite(tmp_path):
         learned_grasp_record,
     )
 
-    store = Store(str(tmp_path / 'cell.db'))
+    store = Store(store_location)
     best = TrialScore(
         ObjectGrasp(0.01, -0.002, 1.7, 0.1), (1, 1, -0.001, -0.05), True, 0.001, -0.05, 3, True
     )
     store.save_grasp('ledge_3', learned_grasp_record(best))
-    again = Store(str(tmp_path / 'cell.db'))
+    again = Store(store_location)
     assert grasp_from_record(again.load_grasp('ledge_3')) == ObjectGrasp(0.01, -0.002, 1.7, 0.1)
     assert again.load_grasp('nothing') is None
     with pytest.raises(ValueError, match='finite'):
@@ -149,8 +148,10 @@ def test_learned_grasps_round_trip_and_refuse_what_is_not_finite(tmp_path):
 
 
 @pytest.mark.parametrize('reward', [1.7e308, -1e300, float('inf'), float('nan'), 2e6])
-def test_a_learn_that_would_poison_the_weights_is_refused_and_nothing_changes(tmp_path, reward):
-    path = str(tmp_path / 'cell.db')
+def test_a_learn_that_would_poison_the_weights_is_refused_and_nothing_changes(
+    store_location, reward
+):
+    path = store_location
     learner = PersistentLearner(Store(path), 'ledge', POSITION, seed=2)
     state, action = [0.01, 0.001], list(learner.select([0.01, 0.001])[0])
     learner.learn(state, action, -1.0, state, action, False)
@@ -165,11 +166,11 @@ def test_a_learn_that_would_poison_the_weights_is_refused_and_nothing_changes(tm
     assert reopened.select(state)[0] is not None
 
 
-def test_a_huge_but_accepted_reward_that_overflows_is_refused(tmp_path, monkeypatch):
+def test_a_huge_but_accepted_reward_that_overflows_is_refused(store_location, monkeypatch):
     from grasp_learner import learner_core
 
     monkeypatch.setattr(learner_core, 'MAX_REWARD', float('inf'))
-    path = str(tmp_path / 'cell.db')
+    path = store_location
     learner = PersistentLearner(Store(path), 'ledge', POSITION, seed=2)
     state, action = [0.01, 0.001], list(learner.select([0.01, 0.001])[0])
     refused = 0
@@ -186,8 +187,8 @@ def test_a_huge_but_accepted_reward_that_overflows_is_refused(tmp_path, monkeypa
     assert np.all(np.isfinite(PersistentLearner(Store(path), 'ledge', POSITION).sarsa.q.weights))
 
 
-def test_the_store_refuses_non_finite_weights(tmp_path):
-    store = Store(str(tmp_path / 'cell.db'))
+def test_the_store_refuses_non_finite_weights(store_location):
+    store = Store(store_location)
     with pytest.raises(StoreError, match='non-finite'):
         store.save_learner('x', POSITION, {}, np.array([1.0, np.nan]), np.zeros(2), 0)
     assert store.load_learner('x') is None

@@ -16,7 +16,7 @@ from rclpy.node import Node
 
 from grasp_common import node_main, parameters
 from grasp_common.parameters import Parameter
-from grasp_common.store import STORE_PATH, Store, StoreError, default_store_path
+from grasp_common.store import STORE_URL, Store, StoreError, default_store_url
 from grasp_msgs.srv import QuerySimilarObject, StoreObject
 from grasp_similarity import tree_distance
 from grasp_similarity.library import CASE_NAMES, TreeLibrary
@@ -32,7 +32,7 @@ PARAMETERS = (
     ),
     Parameter('d_min', 0.015, 'case A (reuse the learner) within this tree distance', 'm', 0.0),
     Parameter('d_max', 0.075, 'case B (start from a copy) within this; case C beyond', 'm', 0.0),
-    STORE_PATH,
+    STORE_URL,
     Parameter(
         'max_tree_nodes',
         MAX_TREE_NODES,
@@ -60,7 +60,7 @@ class ObjectSimilarity(Node):
         distance, d_min, d_max = values['distance'], values['d_min'], values['d_max']
         if d_max < d_min:
             raise ValueError(f'd_max {d_max} m is below d_min {d_min} m')
-        path = values['store_path'] or default_store_path()
+        path = values['store_url'] or default_store_url()
         self.max_nodes, self.max_branch = values['max_tree_nodes'], values['max_branch_length']
         self.library = TreeLibrary(distance, d_min, d_max)
         self.store = Store(path)

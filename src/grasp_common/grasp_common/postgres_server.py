@@ -1,0 +1,108 @@
+"""A throwaway PostgreSQL server: ``initdb`` and ``pg_ctl`` in a temporary directory,
+reached only through a Unix socket there (no TCP port), torn down on close. The store's
+tests run against it. No rclpy.
+
+PostgreSQL refuses to run as root. Where this process is root (a CI container, or inside
+the ``unshare -rn`` namespace of ``./cell test``), the server runs in a nested user
+namespace in which this process appears as an ordinary user (``unshare --map-user``):
+the files stay this process's own, nothing is changed on the machine.
+"""
+
+import glob
+import os
+import shutil
+import subprocess
+import tempfile
+
+
+class PostgresUnavailable(RuntimeError):
+    """No PostgreSQL server programs here, or the server did not start."""
+
+
+def _program(name):
+    found = shutil.which(name)
+    if found:
+        return found
+    # Debian keeps the server programs out of PATH
+    candidates = sorted(glob.glob(f'/usr/lib/postgresql/*/bin/{name}'))
+    if candidates:
+        return candidates[-1]
+    raise PostgresUnavailable(
+        f"PostgreSQL's {name} not found (Debian: apt-get install postgresql)"
+    )
+
+
+def _as_user(command):
+    """``command`` run as a non-root user: as it is, or in a nested user namespace."""
+    if os.geteuid() != 0:
+        return command
+    unshare = shutil.which('unshare')
+    if not unshare:
+        raise PostgresUnavailable('PostgreSQL does not run as root, and unshare is missing')
+    return [unshare, '--map-user=1000', '--map-group=1000', *command]
+
+
+class TemporaryPostgres:
+    """``with TemporaryPostgres() as server: server.url('cell')``."""
+
+    USER = 'cell'
+
+    def __init__(self, directory=None):
+        self._own_directory = directory is None
+        self.directory = directory or tempfile.mkdtemp(prefix='cell-pg-')
+        self.data = os.path.join(self.directory, 'data')
+        self._databases = 0
+
+    def start(self, timeout=60.0):
+        initdb, pg_ctl = _program('initdb'), _program('pg_ctl')
+        run = dict(capture_output=True, text=True, timeout=timeout)
+        made = subprocess.run(
+            _as_user(
+                [initdb, '-D', self.data, '-U', self.USER, '--auth=trust', '-E', 'UTF8']
+                + ['--no-sync']
+            ),
+            **run,
+        )
+        if made.returncode:
+            raise PostgresUnavailable(f'initdb failed: {made.stderr.strip()[-500:]}')
+        options = f"-k {self.directory} -c listen_addresses='' -c max_connections=100"
+        log = os.path.join(self.directory, 'server.log')
+        started = subprocess.run(
+            _as_user([pg_ctl, '-D', self.data, '-o', options, '-l', log, '-w', 'start']), **run
+        )
+        if started.returncode:
+            tail = open(log).read()[-800:] if os.path.exists(log) else started.stderr
+            raise PostgresUnavailable(f'the PostgreSQL server did not start: {tail}')
+        self._pg_ctl = pg_ctl
+        return self
+
+    def url(self, database='postgres'):
+        return f'postgresql://{self.USER}@/{database}?host={self.directory}'
+
+    def create_database(self, prefix='cell'):
+        """A new, empty database; its URL."""
+        import psycopg
+
+        self._databases += 1
+        name = f'{prefix}_{os.getpid()}_{self._databases}'
+        with psycopg.connect(self.url(), autocommit=True) as db:
+            db.execute(f'CREATE DATABASE {name}')
+        return self.url(name)
+
+    def stop(self):
+        if getattr(self, '_pg_ctl', None):
+            subprocess.run(
+                _as_user([self._pg_ctl, '-D', self.data, '-m', 'immediate', '-w', 'stop']),
+                capture_output=True,
+                timeout=60,
+            )
+            self._pg_ctl = None
+        if self._own_directory:
+            shutil.rmtree(self.directory, ignore_errors=True)
+
+    def __enter__(self):
+        return self.start()
+
+    def __exit__(self, *exc):
+        self.stop()
+        return False
