@@ -29,11 +29,18 @@ def resolve_cell_file(path):
     return path
 
 
-def run_cell(path, record=''):
-    """Bring a cell up until Ctrl-C/SIGTERM or until one of its nodes dies; with `record`, a
-    cell_recorder writes the session's topics to that MCAP file."""
+def run_cell(path, record='', fleet_path='', cells=None):
+    """Bring a cell (or a fleet of cells) up until Ctrl-C/SIGTERM or until one of its nodes
+    dies; with `record`, a cell_recorder writes the session's topics to that MCAP file."""
     try:
-        description = cell_description.load(resolve_cell_file(path))
+        if fleet_path:
+            from grasp_bringup import fleet
+
+            if record:
+                fail('--record is for one cell; a fleet is not recorded yet')
+            description = fleet.load(resolve_cell_file(fleet_path), cells)
+        else:
+            description = cell_description.load(resolve_cell_file(path))
         if record:
             description.nodes.append(cell_description.recorder_node(record))
         cell = runner.Cell(description)
@@ -42,7 +49,7 @@ def run_cell(path, record=''):
         fail(str(error))
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda s, _f: cell.request_stop(f'stopped by {signal.Signals(s).name}'))
-    names = ', '.join(n.name for n in description.nodes)
+    names = ', '.join(n.label for n in description.nodes)
     print(f'cell: starting {len(description.nodes)} nodes: {names}', file=sys.stderr)
     code, message = cell.run()
     print(f'cell: {message}', file=sys.stderr)
@@ -52,7 +59,7 @@ def run_cell(path, record=''):
 def cmd_up(args):
     if args.isolated:
         isolation.isolate_or_continue([sys.executable, *sys.orig_argv[1:]])
-    return run_cell(args.cell, args.record)
+    return run_cell(args.cell, args.record, args.fleet, args.cells)
 
 
 def cmd_run(args):
@@ -190,6 +197,14 @@ def main(argv):
             default='',
             help="record the cell's sensor and trial topics to this MCAP file (cell_recorder)",
         )
+        parser.add_argument(
+            '--fleet',
+            metavar='FLEET.yaml',
+            default='',
+            help='bring up a fleet: cells in namespaces /cell_K around one set of knowledge '
+            'nodes (e.g. package://grasp_bringup/config/fleet.yaml)',
+        )
+        parser.add_argument('--cells', type=int, default=None, help="the fleet's number of cells")
         return cmd_up(parser.parse_args(rest))
     if command == 'run':
         isolated = bool(rest) and rest[0] == '--isolated'

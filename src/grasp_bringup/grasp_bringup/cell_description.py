@@ -51,11 +51,19 @@ class NodeSpec:
     use_sim_time: bool
     arguments: list
     remappings: dict
+    # this node's own namespace ('/': the root), in place of the cell's (a fleet's cells)
+    namespace: str = None
+
+    @property
+    def label(self):
+        """The node's name in logs and exit codes: with its own namespace, if it has one."""
+        return f'{self.namespace.strip("/")}/{self.name}' if self.namespace else self.name
 
     def ros_arguments(self, namespace):
         """Return the ``--ros-args`` part of the node's command line."""
         args = ['--ros-args', '-r', f'__node:={self.name}']
-        if namespace:
+        namespace = self.namespace if self.namespace is not None else namespace
+        if namespace and namespace != '/':
             args += ['-r', f'__ns:={namespace}']
         for path in self.parameters:
             args += ['--params-file', path]
@@ -71,19 +79,23 @@ class CellDescription:
     nodes: list
 
 
+def resolve_package_path(path, where):
+    """``package://PKG/PATH``: PATH in PKG's share directory."""
+    package, _, relative = path[len('package://') :].partition('/')
+    from ament_index_python.packages import PackageNotFoundError, get_package_share_directory
+
+    try:
+        share = get_package_share_directory(package)
+    except PackageNotFoundError:
+        raise CellDescriptionError(f"{where}: package '{package}' not found") from None
+    return os.path.join(share, relative)
+
+
 def _resolve_path(path, base_dir, where):
     if not isinstance(path, str) or not path:
         raise CellDescriptionError(f'{where}: parameter file must be a non-empty string')
     if path.startswith('package://'):
-        rest = path[len('package://') :]
-        package, _, relative = rest.partition('/')
-        from ament_index_python.packages import PackageNotFoundError, get_package_share_directory
-
-        try:
-            share = get_package_share_directory(package)
-        except PackageNotFoundError:
-            raise CellDescriptionError(f"{where}: package '{package}' not found") from None
-        resolved = os.path.join(share, relative)
+        resolved = resolve_package_path(path, where)
     else:
         resolved = path if os.path.isabs(path) else os.path.join(base_dir, path)
     if not os.path.isfile(resolved):

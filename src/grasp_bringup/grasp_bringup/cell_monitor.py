@@ -24,8 +24,41 @@ from grasp_common.parameters import Parameter
 from grasp_msgs.msg import CellStatus, Heartbeat
 from grasp_msgs.srv import ListObjects
 
+
+def _ancestors(namespace):
+    """``/a/b`` -> ``/a/b``, ``/a``, ``''`` (the root)."""
+    namespace = namespace.rstrip('/')
+    while True:
+        yield namespace
+        if not namespace:
+            return
+        namespace = namespace.rsplit('/', 1)[0]
+
+
+def present(name, names, namespace):
+    """Whether the expected node ``name`` is among ``names`` (fully qualified): an absolute
+    name as it is; a relative one in the monitor's namespace or one above it, as a fleet's
+    cell finds its own nodes in /cell_K and the shared knowledge nodes in the root."""
+    if name.startswith('/'):
+        return name in names
+    return any(f'{ns}/{name}' in names for ns in _ancestors(namespace))
+
+
+def watched(node, namespace):
+    """Whether the monitor in ``namespace`` answers for ``node`` (fully qualified): the
+    nodes in and below its namespace, and those in the namespaces above it (a fleet's
+    shared nodes), not another cell's."""
+    own = namespace.rstrip('/')
+    node_namespace = node.rsplit('/', 1)[0]
+    return node.startswith(own + '/') or node_namespace in _ancestors(own)
+
+
 PARAMETERS = (
-    Parameter('expected_nodes', ['sim'], 'names of the nodes the cell should have'),
+    Parameter(
+        'expected_nodes',
+        ['sim'],
+        'names of the nodes the cell should have (relative: in its namespace or one above)',
+    ),
     Parameter('period', 1.0, 'of wall time between reports', 's', 0.01),
     Parameter(
         'heartbeat_timeout',
@@ -105,17 +138,21 @@ class CellMonitor(Node):
             (ns.rstrip('/') + '/' + name) for name, ns in self.get_node_names_and_namespaces()
         )
         expected = self.get_parameter('expected_nodes').value
-        alive = {n.rsplit('/', 1)[-1] for n in names}
+        namespace = self.get_namespace()
         msg = CellStatus()
         msg.header.stamp = self.get_clock().now().to_msg()
         msg.nodes = names
-        msg.missing = [n for n in expected if n not in alive]
+        msg.missing = [n for n in expected if not present(n, names, namespace)]
         now = time.monotonic()
         for node in self._health.nodes():  # gone from the graph soon after its last beat:
             if node not in names:  # it ended (the runner's business), it did not hang
                 self._health.forget_if_left(node, now)
         self._seen.update(names)  # a beat in a name never on the graph is not a node's
-        unresponsive = [(n, w) for n, w in self._health.unresponsive(now) if n in self._seen]
+        unresponsive = [
+            (n, w)
+            for n, w in self._health.unresponsive(now)
+            if n in self._seen and watched(n, namespace)
+        ]
         msg.unresponsive = [f'{node}: {what}' for node, what in unresponsive]
         msg.clock_running = (
             self._last_clock is not None and self._last_clock != self._clock_at_last_report

@@ -103,7 +103,7 @@ class Cell:
             exe = find_executable(node.package, node.executable)
             result.append(
                 (
-                    node.name,
+                    node.label,
                     [exe, *node.arguments, *node.ros_arguments(self.description.namespace)],
                 )
             )

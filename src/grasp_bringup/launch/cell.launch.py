@@ -1,9 +1,11 @@
 """Launch a cell from its YAML description on a ROS install.
 
-Usage: ros2 launch grasp_bringup cell.launch.py
+Usage: ros2 launch grasp_bringup cell.launch.py [cell:=PATH] [fleet:=PATH [cells:=N]]
 
 Reads the same description as ``./cell up`` (grasp_bringup.cell_description), so both
-start the same nodes with the same parameters. Argument: ``cell:=PATH``.
+start the same nodes with the same parameters. ``fleet:=PATH``: a fleet description
+(grasp_bringup.fleet, e.g. config/fleet.yaml) in place of the cell; ``cells:=N`` overrides
+its number of cells.
 """
 
 import os
@@ -15,18 +17,24 @@ from launch.event_handlers import OnProcessExit
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
-from grasp_bringup import cell_description
+from grasp_bringup import cell_description, fleet
 
 
 def _nodes(context):
-    description = cell_description.load(LaunchConfiguration('cell').perform(context))
+    fleet_path = LaunchConfiguration('fleet').perform(context)
+    if fleet_path:
+        cells = LaunchConfiguration('cells').perform(context)
+        description = fleet.load(fleet_path, int(cells) if cells else None)
+    else:
+        description = cell_description.load(LaunchConfiguration('cell').perform(context))
     actions = []
     for spec in description.nodes:
+        namespace = spec.namespace if spec.namespace is not None else description.namespace
         node = Node(
             package=spec.package,
             executable=spec.executable,
             name=spec.name,
-            namespace=description.namespace or None,
+            namespace=namespace or None,
             output='screen',
             arguments=spec.arguments,
             parameters=[*spec.parameters, {'use_sim_time': spec.use_sim_time}],
@@ -37,7 +45,7 @@ def _nodes(context):
         actions.append(
             RegisterEventHandler(
                 OnProcessExit(
-                    target_action=node, on_exit=[Shutdown(reason=f"node '{spec.name}' exited")]
+                    target_action=node, on_exit=[Shutdown(reason=f"node '{spec.label}' exited")]
                 )
             )
         )
@@ -50,6 +58,12 @@ def generate_launch_description():
         [
             DeclareLaunchArgument(
                 'cell', default_value=default, description='cell description YAML'
+            ),
+            DeclareLaunchArgument(
+                'fleet', default_value='', description='fleet description YAML (not the cell)'
+            ),
+            DeclareLaunchArgument(
+                'cells', default_value='', description="number of the fleet's cells"
             ),
             OpaqueFunction(function=_nodes),
         ]

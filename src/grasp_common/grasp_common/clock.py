@@ -6,14 +6,33 @@ stopped every node with use_sim_time. This one logs the message (throttled) and 
 the clock where it was.
 """
 
-from rclpy.time_source import TimeSource
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.time_source import CLOCK_TOPIC, TimeSource
+from rosgraph_msgs.msg import Clock
 
 
 class CheckedTimeSource(TimeSource):
-    def __init__(self, *, node=None):
+    """``topic``: the clock's topic as the owning node resolves it (a node made without the
+    process's remappings, as the executor's intake is, would otherwise take /clock itself,
+    not a fleet cell's /cell_K/clock)."""
+
+    def __init__(self, *, node=None, topic=CLOCK_TOPIC):
+        self._topic = topic
         super().__init__(node=node)
         self._logger = node.get_logger() if node is not None else None
         self.rejected = 0
+
+    def _subscribe_to_clock_topic(self):
+        # rclpy's, on ``topic`` instead of its fixed /clock, with the same QoS
+        if self._clock_sub is None:
+            node = self._get_node()
+            if node is not None:
+                self._clock_sub = node.create_subscription(
+                    Clock,
+                    self._topic,
+                    self.clock_callback,
+                    QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT),
+                )
 
     def clock_callback(self, msg):
         stamp = msg.clock

@@ -202,7 +202,9 @@ class GraspExecutor(Node):
         # switched off here (the clock stays on sim time through the intake's).
         sim_time = self.get_parameter('use_sim_time').value
         self._time_source.ros_time_is_active = False
-        self.clock_source = CheckedTimeSource(node=self.intake)
+        self.clock_source = CheckedTimeSource(
+            node=self.intake, topic=self.resolve_topic_name('/clock')
+        )
         self.clock_source.ros_time_is_active = bool(sim_time)
         self.clock_source.attach_clock(self.get_clock())
         self.create_subscription(
