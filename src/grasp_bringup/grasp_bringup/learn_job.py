@@ -1,6 +1,8 @@
 """The cell's main job, behind ``./cell learn``: bring the cell up, present the training
 objects one after the other at random poses, let the supervisor learn a grasp for each
-(learn_grasp action), show progress, and report.
+(learn_grasp action), show progress, and report. With ``--cells N``, a fleet
+(grasp_bringup.fleet): N cells around one knowledge, each presented its share of the
+objects by a driver process of its own, all at once.
 
 The report (a table per object on stdout, ``learn.csv`` and ``learning_curves.png`` in
 the output directory) uses the simulator's ground truth for the centre of mass; the
@@ -11,6 +13,7 @@ import argparse
 import csv
 import math
 import os
+import queue
 import signal
 import sys
 import threading
@@ -21,9 +24,9 @@ from ament_index_python.packages import get_package_share_directory
 from rclpy.action import ActionClient
 from rclpy.qos import DurabilityPolicy, QoSProfile
 
-from grasp_bringup import cell_description, headline, runner
+from grasp_bringup import cell_description, fleet, headline, runner
 from grasp_common import node_main
-from grasp_common.store import POSTGRES_SCHEMES, sqlite_path
+from grasp_common.store import POSTGRES_SCHEMES, Store, sqlite_path
 from grasp_learner.supervisor_core import distance_from_line
 from grasp_msgs.action import LearnGrasp
 from grasp_msgs.msg import CellStatus
@@ -48,10 +51,11 @@ def call(node, client, request, timeout=30.0):
     return future.result()
 
 
-def wait_for_cell(node, timeout):
+def wait_for_cell(node, timeout, namespace=''):
     latest = {}
     qos = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-    node.create_subscription(CellStatus, 'cell/status', lambda m: latest.update(msg=m), qos)
+    topic = f'{namespace}/cell/status' if namespace else 'cell/status'
+    node.create_subscription(CellStatus, topic, lambda m: latest.update(msg=m), qos)
     spin_until(
         node,
         lambda: 'msg' in latest and not latest['msg'].missing and latest['msg'].clock_running,
@@ -75,12 +79,12 @@ class CellStopped(Exception):
     """The cell stopped (a node died) while the job waited on it."""
 
 
-def learn_object(node, client, name, steps_max, outcome, strategy='', use_learned=False):
+def learn_object(node, client, name, steps_max, outcome, strategy='', use_learned=False, bar=True):
     goal = LearnGrasp.Goal(
         object_name=name, steps_max=steps_max, strategy=strategy, use_learned=use_learned
     )
     sent = client.send_goal_async(
-        goal, feedback_callback=lambda f: progress(name, f.feedback, steps_max)
+        goal, feedback_callback=(lambda f: progress(name, f.feedback, steps_max)) if bar else None
     )
     if not spin_until(node, lambda: sent.done() or 'result' in outcome, 60.0):
         raise RuntimeError('learn_grasp goal not answered')
@@ -90,12 +94,160 @@ def learn_object(node, client, name, steps_max, outcome, strategy='', use_learne
         raise RuntimeError('learn_grasp goal not accepted')
     result = sent.result().get_result_async()
     spin_until(node, lambda: result.done() or 'result' in outcome, 3600.0)
-    sys.stdout.write('\n')
+    if bar:
+        sys.stdout.write('\n')
     if 'result' in outcome and not result.done():
         raise CellStopped(outcome['result'][1])
     if not result.done():
         raise RuntimeError('learn_grasp timed out')
     return result.result().result
+
+
+def present(node, namespace, plan, args, store, outcome, log=None):
+    """Present ``plan`` (``[(presentation, object name)]``, in order) to the cell in
+    ``namespace`` ('' for a lone cell): spawn at a random pose, one learn_grasp goal, the
+    report's row from the result and the simulator's ground truth, remove. Returns the rows."""
+    prefix = f'{namespace}/' if namespace else ''
+    spawn = node.create_client(SpawnObject, f'{prefix}sim/spawn_object')
+    remove = node.create_client(RemoveObject, f'{prefix}sim/remove_object')
+    truth = node.create_client(GetObjectState, f'{prefix}sim/get_object_state')
+    client = ActionClient(node, LearnGrasp, f'{prefix}learn_grasp')
+    client.wait_for_server(timeout_sec=60.0)
+    rows = []
+    for presentation, name in plan:
+        spawned = call(node, spawn, SpawnObject.Request(name=name, random_pose=True))
+        if not spawned.success:
+            raise RuntimeError(spawned.message)
+        t0 = time.monotonic()
+        result = learn_object(
+            node, client, name, args.steps, outcome, args.strategy, args.use_learned, not log
+        )
+        state = call(node, truth, GetObjectState.Request(object_id=spawned.object_id))
+        com = state.center_of_mass
+        trials = Store(store).trials(name)
+        centre = trials[-1]['centre_of_area'] if trials else {'x': math.nan, 'y': math.nan}
+        g = result.grasp
+        case = 'ABC'[result.similarity_decision] if result.similarity_decision <= 2 else '?'
+        similar = (
+            f'{case} ({result.similar_object} at {result.tree_distance * 1000:.0f} mm)'
+            if result.similar_object
+            else 'C (library empty)'
+        )
+        rows.append(
+            {
+                'object': name,
+                'presentation': presentation,
+                'trials': result.trials,
+                'best_trial': result.best_trial,
+                'known': result.known_object,
+                'similarity': similar,
+                'position_learner': result.position_learner_id,
+                'success': result.success,
+                'grade': result.grade,
+                'hold_torque_mNm': result.hold_torque * 1000,
+                'grasp_to_centre_of_area_mm': math.hypot(g.x - centre['x'], g.y - centre['y'])
+                * 1000,
+                'grasp_to_centre_of_mass_mm': math.hypot(g.x - com.x, g.y - com.y) * 1000,
+                # the hold torque depends on the centre of mass's distance from the line
+                'centre_of_mass_to_line_mm': 1000
+                * distance_from_line((com.x, com.y), g.x, g.y, g.yaw),
+                'wall_s': time.monotonic() - t0,
+                'message': result.message,
+                'orientation_penalties': list(result.orientation_penalties),
+                'position_penalties': list(result.position_penalties),
+            }
+        )
+        call(node, remove, RemoveObject.Request(object_id=spawned.object_id))
+        if namespace:
+            rows[-1]['cell'] = namespace
+        if log is not None:
+            row = rows[-1]
+            log(
+                f'[{namespace.strip("/")}] {name} #{presentation}: {row["trials"]} trials, '
+                f'{"optimal" if row["success"] else "not optimal"}'
+            )
+    return rows
+
+
+class _FleetStopped:
+    """``outcome`` in a cell's driver process: holds a 'result' once the fleet stopped."""
+
+    def __init__(self, event):
+        self.event = event
+
+    def __contains__(self, key):
+        return key == 'result' and self.event.is_set()
+
+    def __getitem__(self, key):
+        return (1, 'the fleet stopped')
+
+
+def _drive_cell(namespace, plan, args, store, stopped, results):
+    """A cell's driver (its own process: rclpy's spinning helpers are one per process)."""
+    rclpy.init()
+    node = rclpy.create_node(f'learn_job_{namespace.strip("/")}')
+    try:
+        outcome = _FleetStopped(stopped)
+        log = lambda line: print(line, flush=True)  # noqa: E731
+        results.put((namespace, present(node, namespace, plan, args, store, outcome, log)))
+    except (RuntimeError, CellStopped) as error:
+        results.put((namespace, f'{type(error).__name__}: {error}'))
+    finally:
+        node_main.destroy_node(node)
+        rclpy.try_shutdown()
+
+
+def present_in_cells(plans, args, store, outcome):
+    """Each cell's plan by its own driver process, all at once; the rows of every cell."""
+    import multiprocessing
+
+    context = multiprocessing.get_context('spawn')
+    stopped, results = context.Event(), context.Queue()
+    drivers = [
+        context.Process(
+            target=_drive_cell,
+            args=(fleet.cell_namespace(k), plan, args, store, stopped, results),
+        )
+        for k, plan in enumerate(plans)
+    ]
+    for driver in drivers:
+        driver.start()
+    answers = {}
+    try:
+        while len(answers) < len(drivers):
+            if 'result' in outcome:
+                stopped.set()
+            try:
+                namespace, rows = results.get(timeout=0.5)
+            except queue.Empty:
+                if not any(d.is_alive() for d in drivers) and results.empty():
+                    raise RuntimeError('a cell driver ended without an answer') from None
+                continue
+            answers[namespace] = rows
+    finally:
+        stopped.set()
+        for driver in drivers:
+            driver.join(30.0)
+    if 'result' in outcome:
+        raise CellStopped(outcome['result'][1])
+    failed = [f'{ns}: {rows}' for ns, rows in answers.items() if isinstance(rows, str)]
+    if failed:
+        raise RuntimeError('; '.join(failed))
+    return [row for ns in sorted(answers) for row in answers[ns]]
+
+
+def fleet_plans(objects, presentations, cells):
+    """``[(presentation, object)]`` per cell: object i stays with cell i mod N, so that its
+    presentations come in order; each cell's in presentation-major order."""
+    return [
+        [
+            (p, name)
+            for p in range(1, presentations + 1)
+            for i, name in enumerate(objects)
+            if i % cells == k
+        ]
+        for k in range(cells)
+    ]
 
 
 def plot_curves(rows, path):
@@ -165,7 +317,18 @@ def main(argv):
         action='store_true',
         help="record the session's sensor and trial topics to OUT/session.mcap (cell_recorder)",
     )
+    parser.add_argument(
+        '--cells',
+        type=int,
+        default=1,
+        help='learn in a fleet of N cells around one knowledge (grasp_bringup.fleet): object '
+        'i in cell i mod N, all cells at once',
+    )
     args = parser.parse_args(argv)
+    if args.cells < 1:
+        parser.error('--cells must be at least 1')
+    if args.cells > 1 and args.record:
+        parser.error('--record is for one cell; a fleet is not recorded yet')
     os.makedirs(args.out, exist_ok=True)
     store = args.store or os.path.join(args.out, 'cell.db')
     if store.startswith(POSTGRES_SCHEMES):
@@ -180,6 +343,8 @@ def main(argv):
     os.environ['CELL_STORE'] = store
     try:
         description = cell_description.load(args.cell)
+        if args.cells > 1:
+            description = fleet.expand(description, args.cells)
         if args.record:
             description.nodes.append(
                 cell_description.recorder_node(os.path.join(args.out, 'session.mcap'))
@@ -202,7 +367,13 @@ def main(argv):
     node = rclpy.create_node('learn_job')
     rows = []
     try:
-        status = wait_for_cell(node, args.timeout)
+        namespaces = (
+            [fleet.cell_namespace(k) for k in range(args.cells)] if args.cells > 1 else ['']
+        )
+        for namespace in namespaces:
+            status = wait_for_cell(node, args.timeout, namespace)
+            if status is None or status.missing:
+                break
         if status is None or status.missing:
             print(
                 f'cell: the cell did not come up: '
@@ -216,64 +387,12 @@ def main(argv):
             f'({args.presentations} presentation(s), at most {args.steps} steps each); logs in '
             f'{args.out}'
         )
-        spawn = node.create_client(SpawnObject, 'sim/spawn_object')
-        remove = node.create_client(RemoveObject, 'sim/remove_object')
-        truth = node.create_client(GetObjectState, 'sim/get_object_state')
-        client = ActionClient(node, LearnGrasp, 'learn_grasp')
-        client.wait_for_server(timeout_sec=60.0)
+        plan = fleet_plans(args.objects, args.presentations, args.cells)
         started = time.monotonic()
-        for presentation in range(1, args.presentations + 1):
-            for name in args.objects:
-                spawned = call(node, spawn, SpawnObject.Request(name=name, random_pose=True))
-                if not spawned.success:
-                    print(f'cell: {spawned.message}', file=sys.stderr)
-                    return 2
-                t0 = time.monotonic()
-                result = learn_object(
-                    node, client, name, args.steps, outcome, args.strategy, args.use_learned
-                )
-                state = call(node, truth, GetObjectState.Request(object_id=spawned.object_id))
-                com = state.center_of_mass
-                from grasp_common.store import Store
-
-                trials = Store(store).trials(name)
-                centre = trials[-1]['centre_of_area'] if trials else {'x': math.nan, 'y': math.nan}
-                g = result.grasp
-                case = (
-                    'ABC'[result.similarity_decision] if result.similarity_decision <= 2 else '?'
-                )
-                similar = (
-                    f'{case} ({result.similar_object} at {result.tree_distance * 1000:.0f} mm)'
-                    if result.similar_object
-                    else 'C (library empty)'
-                )
-                rows.append(
-                    {
-                        'object': name,
-                        'presentation': presentation,
-                        'trials': result.trials,
-                        'best_trial': result.best_trial,
-                        'known': result.known_object,
-                        'similarity': similar,
-                        'position_learner': result.position_learner_id,
-                        'success': result.success,
-                        'grade': result.grade,
-                        'hold_torque_mNm': result.hold_torque * 1000,
-                        'grasp_to_centre_of_area_mm': math.hypot(
-                            g.x - centre['x'], g.y - centre['y']
-                        )
-                        * 1000,
-                        'grasp_to_centre_of_mass_mm': math.hypot(g.x - com.x, g.y - com.y) * 1000,
-                        # the hold torque depends on the centre of mass's distance from the line
-                        'centre_of_mass_to_line_mm': 1000
-                        * distance_from_line((com.x, com.y), g.x, g.y, g.yaw),
-                        'wall_s': time.monotonic() - t0,
-                        'message': result.message,
-                        'orientation_penalties': list(result.orientation_penalties),
-                        'position_penalties': list(result.position_penalties),
-                    }
-                )
-                call(node, remove, RemoveObject.Request(object_id=spawned.object_id))
+        if args.cells == 1:
+            rows = present(node, '', plan[0], args, store, outcome)
+        else:
+            rows = present_in_cells(plan, args, store, outcome)
         elapsed = time.monotonic() - started
     except KeyboardInterrupt:
         print('\ncell: learning interrupted; stopping the cell', file=sys.stderr)
