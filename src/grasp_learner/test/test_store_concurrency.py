@@ -144,3 +144,41 @@ def test_each_episode_keeps_its_own_traces(fresh_store):
     # ... which it would have taken up had both been one episode
     mixed = _two_steps(fresh_store(), '/cell_0/grasp_supervisor', False)[2]
     assert not np.array_equal(weights, mixed)
+
+
+def _learn_until_killed(location, kind, committed):
+    learner = PersistentLearner(Store(location), 'shared', kind)
+    rng = np.random.default_rng(7)
+    while True:
+        what, arguments = _transition(kind, rng)
+        _apply(learner, what, arguments)
+        committed.value = learner.last_commit  # after the commit returned
+
+
+def test_a_learner_killed_mid_update_leaves_exactly_its_first_updates(fresh_store, tmp_path):
+    import os
+    import signal
+    import time
+
+    location = fresh_store()
+    PersistentLearner(Store(location), 'shared', POSITION)
+    context = multiprocessing.get_context('spawn')
+    committed = context.Value('q', 0)
+    worker = context.Process(target=_learn_until_killed, args=(location, POSITION, committed))
+    worker.start()
+    deadline = time.monotonic() + 120.0
+    while committed.value < 31 and time.monotonic() < deadline:
+        time.sleep(0.005)
+    os.kill(worker.pid, signal.SIGKILL)  # wherever it is: in a transaction, or between
+    worker.join()
+    seen = committed.value - 1  # updates the worker saw committed (version 1: creation)
+    assert seen >= 30
+    store = Store(location)
+    version = store.learner_version('shared')
+    # every update it saw committed is there, and at most the one it was making besides
+    assert seen <= version - 1 <= seen + 1
+    replay = PersistentLearner(Store(str(tmp_path / 'replay.db')), 'shared', POSITION)
+    rng = np.random.default_rng(7)  # the worker's updates, in its order
+    for _ in range(version - 1):
+        _apply(replay, *_transition(POSITION, rng))
+    assert np.array_equal(store.load_learner('shared')[2], replay.sarsa.q.weights)
