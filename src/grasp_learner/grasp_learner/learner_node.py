@@ -4,7 +4,9 @@ Services (relative names, ``<node>/...``): select_action (grasp_msgs/SelectActio
 learn (grasp_msgs/LearnTransition), learn_trail (grasp_msgs/LearnTrail: the paper's
 accumulating trails) and, for position learners, create
 (grasp_msgs/CreateLearner: fresh or a copy). Every learning step is committed to the
-store (SQLite, WAL) before the response is sent; a restarted node continues from it.
+store (SQLite or PostgreSQL) before the response is sent, applied to the last committed
+weights under the learner's lock (several processes may learn one learner); a restarted
+node continues from it.
 Bad requests (unknown ids, wrong sizes, NaN) get success=false and a message.
 """
 
