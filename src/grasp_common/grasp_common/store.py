@@ -209,7 +209,6 @@ class Store:
             self._backend = _Sqlite(sqlite_path(location), open_timeout)
         self._lock = threading.Lock()
         self.path = describe(location)
-        self.backend = 'postgresql' if isinstance(self._backend, _Postgres) else 'sqlite'
 
     def _query(self, sql, parameters=()):
         with self._lock:
@@ -261,17 +260,13 @@ class Store:
         processes creating it at once, one creates it). True if this call created it."""
         row = self._learner_row(learner_id, kind, config, weights, traces, 0, 1)
         with self._lock, self._backend.transaction():
-            exists = self._backend.execute(
-                'SELECT 1 FROM learners WHERE learner_id = ?', (learner_id,)
+            created = self._backend.execute(
+                'INSERT INTO learners (learner_id, kind, config, weights, traces, steps, '
+                'updated, version) VALUES (?, ?, ?, ?, ?, ?, ?, ?) '
+                'ON CONFLICT(learner_id) DO NOTHING RETURNING learner_id',
+                row,
             )
-            if not exists:
-                self._backend.execute(
-                    'INSERT INTO learners (learner_id, kind, config, weights, traces, steps, '
-                    'updated, version) VALUES (?, ?, ?, ?, ?, ?, ?, ?) '
-                    'ON CONFLICT(learner_id) DO NOTHING',
-                    row,
-                )
-        return not exists
+        return bool(created)
 
     @staticmethod
     def _decode_learner(row):
