@@ -10,6 +10,7 @@ learning loop never sees it.
 """
 
 import argparse
+import contextlib
 import csv
 import math
 import os
@@ -114,59 +115,66 @@ def present(node, namespace, plan, args, store, outcome, log=None):
     client = ActionClient(node, LearnGrasp, f'{prefix}learn_grasp')
     client.wait_for_server(timeout_sec=60.0)
     rows = []
-    for presentation, name in plan:
-        spawned = call(node, spawn, SpawnObject.Request(name=name, random_pose=True))
-        if not spawned.success:
-            raise RuntimeError(spawned.message)
-        t0 = time.monotonic()
-        result = learn_object(
-            node, client, name, args.steps, outcome, args.strategy, args.use_learned, not log
-        )
-        state = call(node, truth, GetObjectState.Request(object_id=spawned.object_id))
-        com = state.center_of_mass
-        trials = Store(store).trials(name)
-        centre = trials[-1]['centre_of_area'] if trials else {'x': math.nan, 'y': math.nan}
-        g = result.grasp
-        case = 'ABC'[result.similarity_decision] if result.similarity_decision <= 2 else '?'
-        similar = (
-            f'{case} ({result.similar_object} at {result.tree_distance * 1000:.0f} mm)'
-            if result.similar_object
-            else 'C (library empty)'
-        )
-        rows.append(
-            {
-                'object': name,
-                'presentation': presentation,
-                'trials': result.trials,
-                'best_trial': result.best_trial,
-                'known': result.known_object,
-                'similarity': similar,
-                'position_learner': result.position_learner_id,
-                'success': result.success,
-                'grade': result.grade,
-                'hold_torque_mNm': result.hold_torque * 1000,
-                'grasp_to_centre_of_area_mm': math.hypot(g.x - centre['x'], g.y - centre['y'])
-                * 1000,
-                'grasp_to_centre_of_mass_mm': math.hypot(g.x - com.x, g.y - com.y) * 1000,
-                # the hold torque depends on the centre of mass's distance from the line
-                'centre_of_mass_to_line_mm': 1000
-                * distance_from_line((com.x, com.y), g.x, g.y, g.yaw),
-                'wall_s': time.monotonic() - t0,
-                'message': result.message,
-                'orientation_penalties': list(result.orientation_penalties),
-                'position_penalties': list(result.position_penalties),
-            }
-        )
-        call(node, remove, RemoveObject.Request(object_id=spawned.object_id))
-        if namespace:
-            rows[-1]['cell'] = namespace
-        if log is not None:
-            row = rows[-1]
-            log(
-                f'[{namespace.strip("/")}] {name} #{presentation}: {row["trials"]} trials, '
-                f'{"optimal" if row["success"] else "not optimal"}'
+    with contextlib.closing(Store(store)) as stored:
+        for presentation, name in plan:
+            clients = spawn, remove, truth, client
+            rows.append(
+                _present_one(node, clients, presentation, name, args, stored, outcome, log)
             )
+            if namespace:
+                rows[-1]['cell'] = namespace
+            if log is not None:
+                row = rows[-1]
+                log(
+                    f'[{namespace.strip("/")}] {name} #{presentation}: {row["trials"]} trials, '
+                    f'{"optimal" if row["success"] else "not optimal"}'
+                )
     return rows
+
+
+def _present_one(node, clients, presentation, name, args, store, outcome, log):
+    """One presentation of ``present``: its report row."""
+    spawn, remove, truth, client = clients
+    spawned = call(node, spawn, SpawnObject.Request(name=name, random_pose=True))
+    if not spawned.success:
+        raise RuntimeError(spawned.message)
+    t0 = time.monotonic()
+    result = learn_object(
+        node, client, name, args.steps, outcome, args.strategy, args.use_learned, not log
+    )
+    state = call(node, truth, GetObjectState.Request(object_id=spawned.object_id))
+    com = state.center_of_mass
+    trials = store.trials(name)
+    centre = trials[-1]['centre_of_area'] if trials else {'x': math.nan, 'y': math.nan}
+    g = result.grasp
+    case = 'ABC'[result.similarity_decision] if result.similarity_decision <= 2 else '?'
+    similar = (
+        f'{case} ({result.similar_object} at {result.tree_distance * 1000:.0f} mm)'
+        if result.similar_object
+        else 'C (library empty)'
+    )
+    row = {
+        'object': name,
+        'presentation': presentation,
+        'trials': result.trials,
+        'best_trial': result.best_trial,
+        'known': result.known_object,
+        'similarity': similar,
+        'position_learner': result.position_learner_id,
+        'success': result.success,
+        'grade': result.grade,
+        'hold_torque_mNm': result.hold_torque * 1000,
+        'grasp_to_centre_of_area_mm': math.hypot(g.x - centre['x'], g.y - centre['y']) * 1000,
+        'grasp_to_centre_of_mass_mm': math.hypot(g.x - com.x, g.y - com.y) * 1000,
+        # the hold torque depends on the centre of mass's distance from the line
+        'centre_of_mass_to_line_mm': 1000 * distance_from_line((com.x, com.y), g.x, g.y, g.yaw),
+        'wall_s': time.monotonic() - t0,
+        'message': result.message,
+        'orientation_penalties': list(result.orientation_penalties),
+        'position_penalties': list(result.position_penalties),
+    }
+    call(node, remove, RemoveObject.Request(object_id=spawned.object_id))
+    return row
 
 
 class _FleetStopped:

@@ -106,6 +106,10 @@ class PersistentLearner:
     takes up any change another process committed since: any number of processes (the
     cells of a fleet, replicas of a knowledge node) may learn one learner at once without
     losing an update.
+
+    What it holds in memory is the store's state at ``version``: the weights (all a
+    selection reads) and, as a work buffer, the traces of the last update (the learner's
+    own or an episode's: every update reads its traces from the store again).
     """
 
     def __init__(self, store, learner_id, kind, config=None, seed=0):
@@ -195,8 +199,6 @@ class PersistentLearner:
             self.version = None  # what this process holds may be ahead of the store
             raise
         self.last_commit = self.version  # the store's version this update made
-        if episode:
-            self.version = None  # it holds the episode's traces, not the learner's own
         self.steps += step
         return delta
 
@@ -259,17 +261,6 @@ class PersistentLearner:
                 first_state, list(actions.reshape(-1, size)), final_reward, self.compose
             ),
             step=0,
-        )
-
-    def save(self):
-        """Write this learner's whole state over what the store holds."""
-        self.version = self.store.save_learner(
-            self.learner_id,
-            self.kind,
-            self.config,
-            self.sarsa.q.weights,
-            self.sarsa.traces,
-            self.steps,
         )
 
     def copy_to(self, new_id):

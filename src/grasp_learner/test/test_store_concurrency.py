@@ -108,6 +108,26 @@ def test_a_learner_takes_up_what_another_process_committed(store_location):
     assert second.steps == 2 and Store(store_location).load_learner('ledge')[4] == 2
 
 
+def test_a_learner_alone_does_not_reload_after_its_own_episode_steps(store_location):
+    store = Store(store_location)
+    learner = PersistentLearner(store, 'ledge', POSITION)
+    loads = []
+    load = store.load_learner_versioned
+    store.load_learner_versioned = lambda *a: loads.append(a) or load(*a)
+    state, action = [0.02, 0.004], [0.01, 0.0]
+    for _ in range(3):
+        learner.select(state)
+        learner.learn(state, action, -0.5, state, action, episode='/cell_0/grasp_supervisor')
+    learner.select(state)
+    assert loads == [], 'what it committed itself it holds already'
+    assert np.array_equal(learner.sarsa.q.weights, load('ledge')[2])
+    PersistentLearner(Store(store_location), 'ledge', POSITION).learn(
+        state, action, -0.5, terminal=True
+    )
+    learner.select(state)  # another process committed: taken up
+    assert len(loads) == 1 and np.array_equal(learner.sarsa.q.weights, load('ledge')[2])
+
+
 def test_a_learner_created_by_two_processes_at_once_is_created_once(store_location):
     store = Store(store_location)
     assert store.create_learner('x', POSITION, {}, np.zeros(3), np.zeros(3)) is True
