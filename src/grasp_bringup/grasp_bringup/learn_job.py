@@ -65,6 +65,28 @@ def wait_for_cell(node, timeout, namespace=''):
     return latest.get('msg')
 
 
+def wait_for_cells(node, timeout, cells):
+    """Wait for a lone cell (``cells`` 1) or each cell of a fleet; the last status seen (its
+    ``missing`` not empty, or None: a cell did not come up)."""
+    namespaces = [fleet.cell_namespace(k) for k in range(cells)] if cells > 1 else ['']
+    for namespace in namespaces:
+        status = wait_for_cell(node, timeout, namespace)
+        if status is None or status.missing:
+            break
+    return status
+
+
+def start(description, log_path):
+    """Start a cell (or fleet) description's processes in a thread: ``(cell, outcome,
+    thread)``, ``outcome`` holding 'result' once the cell stopped."""
+    cell = runner.Cell(description, output=open(log_path, 'wb'))
+    cell.commands()
+    outcome = {}
+    thread = threading.Thread(target=lambda: outcome.update(result=cell.run()), daemon=True)
+    thread.start()
+    return cell, outcome, thread
+
+
 def progress(name, feedback, steps_max):
     width = 24
     done = min(width, int(width * feedback.step / max(steps_max, 1)))
@@ -106,7 +128,8 @@ def learn_object(node, client, name, steps_max, outcome, strategy='', use_learne
 
 def present(node, namespace, plan, args, store, outcome, log=None):
     """Present ``plan`` (``[(presentation, object name)]``, in order) to the cell in
-    ``namespace`` ('' for a lone cell): spawn at a random pose, one learn_grasp goal, the
+    ``namespace`` ('' for a lone cell): spawn at a random pose (or at ``(x, y, yaw)``, m and
+    rad in the table frame, as a third item of the entry), one learn_grasp goal, the
     report's row from the result and the simulator's ground truth, remove. Returns the rows."""
     prefix = f'{namespace}/' if namespace else ''
     spawn = node.create_client(SpawnObject, f'{prefix}sim/spawn_object')
@@ -116,10 +139,10 @@ def present(node, namespace, plan, args, store, outcome, log=None):
     client.wait_for_server(timeout_sec=60.0)
     rows = []
     with contextlib.closing(Store(store)) as stored:
-        for presentation, name in plan:
+        for presentation, name, *pose in plan:
             clients = spawn, remove, truth, client
             rows.append(
-                _present_one(node, clients, presentation, name, args, stored, outcome, log)
+                _present_one(node, clients, presentation, name, pose, args, stored, outcome, log)
             )
             if namespace:
                 rows[-1]['cell'] = namespace
@@ -132,10 +155,13 @@ def present(node, namespace, plan, args, store, outcome, log=None):
     return rows
 
 
-def _present_one(node, clients, presentation, name, args, store, outcome, log):
+def _present_one(node, clients, presentation, name, pose, args, store, outcome, log):
     """One presentation of ``present``: its report row."""
     spawn, remove, truth, client = clients
-    spawned = call(node, spawn, SpawnObject.Request(name=name, random_pose=True))
+    request = SpawnObject.Request(name=name, random_pose=not pose)
+    if pose:
+        request.pose.x, request.pose.y, request.pose.yaw = (float(v) for v in pose[0])
+    spawned = call(node, spawn, request)
     if not spawned.success:
         raise RuntimeError(spawned.message)
     t0 = time.monotonic()
@@ -357,14 +383,10 @@ def main(argv):
             description.nodes.append(
                 cell_description.recorder_node(os.path.join(args.out, 'session.mcap'))
             )
-        cell = runner.Cell(description, output=open(os.path.join(args.out, 'cell.log'), 'wb'))
-        cell.commands()
+        cell, outcome, thread = start(description, os.path.join(args.out, 'cell.log'))
     except (cell_description.CellDescriptionError, runner.RunnerError) as error:
         print(f'cell: {error}', file=sys.stderr)
         return 2
-    outcome = {}
-    thread = threading.Thread(target=lambda: outcome.update(result=cell.run()), daemon=True)
-    thread.start()
 
     def stop(sig, _frame):
         cell.request_stop(f'stopped by {signal.Signals(sig).name}')
@@ -375,13 +397,7 @@ def main(argv):
     node = rclpy.create_node('learn_job')
     rows = []
     try:
-        namespaces = (
-            [fleet.cell_namespace(k) for k in range(args.cells)] if args.cells > 1 else ['']
-        )
-        for namespace in namespaces:
-            status = wait_for_cell(node, args.timeout, namespace)
-            if status is None or status.missing:
-                break
+        status = wait_for_cells(node, args.timeout, args.cells)
         if status is None or status.missing:
             print(
                 f'cell: the cell did not come up: '
