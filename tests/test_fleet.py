@@ -32,6 +32,18 @@ def test_a_fleet_is_its_knowledge_once_and_every_other_node_once_per_cell():
     assert len({n.label for n in description.nodes}) == len(description.nodes)
 
 
+def test_a_fleet_splits_into_the_parts_each_machine_runs():
+    description = fleet.load(FLEET, cells=2)
+    parts = {name: fleet.part(description, name) for name in ('knowledge', 'cell_0', 'cell_1')}
+    assert sorted(n.name for n in parts['knowledge'].nodes) == sorted(fleet.KNOWLEDGE_SERVICES)
+    assert all(n.namespace == '/cell_1' for n in parts['cell_1'].nodes)
+    # every node of the fleet in exactly one part
+    labels = sorted(n.label for p in parts.values() for n in p.nodes)
+    assert labels == sorted(n.label for n in description.nodes)
+    with pytest.raises(cell_description.CellDescriptionError, match="no part 'cell_2'.*cell_1"):
+        fleet.part(description, 'cell_2')
+
+
 @pytest.mark.parametrize(
     'cells, knowledge, message',
     [

@@ -29,16 +29,21 @@ def resolve_cell_file(path):
     return path
 
 
-def run_cell(path, record='', fleet_path='', cells=None):
-    """Bring a cell (or a fleet of cells) up until Ctrl-C/SIGTERM or until one of its nodes
-    dies; with `record`, a cell_recorder writes the session's topics to that MCAP file."""
+def run_cell(path, record='', fleet_path='', cells=None, part=''):
+    """Bring a cell (or a fleet of cells, or one ``part`` of a fleet) up until
+    Ctrl-C/SIGTERM or until one of its nodes dies; with `record`, a cell_recorder writes
+    the session's topics to that MCAP file."""
     try:
+        if part and not fleet_path:
+            fail('--part is a part of a fleet: add --fleet FLEET.yaml')
         if fleet_path:
             from grasp_bringup import fleet
 
             if record:
                 fail('--record is for one cell; a fleet is not recorded yet')
             description = fleet.load(resolve_cell_file(fleet_path), cells)
+            if part:
+                description = fleet.part(description, part)
         else:
             description = cell_description.load(resolve_cell_file(path))
         if record:
@@ -59,7 +64,7 @@ def run_cell(path, record='', fleet_path='', cells=None):
 def cmd_up(args):
     if args.isolated:
         isolation.isolate_or_continue([sys.executable, *sys.orig_argv[1:]])
-    return run_cell(args.cell, args.record, args.fleet, args.cells)
+    return run_cell(args.cell, args.record, args.fleet, args.cells, args.part)
 
 
 def cmd_run(args):
@@ -205,6 +210,12 @@ def main(argv):
             'nodes (e.g. package://grasp_bringup/config/fleet.yaml)',
         )
         parser.add_argument('--cells', type=int, default=None, help="the fleet's number of cells")
+        parser.add_argument(
+            '--part',
+            default='',
+            help="only this part of the fleet: 'knowledge' or 'cell_K' (one machine of a "
+            'fleet across machines; docs/fleet.md)',
+        )
         return cmd_up(parser.parse_args(rest))
     if command == 'run':
         isolated = bool(rest) and rest[0] == '--isolated'

@@ -14,6 +14,8 @@ PostgreSQL across machines); every other node once per cell in ``/cell_K``, its 
 ``/clock`` remapped to ``/cell_K/clock`` and the knowledge services remapped to the shared
 nodes. Each cell's supervisor learns with its own eligibility traces (its fully qualified
 name is its episode id), and the store applies the cells' updates one after another.
+:func:`part` picks what one machine runs when the knowledge and the cells are on several
+(``./cell up --fleet F --part knowledge``, ``--part cell_0``; docs/fleet.md).
 """
 
 import dataclasses
@@ -69,6 +71,24 @@ def expand(cell, cells, knowledge=tuple(KNOWLEDGE_SERVICES)):
             remappings = {'/clock': f'{namespace}/clock', **to_shared, **node.remappings}
             nodes.append(dataclasses.replace(node, namespace=namespace, remappings=remappings))
     return cell_description.CellDescription(namespace='', nodes=nodes)
+
+
+KNOWLEDGE_PART = 'knowledge'
+
+
+def part(description, name):
+    """The nodes of one part of an expanded fleet: ``'knowledge'`` (the shared nodes, in the
+    root namespace) or a cell (``'cell_K'``): what one machine of a fleet runs."""
+    if name == KNOWLEDGE_PART:
+        nodes = [n for n in description.nodes if n.namespace == '/']
+    else:
+        nodes = [n for n in description.nodes if n.namespace == f'/{name}']
+    if not nodes:
+        cells = sorted({n.namespace.strip('/') for n in description.nodes} - {''})
+        raise CellDescriptionError(
+            f"no part '{name}' in the fleet (its parts: {KNOWLEDGE_PART}, {', '.join(cells)})"
+        )
+    return cell_description.CellDescription(namespace=description.namespace, nodes=nodes)
 
 
 def load(path, cells=None):

@@ -88,8 +88,12 @@ class _Child:
 class Cell:
     """A set of node processes that live and die together."""
 
-    def __init__(self, description, env=None, output=None):
+    def __init__(self, description, env=None, output=None, prefix=()):
+        """``prefix``: a command every node is run under, its arguments before the node's
+        (``nsenter --net=...``: the nodes run in another network namespace, tests'
+        second host)."""
         self.description = description
+        self.prefix = list(prefix)
         self.env = dict(os.environ if env is None else env)
         self.output = output or sys.stdout.buffer
         self.children = []
@@ -104,7 +108,12 @@ class Cell:
             result.append(
                 (
                     node.label,
-                    [exe, *node.arguments, *node.ros_arguments(self.description.namespace)],
+                    [
+                        *self.prefix,
+                        exe,
+                        *node.arguments,
+                        *node.ros_arguments(self.description.namespace),
+                    ],
                 )
             )
         return result

@@ -1,11 +1,12 @@
 """Launch a cell from its YAML description on a ROS install.
 
-Usage: ros2 launch grasp_bringup cell.launch.py [cell:=PATH] [fleet:=PATH [cells:=N]]
+Usage: ros2 launch grasp_bringup cell.launch.py [cell:=PATH] [fleet:=PATH [cells:=N] [part:=P]]
 
 Reads the same description as ``./cell up`` (grasp_bringup.cell_description), so both
 start the same nodes with the same parameters. ``fleet:=PATH``: a fleet description
 (grasp_bringup.fleet, e.g. config/fleet.yaml) in place of the cell; ``cells:=N`` overrides
-its number of cells.
+its number of cells; ``part:=knowledge`` or ``part:=cell_K``: only that part of the fleet
+(what one machine of a fleet across machines runs, docs/fleet.md).
 """
 
 import os
@@ -25,6 +26,9 @@ def _nodes(context):
     if fleet_path:
         cells = LaunchConfiguration('cells').perform(context)
         description = fleet.load(fleet_path, int(cells) if cells else None)
+        part = LaunchConfiguration('part').perform(context)
+        if part:
+            description = fleet.part(description, part)
     else:
         description = cell_description.load(LaunchConfiguration('cell').perform(context))
     actions = []
@@ -64,6 +68,9 @@ def generate_launch_description():
             ),
             DeclareLaunchArgument(
                 'cells', default_value='', description="number of the fleet's cells"
+            ),
+            DeclareLaunchArgument(
+                'part', default_value='', description="only 'knowledge' or 'cell_K' of the fleet"
             ),
             OpaqueFunction(function=_nodes),
         ]

@@ -1,5 +1,6 @@
 """A throwaway PostgreSQL server: ``initdb`` and ``pg_ctl`` in a temporary directory,
-reached only through a Unix socket there (no TCP port), torn down on close. The store's
+reached through a Unix socket there (and TCP only on an address it is given: the
+two-host test's private link), torn down on close. The store's
 tests run against it. No rclpy.
 
 PostgreSQL refuses to run as root. Where this process is root (a CI container, or inside
@@ -47,7 +48,14 @@ class TemporaryPostgres:
 
     USER = 'cell'
 
-    def __init__(self, directory=None):
+    PORT = 5432
+
+    def __init__(self, directory=None, listen='', clients=''):
+        """``listen``: an IP address to take TCP connections on as well (port 5432),
+        from the network ``clients`` (CIDR, trusted: only for private test networks)."""
+        if bool(listen) != bool(clients):
+            raise ValueError('listen and clients go together')
+        self.listen, self.clients = listen, clients
         self._own_directory = directory is None
         self.directory = directory or tempfile.mkdtemp(prefix='cell-pg-')
         self.data = os.path.join(self.directory, 'data')
@@ -65,7 +73,13 @@ class TemporaryPostgres:
         )
         if made.returncode:
             raise PostgresUnavailable(f'initdb failed: {made.stderr.strip()[-500:]}')
-        options = f"-k {self.directory} -c listen_addresses='' -c max_connections=100"
+        if self.clients:
+            with open(os.path.join(self.data, 'pg_hba.conf'), 'a') as hba:
+                hba.write(f'host all {self.USER} {self.clients} trust\n')
+        options = (
+            f"-k {self.directory} -c listen_addresses='{self.listen}' -p {self.PORT} "
+            '-c max_connections=100'
+        )
         log = os.path.join(self.directory, 'server.log')
         started = subprocess.run(
             _as_user([pg_ctl, '-D', self.data, '-o', options, '-l', log, '-w', 'start']), **run
@@ -79,15 +93,21 @@ class TemporaryPostgres:
     def url(self, database='postgres'):
         return f'postgresql://{self.USER}@/{database}?host={self.directory}'
 
-    def create_database(self, prefix='cell'):
-        """A new, empty database; its URL."""
+    def tcp_url(self, database):
+        """``database``'s URL through the TCP address (``listen``)."""
+        if not self.listen:
+            raise ValueError('this server takes no TCP connections (no listen address)')
+        return f'postgresql://{self.USER}@{self.listen}:{self.PORT}/{database}'
+
+    def create_database(self, prefix='cell', tcp=False):
+        """A new, empty database; its URL (``tcp``: through the TCP address)."""
         import psycopg
 
         self._databases += 1
         name = f'{prefix}_{os.getpid()}_{self._databases}'
         with psycopg.connect(self.url(), autocommit=True) as db:
             db.execute(f'CREATE DATABASE {name}')
-        return self.url(name)
+        return self.tcp_url(name) if tcp else self.url(name)
 
     def stop(self):
         if getattr(self, '_pg_ctl', None):
