@@ -1,5 +1,6 @@
 """SIGKILL each node of the cell at a random moment of a learning session; lose nothing.
 Run: ./cell bench kill_campaign [--rounds 1] [--seed 0] [--nodes NAME ...] [--out DIR]
+                                [--cells N] [--postgres]
 
 One store for the whole campaign. For every node of the default cell (or --nodes), every
 round: `./cell learn --keep-store` on two objects; once the session has committed its
@@ -10,9 +11,15 @@ every trial read before must still be there unchanged, no learner may have gone 
 pass. Then a short session on the same store must run to the end (exit 0), add trials,
 and start every learner from where the killed session left it. Prints one line per kill
 and the totals; with --out writes them to DIR/README-table.md.
+
+``--cells N``: the sessions run in a fleet of N cells (``./cell learn --cells N``: the
+objects learned at once in different cells, one set of knowledge nodes; a node of the
+cells is killed in cell_0). ``--postgres``: the store is a PostgreSQL server the campaign
+starts itself (grasp_common.postgres_server); it has no integrity check like SQLite's.
 """
 
 import argparse
+import contextlib
 import os
 import random
 import signal
@@ -26,16 +33,19 @@ import numpy as np
 
 from grasp_bringup import cell_description
 from grasp_bringup.testing import descendants
+from grasp_common.postgres_server import TemporaryPostgres
+from grasp_common.store import POSTGRES_SCHEMES
 
 ROOT = os.environ.get('CELL_ROOT', os.getcwd())
 CELL = os.path.join(ROOT, 'cell')
 DESCRIPTION = os.path.join(ROOT, 'src', 'grasp_bringup', 'config', 'cell.yaml')
 
 
-def learn(out, objects, presentations, steps):
+def learn(out, objects, presentations, steps, store, cells):
     return subprocess.Popen(
         [CELL, 'learn', '--out', out, '--keep-store', '--objects', *objects]
-        + ['--presentations', str(presentations), '--steps', str(steps)],
+        + ['--presentations', str(presentations), '--steps', str(steps)]
+        + ['--store', store, '--cells', str(cells)],
         stdout=subprocess.PIPE,
         stderr=subprocess.STDOUT,
         stdin=subprocess.DEVNULL,
@@ -44,20 +54,32 @@ def learn(out, objects, presentations, steps):
     )
 
 
-def snapshot(path):
-    """(trials [(id, record)], {learner: (steps, weights bytes)}) of the store at `path`."""
-    if not os.path.exists(path):
+def _connect(location):
+    """A read connection to the store and the errors that mean its schema is not there yet."""
+    if location.startswith(POSTGRES_SCHEMES):
+        import psycopg
+
+        return psycopg.connect(location, autocommit=True), (psycopg.errors.UndefinedTable,)
+    db = sqlite3.connect(f'file:{location}?mode=ro', uri=True, timeout=10.0)
+    return db, (sqlite3.OperationalError,)
+
+
+def snapshot(location):
+    """(trials [(id, record)], {learner: (steps, weights bytes)}) of the store."""
+    if not location.startswith(POSTGRES_SCHEMES) and not os.path.exists(location):
         return [], {}
-    db = sqlite3.connect(f'file:{path}?mode=ro', uri=True, timeout=10.0)
+    db, not_yet = _connect(location)
     try:
-        trials = db.execute('SELECT id, trial_id, record FROM trials ORDER BY id').fetchall()
+        trials = [
+            tuple(row) for row in db.execute('SELECT id, trial_id, record FROM trials ORDER BY id')
+        ]
         learners = {
-            name: (steps, weights)
+            name: (steps, bytes(weights))
             for name, steps, weights in db.execute(
                 'SELECT learner_id, steps, weights FROM learners'
             )
         }
-    except sqlite3.OperationalError:  # the schema is not written yet
+    except not_yet:  # the schema is not written yet
         return [], {}
     finally:
         db.close()
@@ -80,6 +102,8 @@ def went_back(before, after):
 
 
 def integrity(path):
+    if path.startswith(POSTGRES_SCHEMES):
+        return '-'
     db = sqlite3.connect(path, timeout=10.0)
     try:
         return db.execute('PRAGMA integrity_check').fetchone()[0]
@@ -100,13 +124,18 @@ def kill_one(node, executable, out, store, rng, args):
     """One kill; returns a dict of what was measured."""
     row = {'node': node, 'killed': False, 'lost_trials': 0, 'went_back': [], 'resumed': False}
     start = len(snapshot(store)[0])
-    job = learn(out, args.objects, 3, args.steps)
+    job = learn(out, args.objects, 3, args.steps, store, args.cells)
     try:
         if not wait_for_trials(store, start + 1, job):
             row['error'] = 'no trial committed: ' + job.communicate(timeout=60)[0][-400:]
             return row
         time.sleep(rng.uniform(0.0, 6.0))
-        pids = [pid for pid, command in descendants(job.pid) if executable in command]
+        pids = [
+            pid
+            for pid, command in descendants(job.pid)
+            if executable in command
+            and ('__ns:=/cell_' not in command or '__ns:=/cell_0' in command)
+        ]
         before = snapshot(store)
         if not pids:
             row['error'] = 'the session ended before the kill'
@@ -125,7 +154,7 @@ def kill_one(node, executable, out, store, rng, args):
     row['went_back'] = went_back(before[1], after[1])
     row['integrity'] = integrity(store)
     # the session goes on: a short one on the same store ends normally and adds trials
-    again = learn(out, args.objects[:1], 1, 2)
+    again = learn(out, args.objects[:1], 1, 2, store, args.cells)
     output, _ = again.communicate(timeout=600)
     resumed = snapshot(store)
     row['resumed'] = again.returncode == 0 and len(resumed[0]) > len(after[0])
@@ -144,6 +173,8 @@ def main():
     parser.add_argument('--objects', nargs='+', default=['ledge_3', 'l_shape'])
     parser.add_argument('--steps', type=int, default=6, help='steps_max per presentation')
     parser.add_argument('--out', help='directory for README-table.md')
+    parser.add_argument('--cells', type=int, default=1, help='learn in a fleet of N cells')
+    parser.add_argument('--postgres', action='store_true', help='the store on PostgreSQL')
     args = parser.parse_args()
     rng = random.Random(args.seed)
     specs = cell_description.load(DESCRIPTION).nodes
@@ -154,8 +185,12 @@ def main():
             sys.exit(f'unknown nodes: {", ".join(sorted(unknown))}')
         nodes = [(n, e) for n, e in nodes if n in args.nodes]
     rows, started = [], time.monotonic()
-    with tempfile.TemporaryDirectory() as out:
+    with tempfile.TemporaryDirectory() as out, contextlib.ExitStack() as stack:
         store = os.path.join(out, 'cell.db')
+        if args.postgres:
+            server = TemporaryPostgres().start()
+            stack.callback(server.stop)
+            store = server.create_database('kill_campaign')
         for round_ in range(args.rounds):
             for node, executable in nodes:
                 row = kill_one(node, executable, out, store, rng, args)
