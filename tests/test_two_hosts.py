@@ -1,8 +1,9 @@
 """Two machines on one (issue 18): the knowledge nodes and the PostgreSQL store on one
 host, a cell on another, joined by a link of their own (a veth pair between two network
 namespaces, grasp_bringup.host_link). DDS discovers across the link (UDP only: no shared
-memory), the remote cell's supervisor reaches PostgreSQL over TCP, and a learn_grasp goal
-in the remote cell learns the knowledge on the other side."""
+memory), each host reaches PostgreSQL over TLS with a role of its own
+(grasp_common.store_roles), and a learn_grasp goal in the remote cell learns the
+knowledge on the other side."""
 
 import json
 import os
@@ -36,7 +37,7 @@ def postgres(link):
     from grasp_common.postgres_server import PostgresUnavailable, TemporaryPostgres
 
     try:
-        server = TemporaryPostgres(listen=link.local, clients=link.network).start()
+        server = TemporaryPostgres(listen=link.local, clients=link.network, tls=True).start()
     except PostgresUnavailable as why:
         if os.environ.get('CELL_REQUIRE_POSTGRES') == '1':
             raise
@@ -47,20 +48,25 @@ def postgres(link):
 
 def test_a_cell_on_another_host_learns_the_knowledge_across_the_link(link, postgres, tmp_path):
     from grasp_common.store import Store
+    from grasp_common.store_roles import secure
 
-    database = postgres.create_database('hosts', tcp=True)  # the URL the remote cell uses
-    local = postgres.url(database.rsplit('/', 1)[1])  # the same database, by Unix socket
+    local = postgres.create_database('hosts')  # the owner's URL, by Unix socket
+    database = local.split('/')[3].split('?')[0]
+    secure(local, ('knowledge', 'k-secret'), {'cell_0': 'zero-secret'})
+    # each host its own role, over TLS: the knowledge nodes' and the remote cell's
+    knowledge_url = postgres.tcp_url(database, 'knowledge', 'k-secret')
+    cell_url = postgres.tcp_url(database, 'cell_0', 'zero-secret')
     description = fleet.load(FLEET, cells=1)
     env = dict(os.environ, **host_link.dds_environment())
     hosts = {
         'knowledge': runner.Cell(
             fleet.part(description, 'knowledge'),
-            env=dict(env, CELL_STORE=local),
+            env=dict(env, CELL_STORE=knowledge_url),
             output=open(tmp_path / 'knowledge.log', 'wb'),
         ),
         'cell_0': runner.Cell(
             fleet.part(description, 'cell_0'),
-            env=dict(env, CELL_STORE=database),
+            env=dict(env, CELL_STORE=cell_url),
             output=open(tmp_path / 'cell_0.log', 'wb'),
             prefix=link.prefix,
         ),
@@ -94,8 +100,9 @@ def test_a_cell_on_another_host_learns_the_knowledge_across_the_link(link, postg
     received, sent = (now - then for now, then in zip(link.traffic(), before, strict=True))
     assert received > 100_000 and sent > 100_000, 'the hosts talked across the link'
     store = Store(local)
-    # written across the link: the remote supervisor's trials (over TCP) ...
+    # written across the link: the remote supervisor's trials (over TLS, as cell_0) ...
     assert {t['object_name'] for t in store.trials()} == {'ledge_3'}
+    assert {c for (c,) in store._query('SELECT cell FROM trials')} == {'cell_0'}
     assert len(store.trials()) == row['trials']
     # ... and the knowledge nodes' learning from its calls (over DDS)
     assert store.load_traces('orientation', '/cell_0/grasp_supervisor') is not None

@@ -50,12 +50,15 @@ class TemporaryPostgres:
 
     PORT = 5432
 
-    def __init__(self, directory=None, listen='', clients=''):
+    def __init__(self, directory=None, listen='', clients='', tls=False):
         """``listen``: an IP address to take TCP connections on as well (port 5432),
-        from the network ``clients`` (CIDR, trusted: only for private test networks)."""
+        from the network ``clients`` (CIDR): trusted (only for private test networks), or
+        with ``tls`` only over TLS (a self-signed certificate made here) and a password."""
         if bool(listen) != bool(clients):
             raise ValueError('listen and clients go together')
-        self.listen, self.clients = listen, clients
+        if tls and not listen:
+            raise ValueError('tls is for TCP connections: give listen and clients')
+        self.listen, self.clients, self.tls = listen, clients, tls
         self._own_directory = directory is None
         self.directory = directory or tempfile.mkdtemp(prefix='cell-pg-')
         self.data = os.path.join(self.directory, 'data')
@@ -73,13 +76,27 @@ class TemporaryPostgres:
         )
         if made.returncode:
             raise PostgresUnavailable(f'initdb failed: {made.stderr.strip()[-500:]}')
-        if self.clients:
-            with open(os.path.join(self.data, 'pg_hba.conf'), 'a') as hba:
-                hba.write(f'host all {self.USER} {self.clients} trust\n')
         options = (
             f"-k {self.directory} -c listen_addresses='{self.listen}' -p {self.PORT} "
             '-c max_connections=100'
         )
+        if self.tls:
+            options += ' ' + self._certificate(run)
+        if self.clients:
+            entry = (
+                f'hostssl all all {self.clients} scram-sha-256'
+                if self.tls
+                else f'host all {self.USER} {self.clients} trust'
+            )
+            hba_path = os.path.join(self.data, 'pg_hba.conf')
+            with open(hba_path) as hba:
+                rules = hba.read()
+            if self.tls:  # only the TLS rule for TCP: initdb's trusts 127.0.0.1
+                rules = ''.join(
+                    line for line in rules.splitlines(True) if not line.startswith('host')
+                )
+            with open(hba_path, 'w') as hba:
+                hba.write(rules + entry + '\n')
         log = os.path.join(self.directory, 'server.log')
         started = subprocess.run(
             _as_user([pg_ctl, '-D', self.data, '-o', options, '-l', log, '-w', 'start']), **run
@@ -90,14 +107,36 @@ class TemporaryPostgres:
         self._pg_ctl = pg_ctl
         return self
 
+    def _certificate(self, run):
+        """A self-signed server certificate for ``listen`` (openssl); the server options."""
+        openssl = shutil.which('openssl')
+        if not openssl:
+            raise PostgresUnavailable('tls needs openssl (Debian: apt-get install openssl)')
+        crt, key = (os.path.join(self.data, f'server.{s}') for s in ('crt', 'key'))
+        made = subprocess.run(
+            [openssl, 'req', '-x509', '-newkey', 'rsa:2048', '-nodes', '-days', '2']
+            + ['-subj', f'/CN={self.listen}', '-keyout', key, '-out', crt],
+            **run,
+        )
+        if made.returncode:
+            raise PostgresUnavailable(f'no certificate: {made.stderr.strip()[-300:]}')
+        os.chmod(key, 0o600)
+        self.certificate = crt
+        return f'-c ssl=on -c ssl_cert_file={crt} -c ssl_key_file={key}'
+
     def url(self, database='postgres'):
         return f'postgresql://{self.USER}@/{database}?host={self.directory}'
 
-    def tcp_url(self, database):
-        """``database``'s URL through the TCP address (``listen``)."""
+    def tcp_url(self, database, user=None, password=None):
+        """``database``'s URL through the TCP address (``listen``); with ``tls``, as
+        ``user`` with ``password``, the server's certificate checked."""
         if not self.listen:
             raise ValueError('this server takes no TCP connections (no listen address)')
-        return f'postgresql://{self.USER}@{self.listen}:{self.PORT}/{database}'
+        login = f'{user or self.USER}:{password}' if password else (user or self.USER)
+        url = f'postgresql://{login}@{self.listen}:{self.PORT}/{database}'
+        if self.tls:
+            url += f'?sslmode=verify-ca&sslrootcert={self.certificate}'
+        return url
 
     def create_database(self, prefix='cell', tcp=False):
         """A new, empty database; its URL (``tcp``: through the TCP address)."""

@@ -178,7 +178,17 @@ class _Postgres:
                 # one schema creation at a time: concurrent CREATE TABLE IF NOT EXISTS
                 # can collide on PostgreSQL's catalog
                 self.db.execute('SELECT pg_advisory_xact_lock(7160317)')
+                # only the missing ones: a role that may not create tables (a cell's,
+                # grasp_common.store_roles) is refused even CREATE TABLE IF NOT EXISTS
+                present = {
+                    row[0]
+                    for row in self.db.execute(
+                        'SELECT tablename FROM pg_tables WHERE schemaname = current_schema()'
+                    )
+                }
                 for table, columns in TABLES.items():
+                    if table in present:
+                        continue
                     order = ', seq BIGSERIAL' if table == 'objects' else ''
                     columns = columns.format(order_column=order, **types)
                     self.db.execute(f'CREATE TABLE IF NOT EXISTS {table} ({columns})')
