@@ -98,6 +98,7 @@ class _Sqlite:
 
     placeholder = '?'
     lock_clause = ''  # BEGIN IMMEDIATE already holds the database's write lock
+    name_lock = ''  # the same
 
     def __init__(self, path, open_timeout):
         directory = os.path.dirname(os.path.abspath(path))
@@ -161,6 +162,8 @@ class _Postgres:
 
     placeholder = '%s'
     lock_clause = ' FOR UPDATE'
+    # a lock on a name whose row may not exist yet (FOR UPDATE locks only rows that do)
+    name_lock = 'SELECT pg_advisory_xact_lock(7160318, hashtext(?))'
     objects_order = 'seq'
 
     def __init__(self, url, open_timeout):
@@ -459,6 +462,34 @@ class Store:
             'data = excluded.data, updated = excluded.updated',
             (name, text, time.time()),
         )
+
+    def update_knowledge(self, name, update):
+        """Apply ``update(data or None) -> (data, result)`` to the knowledge base ``name`` as
+        last committed and commit what it returns, under a lock on the name: replicas of a
+        knowledge node (cells of a fleet) lose no update. An exception from ``update``
+        commits nothing. Returns ``(result, updated)``: ``updated`` as knowledge_updated
+        gives it from now on."""
+        with self._lock, self._backend.transaction():
+            if self._backend.name_lock:
+                self._backend.execute(self._backend.name_lock, (name,))
+            rows = self._backend.execute('SELECT data FROM knowledge WHERE name = ?', (name,))
+            try:
+                stored = json.loads(rows[0][0]) if rows else None
+            except ValueError:
+                raise StoreError(f"knowledge base '{name}' is malformed in the store") from None
+            data, result = update(stored)
+            updated = time.time()
+            self._backend.execute(
+                'INSERT INTO knowledge VALUES (?, ?, ?) ON CONFLICT(name) DO UPDATE SET '
+                'data = excluded.data, updated = excluded.updated',
+                (name, json.dumps(data, allow_nan=False), updated),
+            )
+        return result, updated
+
+    def knowledge_updated(self, name):
+        """When the knowledge base ``name`` was last committed (s since the epoch), or None."""
+        rows = self._query('SELECT updated FROM knowledge WHERE name = ?', (name,))
+        return rows[0][0] if rows else None
 
     def load_knowledge(self, name):
         """The knowledge base stored as ``name``, or None."""

@@ -21,7 +21,7 @@ from rclpy.node import Node
 
 from grasp_common import node_main, parameters
 from grasp_common.parameters import Parameter
-from grasp_common.store import STORE_URL, Store, default_store_url
+from grasp_common.store import STORE_URL, Store, StoreError, default_store_url
 from grasp_learner import kamon
 from grasp_learner.strategies import ImageSearch, scheme_for
 from grasp_msgs.msg import ObjectObservation
@@ -103,13 +103,9 @@ class KamonLearner(Node):
         self.params = parameters.build(kamon.SchemeParameters, values)
         self.rng = np.random.default_rng(values['seed'])
         self.store = Store(values['store_url'] or default_store_url())
-        stored = self.store.load_knowledge(KNOWLEDGE)
+        self._updated = self.store.knowledge_updated(KNOWLEDGE)
         try:
-            knowledge = (
-                kamon.KnowledgeBase.from_dict(stored, self.params)
-                if stored
-                else kamon.KnowledgeBase(self.params)
-            )
+            knowledge = self._knowledge(self.store.load_knowledge(KNOWLEDGE))
         except ValueError as error:
             raise RuntimeError(
                 f'the knowledge base in {self.store.path} is malformed ({error}); '
@@ -125,6 +121,25 @@ class KamonLearner(Node):
 
     def close(self):
         self.store.close()
+
+    def _knowledge(self, stored):
+        """The knowledge base from its stored form (None: a new, empty one); ValueError
+        when it is malformed."""
+        if not stored:
+            return kamon.KnowledgeBase(self.params)
+        return kamon.KnowledgeBase.from_dict(stored, self.params)
+
+    def _take_up(self):
+        """Take up the knowledge base another replica committed since this one last read
+        or wrote it (one small query when nothing changed)."""
+        updated = self.store.knowledge_updated(KNOWLEDGE)
+        if updated == self._updated:
+            return
+        try:
+            self.scheme.knowledge = self._knowledge(self.store.load_knowledge(KNOWLEDGE))
+            self._updated = updated
+        except ValueError as error:
+            self.get_logger().error(f'the stored knowledge base is malformed ({error}): kept mine')
 
     def _choose(self, request, response):
         obs = request.observation
@@ -154,6 +169,7 @@ class KamonLearner(Node):
             self.get_logger().warning(f'choose rejected: {error}')
             return response
         with self._lock:
+            self._take_up()
             scheme = (
                 scheme_for('heuristic', params=self.params, rng=self.rng)
                 if request.heuristic_only
@@ -185,14 +201,24 @@ class KamonLearner(Node):
             response.success, response.message = False, reason
             self.get_logger().warning(f'learn rejected: {reason}')
             return response
-        with self._lock:
-            # learn on a copy and commit it; only a committed knowledge base replaces the old one
-            knowledge = kamon.KnowledgeBase.from_dict(self.scheme.knowledge.to_dict(), self.params)
+
+        def apply(stored):
+            # learn on the last committed knowledge base (another replica's updates
+            # included) and commit it; only a committed one replaces this node's
+            knowledge = self._knowledge(stored)
             happened = knowledge.update(
                 list(request.location), list(request.quality), request.grade
             )
-            self.store.save_knowledge(KNOWLEDGE, knowledge.to_dict())
-            self.scheme.knowledge = knowledge
+            return knowledge.to_dict(), (knowledge, happened)
+
+        with self._lock:
+            try:
+                (knowledge, happened), updated = self.store.update_knowledge(KNOWLEDGE, apply)
+            except (ValueError, StoreError) as error:
+                response.success, response.message = False, f'not learned: {error}'
+                self.get_logger().error(response.message)
+                return response
+            self.scheme.knowledge, self._updated = knowledge, updated
         response.success = True
         response.stored = happened['stored']
         response.matched, response.deleted = len(happened['matched']), len(happened['deleted'])

@@ -202,3 +202,35 @@ def test_a_learner_killed_mid_update_leaves_exactly_its_first_updates(fresh_stor
     for _ in range(version - 1):
         _apply(replay, *_transition(POSITION, rng))
     assert np.array_equal(store.load_learner('shared')[2], replay.sarsa.q.weights)
+
+
+def _append_to_knowledge(location, worker, count):
+    store = Store(location)
+    for k in range(count):
+        store.update_knowledge(
+            'kamon', lambda data, k=k: ({'log': (data or {'log': []})['log'] + [[worker, k]]}, k)
+        )
+
+
+def test_replicas_updating_one_knowledge_base_at_once_lose_no_update(store_location):
+    context = multiprocessing.get_context('spawn')
+    workers = [
+        context.Process(target=_append_to_knowledge, args=(store_location, w, 15))
+        for w in range(3)
+    ]
+    for worker in workers:
+        worker.start()
+    for worker in workers:
+        worker.join(120)
+        assert worker.exitcode == 0
+    store = Store(store_location)
+    log = store.load_knowledge('kamon')['log']
+    assert len(log) == 45  # every update on top of the last one committed
+    for w in range(3):
+        assert [k for who, k in log if who == w] == list(range(15))
+    # an update that raises commits nothing
+    before = store.knowledge_updated('kamon')
+    with pytest.raises(ValueError):
+        store.update_knowledge('kamon', lambda data: (_ for _ in ()).throw(ValueError('no')))
+    assert store.knowledge_updated('kamon') == before
+    assert len(store.load_knowledge('kamon')['log']) == 45
