@@ -74,6 +74,10 @@ def test_every_node_ends_with_exit_code_0_on_a_stop_signal(tmp_path, ros_node, f
             try:
                 _, stderr = p.communicate(timeout=30)
             except subprocess.TimeoutExpired:
+                # a node that hangs in its clean-up: its threads' stacks (node_main
+                # registers faulthandler on SIGUSR1) into the failure's message
+                p.send_signal(signal.SIGUSR1)
+                time.sleep(1.0)
                 p.kill()
                 _, stderr = p.communicate()
             codes[name] = p.returncode
