@@ -45,3 +45,27 @@ def test_a_recorded_session_holds_one_valuation_per_stored_trial(tmp_path):
 
 def seconds(stamp):
     return stamp.sec + stamp.nanosec * 1e-9
+
+
+def test_a_recorded_fleet_session_holds_each_cells_trials_in_its_own_file(tmp_path):
+    job = run_cell_command(
+        'learn',
+        '--out',
+        str(tmp_path),
+        *'--cells 2 --objects ledge_3 ledge_5 --presentations 1 --steps 2 --record'.split(),
+        timeout=600,
+    )
+    assert job.returncode == 0, (job.stdout + job.stderr)[-3000:]
+    trials = Store(str(tmp_path / 'cell.db')).trials()
+    for k, name in enumerate(['ledge_3', 'ledge_5']):  # object i in cell i mod 2
+        with open(tmp_path / f'session_cell_{k}.mcap', 'rb') as f:
+            reader = make_reader(f)
+            topics = {c.topic for c in reader.get_summary().channels.values()}
+            assert f'/cell_{k}/self_valuation/valuation' in topics
+            assert not any(t.startswith(f'/cell_{1 - k}/') for t in topics)
+            valuations = [
+                deserialize_message(m.data, GraspValuation).trial_id
+                for _, _, m in reader.iter_messages(topics=[f'/cell_{k}/self_valuation/valuation'])
+            ]
+        mine = [t['trial_id'] for t in trials if t['object_name'] == name]
+        assert mine and valuations == mine

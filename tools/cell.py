@@ -39,11 +39,11 @@ def run_cell(path, record='', fleet_path='', cells=None, part=''):
         if fleet_path:
             from grasp_bringup import fleet
 
-            if record:
-                fail('--record is for one cell; a fleet is not recorded yet')
             description = fleet.load(resolve_cell_file(fleet_path), cells)
             if part:
                 description = fleet.part(description, part)
+            if record:  # one recording per cell: RECORD_cell_K.mcap
+                description, record = fleet.with_recorders(description, record), ''
         else:
             description = cell_description.load(resolve_cell_file(path))
         if record:
@@ -200,7 +200,8 @@ def main(argv):
             '--record',
             metavar='FILE.mcap',
             default='',
-            help="record the cell's sensor and trial topics to this MCAP file (cell_recorder)",
+            help="record the cell's sensor and trial topics to this MCAP file (cell_recorder; "
+            'a fleet: FILE_cell_K.mcap per cell)',
         )
         parser.add_argument(
             '--fleet',

@@ -91,6 +91,19 @@ def part(description, name):
     return cell_description.CellDescription(namespace=description.namespace, nodes=nodes)
 
 
+def with_recorders(description, path):
+    """``description`` (a fleet, or a part of one) with a cell_recorder in each of its
+    cells' namespaces: cell K's topics to ``BASE_cell_K.mcap`` for ``path`` BASE.mcap."""
+    base = os.path.splitext(path)[0]
+    namespaces = sorted({n.namespace for n in description.nodes} - {'/', '', None})
+    nodes = list(description.nodes)
+    for namespace in namespaces:
+        spec = cell_description.recorder_node(f'{base}_{namespace.strip("/")}.mcap')
+        remappings = {'/clock': f'{namespace}/clock'}
+        nodes.append(dataclasses.replace(spec, namespace=namespace, remappings=remappings))
+    return cell_description.CellDescription(namespace=description.namespace, nodes=nodes)
+
+
 def load(path, cells=None):
     """Read a fleet description (``cells``: overrides its count) and expand it."""
     try:

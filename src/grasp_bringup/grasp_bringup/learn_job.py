@@ -349,7 +349,8 @@ def main(argv):
     parser.add_argument(
         '--record',
         action='store_true',
-        help="record the session's sensor and trial topics to OUT/session.mcap (cell_recorder)",
+        help="record the session's sensor and trial topics to OUT/session.mcap (cell_recorder; "
+        'a fleet: OUT/session_cell_K.mcap per cell)',
     )
     parser.add_argument(
         '--cells',
@@ -361,8 +362,6 @@ def main(argv):
     args = parser.parse_args(argv)
     if args.cells < 1:
         parser.error('--cells must be at least 1')
-    if args.cells > 1 and args.record:
-        parser.error('--record is for one cell; a fleet is not recorded yet')
     os.makedirs(args.out, exist_ok=True)
     store = args.store or os.path.join(args.out, 'cell.db')
     if store.startswith(POSTGRES_SCHEMES):
@@ -379,10 +378,11 @@ def main(argv):
         description = cell_description.load(args.cell)
         if args.cells > 1:
             description = fleet.expand(description, args.cells)
-        if args.record:
-            description.nodes.append(
-                cell_description.recorder_node(os.path.join(args.out, 'session.mcap'))
-            )
+        recording = os.path.join(args.out, 'session.mcap')
+        if args.record and args.cells > 1:
+            description = fleet.with_recorders(description, recording)
+        elif args.record:
+            description.nodes.append(cell_description.recorder_node(recording))
         cell, outcome, thread = start(description, os.path.join(args.out, 'cell.log'))
     except (cell_description.CellDescriptionError, runner.RunnerError) as error:
         print(f'cell: {error}', file=sys.stderr)
@@ -470,11 +470,18 @@ def main(argv):
     if rows:
         plot_curves(rows, os.path.join(args.out, 'learning_curves.png'))
     print(f'cell: wrote {args.out}/learn.csv and learning_curves.png')
-    recorded = os.path.join(args.out, 'session.mcap')
-    if args.record and os.path.exists(recorded) and total:
-        size = os.path.getsize(recorded)
-        per_trial = size / total / 1e3
-        print(f'cell: recorded {recorded}: {size / 1e6:.1f} MB, {per_trial:.0f} kB a trial')
+    if args.record and total:
+        names = (
+            ['session.mcap']
+            if args.cells == 1
+            else [f'session_cell_{k}.mcap' for k in range(args.cells)]
+        )
+        recorded = [os.path.join(args.out, n) for n in names]
+        size = sum(os.path.getsize(r) for r in recorded if os.path.exists(r))
+        print(
+            f'cell: recorded {", ".join(recorded)}: {size / 1e6:.1f} MB, '
+            f'{size / total / 1e3:.0f} kB a trial'
+        )
     if os.environ.get('CELL_ROOT') and headline.refresh(os.environ['CELL_ROOT']):
         print('cell: README.md headline results updated from it')
     return 0
