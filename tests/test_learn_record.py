@@ -8,15 +8,14 @@ from grasp_common.store import Store
 from grasp_msgs.msg import GraspValuation, TrialPhase
 
 
-def test_a_recorded_session_holds_one_valuation_per_stored_trial(tmp_path):
-    job = run_cell_command(
-        'learn',
-        '--out',
-        str(tmp_path),
-        *'--objects ledge_3 --presentations 1 --steps 3 --record'.split(),
-        timeout=600,
-    )
+def _learn_recorded(out, options):
+    job = run_cell_command('learn', '--out', str(out), *options.split(), '--record', timeout=600)
     assert job.returncode == 0, (job.stdout + job.stderr)[-3000:]
+    return job
+
+
+def test_a_recorded_session_holds_one_valuation_per_stored_trial(tmp_path):
+    job = _learn_recorded(tmp_path, '--objects ledge_3 --presentations 1 --steps 3')
     assert 'kB a trial' in job.stdout
     trials = Store(str(tmp_path / 'cell.db')).trials()
     with open(tmp_path / 'session.mcap', 'rb') as f:
@@ -48,14 +47,7 @@ def seconds(stamp):
 
 
 def test_a_recorded_fleet_session_holds_each_cells_trials_in_its_own_file(tmp_path):
-    job = run_cell_command(
-        'learn',
-        '--out',
-        str(tmp_path),
-        *'--cells 2 --objects ledge_3 ledge_5 --presentations 1 --steps 2 --record'.split(),
-        timeout=600,
-    )
-    assert job.returncode == 0, (job.stdout + job.stderr)[-3000:]
+    _learn_recorded(tmp_path, '--cells 2 --objects ledge_3 ledge_5 --presentations 1 --steps 2')
     trials = Store(str(tmp_path / 'cell.db')).trials()
     for k, name in enumerate(['ledge_3', 'ledge_5']):  # object i in cell i mod 2
         with open(tmp_path / f'session_cell_{k}.mcap', 'rb') as f:

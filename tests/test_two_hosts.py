@@ -34,14 +34,9 @@ def link():
 
 @pytest.fixture
 def postgres(link):
-    from grasp_common.postgres_server import PostgresUnavailable, TemporaryPostgres
+    from grasp_common.postgres_server import start_for_test
 
-    try:
-        server = TemporaryPostgres(listen=link.local, clients=link.network, tls=True).start()
-    except PostgresUnavailable as why:
-        if os.environ.get('CELL_REQUIRE_POSTGRES') == '1':
-            raise
-        pytest.skip(str(why))
+    server = start_for_test(listen=link.local, clients=link.network, tls=True)
     yield server
     server.stop()
 

@@ -165,3 +165,16 @@ class TemporaryPostgres:
     def __exit__(self, *exc):
         self.stop()
         return False
+
+
+def start_for_test(**options):
+    """A started TemporaryPostgres(**options) for a test, or the test skipped with the
+    reason; where CELL_REQUIRE_POSTGRES=1 (.ci/run) it fails instead."""
+    import pytest
+
+    try:
+        return TemporaryPostgres(**options).start()
+    except PostgresUnavailable as error:
+        if os.environ.get('CELL_REQUIRE_POSTGRES') == '1':
+            pytest.fail(f'PostgreSQL is required here (CELL_REQUIRE_POSTGRES=1): {error}')
+        pytest.skip(f'no PostgreSQL server here: {error}')

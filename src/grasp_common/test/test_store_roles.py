@@ -4,7 +4,6 @@ learner; the knowledge role writes the learners and no trial; no connection with
 or with a wrong password. Against a real server (TCP on loopback, a self-signed
 certificate)."""
 
-import os
 
 import numpy as np
 import pytest
@@ -17,14 +16,9 @@ PASSWORDS = {'knowledge': 'k-secret', 'cell_0': 'zero-secret', 'cell_1': 'one-se
 
 @pytest.fixture(scope='module')
 def server():
-    from grasp_common.postgres_server import PostgresUnavailable, TemporaryPostgres
+    from grasp_common.postgres_server import start_for_test
 
-    try:
-        made = TemporaryPostgres(listen='127.0.0.1', clients='127.0.0.1/32', tls=True).start()
-    except PostgresUnavailable as why:
-        if os.environ.get('CELL_REQUIRE_POSTGRES') == '1':
-            raise
-        pytest.skip(str(why))
+    made = start_for_test(listen='127.0.0.1', clients='127.0.0.1/32', tls=True)
     yield made
     made.stop()
 

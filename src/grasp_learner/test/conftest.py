@@ -3,21 +3,15 @@ once on a SQLite file and once on a real PostgreSQL server started for the sessi
 (grasp_common.postgres_server). Without PostgreSQL here those cases are skipped, with the
 reason; ``CELL_REQUIRE_POSTGRES=1`` (set by ``.ci/run``) makes that a failure instead."""
 
-import os
 
 import pytest
 
 
 @pytest.fixture(scope='session')
 def postgres_server():
-    from grasp_common.postgres_server import PostgresUnavailable, TemporaryPostgres
+    from grasp_common.postgres_server import start_for_test
 
-    try:
-        server = TemporaryPostgres().start()
-    except PostgresUnavailable as error:
-        if os.environ.get('CELL_REQUIRE_POSTGRES') == '1':
-            pytest.fail(f'PostgreSQL is required here (CELL_REQUIRE_POSTGRES=1): {error}')
-        pytest.skip(f'no PostgreSQL server here: {error}')
+    server = start_for_test()
     yield server
     server.stop()
 
