@@ -4,7 +4,6 @@ learner; the knowledge role writes the learners and no trial; no connection with
 or with a wrong password. Against a real server (TCP on loopback, a self-signed
 certificate)."""
 
-
 import numpy as np
 import pytest
 

@@ -3,7 +3,6 @@ once on a SQLite file and once on a real PostgreSQL server started for the sessi
 (grasp_common.postgres_server). Without PostgreSQL here those cases are skipped, with the
 reason; ``CELL_REQUIRE_POSTGRES=1`` (set by ``.ci/run``) makes that a failure instead."""
 
-
 import pytest
 
 
