@@ -42,6 +42,8 @@ def postgres(link):
 
 
 def test_a_cell_on_another_host_learns_the_knowledge_across_the_link(link, postgres, tmp_path):
+    import psycopg
+
     from grasp_common.store import Store
     from grasp_common.store_roles import secure
 
@@ -97,7 +99,8 @@ def test_a_cell_on_another_host_learns_the_knowledge_across_the_link(link, postg
     store = Store(local)
     # written across the link: the remote supervisor's trials (over TLS, as cell_0) ...
     assert {t['object_name'] for t in store.trials()} == {'ledge_3'}
-    assert {c for (c,) in store._query('SELECT cell FROM trials')} == {'cell_0'}
+    with psycopg.connect(local) as db:
+        assert db.execute('SELECT DISTINCT cell FROM trials').fetchall() == [('cell_0',)]
     assert len(store.trials()) == row['trials']
     # ... and the knowledge nodes' learning from its calls (over DDS)
     assert store.load_traces('orientation', '/cell_0/grasp_supervisor') is not None

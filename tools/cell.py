@@ -43,11 +43,11 @@ def run_cell(path, record='', fleet_path='', cells=None, part=''):
             if part:
                 description = fleet.part(description, part)
             if record:  # one recording per cell: RECORD_cell_K.mcap
-                description, record = fleet.with_recorders(description, record), ''
+                description = fleet.with_recorders(description, record)
         else:
             description = cell_description.load(resolve_cell_file(path))
-        if record:
-            description.nodes.append(cell_description.recorder_node(record))
+            if record:
+                description.nodes.append(cell_description.recorder_node(record))
         cell = runner.Cell(description)
         cell.commands()
     except (cell_description.CellDescriptionError, runner.RunnerError) as error:

@@ -76,6 +76,23 @@ def wait_for_cells(node, timeout, cells):
     return status
 
 
+def wait_for_recorders(node, timeout, cells):
+    """Wait until each cell's cell_recorder subscribes to its valuations (it subscribes
+    once it sees a topic's publisher): a trial before that would be missing from the
+    recording. The namespaces whose recorder did not."""
+    namespaces = [fleet.cell_namespace(k) for k in range(cells)] if cells > 1 else ['']
+
+    def recording(namespace):
+        topic = f'{namespace}/self_valuation/valuation'
+        return any(
+            info.node_name == 'cell_recorder'
+            for info in node.get_subscriptions_info_by_topic(topic)
+        )
+
+    spin_until(node, lambda: all(recording(ns) for ns in namespaces), timeout)
+    return [ns or '/' for ns in namespaces if not recording(ns)]
+
+
 def start(description, log_path):
     """Start a cell (or fleet) description's processes in a thread: ``(cell, outcome,
     thread)``, ``outcome`` holding 'result' once the cell stopped."""
@@ -138,9 +155,10 @@ def present(node, namespace, plan, args, store, outcome, log=None):
     client = ActionClient(node, LearnGrasp, f'{prefix}learn_grasp')
     client.wait_for_server(timeout_sec=60.0)
     rows = []
+    clients = spawn, remove, truth, client
     with contextlib.closing(Store(store)) as stored:
         for presentation, name, *pose in plan:
-            clients = spawn, remove, truth, client
+            pose = pose[0] if pose else None
             rows.append(
                 _present_one(node, clients, presentation, name, pose, args, stored, outcome, log)
             )
@@ -156,11 +174,11 @@ def present(node, namespace, plan, args, store, outcome, log=None):
 
 
 def _present_one(node, clients, presentation, name, pose, args, store, outcome, log):
-    """One presentation of ``present``: its report row."""
+    """One presentation of ``present`` (``pose``: None, a random one): its report row."""
     spawn, remove, truth, client = clients
-    request = SpawnObject.Request(name=name, random_pose=not pose)
-    if pose:
-        request.pose.x, request.pose.y, request.pose.yaw = (float(v) for v in pose[0])
+    request = SpawnObject.Request(name=name, random_pose=pose is None)
+    if pose is not None:
+        request.pose.x, request.pose.y, request.pose.yaw = (float(v) for v in pose)
     spawned = call(node, spawn, request)
     if not spawned.success:
         raise RuntimeError(spawned.message)
@@ -405,6 +423,10 @@ def main(argv):
                 f' (logs: {args.out}/cell.log)',
                 file=sys.stderr,
             )
+            return 1
+        silent = wait_for_recorders(node, args.timeout, args.cells) if args.record else []
+        if silent:
+            print(f'cell: the recorder of {", ".join(silent)} did not start', file=sys.stderr)
             return 1
         print(
             f'cell: up with {len(status.nodes)} nodes; learning on {", ".join(args.objects)} '

@@ -14,6 +14,7 @@ import os
 import shutil
 import subprocess
 import tempfile
+import unittest
 
 
 class PostgresUnavailable(RuntimeError):
@@ -169,12 +170,13 @@ class TemporaryPostgres:
 
 def start_for_test(**options):
     """A started TemporaryPostgres(**options) for a test, or the test skipped with the
-    reason; where CELL_REQUIRE_POSTGRES=1 (.ci/run) it fails instead."""
-    import pytest
-
+    reason (unittest.SkipTest, which pytest takes as a skip); where CELL_REQUIRE_POSTGRES=1
+    (.ci/run) it fails instead."""
     try:
         return TemporaryPostgres(**options).start()
     except PostgresUnavailable as error:
         if os.environ.get('CELL_REQUIRE_POSTGRES') == '1':
-            pytest.fail(f'PostgreSQL is required here (CELL_REQUIRE_POSTGRES=1): {error}')
-        pytest.skip(f'no PostgreSQL server here: {error}')
+            raise PostgresUnavailable(
+                f'PostgreSQL is required here (CELL_REQUIRE_POSTGRES=1): {error}'
+            ) from None
+        raise unittest.SkipTest(f'no PostgreSQL server here: {error}') from None

@@ -454,14 +454,21 @@ class Store:
             ) from None
 
     # ------------------------------------------------------------ Kamon's knowledge base
+    _UPSERT_KNOWLEDGE = (
+        'INSERT INTO knowledge VALUES (?, ?, ?) ON CONFLICT(name) DO UPDATE SET '
+        'data = excluded.data, updated = excluded.updated'
+    )
+
+    @staticmethod
+    def _decode_knowledge(name, rows):
+        try:
+            return json.loads(rows[0][0]) if rows else None
+        except ValueError:
+            raise StoreError(f"knowledge base '{name}' is malformed in the store") from None
+
     def save_knowledge(self, name, data):
         """Store (or replace) a knowledge base (a JSON-able dict) in one commit."""
-        text = json.dumps(data, allow_nan=False)
-        self._query(
-            'INSERT INTO knowledge VALUES (?, ?, ?) ON CONFLICT(name) DO UPDATE SET '
-            'data = excluded.data, updated = excluded.updated',
-            (name, text, time.time()),
-        )
+        self._query(self._UPSERT_KNOWLEDGE, (name, json.dumps(data, allow_nan=False), time.time()))
 
     def update_knowledge(self, name, update):
         """Apply ``update(data or None) -> (data, result)`` to the knowledge base ``name`` as
@@ -473,16 +480,10 @@ class Store:
             if self._backend.name_lock:
                 self._backend.execute(self._backend.name_lock, (name,))
             rows = self._backend.execute('SELECT data FROM knowledge WHERE name = ?', (name,))
-            try:
-                stored = json.loads(rows[0][0]) if rows else None
-            except ValueError:
-                raise StoreError(f"knowledge base '{name}' is malformed in the store") from None
-            data, result = update(stored)
+            data, result = update(self._decode_knowledge(name, rows))
             updated = time.time()
             self._backend.execute(
-                'INSERT INTO knowledge VALUES (?, ?, ?) ON CONFLICT(name) DO UPDATE SET '
-                'data = excluded.data, updated = excluded.updated',
-                (name, json.dumps(data, allow_nan=False), updated),
+                self._UPSERT_KNOWLEDGE, (name, json.dumps(data, allow_nan=False), updated)
             )
         return result, updated
 
@@ -494,9 +495,4 @@ class Store:
     def load_knowledge(self, name):
         """The knowledge base stored as ``name``, or None."""
         rows = self._query('SELECT data FROM knowledge WHERE name = ?', (name,))
-        if not rows:
-            return None
-        try:
-            return json.loads(rows[0][0])
-        except ValueError:
-            raise StoreError(f"knowledge base '{name}' is malformed in the store") from None
+        return self._decode_knowledge(name, rows)

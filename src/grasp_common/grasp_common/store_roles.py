@@ -29,7 +29,10 @@ KNOWLEDGE_WRITES = ('learners', 'traces', 'objects', 'knowledge')
 CELL_WRITES = ('grasps',)
 
 
-def _role(db, sql, name, password):
+def _role(db, name, password):
+    """Create the login role ``name``, or set its password if it exists."""
+    from psycopg import sql
+
     exists = db.execute('SELECT 1 FROM pg_roles WHERE rolname = %s', (name,)).fetchall()
     verb = 'ALTER' if exists else 'CREATE'
     db.execute(
@@ -60,7 +63,7 @@ def secure(url, knowledge, cells):
             'CREATE POLICY trials_own ON trials FOR INSERT WITH CHECK (cell = current_user)'
         )
         everything = sql.SQL('ALL TABLES IN SCHEMA public')
-        _role(db, sql, *knowledge)
+        _role(db, *knowledge)
         name = sql.Identifier(knowledge[0])
         db.execute(sql.SQL('GRANT SELECT ON {} TO {}').format(everything, name))
         for table in KNOWLEDGE_WRITES:
@@ -71,7 +74,7 @@ def secure(url, knowledge, cells):
             )
         db.execute(sql.SQL('GRANT USAGE ON ALL SEQUENCES IN SCHEMA public TO {}').format(name))
         for cell, password in cells.items():
-            _role(db, sql, cell, password)
+            _role(db, cell, password)
             name = sql.Identifier(cell)
             db.execute(sql.SQL('GRANT SELECT ON {} TO {}').format(everything, name))
             db.execute(sql.SQL('GRANT INSERT ON trials TO {}').format(name))

@@ -138,7 +138,7 @@ class KamonLearner(Node):
         try:
             self.scheme.knowledge = self._knowledge(self.store.load_knowledge(KNOWLEDGE))
             self._updated = updated
-        except ValueError as error:
+        except (ValueError, StoreError) as error:
             self.get_logger().error(f'the stored knowledge base is malformed ({error}): kept mine')
 
     def _choose(self, request, response):
