@@ -48,11 +48,10 @@ def test_a_cell_on_another_host_learns_the_knowledge_across_the_link(link, postg
     from grasp_common.store_roles import secure
 
     local = postgres.create_database('hosts')  # the owner's URL, by Unix socket
-    database = local.split('/')[3].split('?')[0]
     secure(local, ('knowledge', 'k-secret'), {'cell_0': 'zero-secret'})
     # each host its own role, over TLS: the knowledge nodes' and the remote cell's
-    knowledge_url = postgres.tcp_url(database, 'knowledge', 'k-secret')
-    cell_url = postgres.tcp_url(database, 'cell_0', 'zero-secret')
+    knowledge_url = postgres.tcp_url(local, 'knowledge', 'k-secret')
+    cell_url = postgres.tcp_url(local, 'cell_0', 'zero-secret')
     description = fleet.load(FLEET, cells=1)
     env = dict(os.environ, **host_link.dds_environment())
     hosts = {

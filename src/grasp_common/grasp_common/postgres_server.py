@@ -15,6 +15,7 @@ import shutil
 import subprocess
 import tempfile
 import unittest
+import urllib.parse
 
 
 class PostgresUnavailable(RuntimeError):
@@ -128,26 +129,28 @@ class TemporaryPostgres:
     def url(self, database='postgres'):
         return f'postgresql://{self.USER}@/{database}?host={self.directory}'
 
-    def tcp_url(self, database, user=None, password=None):
-        """``database``'s URL through the TCP address (``listen``); with ``tls``, as
-        ``user`` with ``password``, the server's certificate checked."""
+    def tcp_url(self, database_url, user=None, password=None):
+        """The same database as ``database_url`` (create_database's) through the TCP
+        address (``listen``); with ``tls``, as ``user`` with ``password``, the server's
+        certificate checked."""
         if not self.listen:
             raise ValueError('this server takes no TCP connections (no listen address)')
+        database = urllib.parse.urlsplit(database_url).path.lstrip('/')
         login = f'{user or self.USER}:{password}' if password else (user or self.USER)
         url = f'postgresql://{login}@{self.listen}:{self.PORT}/{database}'
         if self.tls:
             url += f'?sslmode=verify-ca&sslrootcert={self.certificate}'
         return url
 
-    def create_database(self, prefix='cell', tcp=False):
-        """A new, empty database; its URL (``tcp``: through the TCP address)."""
+    def create_database(self, prefix='cell'):
+        """A new, empty database; its URL (by the Unix socket, as the owner)."""
         import psycopg
 
         self._databases += 1
         name = f'{prefix}_{os.getpid()}_{self._databases}'
         with psycopg.connect(self.url(), autocommit=True) as db:
             db.execute(f'CREATE DATABASE {name}')
-        return self.tcp_url(name) if tcp else self.url(name)
+        return self.url(name)
 
     def stop(self):
         if getattr(self, '_pg_ctl', None):

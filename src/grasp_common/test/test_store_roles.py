@@ -26,13 +26,12 @@ def server():
 def fleet_store(server):
     """``url(role)``: a secured store's URL for that role, over TLS."""
     owner = server.create_database('roles')
-    database = owner.split('/')[3].split('?')[0]
     secure(
         owner,
         ('knowledge', PASSWORDS['knowledge']),
         {c: PASSWORDS[c] for c in PASSWORDS if c != 'knowledge'},
     )
-    return lambda role, password=None: server.tcp_url(database, role, password or PASSWORDS[role])
+    return lambda role, password=None: server.tcp_url(owner, role, password or PASSWORDS[role])
 
 
 def _trial(store, trial_id, name='ledge_3'):
