@@ -1,5 +1,5 @@
 """Time per image of the vision pipeline at 320x240 and 640x480.
-Run: ./cell bench vision [--images N]
+Run: ./cell bench vision [--images N] [--repeats K]
 
 Renders catalog objects in the plain simulated cell (rendering is not timed), then times
 the observation (segmentation, metric silhouette, contour) and the medial-axis tree.
@@ -58,18 +58,22 @@ def images(width, height, count):
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument('--images', type=int, default=10)
+    parser.add_argument('--repeats', type=int, default=3, help='times each image is analysed')
     args = parser.parse_args()
     print(f'vision time per image ({args.images} images of {", ".join(OBJECTS)}; one core):')
     for width, height in ((320, 240), (640, 480)):
         observe, tree = [], []
-        for rgb, depth, camera in images(width, height, args.images):
-            start = time.perf_counter()
-            result = silhouette.extract(rgb, depth, camera)
-            middle = time.perf_counter()
-            medial_axis_tree.medial_axis_tree(result)
-            observe.append(middle - start)
-            tree.append(time.perf_counter() - middle)
-        for name, times in (('observation', observe), ('medial-axis tree', tree)):
+        rendered = images(width, height, args.images)
+        for _ in range(args.repeats):
+            for rgb, depth, camera in rendered:
+                start = time.perf_counter()
+                result = silhouette.extract(rgb, depth, camera)
+                middle = time.perf_counter()
+                medial_axis_tree.medial_axis_tree(result)
+                observe.append(middle - start)
+                tree.append(time.perf_counter() - middle)
+        both = np.add(observe, tree)
+        for name, times in (('observation', observe), ('medial-axis tree', tree), ('both', both)):
             t = np.array(times) * 1000
             print(
                 f'  {width}x{height} {name:17s}: median {np.median(t):6.1f} ms, max '

@@ -74,20 +74,21 @@ class PinholeCamera:
         r = self.rotation[2]  # the table z of the optical axes
         return self.position[2] + (r[0] * u[None, :] + r[1] * v[:, None] + r[2]) * depth
 
-    def plane_projector(self, x, y):
-        """``at(z) -> (u, v)``: :meth:`project` of the points ``(x, y, z)`` for one grid of
-        ``(x, y)`` at many heights ``z`` (the projection is affine in z before the divide)."""
-        base = (np.stack([x, y, np.zeros_like(x)], axis=-1) - self.position) @ self.rotation
-        r = self.rotation[2]
-
-        def at(z):
-            depth = base[..., 2] + z * r[2]
-            return (
-                self.cx + self.fx * (base[..., 0] + z * r[0]) / depth,
-                self.cy + self.fy * (base[..., 1] + z * r[1]) / depth,
-            )
-
-        return at
+    def plane_homography(self, x0, y0, step, z):
+        """The 3x3 homography from a metric grid on the plane at height ``z`` (column j,
+        row i: the table point ``(x0 + j step, y0 + i step, z)``) to pixel coordinates:
+        ``H @ (j, i, 1)`` is ``(u, v, 1)`` up to scale, as :meth:`project` gives them.
+        OpenCV's ``warpPerspective`` with ``WARP_INVERSE_MAP`` samples an image on such a
+        grid in one pass."""
+        k = np.array([[self.fx, 0.0, self.cx], [0.0, self.fy, self.cy], [0.0, 0.0, 1.0]])
+        grid = np.array(
+            [
+                [step, 0.0, x0 - self.position[0]],
+                [0.0, step, y0 - self.position[1]],
+                [0.0, 0.0, z - self.position[2]],
+            ]
+        )
+        return k @ self.rotation.T @ grid
 
     def project(self, points):
         """Pixel coordinates (u, v) of table-frame points."""

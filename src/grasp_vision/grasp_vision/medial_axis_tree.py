@@ -17,11 +17,11 @@ each node stores the length of the branch leading to it.
 import dataclasses
 import math
 
+import cv2
 import numpy as np
-from scipy import ndimage
 from skimage.morphology import skeletonize
 
-from grasp_vision.silhouette import fill_holes
+from grasp_vision.silhouette import fill_holes, gaussian_filter
 
 _NEIGHBOURS = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)]
 
@@ -79,15 +79,22 @@ def validate(parent, length):
 # --------------------------------------------------------------- skeleton graph
 def _skeleton_graph(skeleton):
     """Nodes (end points, junctions) and branches (pixel paths) of a 1-px skeleton."""
-    pixels = set(zip(*np.nonzero(skeleton), strict=True))
+    rows, cols = np.nonzero(skeleton)
+    pixels = list(set(zip(rows.tolist(), cols.tolist(), strict=True)))  # the walk's order
+    if not pixels:
+        return set(), []
+    # each pixel's neighbours (in _NEIGHBOURS order) from an index image, not one set
+    # lookup per neighbour: the graph walk is the tree's inner loop
+    rows, cols = (np.array(c) + 1 for c in zip(*pixels, strict=True))
+    index = np.full((skeleton.shape[0] + 2, skeleton.shape[1] + 2), -1, np.int64)
+    index[rows, cols] = np.arange(len(pixels))
+    near = np.stack([index[rows + dr, cols + dc] for dr, dc in _NEIGHBOURS], axis=1)
     adjacent = {
-        p: [(p[0] + dr, p[1] + dc) for dr, dc in _NEIGHBOURS if (p[0] + dr, p[1] + dc) in pixels]
-        for p in pixels
+        p: [pixels[q] for q in row if q >= 0] for p, row in zip(pixels, near.tolist(), strict=True)
     }
     neighbours = adjacent.__getitem__
-    degree = {p: len(q) for p, q in adjacent.items()}
-    nodes = {p for p, d in degree.items() if d != 2}
-    if not nodes and pixels:  # a closed loop: cut it anywhere
+    nodes = {p for p, q in adjacent.items() if len(q) != 2}
+    if not nodes:  # a closed loop: cut it anywhere
         nodes = {min(pixels)}
     branches, seen = [], set()
     for start in nodes:
@@ -120,9 +127,14 @@ def _path_length(path, resolution):
 def skeleton_branches(grid, resolution, smoothing=0.001, spur_ratio=1.6, min_spur_fraction=0.08):
     """Pruned skeleton of a top-view mask: list of pixel paths and the distance map."""
     sigma = smoothing / resolution
-    smooth = ndimage.gaussian_filter(grid.astype(float), sigma) > 0.5
+    smooth = gaussian_filter(grid.astype(float), sigma) > 0.5
     smooth = fill_holes(smooth)
-    distance = ndimage.distance_transform_edt(smooth) * resolution
+    # the exact Euclidean distance to the background (Felzenszwalb's algorithm in
+    # OpenCV: scipy's distance_transform_edt to float precision, several times faster)
+    distance = (
+        cv2.distanceTransform(smooth.astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
+        * resolution
+    )
     skeleton = skeletonize(smooth)
     size = math.sqrt(max(grid.sum(), 1)) * resolution
     while True:

@@ -201,14 +201,22 @@ def _metric(result, score, threshold, component, camera, params, from_depth):
         )
     xs = x0 + r * np.arange(int(math.ceil((x1 - x0) / r)) + 1)
     ys = y0 + r * np.arange(int(math.ceil((y1 - y0) / r)) + 1)
-    gx, gy = np.meshgrid(xs, ys)
     score32 = score.astype(np.float32)
-    project = camera.plane_projector(gx, gy)
-    u, v = project(result.top_height)
-    map_u, map_v = u.astype(np.float32), v.astype(np.float32)
-    sampled = cv2.remap(score32, map_u, map_v, cv2.INTER_LINEAR, borderValue=0)
-    consistent = np.ones(gx.shape, bool)
-    cell_height = np.zeros(gx.shape)
+
+    def view(image, height, interpolation):
+        """``image`` sampled on the grid at the table points (x, y, height)."""
+        return cv2.warpPerspective(
+            image,
+            camera.plane_homography(x0, y0, r, height),
+            (len(xs), len(ys)),
+            flags=interpolation | cv2.WARP_INVERSE_MAP,
+            borderMode=cv2.BORDER_CONSTANT,
+            borderValue=0,
+        )
+
+    sampled = view(score32, result.top_height, cv2.INTER_LINEAR)
+    consistent = np.ones(sampled.shape, bool)
+    cell_height = np.zeros(sampled.shape)
     if from_depth:
         # Orthographic footprint from the depth map: a cell belongs to the object if at
         # some height h above it the pixel that sees (x, y, h) sees a surface at h. Parts
@@ -216,19 +224,12 @@ def _metric(result, score, threshold, component, camera, params, from_depth):
         consistent[:] = False
         top = float(np.percentile(score[component], 99))
         for h in np.arange(params.height_threshold, top + 0.002, 0.002):
-            hu, hv = project(params.table_height + h)
-            seen = cv2.remap(
-                score32,
-                hu.astype(np.float32),
-                hv.astype(np.float32),
-                cv2.INTER_NEAREST,
-                borderValue=0,
-            )
-            match = np.abs(seen - h) < 0.0025
+            seen = view(score32, params.table_height + h, cv2.INTER_NEAREST)
+            match = np.abs(seen - np.float32(h)) < np.float32(0.0025)  # float32 throughout
             consistent |= match
             cell_height[match] = h
     inside = cv2.dilate(component.astype(np.uint8), np.ones((3, 3), np.uint8))
-    near = cv2.remap(inside, map_u, map_v, cv2.INTER_NEAREST, borderValue=0) > 0
+    near = view(inside, result.top_height, cv2.INTER_NEAREST) > 0
     # half-way between table (0) and object: an unbiased edge. With depth, half the height
     # of the object's low parts, not of its median: where tall parts cover most of the
     # view (two cubes on a ledge), half their height would leave the ledge out, and the
@@ -270,17 +271,28 @@ def _metric(result, score, threshold, component, camera, params, from_depth):
     # (depth images have no anti-aliasing) does not become a string of tiny segments
     pixel = abs(camera.position[2] - result.top_height) / camera.fx
     filled = np.where(grid, np.maximum(field, level * 2.0), np.minimum(field, level))
-    filled = ndimage.gaussian_filter(filled, pixel / r)
-    filled = np.pad(filled, 1)
+    filled = gaussian_filter(filled, pixel / r, np.float32)  # sub-cell to 1e-7 cells
+    # marching squares only where the field reaches the level: the same contour
+    rows, cols = np.nonzero(filled >= level)
+    r0, c0 = (max(rows.min() - 1, 0), max(cols.min() - 1, 0)) if len(rows) else (0, 0)
+    r1, c1 = (rows.max() + 2, cols.max() + 2) if len(rows) else filled.shape
+    filled = np.pad(filled[r0:r1, c0:c1], 1)
     contours = find_contours(filled, level)
     outline = max(contours, key=lambda c: _polygon_area(c))
-    xy = np.column_stack([x0 + (outline[:, 1] - 1) * r, y0 + (outline[:, 0] - 1) * r])
+    xy = np.column_stack([x0 + (outline[:, 1] - 1 + c0) * r, y0 + (outline[:, 0] - 1 + r0) * r])
     simplified = approximate_polygon(xy, params.contour_tolerance)
     if len(simplified) > 1 and np.allclose(simplified[0], simplified[-1]):
         simplified = simplified[:-1]
     result.contour = simplified
     if from_depth:
-        _occlusion(result, score32, cell_height, project, params, xs, ys)
+        _occlusion(
+            result,
+            view(score32, params.table_height, cv2.INTER_NEAREST),
+            cell_height,
+            params,
+            xs,
+            ys,
+        )
 
 
 def fill_holes(mask):
@@ -290,6 +302,17 @@ def fill_holes(mask):
     flood = padded.copy()
     cv2.floodFill(flood, None, (0, 0), 1, flags=4)
     return ((flood == 0) | (padded == 1))[1:-1, 1:-1]
+
+
+def gaussian_filter(image, sigma, dtype=np.float64):
+    """``image`` smoothed as ``scipy.ndimage.gaussian_filter(image, sigma)`` does it
+    (reflected border, kernel cut at 4 sigma), by OpenCV's separable filter: the same
+    values to rounding, several times faster (float32 five times more again)."""
+    image = np.asarray(image, dtype)
+    if sigma <= 0:
+        return image.copy()
+    size = 2 * int(4.0 * sigma + 0.5) + 1
+    return cv2.GaussianBlur(image, (size, size), sigma, sigma, borderType=cv2.BORDER_REFLECT)
 
 
 def _base_height(heights, params, band=0.002):
@@ -308,17 +331,14 @@ def _base_height(heights, params, band=0.002):
     )
 
 
-def _occlusion(result, score32, cell_height, project, params, xs, ys):
+def _occlusion(result, seen, cell_height, params, xs, ys):
     """Cells next to the silhouette whose table point is hidden by something higher.
 
     From a single view, a part taller than the rest (a bolt standing on a ledge) hides the
     object's surface behind it: those cells are neither object nor table. Their area is
     reported with the point above the tall parts, from where a second look sees them.
+    ``seen``: the heights the camera sees on the grid's table points.
     """
-    tu, tv = project(params.table_height)
-    seen = cv2.remap(
-        score32, tu.astype(np.float32), tv.astype(np.float32), cv2.INTER_NEAREST, borderValue=0
-    )
     near = cv2.dilate(result.grid.astype(np.uint8), np.ones((7, 7), np.uint8)).astype(bool)
     # hidden by parts above the silhouette plane (an object's own side walls do not count)
     hidden = (
@@ -350,7 +370,8 @@ def _points_backwards(along, across, heights, tolerance):
         box_centre = 0.5 * (coordinate.max() + coordinate.min())  # centre of area at 0
         if abs(box_centre) > tolerance:
             return box_centre > 0
-        skew = float(np.mean(coordinate**3) / max(np.mean(coordinate**2), 1e-12) ** 1.5)
+        square = coordinate * coordinate
+        skew = float(np.mean(square * coordinate) / max(np.mean(square), 1e-12) ** 1.5)
         if abs(skew) > 0.1:
             return skew > 0
     if weights.sum() > 0:

@@ -25,14 +25,18 @@ def test_heights_from_depth_are_the_z_of_the_depth_points():
     )
 
 
-def test_the_plane_projector_projects_as_project_does_at_every_height():
+def test_the_plane_homography_projects_as_project_does_at_every_height():
     camera = tilted_camera()
-    gx, gy = np.meshgrid(np.linspace(0.4, 0.6, 37), np.linspace(-0.2, 0.0, 29))
-    at = camera.plane_projector(gx, gy)
+    x0, y0, step = 0.4, -0.2, 0.005
+    cols, rows = np.meshgrid(np.arange(37), np.arange(29))
+    gx, gy = x0 + cols * step, y0 + rows * step
     for z in (0.0, 0.013, 0.05):
         u, v = camera.project(np.stack([gx, gy, np.full_like(gx, z)], axis=-1))
-        fu, fv = at(z)
-        assert np.allclose(fu, u, atol=1e-9) and np.allclose(fv, v, atol=1e-9)
+        h = camera.plane_homography(x0, y0, step, z)
+        w = h[2, 0] * cols + h[2, 1] * rows + h[2, 2]
+        hu = (h[0, 0] * cols + h[0, 1] * rows + h[0, 2]) / w
+        hv = (h[1, 0] * cols + h[1, 1] * rows + h[1, 2]) / w
+        assert np.allclose(hu, u, atol=1e-9) and np.allclose(hv, v, atol=1e-9)
 
 
 def test_fill_holes_fills_as_scipy_does():
@@ -48,3 +52,26 @@ def test_fill_holes_fills_as_scipy_does():
     ring[2:7, 2:7] = True
     ring[4, 4] = False
     assert fill_holes(ring)[4, 4] and not fill_holes(ring)[0, 0]
+
+
+def test_gaussian_filter_smooths_as_scipy_does():
+    from scipy import ndimage
+
+    from grasp_vision.silhouette import gaussian_filter
+
+    image = np.random.default_rng(7).random((50, 70))
+    for sigma in (0.7, 2.0, 2.7):
+        reference = ndimage.gaussian_filter(image, sigma)
+        assert np.allclose(gaussian_filter(image, sigma), reference, atol=1e-12)
+        assert np.allclose(gaussian_filter(image, sigma, np.float32), reference, atol=1e-6)
+    assert np.array_equal(gaussian_filter(image, 0.0), image)
+
+
+def test_the_distance_map_is_scipy_s_exact_euclidean_one():
+    import cv2
+    from scipy import ndimage
+
+    mask = np.random.default_rng(9).random((60, 80)) < 0.8
+    mask[[0, -1]] = mask[:, [0, -1]] = False
+    opencv = cv2.distanceTransform(mask.astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
+    assert np.allclose(opencv, ndimage.distance_transform_edt(mask), atol=1e-5)
