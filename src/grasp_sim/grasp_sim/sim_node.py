@@ -11,6 +11,7 @@ callbacks run in an executor thread and touch the simulator only under a lock.
 import collections
 import math
 import os
+import sys
 import threading
 import time
 
@@ -46,6 +47,9 @@ def fill_pose(pose, position, rotation):
     pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w = (
         float(v) for v in q
     )
+
+
+GIL_SWITCH_INTERVAL = 0.0002  # s of wall time: how soon a waiting ROS thread gets the GIL
 
 
 class SimLock:
@@ -288,6 +292,13 @@ class SimNode(Node):
         next_joint = next_ft = next_clock = 0.0
         self._reflexes_logged = len(self.sim.reflexes)
         wall_start, sim_start = time.monotonic(), self.sim.time
+        # This loop holds the GIL but for pybullet's steps. The ROS threads (services, the
+        # gripper action, the trajectory subscription) get it at the next switch: Python's
+        # default 5 ms would cost them tens of ms of sim time at full speed. A sleep(0)
+        # after each step gave it to them too, but made the loop give up its core to the
+        # other nodes' processes at every step: the simulator ran at 2.6 x real time
+        # instead of 4.3 x (docs/results/profile/).
+        sys.setswitchinterval(GIL_SWITCH_INTERVAL)
         while rclpy.ok():
             node_main.beat('loop')
             with self.lock:
@@ -319,10 +330,6 @@ class SimNode(Node):
                         while cam['triggers']:
                             cam['triggers'].popleft().set()
             self.lock.yield_to_waiters()
-            # pybullet keeps the GIL while it steps: without a pause the ROS threads (services,
-            # the gripper action, publishers' callbacks) wait for Python's 5 ms switch interval
-            # at every turn, each costing tens of ms of sim time at full speed
-            time.sleep(0)
             if self.real_time_factor > 0:
                 ahead = (self.sim.time - sim_start) / self.real_time_factor - (
                     time.monotonic() - wall_start
