@@ -278,6 +278,60 @@ def by_group(rows, strategies, key):
     }
 
 
+def first_trial_by_presentation(rows, strategies):
+    """Per strategy and presentation number: how often the presentation's first trial
+    succeeded. From the second presentation on, a learner starts from what it learned
+    (the object's best grasp); the one-trial baselines start from the same rule each time."""
+    return {
+        s: {
+            str(i): float(
+                np.mean(
+                    [
+                        r['first_success_trial'] == 1
+                        for r in rows
+                        if r['strategy'] == s and r['iteration'] == i
+                    ]
+                )
+            )
+            for i in sorted({r['iteration'] for r in rows if r['strategy'] == s})
+        }
+        for s in strategies
+    }
+
+
+def learning_test(rows, strategies):
+    """Does success rise from an object's first presentation to its last (same seed)?
+    Per strategy and measure (``first_trial``: the first trial succeeded; ``final``: the
+    final re-execution succeeded): pairs, pairs better at the last, worse at the last,
+    and the one-sided exact sign test's p over the pairs that differ (McNemar's)."""
+    from scipy.stats import binomtest
+
+    measures = {
+        'first_trial': lambda r: r['first_success_trial'] == 1,
+        'final': lambda r: bool(r['final_success']),
+    }
+    result = {}
+    for s in strategies:
+        by_object = {}
+        for r in rows:
+            if r['strategy'] == s:
+                by_object.setdefault((r['seed'], r['object']), {})[r['iteration']] = r
+        pairs = [(p[min(p)], p[max(p)]) for p in by_object.values() if len(p) > 1]
+        if not pairs:
+            continue
+        result[s] = {}
+        for name, succeeded in measures.items():
+            better = sum(1 for a, b in pairs if succeeded(b) and not succeeded(a))
+            worse = sum(1 for a, b in pairs if succeeded(a) and not succeeded(b))
+            p = (
+                binomtest(better, better + worse, 0.5, alternative='greater').pvalue
+                if better + worse
+                else 1.0
+            )
+            result[s][name] = dict(pairs=len(pairs), better=better, worse=worse, p=float(p))
+    return result
+
+
 def com_line_by_family(rows, strategies):
     """Median distance (mm) of the true centre of mass from the reported grasp line, per
     strategy and family (presentations with a final look)."""
@@ -462,6 +516,8 @@ def write_report(rows, args, strategies, seconds):
         iterations=args.iterations,
         strategies=table,
         final_success_by_presentation=by_presentation,
+        first_trial_success_by_presentation=first_trial_by_presentation(rows, strategies),
+        learning_first_to_last=learning_test(rows, strategies),
         final_success_by_family=by_family,
         wilcoxon_final_grade=[
             dict(a=a, b=b, n=n, mean_difference=m, a_better=x, b_better=y, p=p)
@@ -542,6 +598,7 @@ def write_report(rows, args, strategies, seconds):
             )
             + ' |'
         )
+    lines += learning_lines(summary, table, args.iterations)
     lines += _family_table('Final success by family:', table, families, by_family, '.2f')
     lines += _family_table(
         'True centre of mass to the reported grasp line, median (mm), by family:',
@@ -601,6 +658,84 @@ def write_report(rows, args, strategies, seconds):
     with open(os.path.join(args.out, 'report.md'), 'w') as f:
         f.write(text)
     return text
+
+
+def learning_lines(summary, strategies, iterations):
+    """The report's section on learning over presentations."""
+    first = summary['first_trial_success_by_presentation']
+    lines = [
+        '',
+        'First-trial success by presentation number (from the second on, a learner starts '
+        'from what it learned):',
+        '',
+        '| strategy | ' + ' | '.join(f'#{i}' for i in range(1, iterations + 1)) + ' |',
+        '|---|' + '---|' * iterations,
+    ]
+    for s in strategies:
+        lines.append(
+            f'| {s} | '
+            + ' | '.join(
+                f'{first.get(s, {}).get(str(i), float("nan")):.2f}'
+                for i in range(1, iterations + 1)
+            )
+            + ' |'
+        )
+    tests = summary['learning_first_to_last']
+    if tests:
+        lines += [
+            '',
+            "An object's first presentation against its last (same seed): pairs that "
+            'succeeded at the last and not the first (better) or the reverse (worse); '
+            'one-sided exact sign test.',
+            '',
+            '| strategy | pairs | first trial: better, worse, p | final: better, worse, p |',
+            '|---|---|---|---|',
+        ]
+        for s, t in tests.items():
+            a, b = t['first_trial'], t['final']
+            lines.append(
+                f'| {s} | {a["pairs"]} | {a["better"]}, {a["worse"]}, {a["p"]:.3g} | '
+                f'{b["better"]}, {b["worse"]}, {b["p"]:.3g} |'
+            )
+    return lines
+
+
+def read_presentations(path):
+    """The rows of a presentations.csv that ``./cell eval`` wrote, with the columns the
+    learning figures read typed as it made them."""
+    rows = []
+    with open(path, newline='') as f:
+        for r in csv.DictReader(f):
+            try:
+                rows.append(
+                    dict(
+                        r,
+                        seed=int(r['seed']),
+                        iteration=int(r['iteration']),
+                        first_success_trial=int(r['first_success_trial'] or 0),
+                        final_success=r['final_success'] == 'True',
+                        final_grade=float(r['final_grade']),
+                    )
+                )
+            except (KeyError, ValueError) as error:
+                raise ValueError(
+                    f'{path}: not a presentations.csv of ./cell eval ({error})'
+                ) from None
+    if not rows:
+        raise ValueError(f'{path}: no presentations')
+    return rows
+
+
+def rescore(directory):
+    """``./cell eval --rescore DIR``: the learning figures of an earlier run, from its CSV."""
+    rows = read_presentations(os.path.join(directory, 'presentations.csv'))
+    strategies = [s for s in STRATEGIES if any(r['strategy'] == s for r in rows)]
+    summary = dict(
+        first_trial_success_by_presentation=first_trial_by_presentation(rows, strategies),
+        learning_first_to_last=learning_test(rows, strategies),
+    )
+    iterations = max(r['iteration'] for r in rows)
+    return '\n'.join(learning_lines(summary, strategies, iterations)).strip() + '\n', summary
 
 
 def objects_of(args, parser):
@@ -743,9 +878,21 @@ def main(argv=None):
         help="zhang, hybrid: new position learners' settings over learner_core.DEFAULTS, "
         'e.g. \'{"initial_q": 0.0}\'',
     )
+    parser.add_argument(
+        '--rescore',
+        metavar='DIR',
+        help="print the learning figures of an earlier run's presentations.csv, run nothing",
+    )
     parser.add_argument('--jobs', type=int, default=2)
     parser.add_argument('--out', default=os.path.join(ROOT, 'docs', 'results', 'eval'))
     args = parser.parse_args(argv)
+    if args.rescore:
+        try:
+            text, _ = rescore(args.rescore)
+        except (OSError, ValueError) as error:
+            parser.error(str(error))
+        print(text, end='')
+        return 0
     try:
         args.algorithm = algorithm_settings(args.algorithm)
         if args.position is not None and not isinstance(args.position, dict):

@@ -60,6 +60,43 @@ def test_pairwise_on_the_same_presentations_by_hand():
     assert mean == pytest.approx(100 * 8 / 12) and 0 < p < 0.01
 
 
+def test_learning_over_presentations_by_hand():
+    # zhang: first trials fail at #1 and succeed at #3 on four objects, the reverse on none;
+    # centroid: one better, one worse
+    rows = [row('zhang', 1, n, 100, 3, 2) for n in 'abcd'] + [
+        row('zhang', 2, n, 100, 1, 1) for n in 'abcd'
+    ]
+    rows += [row('zhang', 3, n, 100, 1, 1) for n in 'abcd']
+    rows += [row('centroid', 1, 'a', 100, 1, 1), row('centroid', 3, 'a', 0, 1, 0)]
+    rows += [row('centroid', 1, 'b', 0, 1, 0), row('centroid', 3, 'b', 100, 1, 1)]
+    first = evaluation.first_trial_by_presentation(rows, ['zhang', 'centroid'])
+    assert first == {'zhang': {'1': 0.0, '2': 1.0, '3': 1.0}, 'centroid': {'1': 0.5, '3': 0.5}}
+    test = evaluation.learning_test(rows, ['zhang', 'centroid'])
+    z = test['zhang']['first_trial']
+    assert (z['pairs'], z['better'], z['worse']) == (4, 4, 0) and z['p'] == 0.5**4
+    assert test['zhang']['final'] == dict(pairs=4, better=0, worse=0, p=1.0)
+    c = test['centroid']['first_trial']
+    assert (c['better'], c['worse']) == (1, 1) and c['p'] == 0.75
+
+
+def test_rescore_reads_an_earlier_run(tmp_path, capsys):
+    fields = 'strategy seed iteration object first_success_trial final_success final_grade'
+    lines = [','.join(fields.split())]
+    for seed in (0, 1):
+        lines += [f'zhang,{seed},1,{n},0,True,90.0' for n in 'abc']
+        lines += [f'zhang,{seed},2,{n},1,True,100.0' for n in 'abc']
+    (tmp_path / 'presentations.csv').write_text('\n'.join(lines) + '\n')
+    assert evaluation.main(['--rescore', str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert '| zhang | 0.00 | 1.00 |' in out and '| zhang | 6 | 6, 0, 0.0156 |' in out
+    (tmp_path / 'presentations.csv').write_text('strategy,seed\nzhang,x\n')
+    with pytest.raises(SystemExit):
+        evaluation.main(['--rescore', str(tmp_path)])
+    assert 'not a presentations.csv' in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        evaluation.main(['--rescore', str(tmp_path / 'missing')])
+
+
 def test_valuation_errors_against_the_truth():
     t = dict(
         family='box',
@@ -126,6 +163,8 @@ def test_a_short_evaluation_writes_its_report(tmp_path):
     assert set(summary['strategies']) == {'zhang', 'centroid'}
     assert summary['strategies']['zhang']['presentations'] == 2
     assert summary['wilcoxon_final_grade'][0]['a'] == 'zhang'
+    assert set(summary['first_trial_success_by_presentation']['zhang']) == {'1', '2'}
+    assert summary['learning_first_to_last']['zhang']['first_trial']['pairs'] == 1
     report = (tmp_path / 'report.md').read_text()
     assert (
         '| zhang |' in report
