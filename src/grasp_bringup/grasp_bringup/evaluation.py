@@ -726,16 +726,52 @@ def read_presentations(path):
     return rows
 
 
-def rescore(directory):
-    """``./cell eval --rescore DIR``: the learning figures of an earlier run, from its CSV."""
-    rows = read_presentations(os.path.join(directory, 'presentations.csv'))
+def rescore(directories):
+    """``./cell eval --rescore DIR [DIR ...]``: the figures of earlier runs, from their
+    presentations.csv: final success per strategy, learning over presentations and the
+    pairwise tests. Runs of different strategies on the same objects, seeds and
+    iterations (the same presentation poses) are compared presentation by presentation."""
+    rows, origin = [], {}
+    for directory in directories:
+        for r in read_presentations(os.path.join(directory, 'presentations.csv')):
+            key = (r['strategy'], r['seed'], r['iteration'], r['object'])
+            if key in origin:
+                raise ValueError(
+                    f'{directory} and {origin[key]} both hold {r["strategy"]}, seed '
+                    f'{r["seed"]}, #{r["iteration"]}, {r["object"]}'
+                )
+            origin[key] = directory
+            rows.append(r)
     strategies = [s for s in STRATEGIES if any(r['strategy'] == s for r in rows)]
     summary = dict(
         first_trial_success_by_presentation=first_trial_by_presentation(rows, strategies),
         learning_first_to_last=learning_test(rows, strategies),
     )
+    lines = [
+        '| strategy | presentations | final success | final grade |',
+        '|---|---|---|---|',
+    ]
+    for s in strategies:
+        mine = [r for r in rows if r['strategy'] == s]
+        lines.append(
+            f'| {s} | {len(mine)} | {np.mean([r["final_success"] for r in mine]):.2f} | '
+            f'{np.mean([r["final_grade"] for r in mine]):.1f} |'
+        )
     iterations = max(r['iteration'] for r in rows)
-    return '\n'.join(learning_lines(summary, strategies, iterations)).strip() + '\n', summary
+    lines += learning_lines(summary, strategies, iterations)
+    tests = pairwise(rows, strategies)
+    if tests:
+        lines += [
+            '',
+            'Pairwise: final grades on the same presentations; Wilcoxon signed-rank test.',
+            '',
+            '| A | B | presentations | mean grade A - B | A better | B better | p |',
+            '|---|---|---|---|---|---|---|',
+        ]
+        for a, b, n, mean, better, worse, p in tests:
+            lines.append(f'| {a} | {b} | {n} | {mean:+.1f} | {better} | {worse} | {p:.3g} |')
+    summary['pairwise'] = tests
+    return '\n'.join(lines) + '\n', summary
 
 
 def objects_of(args, parser):
@@ -880,8 +916,10 @@ def main(argv=None):
     )
     parser.add_argument(
         '--rescore',
+        nargs='+',
         metavar='DIR',
-        help="print the learning figures of an earlier run's presentations.csv, run nothing",
+        help="print the figures of earlier runs' presentations.csv (several: strategies run "
+        'apart on the same presentations, compared pairwise); run nothing',
     )
     parser.add_argument('--jobs', type=int, default=2)
     parser.add_argument('--out', default=os.path.join(ROOT, 'docs', 'results', 'eval'))

@@ -89,6 +89,22 @@ def test_rescore_reads_an_earlier_run(tmp_path, capsys):
     assert evaluation.main(['--rescore', str(tmp_path)]) == 0
     out = capsys.readouterr().out
     assert '| zhang | 0.00 | 1.00 |' in out and '| zhang | 6 | 6, 0, 0.0156 |' in out
+    # a second run, of another strategy on the same presentations: compared pairwise
+    other = tmp_path / 'other'
+    other.mkdir()
+    centroid = [lines[0]] + [
+        f'centroid,{s},{i},{n},0,False,0.0' for s in (0, 1) for i in (1, 2) for n in 'abc'
+    ]
+    (other / 'presentations.csv').write_text('\n'.join(centroid) + '\n')
+    assert evaluation.main(['--rescore', str(tmp_path), str(other)]) == 0
+    out = capsys.readouterr().out
+    assert (
+        '| centroid | 12 | 0.00 | 0.0 |' in out
+        and '| zhang | centroid | 12 | +95.0 | 12 | 0 |' in out
+    )
+    with pytest.raises(SystemExit):  # the same run twice
+        evaluation.main(['--rescore', str(tmp_path), str(tmp_path)])
+    assert 'both hold zhang' in capsys.readouterr().err
     (tmp_path / 'presentations.csv').write_text('strategy,seed\nzhang,x\n')
     with pytest.raises(SystemExit):
         evaluation.main(['--rescore', str(tmp_path)])
