@@ -20,7 +20,7 @@ from sensor_msgs.msg import Image
 from std_srvs.srv import Trigger
 
 from grasp_bringup import cell_description, runner
-from grasp_bringup.testing import EXECUTOR_NODE, SIM_NODE, call_service, spin_until
+from grasp_bringup.testing import EXECUTOR_NODE, SIM_NODE, call_service, grasp_goal, spin_until
 from grasp_msgs.action import ExecuteGrasp, MoveHandCamera
 from grasp_msgs.msg import GraspPose2D
 from grasp_msgs.srv import ResetObject, SpawnObject
@@ -81,15 +81,7 @@ def ros_trials(count, real_time_factor=None):
         grasp.wait_for_server(timeout_sec=60)
         view = MoveHandCamera.Goal(height=0.40)
         view.view.x, view.view.y = POSE[0], POSE[1]
-        goal = ExecuteGrasp.Goal(
-            trial_id='bench',
-            approach_height=0.10,
-            grasp_height=0.012,
-            gripper_force=20.0,
-            lift_height=0.10,
-            hold_time=1.0,
-        )
-        goal.grasp.x, goal.grasp.y, goal.grasp.yaw = POSE[0], POSE[1], math.pi / 2
+        goal = grasp_goal(POSE[0], POSE[1], math.pi / 2, trial_id='bench')
         action(node, camera, view)  # warm-up: first motion from home
         start = time.monotonic()
         for _ in range(count):

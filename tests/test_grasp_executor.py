@@ -17,6 +17,7 @@ from grasp_bringup.testing import (
     EXECUTOR_NODE,
     PACED_SIM_NODE,
     call_service,
+    grasp_goal,
     running_cell,
     spin_until,
 )
@@ -48,21 +49,6 @@ def spawn(node, name, x=0.5, y=0.0, yaw=0.0):
 def remove(node, object_id):
     client = node.create_client(RemoveObject, 'sim/remove_object')
     assert call_service(node, client, RemoveObject.Request(object_id=object_id)).success
-
-
-def grasp_goal(x=0.5, y=0.0, yaw=math.pi / 2, **fields):
-    goal = ExecuteGrasp.Goal(
-        trial_id='test',
-        approach_height=0.10,
-        grasp_height=0.012,
-        gripper_force=20.0,
-        lift_height=0.10,
-        hold_time=1.0,
-    )
-    goal.grasp.header.frame_id, goal.grasp.x, goal.grasp.y, goal.grasp.yaw = 'table', x, y, yaw
-    for key, value in fields.items():
-        setattr(goal, key, value)
-    return goal
 
 
 def run_goal(node, client, goal, on_feedback=None, timeout=180.0):

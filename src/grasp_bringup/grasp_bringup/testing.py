@@ -1,6 +1,7 @@
 """Helpers of the cross-package tests and the benchmarks: spinning, service calls, cell
 commands, cell files and node specs (an installed module, so that both import it)."""
 
+import math
 import os
 import subprocess
 import time
@@ -27,6 +28,25 @@ def call_service(node, client, request, timeout=20.0):
     future = client.call_async(request)
     assert spin_until(node, future.done, timeout), f'{client.srv_name} did not answer'
     return future.result()
+
+
+def grasp_goal(x=0.5, y=0.0, yaw=math.pi / 2, trial_id='test', **fields):
+    """An ``execute_grasp`` goal across a flat part lying at ``(x, y)`` on the table: the
+    heights and force of the cell's default trial; ``fields`` set other goal fields."""
+    from grasp_msgs.action import ExecuteGrasp
+
+    goal = ExecuteGrasp.Goal(
+        trial_id=trial_id,
+        approach_height=0.10,
+        grasp_height=0.012,
+        gripper_force=20.0,
+        lift_height=0.10,
+        hold_time=1.0,
+    )
+    goal.grasp.header.frame_id, goal.grasp.x, goal.grasp.y, goal.grasp.yaw = 'table', x, y, yaw
+    for key, value in fields.items():
+        setattr(goal, key, value)
+    return goal
 
 
 def run_cell_command(*args, timeout=120):
