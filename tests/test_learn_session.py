@@ -77,7 +77,7 @@ def test_learners_killed_mid_session_lose_nothing_and_learning_goes_on(tmp_path)
     after = store.trials()
     assert after[: len(before)] == before  # no committed trial lost
     new = after[len(before) :]
-    assert 1 <= len(new) <= 3
+    assert 1 <= len(new) <= 3, output[-3000:]
     steps = store.load_learner('orientation')[4]
     new_orientation = sum(t['learner'] == 'orientation' for t in new)
     assert steps == learned['orientation'] + new_orientation  # went on from the saved step

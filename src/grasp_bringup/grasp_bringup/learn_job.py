@@ -21,6 +21,7 @@ import threading
 import time
 
 import rclpy
+from action_msgs.msg import GoalStatus
 from ament_index_python.packages import get_package_share_directory
 from rclpy.action import ActionClient
 from rclpy.qos import DurabilityPolicy, QoSProfile
@@ -119,6 +120,10 @@ class CellStopped(Exception):
     """The cell stopped (a node died) while the job waited on it."""
 
 
+class GoalAborted(RuntimeError):
+    """The supervisor aborted a learn_grasp goal: the cell runs, but could not do it."""
+
+
 def learn_object(node, client, name, steps_max, outcome, strategy='', use_learned=False, bar=True):
     goal = LearnGrasp.Goal(
         object_name=name, steps_max=steps_max, strategy=strategy, use_learned=use_learned
@@ -140,6 +145,10 @@ def learn_object(node, client, name, steps_max, outcome, strategy='', use_learne
         raise CellStopped(outcome['result'][1])
     if not result.done():
         raise RuntimeError('learn_grasp timed out')
+    if result.result().status == GoalStatus.STATUS_ABORTED:
+        # the cell could not run the goal (a service or an image missing): the session
+        # stops with the reason instead of reporting a presentation without trials
+        raise GoalAborted(f'learn_grasp on {name} aborted: {result.result().result.message}')
     return result.result().result
 
 
@@ -448,6 +457,13 @@ def main(argv):
             f'\ncell: the cell stopped: {stopped}; every committed trial and weight is in '
             f'{store}, '
             'continue with --keep-store',
+            file=sys.stderr,
+        )
+        return 1
+    except GoalAborted as error:
+        print(
+            f'\ncell: {error}; every committed trial and weight is in {store}, continue with '
+            '--keep-store',
             file=sys.stderr,
         )
         return 1
