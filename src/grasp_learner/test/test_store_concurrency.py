@@ -183,7 +183,9 @@ def test_a_learner_killed_mid_update_leaves_exactly_its_first_updates(fresh_stor
     location = fresh_store()
     PersistentLearner(Store(location), 'shared', POSITION)
     context = multiprocessing.get_context('spawn')
-    committed = context.Value('q', 0)
+    # no lock: a worker killed while it held the Value's lock left this test waiting on it
+    # for ever (seen once in CI); one aligned 64-bit word is written and read whole
+    committed = context.Value('q', 0, lock=False)
     worker = context.Process(target=_learn_until_killed, args=(location, POSITION, committed))
     worker.start()
     deadline = time.monotonic() + 120.0
