@@ -607,17 +607,7 @@ def write_report(rows, args, strategies, seconds):
         summary['com_line_mm_median_by_family'],
         '.1f',
     )
-    lines += [
-        '',
-        'Pairwise: final grades on the same presentations; Wilcoxon signed-rank test (zero '
-        'differences '
-        'split).',
-        '',
-        '| A | B | presentations | mean grade A - B | A better | B better | p |',
-        '|---|---|---|---|---|---|---|',
-    ]
-    for a, b, n, mean, better, worse, p in tests:
-        lines.append(f'| {a} | {b} | {n} | {mean:+.1f} | {better} | {worse} | {p:.3g} |')
+    lines += pairwise_lines(tests)
     lines += [
         '',
         "Self-valuation against the ground truth (all strategies' trials but the final ones):",
@@ -700,6 +690,21 @@ def learning_lines(summary, strategies, iterations):
     return lines
 
 
+def pairwise_lines(tests):
+    """The report's table of :func:`pairwise`'s tests."""
+    lines = [
+        '',
+        'Pairwise: final grades on the same presentations; Wilcoxon signed-rank test (zero '
+        'differences split).',
+        '',
+        '| A | B | presentations | mean grade A - B | A better | B better | p |',
+        '|---|---|---|---|---|---|---|',
+    ]
+    for a, b, n, mean, better, worse, p in tests:
+        lines.append(f'| {a} | {b} | {n} | {mean:+.1f} | {better} | {worse} | {p:.3g} |')
+    return lines
+
+
 def read_presentations(path):
     """The rows of a presentations.csv that ``./cell eval`` wrote, with the columns the
     learning figures read typed as it made them."""
@@ -761,15 +766,7 @@ def rescore(directories):
     lines += learning_lines(summary, strategies, iterations)
     tests = pairwise(rows, strategies)
     if tests:
-        lines += [
-            '',
-            'Pairwise: final grades on the same presentations; Wilcoxon signed-rank test.',
-            '',
-            '| A | B | presentations | mean grade A - B | A better | B better | p |',
-            '|---|---|---|---|---|---|---|',
-        ]
-        for a, b, n, mean, better, worse, p in tests:
-            lines.append(f'| {a} | {b} | {n} | {mean:+.1f} | {better} | {worse} | {p:.3g} |')
+        lines += pairwise_lines(tests)
     summary['pairwise'] = tests
     return '\n'.join(lines) + '\n', summary
 

@@ -296,8 +296,7 @@ class SimNode(Node):
         # gripper action, the trajectory subscription) get it at the next switch: Python's
         # default 5 ms would cost them tens of ms of sim time at full speed. A sleep(0)
         # after each step gave it to them too, but made the loop give up its core to the
-        # other nodes' processes at every step: the simulator ran at 2.6 x real time
-        # instead of 4.3 x (docs/results/profile/).
+        # other nodes' processes at every step (measured: docs/results/profile/).
         sys.setswitchinterval(GIL_SWITCH_INTERVAL)
         while rclpy.ok():
             node_main.beat('loop')
