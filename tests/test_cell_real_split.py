@@ -7,7 +7,9 @@ real cell could use them without a remapping, and none has one.
 What the test changes in the description, and why: the remappings point at /robot/...
 instead of a Franka's names; the parameters name the simulated Panda instead of an FR3;
 the nodes that read the clock take /clock (the simulator's time runs faster than the wall,
-and a real arm's drivers stamp with the wall clock the real cell runs on)."""
+and a real arm's drivers stamp with the wall clock the real cell runs on). The simulator's
+gripper speaks the example's meaning of a GripperCommand position (half the opening, as
+franka_gripper's), so the executor's conversion is on the path."""
 
 import os
 import threading
@@ -71,8 +73,24 @@ def real_cell_on_the_simulator(tmp_path):
 
 
 def drivers(tmp_path):
+    """The simulator as the drivers: a streaming camera, and a gripper whose GripperCommand
+    position means what the real cell's executor is told it means (franka_gripper's half
+    opening in the example)."""
+    real = yaml.safe_load(open(os.path.join(os.path.dirname(REAL), 'cell_real_params.yaml')))
+    meaning = real['grasp_executor']['ros__parameters'].get('gripper.command_position', 'opening')
     streaming = tmp_path / 'sim_streaming.yaml'
-    streaming.write_text('/**:\n  ros__parameters:\n    hand_camera.rate: 5.0\n')
+    streaming.write_text(
+        yaml.safe_dump(
+            {
+                '/**': {
+                    'ros__parameters': {
+                        'hand_camera.rate': 5.0,
+                        'gripper.command_position': meaning,
+                    }
+                }
+            }
+        )
+    )
     sim = dict(SIM_NODE, parameters=SIM_NODE['parameters'] + [str(streaming)])
     directory = tmp_path / 'drivers'
     directory.mkdir()

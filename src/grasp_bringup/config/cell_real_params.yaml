@@ -14,6 +14,9 @@ grasp_executor:
     base_link: fr3_link0                # the table frame: grasp goals are given in it
     tip_link: fr3_hand_tcp              # between the finger pads
     finger_joints: [fr3_finger_joint1, fr3_finger_joint2]
+    # franka_gripper's gripper_action reads command.position as each finger's travel, half
+    # the opening (a GripperActionController on a gap joint: opening, the default)
+    gripper.command_position: half_opening
     # where the camera's optical frame sits in the tool frame (measure or calibrate it)
     hand_camera.xyz: [0.05, 0.0, -0.09]
     hand_camera.rpy: [0.0, 0.0, 0.0]

@@ -7,6 +7,11 @@ this workspace also has ``grasp_msgs/action/GripperCommand``, its mirror field f
 ``gripper_action_type`` parameter: ``auto`` (control_msgs if importable, else the mirror),
 ``control_msgs`` (required: an error if missing) or ``grasp_msgs``. Both ends of the action
 must speak the same type; `ros2 action info` shows which one a node offers.
+
+What ``command.position`` means differs between drivers, not only its name: the finger
+opening (the simulator; a GripperActionController on a joint that is the gap) or half of it,
+each finger's travel (franka_gripper's ``gripper_action``). Both ends say which with
+``gripper.command_position`` (`GRIPPER_POSITIONS`); the executor converts by it.
 """
 
 import importlib
@@ -14,6 +19,9 @@ import importlib
 from grasp_common.parameters import Parameter
 
 CHOICES = ('auto', 'control_msgs', 'grasp_msgs')
+
+# what a GripperCommand's position is, as a multiple of the finger opening (m per m)
+GRIPPER_POSITIONS = {'opening': 1.0, 'half_opening': 0.5}
 
 # control_msgs/action/GripperCommand and control_msgs/msg/GripperCommand of ROS 2 Jazzy
 # (control_msgs 5.x): (field, type) in order, as rosidl's get_fields_and_field_types gives
@@ -75,3 +83,26 @@ def gripper_action_type_parameter(side):
         f'GripperCommand type {who}: control_msgs where installed (auto), or the mirror',
         choices=CHOICES,
     )
+
+
+def gripper_position_parameter(side):
+    """The ``gripper.command_position`` parameter: what the GripperCommand's position means
+    for the node on ``side`` 'server' (the simulator) or 'client' (the executor)."""
+    who = {'server': 'served', 'client': "of the gripper's controller"}[side]
+    return Parameter(
+        'gripper.command_position',
+        'opening',
+        f'position in the GripperCommand {who}: the finger opening, or half of it '
+        '(franka_gripper)',
+        choices=tuple(GRIPPER_POSITIONS),
+    )
+
+
+def command_position(opening, meaning):
+    """The GripperCommand position (m) that means a finger ``opening`` (m)."""
+    return float(opening) * GRIPPER_POSITIONS[meaning]
+
+
+def opening_from(position, meaning):
+    """The finger opening (m) that a GripperCommand ``position`` (m) means."""
+    return float(position) / GRIPPER_POSITIONS[meaning]

@@ -58,3 +58,22 @@ def test_the_choice(choice, installed, chosen):
 def test_bad_choices_say_why(choice, reason):
     with pytest.raises(ValueError, match=reason):
         interfaces.gripper_command_type(choice, importer(False))
+
+
+def test_franka_reads_half_the_opening():
+    # franka_gripper's gripper_action: command.position is each finger's travel
+    assert interfaces.command_position(0.08, 'half_opening') == pytest.approx(0.04)
+    assert interfaces.opening_from(0.015, 'half_opening') == pytest.approx(0.03)
+    assert interfaces.command_position(0.08, 'opening') == pytest.approx(0.08)
+
+
+@pytest.mark.parametrize('meaning', list(interfaces.GRIPPER_POSITIONS))
+def test_the_conversion_goes_back_and_forth(meaning):
+    for opening in (0.0, 0.013, 0.08):
+        position = interfaces.command_position(opening, meaning)
+        assert interfaces.opening_from(position, meaning) == pytest.approx(opening)
+
+
+def test_an_unknown_meaning_is_refused():
+    with pytest.raises(KeyError):
+        interfaces.command_position(0.08, 'per_mille')

@@ -53,6 +53,7 @@ _MOUNT = grasp_plan.CameraMount()
 
 PARAMETERS = (
     interfaces.gripper_action_type_parameter('client'),
+    interfaces.gripper_position_parameter('client'),
     Parameter('robot_description_file', '', "the arm's URDF; empty: pybullet_data's Franka Panda"),
     Parameter('base_link', 'panda_link0', 'arm base (= table frame)'),
     Parameter('tip_link', 'panda_grasptarget', 'tool frame between the finger pads'),
@@ -161,6 +162,7 @@ class GraspExecutor(Node):
         self.min_wait = v['min_wall_wait']
         self.open_position = v['gripper.open_position']
         self.open_effort = v['gripper.open_effort']
+        self.position_meaning = v['gripper.command_position']
         self.points = v['trajectory_points']
         self.contact_force = v['contact_force']
         self.contact_window = v['contact_window']
@@ -447,10 +449,13 @@ class GraspExecutor(Node):
             )
 
     def command_gripper(self, position, effort, goal_handle, what):
+        """Move the fingers to the opening ``position`` (m) with at most ``effort`` (N); the
+        gripper's result, its position an opening (m) whatever the driver's meaning of it."""
         if not self.gripper.wait_for_server(timeout_sec=2.0):
             raise Abort(ExecuteGrasp.Result.GRIPPER_TIMEOUT, 'gripper action server not available')
         goal = self.gripper_type.Goal()
-        goal.command.position, goal.command.max_effort = float(position), float(effort)
+        goal.command.position = interfaces.command_position(position, self.position_meaning)
+        goal.command.max_effort = float(effort)
         sent = self.gripper.send_goal_async(goal)
         try:
             # the goal handshake is communication: wall time, not the (fast) sim time
@@ -480,7 +485,9 @@ class GraspExecutor(Node):
                 stalled=gap > position + 0.002,
                 reached_goal=abs(gap - position) < 0.002,
             )
-        return result.result().result
+        result = result.result().result
+        result.position = interfaces.opening_from(result.position, self.position_meaning)
+        return result
 
     # ---------------------------------------------------------------- actions
     def _accept_if_idle(self, _goal):

@@ -118,6 +118,7 @@ def _camera_parameters(name, camera):
 
 PARAMETERS = (
     interfaces.gripper_action_type_parameter('server'),
+    interfaces.gripper_position_parameter('server'),
     Parameter('seed', _D.seed, 'seed of every random draw (poses, sensor noise)', '', 0),
     Parameter('time_step', _D.time_step, 'of sim time per physics step', 's', 1e-4, 0.05),
     Parameter('solver_iterations', _D.solver_iterations, 'contact solver iterations', '', 1),
@@ -205,6 +206,7 @@ class SimNode(Node):
         self.joint_state_rate = values['joint_state_rate']
         self.publish_depth = values['publish_depth']
         self.gripper_timeout = values['gripper_timeout']
+        self.position_meaning = values['gripper.command_position']
         self.lock = SimLock()
         self.sim = CellSim(self.config)
         self.get_logger().info(
@@ -424,7 +426,8 @@ class SimNode(Node):
             if self._gripper_goal is not None:
                 self._gripper_goal.canceled = True
                 self._gripper_goal.done.set()
-            target = self.sim.command_gripper(command.position, command.max_effort)
+            opening = interfaces.opening_from(command.position, self.position_meaning)
+            target = self.sim.command_gripper(opening, command.max_effort)
             goal = GripperGoal(target, command.max_effort, self.sim.time, self.gripper_timeout)
             self._gripper_goal = goal
         feedback = self.gripper_type.Feedback()
@@ -438,7 +441,8 @@ class SimNode(Node):
                 return self._gripper_result(gap, 0.0, False, False)
             with self.lock:
                 gap, _, effort = self.sim.gripper_state()
-            feedback.position, feedback.effort = float(gap), float(effort)
+            feedback.position = interfaces.command_position(gap, self.position_meaning)
+            feedback.effort = float(effort)
             goal_handle.publish_feedback(feedback)
             if not rclpy.ok():
                 break
@@ -453,7 +457,7 @@ class SimNode(Node):
 
     def _gripper_result(self, position, effort, stalled, reached):
         return self.gripper_type.Result(
-            position=float(position),
+            position=interfaces.command_position(position, self.position_meaning),
             effort=float(effort),
             stalled=bool(stalled),
             reached_goal=bool(reached),
