@@ -50,3 +50,18 @@ def test_remappings_name_what_the_nodes_use_and_parameters_are_declared():
         for key in sections.get(node.name, {}).get('ros__parameters', {}):
             assert key in declared, f'{node.name} declares no parameter {key!r}'
     assert set(sections) <= {n.name for n in real.nodes}
+
+
+def test_no_description_remaps_an_action():
+    # ROS 2 Jazzy applies no remapping rule to an action's name (ros2/ros2#1312): such a
+    # remapping would silently leave the node on its default name
+    rows = open(os.path.join(ROOT, 'docs', 'interfaces.md')).read()
+    actions = set(re.findall(r'^\| `([^`]+)` \(action\)', rows, re.M))
+    assert {'gripper_controller/gripper_cmd', 'learn_grasp'} <= actions
+    for name in os.listdir(CONFIG):
+        if name.endswith('.yaml') and 'nodes' in (
+            yaml.safe_load(open(os.path.join(CONFIG, name))) or {}
+        ):
+            for node in cell_description.load(os.path.join(CONFIG, name)).nodes:
+                remapped = {src.strip('/').removeprefix('~/') for src in node.remappings}
+                assert not remapped & actions, f'{name}: {node.name} remaps an action'

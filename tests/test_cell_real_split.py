@@ -20,7 +20,8 @@ from rclpy.action import ActionClient
 
 from grasp_bringup import cell_description, runner
 from grasp_bringup.testing import ROOT, SIM_NODE, call_idempotent, spin_until, write_cell
-from grasp_msgs.action import LearnGrasp
+from grasp_common.store import Store
+from grasp_msgs.action import ExecuteGrasp, LearnGrasp
 from grasp_msgs.srv import SpawnObject
 
 REAL = os.path.join(ROOT, 'src', 'grasp_bringup', 'config', 'cell_real.yaml')
@@ -39,6 +40,9 @@ def real_cell_on_the_simulator(tmp_path):
             'finger_joints': ['panda_finger_joint1', 'panda_finger_joint2'],
             'hand_camera.xyz': [0.07, 0.0, -0.105],  # where the simulator mounts its camera
             'hand_camera.rpy': [0.0, 0.0, 0.0],
+            # the drivers' actions by name (no remapping reaches an action)
+            'gripper_action': f'{DRIVERS}/gripper_controller/gripper_cmd',
+            'trajectory_action': f'{DRIVERS}/arm_controller/follow_joint_trajectory',
         },
         'grasp_supervisor': {'camera_trigger': False},
     }
@@ -48,7 +52,6 @@ def real_cell_on_the_simulator(tmp_path):
         'joint_states': 'joint_states',
         'force_torque_sensor_broadcaster/wrench': 'force_torque_sensor_broadcaster/wrench',
         'arm_controller/joint_trajectory': 'arm_controller/joint_trajectory',
-        'gripper_controller/gripper_cmd': 'gripper_controller/gripper_cmd',
         'hand_camera/image_raw': 'hand_camera/image_raw',
         'hand_camera/depth/image_raw': 'hand_camera/depth/image_raw',
         'hand_camera/camera_info': 'hand_camera/camera_info',
@@ -122,6 +125,10 @@ def test_the_real_cell_learns_through_its_remappings_alone(tmp_path):
         assert spin_until(node, result.done, 240.0), 'the goal did not end'
         answer = result.result().result
         assert answer.trials >= 1 and answer.best_trial >= 1, answer.message
+        # the trials ran through the drivers: a motion the arm or gripper never got aborts
+        # (GRIPPER_TIMEOUT, TRAJECTORY_TIMEOUT) and is still a trial
+        ran = [t['executor_result'] for t in Store(store).trials('ledge_3')]
+        assert ExecuteGrasp.Result.SUCCEEDED in ran, ran
         assert all(c.process.poll() is None for cell in cells for c in cell.children)
     finally:
         for cell in cells:

@@ -3,10 +3,10 @@
 #   ./cell up src/grasp_bringup/config/cell_real.yaml
 #   ros2 launch grasp_bringup cell.launch.py cell:=$(ros2 pkg prefix grasp_bringup)/share/grasp_bringup/config/cell_real.yaml
 # What to edit for your cell (docs/real_cell.md): the remappings below, which name your
-# drivers' topics and actions (the example: a Franka FR3 with franka_ros2's controllers, a
-# wrist F/T sensor through ros2_control's force_torque_sensor_broadcaster and an Intel
-# RealSense on the hand), and cell_real_params.yaml (the arm's URDF, its links and finger
-# joints, where the camera sits on the hand).
+# drivers' topics (the example: a Franka FR3 with franka_ros2's controllers, a wrist F/T
+# sensor through ros2_control's force_torque_sensor_broadcaster and an Intel RealSense on
+# the hand), and cell_real_params.yaml (the drivers' action names: ROS 2 Jazzy does not
+# remap actions; the arm's URDF, its links and finger joints, where the camera sits).
 namespace: ""
 use_sim_time: false
 nodes:
@@ -19,8 +19,6 @@ nodes:
     executable: grasp_executor
     parameters: [package://grasp_executor/config/grasp_executor.yaml, cell_real_params.yaml]
     remappings:
-      arm_controller/joint_trajectory: /fr3_arm_controller/joint_trajectory
-      gripper_controller/gripper_cmd: /fr3_gripper/gripper_action
       hand_camera/camera_info: /camera/camera/color/camera_info
   - name: hand_camera_vision
     package: grasp_vision

@@ -14,6 +14,13 @@ grasp_executor:
     base_link: fr3_link0                # the table frame: grasp goals are given in it
     tip_link: fr3_hand_tcp              # between the finger pads
     finger_joints: [fr3_finger_joint1, fr3_finger_joint2]
+    # the drivers' actions, by name: ROS 2 Jazzy applies no remapping to an action
+    # (ros2/ros2#1312), so a remapping in cell_real.yaml would not reach them
+    gripper_action: /fr3_gripper/gripper_action
+    trajectory_action: /fr3_arm_controller/follow_joint_trajectory
+    # motions as goals of fr3_arm_controller's follow_joint_trajectory action: the
+    # controller's result ends each one (and says when the arm's reflex stopped it)
+    arm_command: action
     # franka_gripper's gripper_action reads command.position as each finger's travel, half
     # the opening (a GripperActionController on a gap joint: opening, the default)
     gripper.command_position: half_opening

@@ -1,37 +1,59 @@
-"""The GripperCommand type: the mirror equals control_msgs' field for field; the choice."""
+"""The action types: the mirrors equal control_msgs' field for field; the choice; what a
+GripperCommand position means."""
 
 import types
 
 import pytest
 
 from grasp_common import interfaces
+from grasp_msgs.action import FollowJointTrajectory as TrajectoryMirror
 from grasp_msgs.action import GripperCommand as Mirror
 
-
-def expected_shape():
-    shape = dict(interfaces.CONTROL_MSGS_GRIPPER_COMMAND)
-    shape['Goal'] = tuple((n, t.split('/')[-1]) for n, t in shape['Goal'])
-    return shape
+MIRRORS = {'GripperCommand': Mirror, 'FollowJointTrajectory': TrajectoryMirror}
 
 
-def test_the_mirror_has_control_msgs_fields_in_order():
-    assert interfaces.fields(Mirror) == expected_shape()
+@pytest.mark.parametrize('name', list(interfaces.CONTROL_MSGS))
+def test_the_mirror_has_control_msgs_fields_in_order(name):
+    assert interfaces.fields(MIRRORS[name]) == interfaces.CONTROL_MSGS[name]
 
 
-def test_control_msgs_where_installed_has_the_same_fields():
+def test_a_changed_mirror_would_be_seen():
+    shape = interfaces.fields(TrajectoryMirror)
+    assert shape['Result'] == (('error_code', 'int32'), ('error_string', 'string'))
+    assert 'JointTolerance' in shape and 'JointComponentTolerance' in shape
+
+
+@pytest.mark.parametrize('name', list(interfaces.CONTROL_MSGS))
+def test_control_msgs_where_installed_has_the_same_fields(name):
     control_msgs = pytest.importorskip('control_msgs.action')  # on a ROS install
-    assert interfaces.fields(control_msgs.GripperCommand) == interfaces.fields(Mirror)
+    assert interfaces.fields(getattr(control_msgs, name)) == interfaces.fields(MIRRORS[name])
+
+
+def test_the_result_codes_are_control_msgs_ones():
+    r = TrajectoryMirror.Result
+    codes = (r.SUCCESSFUL, r.INVALID_GOAL, r.INVALID_JOINTS, r.OLD_HEADER_TIMESTAMP)
+    assert codes + (r.PATH_TOLERANCE_VIOLATED, r.GOAL_TOLERANCE_VIOLATED) == (
+        0,
+        -1,
+        -2,
+        -3,
+        -4,
+        -5,
+    )
 
 
 def importer(with_control_msgs):
-    fake = types.SimpleNamespace(GripperCommand='control_msgs GripperCommand')
+    fake = types.SimpleNamespace(
+        GripperCommand='control_msgs GripperCommand',
+        FollowJointTrajectory='control_msgs FollowJointTrajectory',
+    )
 
     def import_module(name):
         if name == 'control_msgs.action':
             if with_control_msgs:
                 return fake
             raise ModuleNotFoundError("No module named 'control_msgs'")
-        return __import__(name, fromlist=['GripperCommand'])
+        return __import__(name, fromlist=['GripperCommand', 'FollowJointTrajectory'])
 
     return import_module
 
@@ -50,13 +72,16 @@ def test_the_choice(choice, installed, chosen):
     action, name = interfaces.gripper_command_type(choice, importer(installed))
     assert name == chosen
     assert (action is Mirror) == (chosen == 'grasp_msgs')
+    action, name = interfaces.action_type('FollowJointTrajectory', choice, importer(installed))
+    assert name == chosen
+    assert (action is TrajectoryMirror) == (chosen == 'grasp_msgs')
 
 
 @pytest.mark.parametrize(
     ('choice', 'reason'), [('control_msgs', 'not installed'), ('x', 'one of')]
 )
 def test_bad_choices_say_why(choice, reason):
-    with pytest.raises(ValueError, match=reason):
+    with pytest.raises(ValueError, match='gripper_action_type .*' + reason):
         interfaces.gripper_command_type(choice, importer(False))
 
 

@@ -1,5 +1,6 @@
 """grasp_executor: performs a commanded grasp trial on any arm that offers the
-interfaces of joint_trajectory_controller, a GripperCommand action and joint_states.
+interfaces of joint_trajectory_controller (its joint_trajectory topic or its
+follow_joint_trajectory action: ``arm_command``), a GripperCommand action and joint_states.
 
 It needs no simulator: it knows the robot only from its URDF (kinematics with ikpy,
 grasp_executor.arm_kinematics) and never reads simulator state, so the same node drives a
@@ -13,6 +14,7 @@ every hand-camera image, from forward kinematics of the joint state at that time
 
 import bisect
 import collections
+import importlib
 import math
 import os
 import threading
@@ -20,6 +22,7 @@ import time
 
 import numpy as np
 import rclpy
+from action_msgs.msg import GoalStatus
 from geometry_msgs.msg import PoseStamped, WrenchStamped
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
@@ -52,8 +55,29 @@ _T = grasp_plan.Timing()
 _MOUNT = grasp_plan.CameraMount()
 
 PARAMETERS = (
-    interfaces.gripper_action_type_parameter('client'),
+    interfaces.action_type_parameter('GripperCommand', 'client'),
+    interfaces.action_type_parameter('FollowJointTrajectory', 'client'),
     interfaces.gripper_position_parameter('client'),
+    # ROS 2 Jazzy applies no remapping rule to an action's name (ros2/ros2#1312): the
+    # drivers' action names are parameters
+    Parameter(
+        'gripper_action',
+        'gripper_controller/gripper_cmd',
+        "the GripperCommand action of the gripper's controller (remapping does not reach it)",
+    ),
+    Parameter(
+        'trajectory_action',
+        'arm_controller/follow_joint_trajectory',
+        "the FollowJointTrajectory action of the arm's controller, for arm_command action "
+        '(remapping does not reach it)',
+    ),
+    Parameter(
+        'arm_command',
+        'topic',
+        'how motions go to joint_trajectory_controller: its joint_trajectory topic, or its '
+        "follow_joint_trajectory action (the controller's result ends each motion)",
+        choices=('topic', 'action'),
+    ),
     Parameter('robot_description_file', '', "the arm's URDF; empty: pybullet_data's Franka Panda"),
     Parameter('base_link', 'panda_link0', 'arm base (= table frame)'),
     Parameter('tip_link', 'panda_grasptarget', 'tool frame between the finger pads'),
@@ -151,8 +175,23 @@ class GraspExecutor(Node):
         self.gripper_type, gripper_package = interfaces.gripper_command_type(
             v['gripper_action_type']
         )
+        self.trajectory_type, trajectory_package = interfaces.action_type(
+            'FollowJointTrajectory',
+            v['trajectory_action_type'],
+            parameter='trajectory_action_type',
+        )
+        self.tolerance_type = importlib.import_module(f'{trajectory_package}.msg').JointTolerance
+        self.arm_command = v['arm_command']
         urdf = v['robot_description_file'] or default_robot_description()
-        self.get_logger().info(f'arm {urdf}; gripper {gripper_package}/action/GripperCommand')
+        arm = (
+            'arm_controller/joint_trajectory'
+            if self.arm_command == 'topic'
+            else f'{v["trajectory_action"]} ({trajectory_package})'
+        )
+        self.get_logger().info(
+            f'arm {urdf} through {arm}; gripper {v["gripper_action"]} '
+            f'({gripper_package}/action/GripperCommand)'
+        )
         self.kinematics = ArmKinematics(urdf, v['base_link'], v['tip_link'])
         self.table_frame = v['table_frame']
         self.timing = parameters.build(grasp_plan.Timing, v)
@@ -168,6 +207,7 @@ class GraspExecutor(Node):
         self.contact_window = v['contact_window']
         self.finger_joints = v['finger_joints']
         self._gap = None
+        self._arm_goal = None  # the last FollowJointTrajectory goal's handle
         self.mount = grasp_plan.CameraMount(
             tuple(v['hand_camera.xyz']), tuple(v['hand_camera.rpy'])
         )
@@ -230,7 +270,10 @@ class GraspExecutor(Node):
         self.phase_pub = self.create_publisher(TrialPhase, 'grasp_executor/phase', 20)
         self.camera_pose_pub = self.create_publisher(PoseStamped, 'hand_camera/pose', 10)
         self.gripper = SafeActionClient(
-            self, self.gripper_type, 'gripper_controller/gripper_cmd', callback_group=callbacks
+            self, self.gripper_type, v['gripper_action'], callback_group=callbacks
+        )
+        self.arm = SafeActionClient(
+            self, self.trajectory_type, v['trajectory_action'], callback_group=callbacks
         )
         for action, name, execute in (
             (ExecuteGrasp, 'execute_grasp', self._execute_grasp),
@@ -409,8 +452,8 @@ class GraspExecutor(Node):
                     time_from_start=Duration(seconds=float(t)).to_msg(),
                 )
             )
-        self.trajectory_pub.publish(msg)
         sent = self.now()
+        controller = self._send_trajectory(msg, goal_handle, what)
         watch = (
             None
             if guard is None
@@ -422,15 +465,16 @@ class GraspExecutor(Node):
         def arrived():
             if guard is not None:
                 guard(watch)
+            if controller is not None and controller.done():
+                self._check_controller(controller.result(), what)
             q = self.joints()
-            return self.now() >= sent + duration and self.timing.arrived(q, goal_q)
+            ended = controller is None or controller.done()
+            return ended and self.now() >= sent + duration and self.timing.arrived(q, goal_q)
 
         try:
             self._wait(arrived, duration + self.timeout_margin, goal_handle, what)
         except Abort as abort:
-            self.trajectory_pub.publish(
-                JointTrajectory(joint_names=list(self.kinematics.joint_names))
-            )
+            self._stop_arm(controller)
             raise Abort(abort.code or ExecuteGrasp.Result.TRAJECTORY_TIMEOUT, str(abort)) from None
         # settled: below settle_speed (by the joint states' own stamps), at most settle_timeout
         ended = self.now()
@@ -448,11 +492,70 @@ class GraspExecutor(Node):
                 max(0.0, still - (self.now() - ended)), goal_handle, f'{what} (standing still)'
             )
 
+    def _send_trajectory(self, msg, goal_handle, what):
+        """Send a planned motion by ``arm_command``: published (None), or as a
+        FollowJointTrajectory goal, accepted (the future of its result)."""
+        if self.arm_command == 'topic':
+            self.trajectory_pub.publish(msg)
+            return None
+        # the first motion may come before discovery has found the controller's server
+        if not self.arm.wait_for_server(timeout_sec=10.0):
+            raise Abort(
+                ExecuteGrasp.Result.TRAJECTORY_TIMEOUT,
+                f'{what}: no action server at {self.arm.action_name!r} (trajectory_action)',
+            )
+        goal = self.trajectory_type.Goal(trajectory=msg)
+        goal.goal_tolerance = [
+            self.tolerance_type(name=n, position=self.timing.goal_tolerance)
+            for n in msg.joint_names
+        ]
+        goal.goal_time_tolerance = Duration(seconds=self.timeout_margin).to_msg()
+        sent = self.arm.send_goal_async(goal)
+        # the goal handshake is communication: wall time, not the (fast) sim time
+        self._wait(
+            sent.done, math.inf, goal_handle, f'{what} (trajectory goal)', wall_timeout=10.0
+        )
+        self._arm_goal = sent.result()
+        if not self._arm_goal.accepted:
+            raise Abort(
+                ExecuteGrasp.Result.TRAJECTORY_TIMEOUT, f'{what}: the arm rejected the goal'
+            )
+        return self._arm_goal.get_result_async()
+
+    def _check_controller(self, response, what):
+        """Abort on a FollowJointTrajectory goal that did not succeed (aborted, canceled or
+        preempted by another client, or an error code): a path violated is the arm stopping
+        on contact (its reflex), as the contact guard reads it from the joint states."""
+        result = response.result
+        if (
+            response.status == GoalStatus.STATUS_SUCCEEDED
+            and result.error_code == self.trajectory_type.Result.SUCCESSFUL
+        ):
+            return
+        path = result.error_code == self.trajectory_type.Result.PATH_TOLERANCE_VIOLATED
+        raise Abort(
+            ExecuteGrasp.Result.CONTACT if path else ExecuteGrasp.Result.TRAJECTORY_TIMEOUT,
+            f'{what}: the arm controller aborted ({result.error_code}: {result.error_string})',
+        )
+
+    def _stop_arm(self, controller):
+        """Stop the arm where it is: an empty trajectory on the topic, or the goal canceled
+        (joint_trajectory_controller holds the position either way)."""
+        if controller is None:
+            self.trajectory_pub.publish(
+                JointTrajectory(joint_names=list(self.kinematics.joint_names))
+            )
+        elif not controller.done():
+            self._arm_goal.cancel_goal_async()
+
     def command_gripper(self, position, effort, goal_handle, what):
         """Move the fingers to the opening ``position`` (m) with at most ``effort`` (N); the
         gripper's result, its position an opening (m) whatever the driver's meaning of it."""
         if not self.gripper.wait_for_server(timeout_sec=2.0):
-            raise Abort(ExecuteGrasp.Result.GRIPPER_TIMEOUT, 'gripper action server not available')
+            raise Abort(
+                ExecuteGrasp.Result.GRIPPER_TIMEOUT,
+                f'no gripper action server at {self.gripper.action_name!r} (gripper_action)',
+            )
         goal = self.gripper_type.Goal()
         goal.command.position = interfaces.command_position(position, self.position_meaning)
         goal.command.max_effort = float(effort)

@@ -2,7 +2,8 @@
 
 Publishes /clock, joint_states, force_torque_sensor_broadcaster/wrench,
 hand_camera/{image_raw,camera_info,depth/image_raw}, side_camera/...; follows
-arm_controller/joint_trajectory; serves the gripper_controller/gripper_cmd action and the
+arm_controller/joint_trajectory and serves arm_controller/follow_joint_trajectory (as
+joint_trajectory_controller does); serves the gripper_controller/gripper_cmd action and the
 sim-only services sim/{spawn,remove,reset}_object, sim/get_object_state (ground truth,
 for tests and evaluation) and sim/list_objects. Physics runs in the main thread; ROS
 callbacks run in an executor thread and touch the simulator only under a lock.
@@ -33,7 +34,7 @@ from grasp_common import interfaces, node_main, parameters
 from grasp_common.parameters import Parameter
 from grasp_common.stamps import seconds
 from grasp_msgs.srv import GetObjectState, ListObjects, RemoveObject, ResetObject, SpawnObject
-from grasp_sim.cell_sim import CellSim, GripperWatch, SimConfig, SimError
+from grasp_sim.cell_sim import CellSim, GripperWatch, SimConfig, SimError, TrajectoryWatch
 
 
 def to_time(t):
@@ -72,6 +73,16 @@ class SimLock:
     def yield_to_waiters(self):
         while self._waiters:
             time.sleep(0.0001)
+
+
+class TrajectoryGoal:
+    """A FollowJointTrajectory goal in progress, decided in the physics loop
+    (``cell_sim.TrajectoryWatch``)."""
+
+    def __init__(self, watch):
+        self.watch = watch
+        self.done = threading.Event()
+        self.outcome = None  # (outcome, why) of TrajectoryWatch.update
 
 
 class GripperGoal:
@@ -117,7 +128,8 @@ def _camera_parameters(name, camera):
 
 
 PARAMETERS = (
-    interfaces.gripper_action_type_parameter('server'),
+    interfaces.action_type_parameter('GripperCommand', 'server'),
+    interfaces.action_type_parameter('FollowJointTrajectory', 'server'),
     interfaces.gripper_position_parameter('server'),
     Parameter('seed', _D.seed, 'seed of every random draw (poses, sensor noise)', '', 0),
     Parameter('time_step', _D.time_step, 'of sim time per physics step', 's', 1e-4, 0.05),
@@ -136,6 +148,21 @@ PARAMETERS = (
     Parameter('gripper.speed', _D.gripper_speed, 'of finger gap', 'm/s', 1e-4),
     Parameter('gripper.finger_friction', _D.finger_friction, 'Coulomb coefficient', '', 0.0),
     Parameter('gripper_timeout', 5.0, 'of sim time a gripper goal may take', 's', 0.0),
+    Parameter(
+        'trajectory.goal_tolerance',
+        0.02,
+        'joint error at the end of a FollowJointTrajectory goal that sets none',
+        'rad',
+        0.0,
+    ),
+    Parameter(
+        'trajectory.goal_time',
+        1.0,
+        'of sim time after its end a FollowJointTrajectory goal that sets none may take to '
+        'reach its tolerance; 0: no limit',
+        's',
+        0.0,
+    ),
     Parameter('ft.noise_force', _D.ft_noise_force, 'std of the force noise', 'N', 0.0),
     Parameter('ft.noise_torque', _D.ft_noise_torque, 'std of the torque noise', 'N m', 0.0),
     Parameter('ft.bias_force', _D.ft_bias_force, 'force bias', 'N'),
@@ -197,6 +224,11 @@ class SimNode(Node):
         self.gripper_type, gripper_package = interfaces.gripper_command_type(
             values['gripper_action_type']
         )
+        self.trajectory_type, trajectory_package = interfaces.action_type(
+            'FollowJointTrajectory',
+            values['trajectory_action_type'],
+            parameter='trajectory_action_type',
+        )
         self.config = self._config(values)
         self.real_time_factor = values['real_time_factor']
         self.table_frame = values['table_frame']
@@ -206,6 +238,9 @@ class SimNode(Node):
         self.joint_state_rate = values['joint_state_rate']
         self.publish_depth = values['publish_depth']
         self.gripper_timeout = values['gripper_timeout']
+        self.goal_tolerance = values['trajectory.goal_tolerance']
+        self.goal_time = values['trajectory.goal_time']
+        self._trajectory_goal = None
         self.position_meaning = values['gripper.command_position']
         self.lock = SimLock()
         self.sim = CellSim(self.config)
@@ -247,6 +282,15 @@ class SimNode(Node):
             'arm_controller/joint_trajectory',
             self._on_trajectory,
             10,
+            callback_group=self._callbacks,
+        )
+        self.trajectory_server = ActionServer(
+            self,
+            self.trajectory_type,
+            'arm_controller/follow_joint_trajectory',
+            self._trajectory_execute,
+            goal_callback=self._trajectory_goal_callback,
+            cancel_callback=lambda _g: CancelResponse.ACCEPT,
             callback_group=self._callbacks,
         )
         self.gripper_server = ActionServer(
@@ -306,6 +350,7 @@ class SimNode(Node):
                 self.sim.step()
                 now = self.sim.time
                 self._check_gripper(now)
+                self._check_trajectory(now)
                 if len(self.sim.reflexes) > self._reflexes_logged:
                     self._reflexes_logged = len(self.sim.reflexes)
                     self.get_logger().warning(
@@ -396,21 +441,105 @@ class SimNode(Node):
                 self.sim.stop()
             return
         try:
-            times = [seconds(p.time_from_start) for p in msg.points]
-            positions = [list(p.positions) for p in msg.points]
-            velocities = [list(p.velocities) for p in msg.points]
-            has_velocities = all(len(v) == len(msg.joint_names) for v in velocities)
-            start = seconds(msg.header.stamp)
             with self.lock:
-                self.sim.follow(
-                    list(msg.joint_names),
-                    times,
-                    positions,
-                    velocities if has_velocities else None,
-                    start_time=start if start > 0 else None,
-                )
+                self._follow(msg)
         except (SimError, ValueError, TypeError, IndexError) as error:
             self.get_logger().error(f'trajectory rejected: {error}')
+
+    def _follow(self, msg):
+        """Start a trajectory_msgs/JointTrajectory (under the lock); SimError if it cannot be."""
+        times = [seconds(p.time_from_start) for p in msg.points]
+        positions = [list(p.positions) for p in msg.points]
+        velocities = [list(p.velocities) for p in msg.points]
+        has_velocities = all(len(v) == len(msg.joint_names) for v in velocities)
+        start = seconds(msg.header.stamp)
+        self.sim.follow(
+            list(msg.joint_names),
+            times,
+            positions,
+            velocities if has_velocities else None,
+            start_time=start if start > 0 else None,
+        )
+
+    def _trajectory_goal_callback(self, goal):
+        if not goal.trajectory.points:
+            self.get_logger().error('trajectory goal rejected: no points')
+            return GoalResponse.REJECT
+        if goal.multi_dof_trajectory.points:
+            self.get_logger().error('trajectory goal rejected: the arm has no multi-DOF joints')
+            return GoalResponse.REJECT
+        return GoalResponse.ACCEPT
+
+    def _tolerances(self, goal):
+        """Per arm joint (the simulator's order), the goal's position tolerance or the
+        default: 0 in a goal means the default, a negative one no limit."""
+        default = {n: self.goal_tolerance for n in self.config.arm_joints}
+        for t in goal.goal_tolerance:
+            if t.name in default and t.position != 0:
+                default[t.name] = t.position if t.position > 0 else math.inf
+        return [default[n] for n in self.config.arm_joints]
+
+    def _trajectory_execute(self, goal_handle):
+        request = goal_handle.request
+        Result = self.trajectory_type.Result
+        goal_time = seconds(request.goal_time_tolerance) or self.goal_time
+        with self.lock:
+            try:
+                self._follow(request.trajectory)
+            except (SimError, ValueError, TypeError, IndexError) as error:
+                self.get_logger().error(f'trajectory goal aborted: {error}')
+                goal_handle.abort()
+                code = Result.INVALID_JOINTS if 'joints' in str(error) else Result.INVALID_GOAL
+                return Result(error_code=code, error_string=str(error))
+            watch = TrajectoryWatch(
+                self.sim.trajectory,
+                self.config.arm_joints,
+                self._tolerances(request),
+                goal_time,
+                len(self.sim.reflexes),
+            )
+            goal = self._trajectory_goal = TrajectoryGoal(watch)
+        feedback = self.trajectory_type.Feedback(joint_names=list(self.config.arm_joints))
+        while not goal.done.wait(0.05):
+            if goal_handle.is_cancel_requested:
+                with self.lock:
+                    if self._trajectory_goal is goal:
+                        self.sim.stop()  # hold where it is, as the controller does
+                        self._trajectory_goal = None
+                goal_handle.canceled()
+                return Result(error_code=Result.SUCCESSFUL, error_string='canceled')
+            with self.lock:
+                now, actual = self.sim.time, self.sim.arm_positions()
+                desired = watch.trajectory.sample(now)[0]
+            feedback.header.stamp = to_time(now)
+            feedback.actual.positions = [float(q) for q in actual]
+            feedback.desired.positions = [float(q) for q in desired]
+            feedback.error.positions = [float(d - q) for d, q in zip(desired, actual, strict=True)]
+            goal_handle.publish_feedback(feedback)
+            if not rclpy.ok():
+                break
+        outcome, why = goal.outcome or ('preempted', 'shutting down')
+        if outcome == 'succeeded':
+            goal_handle.succeed()
+            return Result(error_code=Result.SUCCESSFUL)
+        goal_handle.abort()
+        code = {
+            'path': Result.PATH_TOLERANCE_VIOLATED,
+            'goal': Result.GOAL_TOLERANCE_VIOLATED,
+        }.get(outcome, Result.SUCCESSFUL)  # preempted: aborted, as the controller reports it
+        return Result(error_code=code, error_string=why)
+
+    def _check_trajectory(self, now):
+        goal = self._trajectory_goal
+        if goal is None:
+            return
+        outcome = goal.watch.update(
+            now, self.sim.trajectory, self.sim.arm_positions, len(self.sim.reflexes)
+        )
+        if outcome is not None:
+            goal.outcome = outcome
+            self._trajectory_goal = None
+            goal.done.set()
 
     # ------------------------------------------------------------ the gripper
     def _gripper_goal_callback(self, goal):
