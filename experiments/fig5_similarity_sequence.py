@@ -14,7 +14,7 @@ import os
 import sys
 import tempfile
 
-from grasp_bringup.in_process_cell import InProcessCell, grasp_error
+from grasp_evaluation.in_process_cell import InProcessCell, grasp_error
 from grasp_similarity.library import CASE_NAMES
 
 SEQUENCE = ['ledge_5', 'ledge_3', 't_shape', 't_shape_short']

@@ -22,7 +22,7 @@ import time
 
 import numpy as np
 
-from grasp_bringup.in_process_cell import InProcessCell
+from grasp_evaluation.in_process_cell import InProcessCell
 from grasp_learner.supervisor_core import (
     AlgorithmParameters,
     LearningOutcome,

@@ -27,7 +27,7 @@ import time
 
 import numpy as np
 
-from grasp_bringup.in_process_cell import InProcessCell, grasp_error
+from grasp_evaluation.in_process_cell import InProcessCell, grasp_error
 from grasp_learner.learner_core import DEFAULTS, ORIENTATION, POSITION
 from grasp_learner.supervisor_core import AlgorithmParameters
 

@@ -29,8 +29,8 @@ import time
 
 import numpy as np
 
-from grasp_bringup.evaluation import algorithm_settings
-from grasp_bringup.in_process_cell import InProcessCell
+from grasp_evaluation.evaluation import algorithm_settings
+from grasp_evaluation.in_process_cell import InProcessCell
 from grasp_learner.supervisor_core import (
     AlgorithmParameters,
     distance_from_line,

@@ -24,7 +24,7 @@ import time
 
 import numpy as np
 
-from grasp_bringup.in_process_cell import InProcessCell, grasp_error
+from grasp_evaluation.in_process_cell import InProcessCell, grasp_error
 from grasp_similarity.library import CASE_NAMES
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))

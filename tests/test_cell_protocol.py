@@ -3,7 +3,7 @@
 import importlib.util
 import os
 
-from grasp_bringup.in_process_cell import InProcessCell
+from grasp_evaluation.in_process_cell import InProcessCell
 from grasp_learner.grasp_supervisor import Supervisor
 from grasp_learner.supervisor_core import Cell
 

@@ -145,7 +145,7 @@ def cmd_learn(args):
 def cmd_eval(args):
     isolation.isolate_or_continue([sys.executable, *sys.orig_argv[1:]])
     os.environ.setdefault('CELL_ROOT', ROOT)
-    from grasp_bringup import evaluation
+    from grasp_evaluation import evaluation
 
     return evaluation.main(args.args)
 

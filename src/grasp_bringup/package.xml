@@ -12,22 +12,17 @@
   <exec_depend>grasp_common</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
   <exec_depend>grasp_msgs</exec_depend>
-  <exec_depend>grasp_sim</exec_depend>
-  <exec_depend>grasp_vision</exec_depend>
   <exec_depend>grasp_learner</exec_depend>
-  <exec_depend>grasp_similarity</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-hypothesis</exec_depend>
   <exec_depend>python3-mcap</exec_depend>
-  <exec_depend>grasp_executor</exec_depend>
   <exec_depend>launch</exec_depend>
   <exec_depend>launch_ros</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>rosidl_parser</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
-  <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
 
   <test_depend>python3-pytest</test_depend>

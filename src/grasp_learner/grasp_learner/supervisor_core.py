@@ -345,7 +345,7 @@ class Transition(typing.NamedTuple):
 class Cell(typing.Protocol):
     """What Algorithm 1 (:func:`learn_grasp`) drives: the sensors, the executor and the
     learners. The supervisor node implements it through ROS, the in-process cell
-    (grasp_bringup.in_process_cell) without DDS, the unit tests with scripted valuations."""
+    (grasp_evaluation.in_process_cell) without DDS, the unit tests with scripted valuations."""
 
     def initial_grasp(self, obs) -> 'ObjectGrasp':
         """The first grasp on the object seen in ``obs`` (see :func:`initial_grasp`)."""

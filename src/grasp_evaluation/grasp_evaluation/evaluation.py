@@ -48,7 +48,7 @@ import time
 import numpy as np
 
 from grasp_bringup import headline
-from grasp_bringup.in_process_cell import InProcessCell, TrialSettings
+from grasp_evaluation.in_process_cell import InProcessCell, TrialSettings
 from grasp_learner.learner_core import POSITION, merged_config
 from grasp_learner.strategies import (
     STRATEGIES,

@@ -14,7 +14,7 @@ import math
 
 import pytest
 
-from grasp_bringup.in_process_cell import InProcessCell
+from grasp_evaluation.in_process_cell import InProcessCell
 from grasp_sim.cell_sim import rotation_matrix
 
 

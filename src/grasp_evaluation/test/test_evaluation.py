@@ -5,7 +5,7 @@ import json
 
 import pytest
 
-from grasp_bringup import evaluation
+from grasp_evaluation import evaluation
 
 
 def row(
