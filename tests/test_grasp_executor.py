@@ -18,11 +18,14 @@ from grasp_bringup.testing import (
     PACED_SIM_NODE,
     call_service,
     grasp_goal,
+    remove_object,
+    run_goal,
     running_cell,
+    spawn_object,
     spin_until,
 )
 from grasp_msgs.action import ExecuteGrasp, GripperCommand, MoveHandCamera
-from grasp_msgs.msg import GraspPose2D, TrialPhase
+from grasp_msgs.msg import TrialPhase
 from grasp_msgs.srv import GetObjectState, ListObjects, RemoveObject, SpawnObject
 
 
@@ -37,33 +40,8 @@ def stamp(t):
     return t.sec + t.nanosec * 1e-9
 
 
-def spawn(node, name, x=0.5, y=0.0, yaw=0.0):
-    client = node.create_client(SpawnObject, 'sim/spawn_object')
-    response = call_service(
-        node, client, SpawnObject.Request(name=name, pose=GraspPose2D(x=x, y=y, yaw=yaw))
-    )
-    assert response.success, response.message
-    return response.object_id
-
-
-def remove(node, object_id):
-    client = node.create_client(RemoveObject, 'sim/remove_object')
-    assert call_service(node, client, RemoveObject.Request(object_id=object_id)).success
-
-
-def run_goal(node, client, goal, on_feedback=None, timeout=180.0):
-    assert client.wait_for_server(timeout_sec=60.0)
-    sent = client.send_goal_async(goal, feedback_callback=on_feedback)
-    assert spin_until(node, sent.done, 30.0)
-    handle = sent.result()
-    assert handle.accepted
-    result = handle.get_result_async()
-    assert spin_until(node, result.done, timeout)
-    return handle, result.result()
-
-
 def test_a_commanded_grasp_lifts_the_ledge_and_the_wrench_steps_by_its_weight(cell, ros_node):
-    object_id = spawn(ros_node, 'ledge_3')
+    object_id = spawn_object(ros_node, 'ledge_3')
     phases, wrenches, held = {}, [], {}
     state = ros_node.create_client(GetObjectState, 'sim/get_object_state')
     assert state.wait_for_service(timeout_sec=30.0)  # a request sent before matching is lost
@@ -109,7 +87,7 @@ def test_a_commanded_grasp_lifts_the_ledge_and_the_wrench_steps_by_its_weight(ce
         len(free) >= 0.9 * 100 * 0.15 and len(hold) >= 0.9 * 100 * window
     )  # ft_rate 100 Hz of sim time
     assert hold.mean() - free.mean() == pytest.approx(lifted.mass * 9.81, rel=0.10)
-    remove(ros_node, object_id)
+    remove_object(ros_node, object_id)
 
 
 @pytest.mark.parametrize(
@@ -155,12 +133,12 @@ def test_a_blocked_descent_stops_on_contact_and_backs_off(cell, ros_node):
 
     from grasp_sim.cell_sim import PANDA_URDF
 
-    object_id = spawn(ros_node, 'ledge_7', 0.45, -0.12, 0.0)
+    object_id = spawn_object(ros_node, 'ledge_7', 0.45, -0.12, 0.0)
     client = ActionClient(ros_node, ExecuteGrasp, 'execute_grasp')
     _, response = run_goal(
         ros_node, client, grasp_goal(x=0.45, y=-0.12, yaw=0.0, grasp_height=0.002)
     )
-    remove(ros_node, object_id)
+    remove_object(ros_node, object_id)
     assert response.result.result_code == ExecuteGrasp.Result.CONTACT, response.result.message
     # the wrist force over the limit, or the arm stopped by its driver's reflex before a
     # force sample over it came

@@ -30,6 +30,38 @@ def call_service(node, client, request, timeout=20.0):
     return future.result()
 
 
+def spawn_object(node, name, x=0.5, y=0.0, yaw=0.0):
+    """Spawn ``name`` at rest at (x, y, yaw) through ``sim/spawn_object``; its id."""
+    from grasp_msgs.msg import GraspPose2D
+    from grasp_msgs.srv import SpawnObject
+
+    client = node.create_client(SpawnObject, 'sim/spawn_object')
+    request = SpawnObject.Request(name=name, pose=GraspPose2D(x=x, y=y, yaw=yaw))
+    response = call_service(node, client, request)
+    assert response.success, response.message
+    return response.object_id
+
+
+def remove_object(node, object_id):
+    from grasp_msgs.srv import RemoveObject
+
+    client = node.create_client(RemoveObject, 'sim/remove_object')
+    assert call_service(node, client, RemoveObject.Request(object_id=object_id)).success
+
+
+def run_goal(node, client, goal, on_feedback=None, timeout=180.0):
+    """Send an action goal, which must be accepted, and wait for its end: (the goal's
+    handle, the GetResult response: ``.status``, ``.result``)."""
+    assert client.wait_for_server(timeout_sec=60.0), f'no server for {client}'
+    sent = client.send_goal_async(goal, feedback_callback=on_feedback)
+    assert spin_until(node, sent.done, 30.0), 'the goal was not answered'
+    handle = sent.result()
+    assert handle.accepted, 'the goal was rejected'
+    result = handle.get_result_async()
+    assert spin_until(node, result.done, timeout), 'the goal did not end'
+    return handle, result.result()
+
+
 def grasp_goal(x=0.5, y=0.0, yaw=math.pi / 2, trial_id='test', **fields):
     """An ``execute_grasp`` goal across a flat part lying at ``(x, y)`` on the table: the
     heights and force of the cell's default trial; ``fields`` set other goal fields."""

@@ -125,6 +125,15 @@ def action_type(name, choice='auto', import_module=importlib.import_module, para
     return getattr(import_module('grasp_msgs.action'), name), 'grasp_msgs'
 
 
+def chosen_action_types(values):
+    """{action: (class, package)} of the actions a node speaks, each chosen by its
+    `action_type_parameter` in ``values`` (the node's declared parameter values)."""
+    return {
+        action: action_type(action, values[name], parameter=name)
+        for action, (name, _) in _TYPE_PARAMETERS.items()
+    }
+
+
 def gripper_command_type(choice='auto', import_module=importlib.import_module):
     """`action_type` of GripperCommand, chosen by ``gripper_action_type``."""
     return action_type('GripperCommand', choice, import_module, 'gripper_action_type')

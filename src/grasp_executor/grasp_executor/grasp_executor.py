@@ -172,14 +172,9 @@ class GraspExecutor(Node):
     def __init__(self):
         super().__init__('grasp_executor')
         v = parameters.declare(self, PARAMETERS)
-        self.gripper_type, gripper_package = interfaces.gripper_command_type(
-            v['gripper_action_type']
-        )
-        self.trajectory_type, trajectory_package = interfaces.action_type(
-            'FollowJointTrajectory',
-            v['trajectory_action_type'],
-            parameter='trajectory_action_type',
-        )
+        types = interfaces.chosen_action_types(v)
+        self.gripper_type, gripper_package = types['GripperCommand']
+        self.trajectory_type, trajectory_package = types['FollowJointTrajectory']
         self.tolerance_type = importlib.import_module(f'{trajectory_package}.msg').JointTolerance
         self.arm_command = v['arm_command']
         urdf = v['robot_description_file'] or default_robot_description()

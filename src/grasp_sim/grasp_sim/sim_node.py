@@ -221,14 +221,9 @@ class SimNode(Node):
     def __init__(self):
         super().__init__('sim')
         values = parameters.declare(self, PARAMETERS)
-        self.gripper_type, gripper_package = interfaces.gripper_command_type(
-            values['gripper_action_type']
-        )
-        self.trajectory_type, trajectory_package = interfaces.action_type(
-            'FollowJointTrajectory',
-            values['trajectory_action_type'],
-            parameter='trajectory_action_type',
-        )
+        types = interfaces.chosen_action_types(values)
+        self.gripper_type, gripper_package = types['GripperCommand']
+        self.trajectory_type, trajectory_package = types['FollowJointTrajectory']
         self.config = self._config(values)
         self.real_time_factor = values['real_time_factor']
         self.table_frame = values['table_frame']
@@ -247,7 +242,8 @@ class SimNode(Node):
         self.get_logger().info(
             f'cell simulated: {len(self.sim.catalog)} catalog objects, step '
             f'{self.config.time_step * 1000:.2f} ms, seed {self.config.seed}; gripper action '
-            f'{gripper_package}/action/GripperCommand'
+            f'{gripper_package}/action/GripperCommand, arm action '
+            f'{trajectory_package}/action/FollowJointTrajectory'
         )
         self._gripper_goal = None
         self._callbacks = ReentrantCallbackGroup()
@@ -284,24 +280,29 @@ class SimNode(Node):
             10,
             callback_group=self._callbacks,
         )
-        self.trajectory_server = ActionServer(
-            self,
-            self.trajectory_type,
-            'arm_controller/follow_joint_trajectory',
-            self._trajectory_execute,
-            goal_callback=self._trajectory_goal_callback,
-            cancel_callback=lambda _g: CancelResponse.ACCEPT,
-            callback_group=self._callbacks,
-        )
-        self.gripper_server = ActionServer(
-            self,
-            self.gripper_type,
-            'gripper_controller/gripper_cmd',
-            self._gripper_execute,
-            goal_callback=self._gripper_goal_callback,
-            cancel_callback=lambda _g: CancelResponse.ACCEPT,
-            callback_group=self._callbacks,
-        )
+        for action, name, execute, accept in (
+            (
+                self.trajectory_type,
+                'arm_controller/follow_joint_trajectory',
+                self._trajectory_execute,
+                self._trajectory_goal_callback,
+            ),
+            (
+                self.gripper_type,
+                'gripper_controller/gripper_cmd',
+                self._gripper_execute,
+                self._gripper_goal_callback,
+            ),
+        ):
+            ActionServer(
+                self,
+                action,
+                name,
+                execute,
+                goal_callback=accept,
+                cancel_callback=lambda _g: CancelResponse.ACCEPT,
+                callback_group=self._callbacks,
+            )
         for srv, name, handler in (
             (SpawnObject, 'sim/spawn_object', self._spawn),
             (RemoveObject, 'sim/remove_object', self._remove),

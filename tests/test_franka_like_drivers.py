@@ -1,7 +1,9 @@
-"""The arm through joint_trajectory_controller's action: the simulator serves
-FollowJointTrajectory (success at the end within tolerance, bad joints, cancel), and the
-executor set to send its motions as goals grasps a ledge and reads a blocked descent from
-the controller's result."""
+"""The simulator and the executor speaking as a Franka's drivers do (the real-cell
+example): the arm through joint_trajectory_controller's action, the simulator serving
+FollowJointTrajectory (success at the end within tolerance, bad joints, cancel), and a
+gripper whose GripperCommand position is half the finger opening (franka_gripper). The
+executor, set to both, grasps a ledge with the openings it plans, gets the gripper's
+answers back as openings, and reads a blocked descent from the controller's result."""
 
 import os
 
@@ -12,32 +14,28 @@ from rclpy.duration import Duration
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from grasp_bringup.testing import (
-    EXECUTOR_NODE,
-    PACED_SIM_NODE,
-    ROOT,
-    call_service,
-    grasp_goal,
-    running_cell,
-    spin_until,
-)
-from grasp_msgs.action import ExecuteGrasp, FollowJointTrajectory
-from grasp_msgs.msg import GraspPose2D
-from grasp_msgs.srv import RemoveObject, SpawnObject
+from grasp_bringup import testing
+from grasp_bringup.testing import spin_until
+from grasp_msgs.action import ExecuteGrasp, FollowJointTrajectory, GripperCommand
+from grasp_msgs.msg import TrialPhase
+from grasp_msgs.srv import GetObjectState
 
-ACTION = os.path.join(ROOT, 'tests', 'data', 'executor_action.yaml')
+FRANKA_LIKE = os.path.join(testing.ROOT, 'tests', 'data', 'franka_like_drivers.yaml')
 ARM = [f'panda_joint{i}' for i in range(1, 8)]
 
 
 @pytest.fixture(scope='module')
 def cell(tmp_path_factory, ros_node):
-    executor = dict(EXECUTOR_NODE, parameters=EXECUTOR_NODE['parameters'] + [ACTION])
-    yield from running_cell(tmp_path_factory.mktemp('cell'), [PACED_SIM_NODE, executor], ros_node)
+    nodes = [
+        dict(node, parameters=node['parameters'] + [FRANKA_LIKE])
+        for node in (testing.PACED_SIM_NODE, testing.EXECUTOR_NODE)
+    ]
+    yield from testing.running_cell(tmp_path_factory.mktemp('cell'), nodes, ros_node)
 
 
 @pytest.fixture(scope='module')
 def arm(ros_node):
-    """The arm's joint positions as they come, by name."""
+    """The arm's and fingers' joint positions as they come, by name."""
     joints = {}
     ros_node.create_subscription(
         JointState,
@@ -67,6 +65,7 @@ def trajectory(names, start, offset, seconds):
 
 
 def send(node, client, goal):
+    """Send a goal (accepted or not) and return its handle."""
     assert client.wait_for_server(timeout_sec=60.0)
     sent = client.send_goal_async(goal)
     assert spin_until(node, sent.done, 30.0)
@@ -117,39 +116,48 @@ def test_a_canceled_goal_stops_the_arm_short_of_its_end(cell, ros_node, arm):
     assert result_of(ros_node, send(ros_node, client, back)).status == GoalStatus.STATUS_SUCCEEDED
 
 
-def spawn(node, name, x, y, yaw):
-    client = node.create_client(SpawnObject, 'sim/spawn_object')
-    response = call_service(
-        node, client, SpawnObject.Request(name=name, pose=GraspPose2D(x=x, y=y, yaw=yaw))
-    )
-    assert response.success, response.message
-    return response.object_id
-
-
-def remove(node, object_id):
-    client = node.create_client(RemoveObject, 'sim/remove_object')
-    assert call_service(node, client, RemoveObject.Request(object_id=object_id)).success
-
-
 def execute(node, goal):
     client = ActionClient(node, ExecuteGrasp, 'execute_grasp')
-    return result_of(node, send(node, client, goal), 180.0).result
-
-
-def test_the_executor_grasps_through_the_action(cell, ros_node):
-    object_id = spawn(ros_node, 'ledge_3', 0.5, 0.0, 0.0)
-    result = execute(ros_node, grasp_goal(hold_time=0.3))
-    remove(ros_node, object_id)
-    assert result.result_code == ExecuteGrasp.Result.SUCCEEDED, result.message
-    assert result.stalled and 0.015 < result.closed_position < 0.03
+    return testing.run_goal(node, client, goal)[1].result
 
 
 def test_a_blocked_descent_is_the_controllers_aborted_goal(cell, ros_node):
     # closing along a 7-hole ledge: the open fingers come down on its top; without the
     # executor's own guard the arm's reflex stops it and the controller aborts the goal
-    object_id = spawn(ros_node, 'ledge_7', 0.45, -0.12, 0.0)
-    result = execute(ros_node, grasp_goal(x=0.45, y=-0.12, yaw=0.0, grasp_height=0.002))
-    remove(ros_node, object_id)
+    object_id = testing.spawn_object(ros_node, 'ledge_7', 0.45, -0.12, 0.0)
+    result = execute(ros_node, testing.grasp_goal(x=0.45, y=-0.12, yaw=0.0, grasp_height=0.002))
+    testing.remove_object(ros_node, object_id)
     assert result.result_code == ExecuteGrasp.Result.CONTACT, result.message
     assert result.message.startswith('descend: the arm controller aborted (-4: collision reflex')
     assert 'backed off to the pose above the grasp' in result.message
+
+
+def test_a_gripper_position_commands_twice_its_opening(cell, ros_node, arm):
+    client = ActionClient(ros_node, GripperCommand, 'gripper_controller/gripper_cmd')
+    goal = GripperCommand.Goal()
+    goal.command.position, goal.command.max_effort = 0.015, 10.0
+    result = testing.run_goal(ros_node, client, goal)[1].result
+    assert result.reached_goal and result.position == pytest.approx(0.015, abs=0.001)
+    gap = lambda: arm['panda_finger_joint1'] + arm['panda_finger_joint2']  # noqa: E731
+    assert spin_until(ros_node, lambda: abs(gap() - 0.03) < 0.002, 5.0), gap()  # 30 mm apart
+
+
+def test_the_executor_grasps_a_ledge_in_openings(cell, ros_node):
+    object_id = testing.spawn_object(ros_node, 'ledge_3')
+    state = ros_node.create_client(GetObjectState, 'sim/get_object_state')
+    assert state.wait_for_service(timeout_sec=30.0)
+    held = {}
+
+    def on_phase(msg):
+        if msg.phase == TrialPhase.HOLD:
+            future = state.call_async(GetObjectState.Request(object_id=object_id))
+            future.add_done_callback(lambda f: held.update(state=f.result()))
+
+    _sub = ros_node.create_subscription(TrialPhase, 'grasp_executor/phase', on_phase, 20)
+    result = execute(ros_node, testing.grasp_goal(hold_time=0.3))
+    assert result.result_code == ExecuteGrasp.Result.SUCCEEDED, result.message
+    # the ledge's 20 mm between the fingers, as an opening (the driver said about 10 mm)
+    assert result.stalled and 0.015 < result.closed_position < 0.03
+    assert spin_until(ros_node, lambda: 'state' in held, 10.0)
+    assert held['state'].pose.pose.position.z > 0.05 and not held['state'].touching_table
+    testing.remove_object(ros_node, object_id)
