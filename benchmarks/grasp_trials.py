@@ -39,7 +39,17 @@ def action(node, client, goal):
     return result.result().result
 
 
-def ros_trials(count, real_time_factor=None):
+def with_parameters(tmp, node, values):
+    """``node`` with a parameter file of ``values`` appended."""
+    import yaml
+
+    override = os.path.join(tmp, f'{node["name"]}_override.yaml')
+    with open(override, 'w') as out:
+        yaml.safe_dump({'/**': {'ros__parameters': values}}, out)
+    return dict(node, parameters=node['parameters'] + [override])
+
+
+def ros_trials(count, real_time_factor=None, arm_command='topic'):
     import tempfile
 
     import yaml
@@ -48,14 +58,10 @@ def ros_trials(count, real_time_factor=None):
         path = os.path.join(tmp, 'cell.yaml')
         sim = dict(SIM_NODE)
         if real_time_factor is not None:
-            override = os.path.join(tmp, 'sim_override.yaml')
-            with open(override, 'w') as out:
-                yaml.safe_dump(
-                    {'/**': {'ros__parameters': {'real_time_factor': real_time_factor}}}, out
-                )
-            sim['parameters'] = sim['parameters'] + [override]
+            sim = with_parameters(tmp, sim, {'real_time_factor': real_time_factor})
+        executor = with_parameters(tmp, EXECUTOR_NODE, {'arm_command': arm_command})
         with open(path, 'w') as out:
-            yaml.safe_dump({'nodes': [sim, EXECUTOR_NODE]}, out)
+            yaml.safe_dump({'nodes': [sim, executor]}, out)
         cell = runner.Cell(cell_description.load(path), output=open(os.devnull, 'wb'))
         thread = threading.Thread(target=cell.run, daemon=True)
         thread.start()
@@ -140,10 +146,20 @@ def main():
         help="the simulator's pacing (sim s per wall s; 0: as fast as it can); default: "
         "sim.yaml's",
     )
+    parser.add_argument(
+        '--arm-command',
+        choices=('topic', 'action'),
+        default='topic',
+        help="the executor's arm_command: joint_trajectory_controller's topic or its "
+        'FollowJointTrajectory action',
+    )
     args = parser.parse_args()
     plain, sim_seconds = in_process_trials(args.trials)
-    graph, _ = ros_trials(args.trials, args.real_time_factor)
-    print(f'grasp trials (view, grasp, view) on ledge_3, {args.trials} each:')
+    graph, _ = ros_trials(args.trials, args.real_time_factor, args.arm_command)
+    print(
+        f'grasp trials (view, grasp, view) on ledge_3, {args.trials} each '
+        f'(arm_command {args.arm_command}):'
+    )
     print(f'  plain pybullet process : {plain:6.3f} trials/s')
     print(f'  through the ROS graph  : {graph:6.3f} trials/s')
     print(f'  ratio graph / plain    : {graph / plain:6.3f}')

@@ -1,13 +1,16 @@
 # The cell on a full ROS 2 Jazzy install, for users who want ros2 run / ros2 launch /
 # ros2 topic. ROS comes from its apt packages; the Python libraries the cell needs that
-# ROS does not ship come from PyPI into a venv that sees the system packages.
+# ROS does not ship come from PyPI into a venv that sees the system packages. With
+# control_msgs installed the simulator and the executor speak its GripperCommand and
+# FollowJointTrajectory (gripper_action_type, trajectory_action_type: auto), as real
+# drivers do.
 #   docker build -f docker/Dockerfile -t grasp-cell .
 #   docker run -it --rm grasp-cell ros2 launch grasp_bringup cell.launch.py
 FROM ros:jazzy
 RUN apt-get update \
  && apt-get install -y --no-install-recommends build-essential cmake python3-venv python3-pip \
       python3-numpy python3-scipy python3-yaml python3-matplotlib python3-pytest \
-      ros-jazzy-rosidl-default-generators ros-jazzy-common-interfaces \
+      ros-jazzy-rosidl-default-generators ros-jazzy-common-interfaces ros-jazzy-control-msgs \
  && rm -rf /var/lib/apt/lists/*
 # Ubuntu 24.04 refuses system-wide pip installs; pybullet has no cp312 wheel, so pip
 # builds it from source here (minutes). numpy stays the system's (ROS's C extensions
