@@ -202,7 +202,6 @@ class GraspExecutor(Node):
         self.contact_window = v['contact_window']
         self.finger_joints = v['finger_joints']
         self._gap = None
-        self._arm_goal = None  # the last FollowJointTrajectory goal's handle
         self.mount = grasp_plan.CameraMount(
             tuple(v['hand_camera.xyz']), tuple(v['hand_camera.rpy'])
         )
@@ -460,10 +459,10 @@ class GraspExecutor(Node):
         def arrived():
             if guard is not None:
                 guard(watch)
-            if controller is not None and controller.done():
-                self._check_controller(controller.result(), what)
+            if controller is not None and controller[1].done():
+                self._check_controller(controller[1].result(), what)
             q = self.joints()
-            ended = controller is None or controller.done()
+            ended = controller is None or controller[1].done()
             return ended and self.now() >= sent + duration and self.timing.arrived(q, goal_q)
 
         try:
@@ -489,33 +488,37 @@ class GraspExecutor(Node):
 
     def _send_trajectory(self, msg, goal_handle, what):
         """Send a planned motion by ``arm_command``: published (None), or as a
-        FollowJointTrajectory goal, accepted (the future of its result)."""
+        FollowJointTrajectory goal, accepted ((its handle, the future of its result))."""
         if self.arm_command == 'topic':
             self.trajectory_pub.publish(msg)
             return None
-        # the first motion may come before discovery has found the controller's server
-        if not self.arm.wait_for_server(timeout_sec=10.0):
-            raise Abort(
-                ExecuteGrasp.Result.TRAJECTORY_TIMEOUT,
-                f'{what}: no action server at {self.arm.action_name!r} (trajectory_action)',
-            )
+        code = ExecuteGrasp.Result.TRAJECTORY_TIMEOUT
+        self._need_server(self.arm, 'trajectory_action', code, what)
         goal = self.trajectory_type.Goal(trajectory=msg)
         goal.goal_tolerance = [
             self.tolerance_type(name=n, position=self.timing.goal_tolerance)
             for n in msg.joint_names
         ]
         goal.goal_time_tolerance = Duration(seconds=self.timeout_margin).to_msg()
-        sent = self.arm.send_goal_async(goal)
+        handle = self._goal_accepted(self.arm, goal, goal_handle, what, code)
+        return handle, handle.get_result_async()
+
+    @staticmethod
+    def _need_server(client, parameter, code, what):
+        # the first goal may come before discovery has found the driver's server
+        if not client.wait_for_server(timeout_sec=10.0):
+            raise Abort(code, f'{what}: no action server at {client.action_name!r} ({parameter})')
+
+    def _goal_accepted(self, client, goal, goal_handle, what, code):
+        """Send ``goal`` and wait until its server accepts it: the goal's handle; Abort(code)
+        if rejected, Abort(None) if unanswered."""
+        sent = client.send_goal_async(goal)
         # the goal handshake is communication: wall time, not the (fast) sim time
-        self._wait(
-            sent.done, math.inf, goal_handle, f'{what} (trajectory goal)', wall_timeout=10.0
-        )
-        self._arm_goal = sent.result()
-        if not self._arm_goal.accepted:
-            raise Abort(
-                ExecuteGrasp.Result.TRAJECTORY_TIMEOUT, f'{what}: the arm rejected the goal'
-            )
-        return self._arm_goal.get_result_async()
+        self._wait(sent.done, math.inf, goal_handle, f'{what} (goal)', wall_timeout=10.0)
+        handle = sent.result()
+        if not handle.accepted:
+            raise Abort(code, f'{what}: the goal was rejected')
+        return handle
 
     def _check_controller(self, response, what):
         """Abort on a FollowJointTrajectory goal that did not succeed (aborted, canceled or
@@ -540,29 +543,19 @@ class GraspExecutor(Node):
             self.trajectory_pub.publish(
                 JointTrajectory(joint_names=list(self.kinematics.joint_names))
             )
-        elif not controller.done():
-            self._arm_goal.cancel_goal_async()
+        elif not controller[1].done():
+            controller[0].cancel_goal_async()
 
     def command_gripper(self, position, effort, goal_handle, what):
         """Move the fingers to the opening ``position`` (m) with at most ``effort`` (N); the
         gripper's result, its position an opening (m) whatever the driver's meaning of it."""
-        if not self.gripper.wait_for_server(timeout_sec=2.0):
-            raise Abort(
-                ExecuteGrasp.Result.GRIPPER_TIMEOUT,
-                f'no gripper action server at {self.gripper.action_name!r} (gripper_action)',
-            )
+        code = ExecuteGrasp.Result.GRIPPER_TIMEOUT
+        self._need_server(self.gripper, 'gripper_action', code, what)
         goal = self.gripper_type.Goal()
         goal.command.position = interfaces.command_position(position, self.position_meaning)
         goal.command.max_effort = float(effort)
-        sent = self.gripper.send_goal_async(goal)
         try:
-            # the goal handshake is communication: wall time, not the (fast) sim time
-            self._wait(
-                sent.done, math.inf, goal_handle, f'{what} (gripper goal)', wall_timeout=10.0
-            )
-            handle = sent.result()
-            if not handle.accepted:
-                raise Abort(ExecuteGrasp.Result.GRIPPER_TIMEOUT, 'gripper rejected the goal')
+            handle = self._goal_accepted(self.gripper, goal, goal_handle, f'{what} gripper', code)
             result = handle.get_result_async()
             # the gripper decides its own timeout; wait a little longer for its answer
             self._wait(result.done, self.gripper_timeout + 2.0, goal_handle, f'{what} (gripper)')

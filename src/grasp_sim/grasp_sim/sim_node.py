@@ -484,14 +484,19 @@ class SimNode(Node):
         request = goal_handle.request
         Result = self.trajectory_type.Result
         goal_time = seconds(request.goal_time_tolerance) or self.goal_time
+        names = list(request.trajectory.joint_names)
+        if sorted(names) != sorted(self.config.arm_joints):
+            why = f'joints {names} are not the arm joints {list(self.config.arm_joints)}'
+            self.get_logger().error(f'trajectory goal aborted: {why}')
+            goal_handle.abort()
+            return Result(error_code=Result.INVALID_JOINTS, error_string=why)
         with self.lock:
             try:
                 self._follow(request.trajectory)
             except (SimError, ValueError, TypeError, IndexError) as error:
                 self.get_logger().error(f'trajectory goal aborted: {error}')
                 goal_handle.abort()
-                code = Result.INVALID_JOINTS if 'joints' in str(error) else Result.INVALID_GOAL
-                return Result(error_code=code, error_string=str(error))
+                return Result(error_code=Result.INVALID_GOAL, error_string=str(error))
             watch = TrajectoryWatch(
                 self.sim.trajectory,
                 self.config.arm_joints,
