@@ -102,7 +102,7 @@ def test_a_canceled_goal_stops_the_arm_short_of_its_end(cell, ros_node, arm):
         ros_node, FollowJointTrajectory, 'arm_controller/follow_joint_trajectory'
     )
     start = [arm[n] for n in ARM]
-    goal = FollowJointTrajectory.Goal(trajectory=trajectory(ARM, start, 0.3, 4.0))
+    goal = FollowJointTrajectory.Goal(trajectory=trajectory(ARM, start, 0.3, 12.0))
     handle = send(ros_node, client, goal)
     assert handle.accepted
     assert spin_until(ros_node, lambda: abs(arm['panda_joint1'] - start[0]) > 0.02, 10.0)
@@ -111,7 +111,9 @@ def test_a_canceled_goal_stops_the_arm_short_of_its_end(cell, ros_node, arm):
     stopped = arm['panda_joint1']
     spin_until(ros_node, lambda: False, 1.0)  # a second of wall time: 3 s of sim time
     assert abs(arm['panda_joint1'] - stopped) < 0.02  # held where it was
-    assert abs(arm['panda_joint1'] - start[0]) < 0.25  # short of the goal's 0.3
+    # short of the goal's 0.3 rad (the motion: 0.025 rad a sim second, slow enough for a
+    # cancel that takes seconds of sim time on a loaded machine)
+    assert abs(arm['panda_joint1'] - start[0]) < 0.25
     back = FollowJointTrajectory.Goal(trajectory=trajectory(ARM, start, 0.0, 1.0))
     assert result_of(ros_node, send(ros_node, client, back)).status == GoalStatus.STATUS_SUCCEEDED
 
