@@ -17,7 +17,7 @@ from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 from grasp_bringup import testing
 from grasp_bringup.testing import spin_until
 from grasp_msgs.action import ExecuteGrasp, FollowJointTrajectory, GripperCommand
-from grasp_msgs.msg import TrialPhase
+from grasp_msgs.msg import JointTolerance, TrialPhase
 from grasp_msgs.srv import GetObjectState
 
 FRANKA_LIKE = os.path.join(testing.ROOT, 'tests', 'data', 'franka_like_drivers.yaml')
@@ -93,6 +93,16 @@ def test_a_goal_succeeds_at_its_end_and_bad_goals_are_refused(cell, ros_node, ar
     assert answer.status == GoalStatus.STATUS_ABORTED
     assert answer.result.error_code == FollowJointTrajectory.Result.INVALID_JOINTS
     assert not send(ros_node, client, FollowJointTrajectory.Goal()).accepted  # no points
+    strict = FollowJointTrajectory.Goal(trajectory=trajectory(ARM, start, 0.0, 0.5))
+    strict.path_tolerance = [JointTolerance(name='panda_joint1', position=1e-6)]  # no arm can
+    answer = result_of(ros_node, send(ros_node, client, strict))
+    assert answer.status == GoalStatus.STATUS_ABORTED
+    assert answer.result.error_code == FollowJointTrajectory.Result.PATH_TOLERANCE_VIOLATED
+    assert answer.result.error_string.startswith('panda_joint1'), answer.result.error_string
+    stopped = arm['panda_joint1']
+    spin_until(ros_node, lambda: False, 0.5)
+    assert abs(arm['panda_joint1'] - stopped) < 0.005  # held where the violation stopped it
+    assert abs(arm['panda_joint1'] - start[0]) > 0.04  # not gone on to the goal
     back = FollowJointTrajectory.Goal(trajectory=trajectory(ARM, start, 0.0, 0.5))
     assert result_of(ros_node, send(ros_node, client, back)).status == GoalStatus.STATUS_SUCCEEDED
 

@@ -148,36 +148,51 @@ class TrajectoryWatch:
     """When a FollowJointTrajectory goal is done, by joint_trajectory_controller's rule: once
     its trajectory has ended, every joint within its goal tolerance (``tolerances``, rad; inf
     for none) of its last point, or past ``goal_time`` s after the end (0: no limit) a goal
-    tolerance violated. A trajectory that another one (a new goal, the topic, a stop)
-    replaced is preempted; a collision reflex that stopped it violated its path. Path
-    tolerances are not checked otherwise."""
+    tolerance violated. While it runs, a joint farther than its path tolerance
+    (``path_tolerances``, rad; None or inf: none) from where the trajectory wants it, or a
+    collision reflex that stopped the arm, violated its path. A trajectory that another one
+    (a new goal, the topic, a stop) replaced is preempted."""
 
-    def __init__(self, trajectory, joint_names, tolerances, goal_time, reflexes):
+    def __init__(
+        self, trajectory, joint_names, tolerances, goal_time, reflexes, path_tolerances=None
+    ):
         self.trajectory, self.joint_names = trajectory, list(joint_names)
         self.goal = trajectory.positions[-1].copy()
         self.tolerances = np.asarray(tolerances, dtype=float)
         self.deadline = trajectory.end_time + goal_time if goal_time > 0 else math.inf
         self.reflexes = reflexes
+        path = np.full(len(self.joint_names), math.inf)
+        if path_tolerances is not None:
+            path = np.asarray(path_tolerances, dtype=float)
+        self.path_tolerances = path if np.any(np.isfinite(path)) else None
+
+    def _worst(self, error, tolerances):
+        k = int(np.argmax(error - tolerances))
+        return f'{self.joint_names[k]} {error[k]:.4f} rad (tolerance {tolerances[k]:.4f})'
 
     def update(self, now, trajectory, positions, reflexes):
         """None while the goal runs; then ``(outcome, why)``: outcome 'succeeded', 'path'
         or 'goal' (its tolerance violated) or 'preempted'. ``trajectory``: the one the arm
-        follows now; ``positions()``: the arm's joint positions, read once it has ended."""
+        follows now; ``positions()``: the arm's joint positions, read once it has ended (and
+        while it runs, with path tolerances)."""
         if reflexes > self.reflexes:
             return 'path', 'collision reflex: the arm stopped itself'
         if trajectory is not self.trajectory:
             return 'preempted', 'replaced by another trajectory'
         if now < self.trajectory.end_time:
+            if self.path_tolerances is not None:
+                wanted = self.trajectory.sample(now)[0]
+                error = np.abs(np.asarray(positions(), dtype=float) - wanted)
+                if np.any(error > self.path_tolerances):
+                    return 'path', f'{self._worst(error, self.path_tolerances)} off its path'
             return None
         error = np.abs(np.asarray(positions(), dtype=float) - self.goal)
         if np.all(error <= self.tolerances):
             return 'succeeded', ''
         if now > self.deadline:
-            k = int(np.argmax(error - self.tolerances))
             return 'goal', (
-                f'{self.joint_names[k]} {error[k]:.4f} rad from its goal '
-                f'(tolerance {self.tolerances[k]:.4f}) {now - self.trajectory.end_time:.2f} s '
-                'after the end'
+                f'{self._worst(error, self.tolerances)} from its goal '
+                f'{now - self.trajectory.end_time:.2f} s after the end'
             )
         return None
 

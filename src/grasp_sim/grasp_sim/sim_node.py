@@ -471,14 +471,15 @@ class SimNode(Node):
             return GoalResponse.REJECT
         return GoalResponse.ACCEPT
 
-    def _tolerances(self, goal):
-        """Per arm joint (the simulator's order), the goal's position tolerance or the
-        default: 0 in a goal means the default, a negative one no limit."""
-        default = {n: self.goal_tolerance for n in self.config.arm_joints}
-        for t in goal.goal_tolerance:
-            if t.name in default and t.position != 0:
-                default[t.name] = t.position if t.position > 0 else math.inf
-        return [default[n] for n in self.config.arm_joints]
+    def _tolerances(self, tolerances, default):
+        """Per arm joint (the simulator's order), a goal's position tolerance (a
+        JointTolerance list) or ``default``: 0 in a goal means the default, a negative one
+        no limit."""
+        chosen = {n: default for n in self.config.arm_joints}
+        for t in tolerances:
+            if t.name in chosen and t.position != 0:
+                chosen[t.name] = t.position if t.position > 0 else math.inf
+        return [chosen[n] for n in self.config.arm_joints]
 
     def _trajectory_execute(self, goal_handle):
         request = goal_handle.request
@@ -500,9 +501,10 @@ class SimNode(Node):
             watch = TrajectoryWatch(
                 self.sim.trajectory,
                 self.config.arm_joints,
-                self._tolerances(request),
+                self._tolerances(request.goal_tolerance, self.goal_tolerance),
                 goal_time,
                 len(self.sim.reflexes),
+                self._tolerances(request.path_tolerance, math.inf),
             )
             goal = self._trajectory_goal = TrajectoryGoal(watch)
         feedback = self.trajectory_type.Feedback(joint_names=list(self.config.arm_joints))
@@ -543,6 +545,8 @@ class SimNode(Node):
             now, self.sim.trajectory, self.sim.arm_positions, len(self.sim.reflexes)
         )
         if outcome is not None:
+            if outcome[0] in ('path', 'goal') and self.sim.trajectory is goal.watch.trajectory:
+                self.sim.stop()  # an aborted goal: the controller holds the arm where it is
             goal.outcome = outcome
             self._trajectory_goal = None
             goal.done.set()

@@ -56,3 +56,14 @@ def test_the_goal_is_the_last_point():
     watch = watch_of(trajectory)
     assert np.allclose(watch.goal, [0.4, 0.1])
     assert watch.update(3.0, trajectory, lambda: [0.4, 0.1], 0) == ('succeeded', '')
+
+
+def test_a_path_tolerance_is_checked_while_it_runs_and_only_when_set():
+    trajectory = motion()  # j1 0 -> 0.5, j2 0 -> -0.5 over 1 s
+    lagging = lambda: [0.1, -0.25]  # noqa: E731  (at 0.5 s it should be at 0.25, -0.25)
+    watch = TrajectoryWatch(trajectory, NAMES, [0.01] * 2, 0.5, 0, path_tolerances=[0.1, 0.1])
+    outcome, why = watch.update(0.5, trajectory, lagging, 0)
+    assert outcome == 'path' and why.startswith('j1 0.1500 rad') and 'off its path' in why
+    loose = TrajectoryWatch(trajectory, NAMES, [0.01] * 2, 0.5, 0, path_tolerances=[0.2, 0.2])
+    assert loose.update(0.5, trajectory, lagging, 0) is None
+    assert watch_of(trajectory).update(0.5, trajectory, lagging, 0) is None  # none set
