@@ -134,11 +134,6 @@ def chosen_action_types(values):
     }
 
 
-def gripper_command_type(choice='auto', import_module=importlib.import_module):
-    """`action_type` of GripperCommand, chosen by ``gripper_action_type``."""
-    return action_type('GripperCommand', choice, import_module, 'gripper_action_type')
-
-
 # per action: the parameter that chooses its type, and whose controller serves it
 _TYPE_PARAMETERS = {
     'GripperCommand': ('gripper_action_type', "the gripper's controller"),

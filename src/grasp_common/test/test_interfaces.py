@@ -69,7 +69,7 @@ def importer(with_control_msgs):
     ],
 )
 def test_the_choice(choice, installed, chosen):
-    action, name = interfaces.gripper_command_type(choice, importer(installed))
+    action, name = interfaces.action_type('GripperCommand', choice, importer(installed))
     assert name == chosen
     assert (action is Mirror) == (chosen == 'grasp_msgs')
     action, name = interfaces.action_type('FollowJointTrajectory', choice, importer(installed))
@@ -82,7 +82,7 @@ def test_the_choice(choice, installed, chosen):
 )
 def test_bad_choices_say_why(choice, reason):
     with pytest.raises(ValueError, match='gripper_action_type .*' + reason):
-        interfaces.gripper_command_type(choice, importer(False))
+        interfaces.action_type('GripperCommand', choice, importer(False), 'gripper_action_type')
 
 
 def test_franka_reads_half_the_opening():
