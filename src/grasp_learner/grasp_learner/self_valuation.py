@@ -52,8 +52,7 @@ class SelfValuation(Node):
         values = parameters.declare(self, PARAMETERS)
         self.params = parameters.build(valuation.ValuationParameters, values)
         self.wrench = collections.deque(maxlen=int(values['buffer_seconds'] * WRENCH_RATE_BOUND))
-        self.observations = collections.deque(maxlen=50)
-        self.trials = {}
+        self.pending = valuation.PendingTrials(views=50)
         self.create_subscription(
             WrenchStamped, 'force_torque_sensor_broadcaster/wrench', self._on_wrench, 2000
         )
@@ -68,32 +67,16 @@ class SelfValuation(Node):
             self.wrench.append(values)
 
     def _on_phase(self, msg):
-        trial = self.trials.setdefault(
-            msg.trial_id, {'phases': {}, 'start_stamp': msg.header.stamp}
-        )
-        trial['phases'][msg.phase] = seconds(msg.header.stamp)
-        trial['last_stamp'] = msg.header.stamp
-        if msg.phase == TrialPhase.MOVE_ABOVE:
-            usable = [
-                o
-                for o in self.observations
-                if o.status in USABLE and seconds(o.header.stamp) <= seconds(msg.header.stamp)
-            ]
-            trial['before'] = usable[-1] if usable else None
-        if msg.phase == TrialPhase.ABORTED:
-            self._publish(msg.trial_id, after=None)
+        ready = self.pending.phase(msg.trial_id, msg.phase, seconds(msg.header.stamp), msg.header)
+        for trial_id, trial, after in ready:
+            self._publish(trial_id, trial, after)
 
     def _on_observation(self, msg):
-        self.observations.append(msg)
-        for trial_id, trial in list(self.trials.items()):
-            done = trial['phases'].get(TrialPhase.DONE)
-            if done is not None and seconds(msg.header.stamp) >= done and msg.status in USABLE:
-                self._publish(trial_id, after=msg)
+        usable = msg.status in USABLE
+        for trial_id, trial, after in self.pending.view(seconds(msg.header.stamp), usable, msg):
+            self._publish(trial_id, trial, after)
 
-    def _publish(self, trial_id, after):
-        trial = self.trials.pop(trial_id, None)
-        if trial is None:
-            return
+    def _publish(self, trial_id, trial, after):
         start = trial['phases'].get(TrialPhase.MOVE_ABOVE, 0.0)
         data = (
             [w for w in reversed(self.wrench) if w[0] >= start - 1.0][::-1] if self.wrench else []
@@ -136,7 +119,7 @@ class SelfValuation(Node):
         )
         # stamped with the newest data it values (the view after, or the phase that ended the
         # trial): the node reads no clock, so it needs no /clock
-        msg.header.stamp = after.header.stamp if after is not None else trial['last_stamp']
+        msg.header.stamp = after.header.stamp if after is not None else trial['tag'].stamp
         self.publisher.publish(msg)
         self.get_logger().info(
             f'{trial_id}: {v.message}, step {v.lift_force_step:.4f} N, '

@@ -16,6 +16,7 @@ bias; means over windows cancel noise.
 - position penalty: -|T| / torque_scale for a stable grip, else -position_const.
 """
 
+import collections
 import dataclasses
 
 import numpy as np
@@ -23,6 +24,7 @@ import numpy as np
 from grasp_vision.visual_valuation import d_diff, theta_diff
 
 MOVE_ABOVE, DESCEND, CLOSE, LIFT, HOLD, LOWER = 1, 2, 3, 4, 5, 6
+DONE, ABORTED = 9, 10  # grasp_msgs/TrialPhase
 
 
 @dataclasses.dataclass
@@ -122,3 +124,48 @@ def with_side_view(v, grade, success_grade=80.0, params=None):
         position_penalty=-p.position_const,
         message=f'held, but hanging (side view grade {grade:.0f})',
     )
+
+
+class PendingTrials:
+    """Each trial's phase events paired with the object's views before and after it.
+
+    A trial is ready to value when it ended (``DONE``) and a usable view stamped at or
+    after its end has come, or at once when it was ``ABORTED``. The phases and the views
+    come on two topics, and a message lost on a busy machine and sent again comes late:
+    the view after a trial may arrive before the trial's ``DONE``, so both orders are
+    looked for (in trigger mode no later view comes to make up for it).
+    Times are in seconds; ``tag`` is kept as the trial's latest (the node's stamp)."""
+
+    def __init__(self, views=50):
+        self.trials = {}
+        self.views = collections.deque(maxlen=views)  # (time, usable, view), arrival order
+
+    def phase(self, trial_id, phase, time, tag=None):
+        """Record a phase event; returns ``[(trial_id, trial, after)]`` now ready, where
+        ``trial`` has ``phases`` (phase -> time), ``before`` (a view or None) and ``tag``."""
+        trial = self.trials.setdefault(trial_id, {'phases': {}, 'before': None})
+        trial['phases'][phase] = time
+        trial['tag'] = tag
+        if phase == MOVE_ABOVE:
+            usable = [v for t, ok, v in self.views if ok and t <= time]
+            trial['before'] = usable[-1] if usable else None
+        if phase == ABORTED:
+            return [self._take(trial_id, None)]
+        if phase == DONE:
+            after = [v for t, ok, v in self.views if ok and t >= time]
+            if after:
+                return [self._take(trial_id, after[0])]
+        return []
+
+    def view(self, time, usable, view):
+        """Record a view of the object; returns the trials it makes ready (as ``phase``)."""
+        self.views.append((time, usable, view))
+        if not usable:
+            return []
+        ended = [
+            k for k, trial in self.trials.items() if trial['phases'].get(DONE, np.inf) <= time
+        ]
+        return [self._take(k, view) for k in ended]
+
+    def _take(self, trial_id, after):
+        return trial_id, self.trials.pop(trial_id), after

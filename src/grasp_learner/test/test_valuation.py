@@ -73,3 +73,29 @@ def test_the_side_view_can_take_stability_away_but_never_give_it():
     assert with_side_view(held, 95.0) == held
     dropped = Valuation(stable=False, orientation_penalty=-3.0, position_penalty=-3.0)
     assert with_side_view(dropped, 100.0) == dropped
+
+
+def test_the_view_after_a_trial_counts_whichever_topic_comes_first():
+    from grasp_learner.valuation import ABORTED, DONE, PendingTrials
+
+    for view_first in (False, True):
+        pending = PendingTrials()
+        assert pending.view(0.5, True, 'before') == []
+        assert pending.phase('t1', MOVE_ABOVE, 1.0) == []
+        assert pending.view(2.0, True, 'during') == []  # the trial has not ended
+        ready = []
+        if view_first:  # the DONE event sent again after a loss, behind the view after
+            ready += pending.view(9.5, False, 'empty table')
+            ready += pending.view(10.0, True, 'after')
+        ready += pending.phase('t1', DONE, 9.0, tag='stamp of DONE')
+        if not view_first:
+            ready += pending.view(9.5, False, 'empty table')  # not usable: wait for more
+            ready += pending.view(10.0, True, 'after')
+        assert len(ready) == 1
+        trial_id, trial, after = ready[0]
+        assert (trial_id, after, trial['before']) == ('t1', 'after', 'before')
+        assert trial['phases'] == {MOVE_ABOVE: 1.0, DONE: 9.0}
+        assert trial['tag'] == 'stamp of DONE'
+        assert pending.trials == {} and pending.view(11.0, True, 'later') == []
+    ((trial_id, trial, after),) = pending.phase('t2', ABORTED, 12.0)
+    assert trial_id == 't2' and after is None and trial['before'] is None
