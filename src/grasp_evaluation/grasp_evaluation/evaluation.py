@@ -48,7 +48,7 @@ import time
 import numpy as np
 
 from grasp_bringup import headline
-from grasp_evaluation.in_process_cell import InProcessCell, TrialSettings
+from grasp_evaluation.in_process_cell import InProcessCell
 from grasp_learner.learner_core import POSITION, merged_config
 from grasp_learner.strategies import (
     STRATEGIES,
@@ -57,7 +57,12 @@ from grasp_learner.strategies import (
     choose_grasp,
     scheme_for,
 )
-from grasp_learner.supervisor_core import HAND_ON, AlgorithmParameters, distance_from_line
+from grasp_learner.supervisor_core import (
+    HAND_ON,
+    AlgorithmParameters,
+    TrialSettings,
+    distance_from_line,
+)
 
 DEFAULT_OBJECTS = ['ledge_3', 'ledge_5', 'ledge_bolt', 'l_shape', 'steel_bar', 'steel_bar_block']
 ROOT = os.environ.get('CELL_ROOT', os.getcwd())  # ./cell sets it to the repository

@@ -21,19 +21,9 @@ from grasp_executor.arm_kinematics import ArmKinematics, KinematicsError
 from grasp_executor.grasp_plan import CameraMount, solve_view
 
 from grasp_common.store import Store
+from grasp_learner import supervisor_core as core
 from grasp_learner import valuation as valuation_core
 from grasp_learner.learner_core import ORIENTATION, POSITION, PersistentLearner
-from grasp_learner.supervisor_core import (
-    AlgorithmParameters,
-    TrialSettings,
-    grasp_from_record,
-    initial_grasp,
-    learn_grasp,
-    learned_grasp_record,
-    observe,
-    position_learner_for,
-    position_torque,
-)
 from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig
 from grasp_sim.in_process_trial import InProcessTrial
 from grasp_similarity.library import TreeLibrary
@@ -106,8 +96,8 @@ class InProcessCell:
         self.kinematics = ArmKinematics(PANDA_URDF, 'panda_link0', 'panda_grasptarget')
         self.driver = InProcessTrial(self.sim, self.kinematics)
         self.mount = CameraMount(self.sim.config.hand_camera_xyz, self.sim.config.hand_camera_rpy)
-        self.settings = settings or TrialSettings()
-        self.algorithm = algorithm or AlgorithmParameters()
+        self.settings = settings or core.TrialSettings()
+        self.algorithm = algorithm or core.AlgorithmParameters()
         self.store = Store(store_path)
         self.seed = seed
         self.configs = learner_configs or {}
@@ -203,14 +193,14 @@ class InProcessCell:
         return self.observe(obs)
 
     def observe(self, obs):
-        seen, self.view_offset = observe(
+        seen, self.view_offset = core.observe(
             self.look, obs, self.view_offset, self.settings.second_view_area
         )
         return seen
 
     def initial_grasp(self, obs):
         s, tree = obs.silhouette, obs.tree
-        return initial_grasp(
+        return core.initial_grasp(
             (obs.centroid.x, obs.centroid.y), obs.axis_angle, s.contour, tree.position, tree.parent
         )
 
@@ -251,7 +241,7 @@ class InProcessCell:
         """The similarity decision (as the supervisor makes it): (learner id, match)."""
         tree = obs.tree
         match = self.library.nearest((tree.parent, tree.length))
-        learner_id = position_learner_for(
+        learner_id = core.position_learner_for(
             name,
             match.found,
             match.decision,
@@ -311,7 +301,7 @@ class InProcessCell:
             obs.pose(),
             None if after is None else after.pose(),
         )
-        torque = position_torque(
+        torque = core.position_torque(
             v.hold_torque, record.executed_yaw, obs.axis_angle + grasp.direction
         )
         grade = side_view_grade(side['min_height'], grasp_height, v.stable) if side else 0.0
@@ -382,10 +372,10 @@ class InProcessCell:
             self.store.load_grasp(name) if params.start_from_learned and grasp is None else None
         )
         if known is not None:
-            grasp, try_first = grasp_from_record(known), True
-        out = learn_grasp(self, obs, learner_id, params, grasp, try_first=try_first)
+            grasp, try_first = core.grasp_from_record(known), True
+        out = core.learn_grasp(self, obs, learner_id, params, grasp, try_first=try_first)
         out.learner_id, out.match, out.known = learner_id, match, known is not None
-        record = learned_grasp_record(out.best)
+        record = core.learned_grasp_record(out.best)
         if record is not None:
             self.store.save_grasp(name, record)
         if similarity:
@@ -397,7 +387,7 @@ class InProcessCell:
         grasp, or the initial grasp when it has none; ``(valuation, grasp, known)``."""
         obs = obs or self.first_look()
         known = self.store.load_grasp(name)
-        grasp = grasp_from_record(known) if known else self.initial_grasp(obs)
+        grasp = core.grasp_from_record(known) if known else self.initial_grasp(obs)
         valuation, _, _ = self.trial(grasp, obs, 'learned', 0, 0)
         return valuation, grasp, known is not None
 

@@ -7,6 +7,7 @@ vision/observation, and publishes grasp_msgs/GraspValuation on self_valuation/va
 """
 
 import collections
+import dataclasses
 
 import numpy as np
 from geometry_msgs.msg import WrenchStamped
@@ -104,19 +105,9 @@ class SelfValuation(Node):
             pose(after),
             self.params,
         )
-        msg = GraspValuation(
-            trial_id=trial_id,
-            lifted=v.lifted,
-            stable=v.stable,
-            slipped=v.slipped,
-            lift_force_step=v.lift_force_step,
-            hold_torque=v.hold_torque,
-            theta_diff=v.theta_diff,
-            d_diff=v.d_diff,
-            orientation_penalty=v.orientation_penalty,
-            position_penalty=v.position_penalty,
-            grade=-1.0,
-        )
+        fields = dataclasses.asdict(v)
+        del fields['message']  # the log's, not the message's
+        msg = GraspValuation(trial_id=trial_id, grade=-1.0, **fields)
         # stamped with the newest data it values (the view after, or the phase that ended the
         # trial): the node reads no clock, so it needs no /clock
         msg.header.stamp = after.header.stamp if after is not None else trial['tag'].stamp

@@ -167,14 +167,7 @@ class TreeLibrary:
             bool(euler),
             int(exact_every),
         )
-        return Match(
-            True,
-            self.names[index],
-            self.learners[index],
-            distance,
-            decide(distance, self.d_min, self.d_max),
-            pivot_distances + trees,
-        )
+        return self._match(index, distance, pivot_distances + trees)
 
     def _choose_pivots(self):
         """Farthest-first pivots among the stored trees; their distances to all."""
@@ -244,11 +237,16 @@ class TreeLibrary:
             computed += 1
             if d < best:
                 best, best_k = d, int(k)
+        return self._match(best_k, best, computed)
+
+    def _match(self, index, distance, computed):
+        """The stored object ``index`` found at ``distance`` after ``computed`` exact
+        distances."""
         return Match(
             True,
-            self.names[best_k],
-            self.learners[best_k],
-            best,
-            decide(best, self.d_min, self.d_max),
+            self.names[index],
+            self.learners[index],
+            distance,
+            decide(distance, self.d_min, self.d_max),
             computed,
         )
