@@ -24,7 +24,6 @@ import os
 import random
 import signal
 import sqlite3
-import subprocess
 import sys
 import tempfile
 import time
@@ -32,25 +31,21 @@ import time
 import numpy as np
 
 from grasp_bringup import cell_description
-from grasp_bringup.testing import descendants
+from grasp_bringup.testing import ROOT, cell_learn, descendants
 from grasp_common.postgres_server import TemporaryPostgres
 from grasp_common.store import POSTGRES_SCHEMES
 
-ROOT = os.environ.get('CELL_ROOT', os.getcwd())
-CELL = os.path.join(ROOT, 'cell')
 DESCRIPTION = os.path.join(ROOT, 'src', 'grasp_bringup', 'config', 'cell.yaml')
 
 
 def learn(out, objects, presentations, steps, store, cells):
-    return subprocess.Popen(
-        [CELL, 'learn', '--out', out, '--keep-store', '--objects', *objects]
-        + ['--presentations', str(presentations), '--steps', str(steps)]
-        + ['--store', store, '--cells', str(cells)],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.STDOUT,
-        stdin=subprocess.DEVNULL,
-        text=True,
-        start_new_session=True,
+    return cell_learn(
+        out,
+        '--keep-store',
+        '--objects',
+        *objects,
+        *('--presentations', str(presentations), '--steps', str(steps)),
+        *('--store', store, '--cells', str(cells)),
     )
 
 

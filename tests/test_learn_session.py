@@ -3,26 +3,14 @@
 
 import os
 import signal
-import subprocess
 import time
 
 import numpy as np
 
-from grasp_bringup.testing import CELL, descendants
+from grasp_bringup.testing import cell_learn, descendants
 from grasp_common.store import Store
 
 LEARNERS = ('lib/grasp_learner/orientation_learner', 'lib/grasp_learner/position_learner')
-
-
-def learn(out, *extra):
-    return subprocess.Popen(
-        [CELL, 'learn', '--out', str(out), *extra],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.STDOUT,
-        stdin=subprocess.DEVNULL,
-        text=True,
-        start_new_session=True,
-    )
 
 
 def wait_for_trials(store_path, count, job, timeout=300.0):
@@ -36,7 +24,7 @@ def wait_for_trials(store_path, count, job, timeout=300.0):
 
 def test_learners_killed_mid_session_lose_nothing_and_learning_goes_on(tmp_path):
     store_path = str(tmp_path / 'cell.db')
-    job = learn(tmp_path, '--objects', 'ledge_3', 'l_shape', '--presentations', '3')
+    job = cell_learn(tmp_path, '--objects', 'ledge_3', 'l_shape', '--presentations', '3')
     try:
         assert wait_for_trials(store_path, 3, job), job.communicate(timeout=60)[0][-3000:]
         learners = [
@@ -68,7 +56,7 @@ def test_learners_killed_mid_session_lose_nothing_and_learning_goes_on(tmp_path)
     # three trials: the first is an orientation step, the others either learner's
     assert learned['orientation'] >= 1 and learned['orientation'] + learned['position'] >= 2
 
-    job = learn(
+    job = cell_learn(
         tmp_path, '--objects', 'ledge_5', '--presentations', '1', '--steps', '3', '--keep-store'
     )
     output, _ = job.communicate(timeout=600)

@@ -5,20 +5,16 @@ grade and keeps its knowledge base in the store across sessions."""
 import csv
 import subprocess
 
-from grasp_bringup.testing import CELL
+from grasp_bringup.testing import cell_learn
 from grasp_common.store import Store
 from grasp_learner.kamon import KnowledgeBase
 
 
 def learn(out, *extra):
-    return subprocess.run(
-        [CELL, 'learn', '--out', str(out), *extra],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.STDOUT,
-        stdin=subprocess.DEVNULL,
-        text=True,
-        timeout=900,
-    )
+    """The finished ``./cell learn`` (returncode, stdout)."""
+    job = cell_learn(out, *extra)
+    stdout, _ = job.communicate(timeout=900)
+    return subprocess.CompletedProcess(job.args, job.returncode, stdout)
 
 
 def test_kamon_learns_from_side_view_grades_and_keeps_its_knowledge(tmp_path):

@@ -226,18 +226,15 @@ def test_a_ledge_under_tall_parts_is_seen_whole(tmp_path):
             'ledge_cubes': {
                 'parts': [
                     {'type': 'ledge', 'holes': 4, 'material': 'plastic'},
-                    {
-                        'type': 'box',
-                        'size': [0.025, 0.025, 0.025],
-                        'xyz': [-0.0125, 0, 0.0225],
-                        'material': 'plastic',
-                    },
-                    {
-                        'type': 'box',
-                        'size': [0.025, 0.025, 0.025],
-                        'xyz': [0.0375, 0, 0.0225],
-                        'material': 'plastic',
-                    },
+                    *(
+                        {
+                            'type': 'box',
+                            'size': [0.025, 0.025, 0.025],
+                            'xyz': [x, 0, 0.0225],
+                            'material': 'plastic',
+                        }
+                        for x in (-0.0125, 0.0375)
+                    ),
                 ]
             }
         },

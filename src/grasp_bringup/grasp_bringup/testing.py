@@ -173,6 +173,19 @@ def call_idempotent(node, client, request, attempts=6, must=True):
     return None
 
 
+def cell_learn(out, *extra):
+    """``./cell learn --out OUT EXTRA...`` started in a session of its own (a test can
+    signal the whole cell), stdout and stderr merged as text, no stdin."""
+    return subprocess.Popen(
+        [CELL, 'learn', '--out', str(out), *extra],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        stdin=subprocess.DEVNULL,
+        text=True,
+        start_new_session=True,
+    )
+
+
 def descendants(pid):
     """PIDs of every descendant of ``pid`` (from /proc), with their command lines."""
     children = {}
