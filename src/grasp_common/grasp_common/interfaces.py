@@ -12,19 +12,21 @@ if importable, else the mirror), ``control_msgs`` (required: an error if missing
 which one a node offers.
 
 What ``command.position`` means differs between drivers, not only its name: the finger
-opening (the simulator; a GripperActionController on a joint that is the gap) or half of it,
-each finger's travel (franka_gripper's ``gripper_action``). Both ends say which with
-``gripper.command_position`` (`GRIPPER_POSITIONS`); the executor converts by it.
+opening (the simulator; a GripperActionController on a joint that is the gap), half of it,
+each finger's travel (franka_gripper's ``gripper_action``), or a Robotiq 2F's knuckle joint
+angle in rad (ros2_robotiq_gripper's GripperActionController). Both ends say which with
+``gripper.command_position`` (`GripperPosition`); the executor converts by it.
 """
 
+import dataclasses
 import importlib
 
 from grasp_common.parameters import Parameter
 
 CHOICES = ('auto', 'control_msgs', 'grasp_msgs')
 
-# what a GripperCommand's position is, as a multiple of the finger opening (m per m)
-GRIPPER_POSITIONS = {'opening': 1.0, 'half_opening': 0.5}
+# what a GripperCommand's position can be (GripperPosition)
+GRIPPER_POSITIONS = ('opening', 'half_opening', 'knuckle_angle')
 
 _POINT = 'trajectory_msgs/JointTrajectoryPoint'
 _MULTI_POINT = 'trajectory_msgs/MultiDOFJointTrajectoryPoint'
@@ -154,24 +156,83 @@ def action_type_parameter(action, side):
     )
 
 
-def gripper_position_parameter(side):
-    """The ``gripper.command_position`` parameter: what the GripperCommand's position means
-    for the node on ``side`` 'server' (the simulator) or 'client' (the executor)."""
+def gripper_position_parameters(side):
+    """The ``gripper.command_position`` parameter, what the GripperCommand's position means
+    for the node on ``side`` 'server' (the simulator) or 'client' (the executor), and the
+    knuckle's ``gripper.stroke`` and ``gripper.closed_angle`` (`GripperPosition`)."""
     who = {'server': 'served', 'client': "of the gripper's controller"}[side]
-    return Parameter(
-        'gripper.command_position',
-        'opening',
-        f'position in the GripperCommand {who}: the finger opening, or half of it '
-        '(franka_gripper)',
-        choices=tuple(GRIPPER_POSITIONS),
+    d = GripperPosition()
+    return (
+        Parameter(
+            'gripper.command_position',
+            d.meaning,
+            f'position in the GripperCommand {who}: the finger opening, half of it '
+            "(franka_gripper), or a Robotiq 2F's knuckle angle",
+            choices=GRIPPER_POSITIONS,
+        ),
+        Parameter('gripper.stroke', d.stroke, 'knuckle_angle: the opening at angle 0', 'm', 0.0),
+        Parameter(
+            'gripper.closed_angle',
+            d.closed_angle,
+            "knuckle_angle: the angle that closes the fingertips (the driver's "
+            'gripper_closed_position)',
+            'rad',
+            0.0,
+        ),
     )
 
 
-def command_position(opening, meaning):
-    """The GripperCommand position (m) that means a finger ``opening`` (m)."""
-    return float(opening) * GRIPPER_POSITIONS[meaning]
+def gripper_position(values, meaning=None):
+    """The `GripperPosition` of a node's parameter ``values`` (``meaning``: instead of
+    ``gripper.command_position``)."""
+    return GripperPosition(
+        meaning or values['gripper.command_position'],
+        values['gripper.stroke'],
+        values['gripper.closed_angle'],
+    )
 
 
-def opening_from(position, meaning):
-    """The finger opening (m) that a GripperCommand ``position`` (m) means."""
-    return float(position) / GRIPPER_POSITIONS[meaning]
+@dataclasses.dataclass(frozen=True)
+class GripperPosition:
+    """What a gripper's position (a GripperCommand's, or a joint's) means, as a map to and
+    from the finger opening (m).
+
+    ``opening``: the opening itself. ``half_opening``: half of it, each finger's travel
+    (franka_gripper). ``knuckle_angle``: a Robotiq 2F's knuckle joint (rad), 0 wide open at
+    ``stroke`` and ``closed_angle`` with the fingertips together, linear in between, as
+    ros2_robotiq_gripper's hardware interface maps that angle linearly onto the gripper's
+    position register (whose counts are even steps of the stroke): an opening beyond the
+    stroke is commanded as angle 0. The 2F-85's defaults: 85 mm, 0.7929 rad."""
+
+    meaning: str = 'opening'
+    stroke: float = 0.085  # m
+    closed_angle: float = 0.7929  # rad
+
+    def __post_init__(self):
+        if self.meaning not in GRIPPER_POSITIONS:
+            raise ValueError(
+                f'gripper position {self.meaning!r}: one of {", ".join(GRIPPER_POSITIONS)}'
+            )
+        if not (self.stroke > 0 and self.closed_angle > 0):
+            raise ValueError(
+                f'gripper stroke {self.stroke} m and closed angle {self.closed_angle} rad: '
+                'both must be positive'
+            )
+
+    def command(self, opening):
+        """The position that means a finger ``opening`` (m)."""
+        opening = float(opening)
+        if self.meaning == 'half_opening':
+            return 0.5 * opening
+        if self.meaning == 'knuckle_angle':
+            return self.closed_angle * min(max(1.0 - opening / self.stroke, 0.0), 1.0)
+        return opening
+
+    def opening(self, position):
+        """The finger opening (m) that a ``position`` means."""
+        position = float(position)
+        if self.meaning == 'half_opening':
+            return 2.0 * position
+        if self.meaning == 'knuckle_angle':
+            return self.stroke * (1.0 - position / self.closed_angle)
+        return position

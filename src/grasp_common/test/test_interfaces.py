@@ -87,18 +87,46 @@ def test_bad_choices_say_why(choice, reason):
 
 def test_franka_reads_half_the_opening():
     # franka_gripper's gripper_action: command.position is each finger's travel
-    assert interfaces.command_position(0.08, 'half_opening') == pytest.approx(0.04)
-    assert interfaces.opening_from(0.015, 'half_opening') == pytest.approx(0.03)
-    assert interfaces.command_position(0.08, 'opening') == pytest.approx(0.08)
+    half = interfaces.GripperPosition('half_opening')
+    assert half.command(0.08) == pytest.approx(0.04)
+    assert half.opening(0.015) == pytest.approx(0.03)
+    assert interfaces.GripperPosition().command(0.08) == pytest.approx(0.08)
 
 
-@pytest.mark.parametrize('meaning', list(interfaces.GRIPPER_POSITIONS))
+def test_a_robotiq_reads_its_knuckle_angle():
+    # ros2_robotiq_gripper: 0 rad wide open, gripper_closed_position (0.7929) closed, linear
+    knuckle = interfaces.GripperPosition('knuckle_angle')
+    assert knuckle.command(0.085) == pytest.approx(0.0)
+    assert knuckle.command(0.0) == pytest.approx(0.7929)
+    assert knuckle.command(0.0425) == pytest.approx(0.7929 / 2)
+    assert knuckle.command(0.10) == 0.0  # beyond the stroke: as wide as it goes
+    assert knuckle.opening(0.7929 * 0.2) == pytest.approx(0.068)
+    other = interfaces.GripperPosition('knuckle_angle', stroke=0.14, closed_angle=0.7)
+    assert other.command(0.07) == pytest.approx(0.35)  # a 2F-140 of another calibration
+
+
+@pytest.mark.parametrize('meaning', interfaces.GRIPPER_POSITIONS)
 def test_the_conversion_goes_back_and_forth(meaning):
+    position = interfaces.GripperPosition(meaning)
     for opening in (0.0, 0.013, 0.08):
-        position = interfaces.command_position(opening, meaning)
-        assert interfaces.opening_from(position, meaning) == pytest.approx(opening)
+        assert position.opening(position.command(opening)) == pytest.approx(opening)
 
 
-def test_an_unknown_meaning_is_refused():
-    with pytest.raises(KeyError):
-        interfaces.command_position(0.08, 'per_mille')
+@pytest.mark.parametrize(
+    ('fields', 'message'),
+    [
+        (dict(meaning='per_mille'), "'per_mille': one of opening, half_opening"),
+        (dict(meaning='knuckle_angle', stroke=0.0), 'both must be positive'),
+        (dict(closed_angle=float('nan')), 'both must be positive'),
+    ],
+)
+def test_a_bad_gripper_position_is_refused(fields, message):
+    with pytest.raises(ValueError, match=message):
+        interfaces.GripperPosition(**fields)
+
+
+def test_the_parameters_build_the_position():
+    values = {p.name: p.default for p in interfaces.gripper_position_parameters('client')}
+    assert interfaces.gripper_position(values) == interfaces.GripperPosition()
+    values['gripper.command_position'] = 'knuckle_angle'
+    assert interfaces.gripper_position(values).command(0.0) == pytest.approx(0.7929)

@@ -57,7 +57,7 @@ _MOUNT = grasp_plan.CameraMount()
 PARAMETERS = (
     interfaces.action_type_parameter('GripperCommand', 'client'),
     interfaces.action_type_parameter('FollowJointTrajectory', 'client'),
-    interfaces.gripper_position_parameter('client'),
+    *interfaces.gripper_position_parameters('client'),
     # ROS 2 Jazzy applies no remapping rule to an action's name (ros2/ros2#1312): the
     # drivers' action names are parameters
     Parameter(
@@ -148,7 +148,14 @@ PARAMETERS = (
     Parameter(
         'finger_joints',
         ['panda_finger_joint1', 'panda_finger_joint2'],
-        'joints whose positions add up to the finger gap',
+        'joints whose positions add up to the finger gap (or the knuckle angle)',
+    ),
+    Parameter(
+        'finger_joints_position',
+        'opening',
+        "what the finger_joints' positions add up to: the finger opening, or a Robotiq 2F's "
+        'knuckle angle (with gripper.stroke, gripper.closed_angle)',
+        choices=('opening', 'knuckle_angle'),
     ),
     Parameter('hand_camera.xyz', _MOUNT.xyz, 'optical frame in the tool frame', 'm'),
     Parameter('hand_camera.rpy', _MOUNT.rpy, 'optical frame in the tool frame', 'rad'),
@@ -196,7 +203,8 @@ class GraspExecutor(Node):
         self.min_wait = v['min_wall_wait']
         self.open_position = v['gripper.open_position']
         self.open_effort = v['gripper.open_effort']
-        self.position_meaning = v['gripper.command_position']
+        self.gripper_position = interfaces.gripper_position(v)
+        self.finger_position = interfaces.gripper_position(v, v['finger_joints_position'])
         self.points = v['trajectory_points']
         self.contact_force = v['contact_force']
         self.contact_window = v['contact_window']
@@ -301,7 +309,9 @@ class GraspExecutor(Node):
         with self._joint_lock:
             self._joint_history.append((seconds(msg.header.stamp), q))
             if all(n in index for n in self.finger_joints):
-                self._gap = sum(msg.position[index[n]] for n in self.finger_joints)
+                self._gap = self.finger_position.opening(
+                    sum(msg.position[index[n]] for n in self.finger_joints)
+                )
 
     def _on_wrench(self, msg):
         f = msg.wrench.force
@@ -552,7 +562,7 @@ class GraspExecutor(Node):
         code = ExecuteGrasp.Result.GRIPPER_TIMEOUT
         self._need_server(self.gripper, 'gripper_action', code, what)
         goal = self.gripper_type.Goal()
-        goal.command.position = interfaces.command_position(position, self.position_meaning)
+        goal.command.position = self.gripper_position.command(position)
         goal.command.max_effort = float(effort)
         try:
             handle = self._goal_accepted(self.gripper, goal, goal_handle, f'{what} gripper', code)
@@ -577,7 +587,7 @@ class GraspExecutor(Node):
                 reached_goal=abs(gap - position) < 0.002,
             )
         result = result.result().result
-        result.position = interfaces.opening_from(result.position, self.position_meaning)
+        result.position = self.gripper_position.opening(result.position)
         return result
 
     # ---------------------------------------------------------------- actions

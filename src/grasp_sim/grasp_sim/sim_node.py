@@ -130,7 +130,7 @@ def _camera_parameters(name, camera):
 PARAMETERS = (
     interfaces.action_type_parameter('GripperCommand', 'server'),
     interfaces.action_type_parameter('FollowJointTrajectory', 'server'),
-    interfaces.gripper_position_parameter('server'),
+    *interfaces.gripper_position_parameters('server'),
     Parameter('seed', _D.seed, 'seed of every random draw (poses, sensor noise)', '', 0),
     Parameter('time_step', _D.time_step, 'of sim time per physics step', 's', 1e-4, 0.05),
     Parameter('solver_iterations', _D.solver_iterations, 'contact solver iterations', '', 1),
@@ -236,7 +236,7 @@ class SimNode(Node):
         self.goal_tolerance = values['trajectory.goal_tolerance']
         self.goal_time = values['trajectory.goal_time']
         self._trajectory_goal = None
-        self.position_meaning = values['gripper.command_position']
+        self.gripper_position = interfaces.gripper_position(values)
         self.lock = SimLock()
         self.sim = CellSim(self.config)
         self.get_logger().info(
@@ -565,7 +565,7 @@ class SimNode(Node):
             if self._gripper_goal is not None:
                 self._gripper_goal.canceled = True
                 self._gripper_goal.done.set()
-            opening = interfaces.opening_from(command.position, self.position_meaning)
+            opening = self.gripper_position.opening(command.position)
             target = self.sim.command_gripper(opening, command.max_effort)
             goal = GripperGoal(target, command.max_effort, self.sim.time, self.gripper_timeout)
             self._gripper_goal = goal
@@ -580,7 +580,7 @@ class SimNode(Node):
                 return self._gripper_result(gap, 0.0, False, False)
             with self.lock:
                 gap, _, effort = self.sim.gripper_state()
-            feedback.position = interfaces.command_position(gap, self.position_meaning)
+            feedback.position = self.gripper_position.command(gap)
             feedback.effort = float(effort)
             goal_handle.publish_feedback(feedback)
             if not rclpy.ok():
@@ -596,7 +596,7 @@ class SimNode(Node):
 
     def _gripper_result(self, position, effort, stalled, reached):
         return self.gripper_type.Result(
-            position=interfaces.command_position(position, self.position_meaning),
+            position=self.gripper_position.command(position),
             effort=float(effort),
             stalled=bool(stalled),
             reached_goal=bool(reached),
