@@ -26,10 +26,7 @@ ARM = [f'panda_joint{i}' for i in range(1, 8)]
 
 @pytest.fixture(scope='module')
 def cell(tmp_path_factory, ros_node):
-    nodes = [
-        dict(node, parameters=node['parameters'] + [FRANKA_LIKE])
-        for node in (testing.PACED_SIM_NODE, testing.EXECUTOR_NODE)
-    ]
+    nodes = testing.with_parameters([testing.PACED_SIM_NODE, testing.EXECUTOR_NODE], FRANKA_LIKE)
     yield from testing.running_cell(tmp_path_factory.mktemp('cell'), nodes, ros_node)
 
 

@@ -20,10 +20,7 @@ CLOSED, STROKE = 0.7929, 0.085
 
 @pytest.fixture(scope='module')
 def cell(tmp_path_factory, ros_node):
-    nodes = [
-        dict(node, parameters=node['parameters'] + [ROBOTIQ_LIKE])
-        for node in (testing.PACED_SIM_NODE, testing.EXECUTOR_NODE)
-    ]
+    nodes = testing.with_parameters([testing.PACED_SIM_NODE, testing.EXECUTOR_NODE], ROBOTIQ_LIKE)
     yield from testing.running_cell(tmp_path_factory.mktemp('cell'), nodes, ros_node)
 
 

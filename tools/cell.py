@@ -4,6 +4,7 @@
 """
 
 import argparse
+import functools
 import os
 import signal
 import subprocess
@@ -174,20 +175,17 @@ def main(argv):
     command, rest = (argv[0], argv[1:]) if argv else ('help', [])
     if command == 'test':
         return cmd_test(argparse.Namespace(pytest_args=rest))
-    if command == 'learn':
-        return cmd_learn(argparse.Namespace(args=rest))
-    if command == 'bench':
-        return cmd_bench(argparse.Namespace(args=rest))
-    if command == 'eval':
-        return cmd_eval(argparse.Namespace(args=rest))
-    if command == 'objects':
-        return cmd_objects(argparse.Namespace(args=rest))
-    if command == 'params':
-        return cmd_params(argparse.Namespace(args=rest))
-    if command == 'results':
-        return cmd_results(argparse.Namespace(args=rest))
-    if command == 'experiment':
-        return cmd_bench(argparse.Namespace(args=rest), 'experiments', 'experiment')
+    passing_on = {  # the subcommands that take their arguments as they come
+        'learn': cmd_learn,
+        'bench': cmd_bench,
+        'eval': cmd_eval,
+        'objects': cmd_objects,
+        'params': cmd_params,
+        'results': cmd_results,
+        'experiment': functools.partial(cmd_bench, directory='experiments', what='experiment'),
+    }
+    if command in passing_on:
+        return passing_on[command](argparse.Namespace(args=rest))
     if command == 'up':
         parser = argparse.ArgumentParser(prog='./cell up')
         parser.add_argument('cell', nargs='?', default=DEFAULT_CELL)

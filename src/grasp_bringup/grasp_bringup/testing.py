@@ -122,6 +122,11 @@ EXECUTOR_NODE = {
 }
 
 
+def with_parameters(nodes, *files):
+    """The node specs ``nodes`` with the parameter ``files`` loaded after their own."""
+    return [dict(node, parameters=[*node['parameters'], *files]) for node in nodes]
+
+
 def running_cell(directory, nodes, node=None):
     """Generator for module fixtures: a cell of ``nodes`` run by the runner, stopped after.
 
