@@ -20,6 +20,7 @@ from rclpy.action import ActionClient
 
 from grasp_bringup import cell_description, runner
 from grasp_bringup.testing import ROOT, SIM_NODE, call_idempotent, spin_until, write_cell
+from grasp_common import node_main
 from grasp_common.store import Store
 from grasp_msgs.action import ExecuteGrasp, LearnGrasp
 from grasp_msgs.srv import SpawnObject
@@ -135,5 +136,5 @@ def test_the_real_cell_learns_through_its_remappings_alone(tmp_path):
             cell.request_stop('test over')
         for thread in threads:
             thread.join(30.0)
-        node.destroy_node()
+        node_main.destroy_node(node)  # its action clients too (conftest)
         rclpy.try_shutdown()

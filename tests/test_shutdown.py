@@ -14,6 +14,7 @@ import rclpy
 
 from grasp_bringup import cell_description, runner
 from grasp_bringup.testing import spin_until
+from grasp_common import node_main
 
 CELL = os.path.join(
     os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
@@ -29,7 +30,7 @@ def ros_node():
     rclpy.init()
     node = rclpy.create_node('shutdown_watcher')
     yield node
-    node.destroy_node()
+    node_main.destroy_node(node)  # its action clients too (conftest)
     rclpy.try_shutdown()
 
 
