@@ -8,6 +8,7 @@ it owns (`close()`: stores, the simulation) and is destroyed.
 """
 
 import faulthandler
+import os
 import signal
 import sys
 import threading
@@ -104,11 +105,34 @@ def run(make_node, args=None, *, threads=1, loop=None, fatal=(ValueError,), side
         for spinner in spinners:
             spinner.join(timeout=2.0)
         with_actions = not any(spinner.is_alive() for spinner in spinners)
+        watchdog = threading.Timer(
+            CLEANUP_TIMEOUT,
+            _exit_without_cleanup,
+            args=(lambda: 1 if _FAILED.is_set() else (_EXIT_CODE[0] or code),),
+        )
+        watchdog.daemon = True
+        watchdog.start()
         for extra in side:
             destroy_node(extra, with_actions)
         destroy_node(node, with_actions)
         rclpy.try_shutdown()
+        watchdog.cancel()
     return 1 if _FAILED.is_set() else (_EXIT_CODE[0] or code)
+
+
+def _exit_without_cleanup(exit_code):
+    """End the process now: its DDS clean-up did not end within CLEANUP_TIMEOUT. Fast DDS's
+    destruction of a participant can wait forever on a loaded machine (CI: a learner under
+    SIGTERM, in rcl_node_fini); every learning step is committed before it is answered, so
+    nothing is lost by leaving the rest to the operating system."""
+    print(
+        f'node_main: the DDS clean-up did not end within {CLEANUP_TIMEOUT:.0f} s; '
+        'exiting without it',
+        file=sys.stderr,
+        flush=True,
+    )
+    sys.stdout.flush()
+    os._exit(exit_code())
 
 
 _STOP = threading.Event()
@@ -116,6 +140,7 @@ _FAILED = threading.Event()
 _EXIT_CODE = [0]
 _BEATS = Beats()
 HEARTBEAT_PERIOD = 0.5  # s of steady time between a node's beats
+CLEANUP_TIMEOUT = 10.0  # s of steady time the DDS clean-up of an ending node may take
 
 
 def destroy_node(node, with_actions=True):

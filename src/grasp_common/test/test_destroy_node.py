@@ -27,3 +27,24 @@ def test_action_clients_and_servers_go_with_their_node():
         assert client not in node.waitables and server not in node.waitables
     finally:
         rclpy.try_shutdown()
+
+
+def test_a_clean_up_that_does_not_end_exits_with_the_nodes_code():
+    # node_main's watchdog calls this when the DDS clean-up outlives CLEANUP_TIMEOUT
+    import subprocess
+    import sys
+
+    ended = subprocess.run(
+        [
+            sys.executable,
+            '-c',
+            'from grasp_common import node_main\n'
+            'node_main._exit_without_cleanup(lambda: 3)\n'
+            'print("not reached")',
+        ],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert ended.returncode == 3 and 'not reached' not in ended.stdout
+    assert 'the DDS clean-up did not end within 10 s; exiting without it' in ended.stderr
