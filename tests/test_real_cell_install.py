@@ -14,11 +14,21 @@ REAL = os.path.join(ROOT, 'src', 'grasp_bringup', 'config', 'cell_real.yaml')
 SIMULATION = ('grasp_sim', 'grasp_evaluation', 'pybullet', 'pybullet_data')
 
 
-def test_colcon_needs_no_simulator_for_the_real_cell():
+def test_colcon_needs_no_simulator_for_the_real_cell(tmp_path):
     packages = sorted({n.package for n in cell_description.load(REAL).nodes} | {'grasp_bringup'})
     colcon = os.path.join(os.path.dirname(sys.executable), 'colcon')
     listed = subprocess.run(
-        [colcon, 'list', '--names-only', '--base-paths', 'src', '--packages-up-to', *packages],
+        [
+            colcon,
+            '--log-base',
+            str(tmp_path),
+            'list',
+            '--names-only',
+            '--base-paths',
+            'src',
+            '--packages-up-to',
+            *packages,
+        ],
         cwd=ROOT,
         capture_output=True,
         text=True,
