@@ -21,7 +21,7 @@ def main(namespace, name, steps):
             missing = ', '.join(status.missing) if status else 'no status'
             print(json.dumps({'error': f'the cell did not come up: {missing}'}))
             return 1
-        job = argparse.Namespace(steps=steps, strategy='zhang', use_learned=False)
+        job = argparse.Namespace(steps=steps, strategy='zhang', use_learned=False, timeout=120.0)
         (row,) = learn_job.present(
             node, namespace, [(1, name)], job, os.environ['CELL_STORE'], {}, lambda _: None
         )

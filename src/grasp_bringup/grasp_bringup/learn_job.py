@@ -162,7 +162,14 @@ def present(node, namespace, plan, args, store, outcome, log=None):
     remove = node.create_client(RemoveObject, f'{prefix}sim/remove_object')
     truth = node.create_client(GetObjectState, f'{prefix}sim/get_object_state')
     client = ActionClient(node, LearnGrasp, f'{prefix}learn_grasp')
-    client.wait_for_server(timeout_sec=60.0)
+    # this process's own discovery of the cell's servers, as long as the cell's bring-up
+    # may take (``--timeout``): on a loaded machine a new participant finds 20-odd nodes
+    # slowly, and a cell that is up is worth the wait
+    for waiting in (spawn, remove, truth):
+        if not waiting.wait_for_service(timeout_sec=args.timeout):
+            raise RuntimeError(f'{waiting.srv_name} not available after {args.timeout:g} s')
+    if not client.wait_for_server(timeout_sec=args.timeout):
+        raise RuntimeError(f'{prefix}learn_grasp not available after {args.timeout:g} s')
     rows = []
     clients = spawn, remove, truth, client
     with contextlib.closing(Store(store)) as stored:

@@ -319,7 +319,8 @@ class Supervisor(Node):
         return future.result()
 
     def _call(self, client, request, what):
-        if not client.wait_for_service(timeout_sec=10.0):
+        # discovery is part of the call's wall time: a loaded machine finds servers late
+        if not client.wait_for_service(timeout_sec=self.timeout):
             raise Failure(f'{what}: service not available')
         response = self._wait_future(client.call_async(request), what)
         if hasattr(response, 'success') and not response.success:
@@ -327,7 +328,7 @@ class Supervisor(Node):
         return response
 
     def _action(self, client, goal, what):
-        if not client.wait_for_server(timeout_sec=10.0):
+        if not client.wait_for_server(timeout_sec=self.timeout):
             raise Failure(f'{what}: action server not available')
         handle = self._wait_future(client.send_goal_async(goal), what)
         if not handle.accepted:
