@@ -74,6 +74,11 @@ def test_a_commanded_grasp_lifts_the_ledge_and_the_wrench_steps_by_its_weight(ce
     assert result.result_code == ExecuteGrasp.Result.SUCCEEDED, result.message
     assert result.stalled and 0.015 < result.closed_position < 0.03
     assert sorted(phases) == list(range(TrialPhase.MOVE_ABOVE, TrialPhase.DONE + 1))
+    # the wrench comes on its own topic: on a loaded machine its messages of the hold may
+    # still be on their way when DONE has arrived (beside two CPU burners: none yet)
+    assert spin_until(
+        ros_node, lambda: wrenches and wrenches[-1][0] > phases[TrialPhase.LOWER], 30.0
+    ), 'no wrench stamped after the lowering began'
     assert stamp(result.phase_stamps[TrialPhase.LIFT]) == pytest.approx(phases[TrialPhase.LIFT])
     lifted = held['state']
     assert lifted.pose.pose.position.z > 0.05 and not lifted.touching_table
