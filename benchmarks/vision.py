@@ -1,5 +1,5 @@
 """Time per image of the vision pipeline at 320x240 and 640x480.
-Run: ./cell bench vision [--images N] [--repeats K]
+Run: ./cell bench vision [--images N] [--repeats K] [--cells-per-pixel C]
 
 Renders catalog objects in the plain simulated cell (rendering is not timed), then times
 the observation (segmentation, metric silhouette, contour) and the medial-axis tree.
@@ -59,20 +59,31 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument('--images', type=int, default=10)
     parser.add_argument('--repeats', type=int, default=3, help='times each image is analysed')
+    parser.add_argument(
+        '--cells-per-pixel',
+        type=float,
+        default=silhouette.SilhouetteParameters.cells_per_pixel,
+        help="the top-view grid's cells across a pixel's footprint at most (0: no limit)",
+    )
     args = parser.parse_args()
-    print(f'vision time per image ({args.images} images of {", ".join(OBJECTS)}; one core):')
+    params = silhouette.SilhouetteParameters(cells_per_pixel=args.cells_per_pixel)
+    print(
+        f'vision time per image ({args.images} images of {", ".join(OBJECTS)}; one core; '
+        f'cells_per_pixel {args.cells_per_pixel:g}):'
+    )
     for width, height in ((320, 240), (640, 480)):
         observe, tree = [], []
         rendered = images(width, height, args.images)
         for _ in range(args.repeats):
             for rgb, depth, camera in rendered:
                 start = time.perf_counter()
-                result = silhouette.extract(rgb, depth, camera)
+                result = silhouette.extract(rgb, depth, camera, params)
                 middle = time.perf_counter()
                 medial_axis_tree.medial_axis_tree(result)
                 observe.append(middle - start)
                 tree.append(time.perf_counter() - middle)
         both = np.add(observe, tree)
+        print(f'  {width}x{height} grid cell        : {result.resolution * 1000:.2f} mm')
         for name, times in (('observation', observe), ('medial-axis tree', tree), ('both', both)):
             t = np.array(times) * 1000
             print(

@@ -48,7 +48,21 @@ PARAMETERS = (
     Parameter('segmentation.min_area_px', _S.min_area_px, 'smallest silhouette', 'px', 1),
     Parameter('table_height', _S.table_height, 'table top in the table frame', 'm'),
     Parameter('object_height', _S.object_height, 'top height assumed without depth', 'm', 0.0),
-    Parameter('metric_resolution', _S.resolution, 'cell of the top-view grid', 'm', 1e-5, 0.01),
+    Parameter(
+        'metric_resolution',
+        _S.resolution,
+        'cell of the top-view grid, at the finest',
+        'm',
+        1e-5,
+        0.01,
+    ),
+    Parameter(
+        'metric_cells_per_pixel',
+        _S.cells_per_pixel,
+        "the grid's cells across a pixel's footprint on the object, at most (0: no limit)",
+        '',
+        0.0,
+    ),
     Parameter(
         'contour_tolerance', _S.contour_tolerance, 'straight-segment simplification', 'm', 0.0
     ),
@@ -81,6 +95,7 @@ _SILHOUETTE_NAMES = {
     'table_height': 'table_height',
     'object_height': 'object_height',
     'resolution': 'metric_resolution',
+    'cells_per_pixel': 'metric_cells_per_pixel',
     'contour_tolerance': 'contour_tolerance',
 }
 

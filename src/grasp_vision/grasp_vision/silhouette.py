@@ -41,7 +41,10 @@ class SilhouetteParameters:
     table_height: float = 0.0  # m, the table plane
     object_height: float = 0.01  # m, top height assumed without depth
     min_area_px: int = 80  # smaller components are noise
-    resolution: float = 0.0005  # m per cell of the metric grid
+    resolution: float = 0.0005  # m per cell of the metric grid, at the finest
+    cells_per_pixel: float = 2.0  # the grid no finer than this many cells across a pixel's
+    # footprint on the object's top plane: finer cells add no information and cost with their
+    # square (320x240 at 0.40 m: 0.69 mm cells; 640x480 up to 0.58 m: 0.5 mm); 0: resolution
     contour_tolerance: float = 0.0005  # m, straight-segment simplification
     open_px: int = 3  # opening kernel against speckle noise
     direction_tolerance: float = 0.001  # m: offsets that give the axis its direction
@@ -183,8 +186,25 @@ def extract(rgb, depth, camera, params=None):
     return result
 
 
+def grid_cell(bbox_px, top_height, camera, params):
+    """The top-view grid's cell (m): ``params.resolution``, or coarser where a pixel's
+    footprint on the plane at ``top_height`` (m) around the silhouette's box centre spans
+    fewer than ``params.cells_per_pixel`` of those cells."""
+    if params.cells_per_pixel <= 0.0:
+        return params.resolution
+    u = bbox_px[0] + 0.5 * bbox_px[2]
+    v = bbox_px[1] + 0.5 * bbox_px[3]
+    p = camera.to_plane(np.array([u, u + 1.0, u]), np.array([v, v, v + 1.0]), top_height)
+    footprint = max(
+        float(np.linalg.norm(p[1, :2] - p[0, :2])), float(np.linalg.norm(p[2, :2] - p[0, :2]))
+    )
+    if not math.isfinite(footprint):
+        return params.resolution  # the horizon: _metric refuses the view
+    return max(params.resolution, footprint / params.cells_per_pixel)
+
+
 def _metric(result, score, threshold, component, camera, params, from_depth):
-    r = params.resolution
+    r = grid_cell(result.bbox_px, result.top_height, camera, params)
     corners_u = np.array(
         [result.bbox_px[0] - 2, result.bbox_px[0] + result.bbox_px[2] + 2] * 2, float
     )

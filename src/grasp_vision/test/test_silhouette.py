@@ -104,3 +104,18 @@ def test_a_camera_orientation_that_is_no_unit_quaternion_is_refused(q):
 
     with pytest.raises(ValueError, match='unit quaternion'):
         rotation_from_quaternion(SimpleNamespace(x=q[0], y=q[1], z=q[2], w=q[3]))
+
+
+def test_the_grid_is_no_finer_than_half_a_pixel_on_the_object():
+    params = silhouette.SilhouetteParameters()
+    box = (150, 110, 20, 20)
+    # 640x480 at 0.40 m: a pixel spans 0.69 mm of the table, the grid keeps its 0.5 mm
+    assert silhouette.grid_cell(box, 0.01, camera(width=640, rows=480), params) == 0.0005
+    # 320x240: 1.36 mm a pixel at the object's top (0.39 m away), two cells across it
+    fine = silhouette.grid_cell(box, 0.01, camera(), params)
+    assert fine == pytest.approx(0.39 * math.tan(math.radians(22.5)) / 240, rel=0.01)
+    off = silhouette.SilhouetteParameters(cells_per_pixel=0.0)
+    assert silhouette.grid_cell(box, 0.01, camera(), off) == 0.0005
+    rgb, depth = render(camera(), [rectangle(0.0, 0.0, 0.075, 0.022, 0.3)])
+    seen = silhouette.extract(rgb, depth, camera())
+    assert seen.resolution == pytest.approx(fine)
