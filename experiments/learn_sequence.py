@@ -7,7 +7,8 @@ Algorithm 1 goal of at most ``--steps`` trials per presentation, the similarity 
 choosing the position learner (A/B/C). The same physics, images, vision, valuation and
 learners as the node graph (``in_process_cell.InProcessCell``), without DDS, so a seed's run is
 reproducible. Learner settings can be overridden to compare representations
-(``--orientation-phi`` and ``--position-x``: intervals,order of the action dimension).
+(``--orientation-phi`` and ``--position-x``: intervals,order of the action dimension;
+``--orientation-actions``: how many rotations).
 
 Run: ./cell experiment learn_sequence [--seeds 1 2 3 4] [--jobs 2]
 ``--global-only``: Algorithm 1's final test is the global criterion alone (``optimal_needs_both:
@@ -45,6 +46,9 @@ def learner_configs(args):
             dimensions = [list(d) for d in DEFAULTS[kind]['dimensions']]
             dimensions[dimension][2:4] = [intervals, order]
             configs[kind] = {'dimensions': dimensions}
+    if args.orientation_actions:
+        rotations = np.linspace(-math.pi / 2, math.pi / 2, args.orientation_actions)
+        configs.setdefault(ORIENTATION, {})['actions'] = [[float(a)] for a in rotations]
     for kind, value in (
         (ORIENTATION, args.orientation_initial_q),
         (POSITION, args.position_initial_q),
@@ -131,6 +135,13 @@ def main():
     )
     parser.add_argument(
         '--position-x', default='', help="intervals,order of x (default: the learner's)"
+    )
+    parser.add_argument(
+        '--orientation-actions',
+        type=int,
+        default=0,
+        help="the orientation learner's rotations: this many, evenly over +-90 deg "
+        "(default: the learner's 13)",
     )
     parser.add_argument(
         '--orientation-initial-q', type=float, default=None, help="a new orientation learner's Q"
