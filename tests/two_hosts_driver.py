@@ -10,6 +10,7 @@ import sys
 import rclpy
 
 from grasp_bringup import learn_job
+from grasp_common import node_main
 
 
 def main(namespace, name, steps):
@@ -28,7 +29,7 @@ def main(namespace, name, steps):
         print(json.dumps({k: v for k, v in row.items() if not k.endswith('penalties')}))
         return 0
     finally:
-        node.destroy_node()
+        node_main.destroy_node(node)  # its action client first (see node_main.destroy_node)
         rclpy.try_shutdown()
 
 

@@ -14,6 +14,7 @@ import sys
 import threading
 import traceback
 
+from grasp_common import native_watchdog
 from grasp_common.heartbeat import TOPIC as HEARTBEAT_TOPIC
 from grasp_common.heartbeat import Beats
 
@@ -106,17 +107,27 @@ def run(make_node, args=None, *, threads=1, loop=None, fatal=(ValueError,), side
             spinner.join(timeout=2.0)
         with_actions = not any(spinner.is_alive() for spinner in spinners)
         watchdog = threading.Timer(
-            CLEANUP_TIMEOUT,
-            _exit_without_cleanup,
-            args=(lambda: 1 if _FAILED.is_set() else (_EXIT_CODE[0] or code),),
+            CLEANUP_TIMEOUT, _exit_without_cleanup, args=(lambda: _exit_code(code),)
         )
         watchdog.daemon = True
         watchdog.start()
+        # where the clean-up hangs holding the GIL, the Timer cannot run: the stacks, then
+        # the exit, from threads of C (native_watchdog)
+        faulthandler.dump_traceback_later(CLEANUP_TIMEOUT + 1.0, file=sys.stderr)
+        backstop = native_watchdog.arm(CLEANUP_TIMEOUT + 2.0, _exit_code(code))
         for extra in side:
             destroy_node(extra, with_actions)
         destroy_node(node, with_actions)
         rclpy.try_shutdown()
         watchdog.cancel()
+        faulthandler.cancel_dump_traceback_later()
+        if backstop is not None:
+            backstop.cancel()
+    return _exit_code(code)
+
+
+def _exit_code(code):
+    """1 after a failed thread, else the code ``end`` asked for, else ``code``."""
     return 1 if _FAILED.is_set() else (_EXIT_CODE[0] or code)
 
 

@@ -48,3 +48,28 @@ def test_a_clean_up_that_does_not_end_exits_with_the_nodes_code():
     )
     assert ended.returncode == 3 and 'not reached' not in ended.stdout
     assert 'the DDS clean-up did not end within 10 s; exiting without it' in ended.stderr
+
+
+def test_the_native_watchdog_ends_a_process_whose_main_thread_holds_the_gil():
+    # a C call that keeps the GIL (as rclpy's destroy_node in a hung Fast DDS clean-up):
+    # no Python thread runs any more, the C library's timer thread still does
+    import subprocess
+    import sys
+
+    ended = subprocess.run(
+        [
+            sys.executable,
+            '-c',
+            'import ctypes\n'
+            'from grasp_common import native_watchdog\n'
+            'assert native_watchdog.arm(0.5, 3) is not None\n'
+            'cancelled = native_watchdog.arm(0.2, 4)\n'
+            'cancelled.cancel()\n'
+            'ctypes.PyDLL(None).sleep(60)\n'
+            'print("not reached")',
+        ],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert ended.returncode == 3 and 'not reached' not in ended.stdout
