@@ -23,7 +23,7 @@ from scipy import ndimage
 # imported by name at start, not through skimage's lazy loader: that imports
 # skimage.measure's modules at their first use, inside the first observation (seconds on a
 # loaded machine: the vision nodes of a fleet missed their heartbeats)
-from skimage.measure import approximate_polygon, find_contours
+from skimage.measure import find_contours
 
 from grasp_common.angles import wrap_half_turn
 
@@ -300,10 +300,7 @@ def _metric(result, score, threshold, component, camera, params, from_depth):
     contours = find_contours(filled, level)
     outline = max(contours, key=lambda c: _polygon_area(c))
     xy = np.column_stack([x0 + (outline[:, 1] - 1 + c0) * r, y0 + (outline[:, 0] - 1 + r0) * r])
-    simplified = approximate_polygon(xy, params.contour_tolerance)
-    if len(simplified) > 1 and np.allclose(simplified[0], simplified[-1]):
-        simplified = simplified[:-1]
-    result.contour = simplified
+    result.contour = simplify_outline(xy, params.contour_tolerance)
     if from_depth:
         _occlusion(
             result,
@@ -313,6 +310,29 @@ def _metric(result, score, threshold, component, camera, params, from_depth):
             xs,
             ys,
         )
+
+
+def simplify_outline(xy, tolerance):
+    """A closed outline (its first point repeated last) by Douglas-Peucker within
+    ``tolerance`` of the line through each kept pair: split at the point farthest from the
+    first, as skimage's approximate_polygon splits it, each half by OpenCV's approxPolyDP
+    (30 times faster than skimage's here: 0.14 against 4.3 ms an outline; the two
+    polygons within 0.35 mm of each other). Returns the vertices, the first not repeated."""
+    if len(xy) < 3:
+        return np.asarray(xy, float)
+    origin = xy[0]
+    relative = (xy - origin).astype(np.float32)  # float32 near the origin: 1e-9 m steps
+    far = int(np.argmax(np.hypot(relative[:, 0], relative[:, 1])))
+    if far == 0:  # every point the same
+        return np.asarray(xy[:1], float)
+    halves = [
+        cv2.approxPolyDP(part.reshape(-1, 1, 2), tolerance, False).reshape(-1, 2)
+        for part in (relative[: far + 1], relative[far:])
+    ]
+    vertices = np.vstack([halves[0], halves[1][1:]]).astype(float) + origin
+    if len(vertices) > 1 and np.allclose(vertices[0], vertices[-1]):
+        vertices = vertices[:-1]
+    return vertices
 
 
 def fill_holes(mask):

@@ -119,3 +119,24 @@ def test_the_grid_is_no_finer_than_half_a_pixel_on_the_object():
     rgb, depth = render(camera(), [rectangle(0.0, 0.0, 0.075, 0.022, 0.3)])
     seen = silhouette.extract(rgb, depth, camera())
     assert seen.resolution == pytest.approx(fine)
+
+
+def test_an_outline_is_simplified_to_its_corners_within_the_tolerance():
+    # a 40 x 20 mm rectangle traced in 0.1 mm steps, its points jittered by 0.1 mm, from a
+    # start in the middle of a side; closed (the first point repeated last)
+    corners = np.array([[0.0, 0.0], [0.04, 0.0], [0.04, 0.02], [0.0, 0.02], [0.0, 0.0]])
+    trace = np.vstack(
+        [
+            np.linspace(a, b, int(np.linalg.norm(b - a) / 1e-4), endpoint=False)
+            for a, b in zip(corners[:-1], corners[1:], strict=True)
+        ]
+    )
+    trace = np.roll(trace, 100, axis=0) + 0.3  # the table's metres, not the origin's
+    trace += np.random.default_rng(4).uniform(-1e-4, 1e-4, trace.shape)
+    trace = np.vstack([trace, trace[:1]])
+    simplified = silhouette.simplify_outline(trace, 0.0005)
+    assert len(simplified) == 5  # the corners and the start, which Douglas-Peucker keeps
+    # each corner kept to the jitter, in the order of the trace
+    nearest = [np.min(np.linalg.norm(simplified - (c + 0.3), axis=1)) for c in corners[:-1]]
+    assert max(nearest) < 2e-4
+    assert np.allclose(simplified[0], trace[0]) and not np.allclose(simplified[-1], trace[0])
