@@ -83,39 +83,41 @@ def _skeleton_graph(skeleton):
     pixels = list(set(zip(rows.tolist(), cols.tolist(), strict=True)))  # the walk's order
     if not pixels:
         return set(), []
-    # each pixel's neighbours (in _NEIGHBOURS order) from an index image, not one set
-    # lookup per neighbour: the graph walk is the tree's inner loop
+    # the walk runs on pixel numbers (ints hash and compare faster than tuples: it is the
+    # tree's inner loop); each pixel's neighbours, in _NEIGHBOURS order, from an index image
     rows, cols = (np.array(c) + 1 for c in zip(*pixels, strict=True))
     index = np.full((skeleton.shape[0] + 2, skeleton.shape[1] + 2), -1, np.int64)
     index[rows, cols] = np.arange(len(pixels))
     near = np.stack([index[rows + dr, cols + dc] for dr, dc in _NEIGHBOURS], axis=1)
-    adjacent = {
-        p: [pixels[q] for q in row if q >= 0] for p, row in zip(pixels, near.tolist(), strict=True)
-    }
-    neighbours = adjacent.__getitem__
-    nodes = {p for p, q in adjacent.items() if len(q) != 2}
-    if not nodes:  # a closed loop: cut it anywhere
-        nodes = {min(pixels)}
+    neighbours = [[q for q in row if q >= 0] for row in near.tolist()]
+    number = {pixels[k]: k for k, q in enumerate(neighbours) if len(q) != 2}
+    if not number:  # a closed loop: cut it anywhere
+        number = {min(pixels): pixels.index(min(pixels))}
+    nodes = {p for p in number}  # grown as before: a set's order depends on its growth
+    is_node = [False] * len(pixels)
+    for k in number.values():
+        is_node[k] = True
     branches, seen = [], set()
-    for start in nodes:
-        for nxt in neighbours(start):
-            if (start, nxt) in seen:
+    for start in nodes:  # the set's order, as the paths were always found
+        first = number[start]
+        for nxt in neighbours[first]:
+            if (first, nxt) in seen:
                 continue
-            path, prev, cur = [start], start, nxt
-            on_path = {start}
+            path, prev, cur = [first], first, nxt
+            on_path = {first}
             while True:
                 path.append(cur)
                 on_path.add(cur)
-                if cur in nodes:
+                if is_node[cur]:
                     break
                 # never step back onto the path: a blob of pixels would loop forever
-                options = [q for q in neighbours(cur) if q != prev and q not in on_path]
+                options = [q for q in neighbours[cur] if q != prev and q not in on_path]
                 if not options:
                     break
                 prev, cur = cur, options[0]
-            seen.add((start, path[1]))
+            seen.add((first, path[1]))
             seen.add((path[-1], path[-2]))
-            branches.append(path)
+            branches.append([pixels[k] for k in path])
     return nodes, branches
 
 
