@@ -8,7 +8,8 @@ choosing the position learner (A/B/C). The same physics, images, vision, valuati
 learners as the node graph (``in_process_cell.InProcessCell``), without DDS, so a seed's run is
 reproducible. Learner settings can be overridden to compare representations
 (``--orientation-phi`` and ``--position-x``: intervals,order of the action dimension;
-``--orientation-actions``: how many rotations).
+``--orientation-actions``: how many rotations; ``--orientation-tolerance``: the local
+criterion's bound).
 
 Run: ./cell experiment learn_sequence [--seeds 1 2 3 4] [--jobs 2]
 ``--global-only``: Algorithm 1's final test is the global criterion alone (``optimal_needs_both:
@@ -58,6 +59,13 @@ def learner_configs(args):
     return configs
 
 
+def algorithm_overrides(args):
+    """Algorithm 1's settings given on the command line (the rest: its defaults)."""
+    if args.orientation_tolerance is None:
+        return {}
+    return {'orientation_tolerance': args.orientation_tolerance}
+
+
 def run(job):
     seed, args = job
     rows = []
@@ -66,7 +74,9 @@ def run(job):
             os.path.join(directory, 'cell.db'),
             seed=seed,
             learner_configs=learner_configs(args),
-            algorithm=AlgorithmParameters(optimal_needs_both=not args.global_only),
+            algorithm=AlgorithmParameters(
+                optimal_needs_both=not args.global_only, **algorithm_overrides(args)
+            ),
         )
         rng = np.random.default_rng(seed)
         c = cell.sim.config
@@ -150,6 +160,12 @@ def main():
         '--position-initial-q', type=float, default=None, help="a new position learner's Q"
     )
     parser.add_argument(
+        '--orientation-tolerance',
+        type=float,
+        default=None,
+        help='locally optimal: an orientation penalty above minus this (default: 0.3)',
+    )
+    parser.add_argument(
         '--global-only',
         action='store_true',
         help='the final test is the global criterion alone (optimal_needs_both: false)',
@@ -160,7 +176,8 @@ def main():
     print(
         f'learn sequence {args.objects} x {args.rounds}, at most {args.steps} steps, seeds '
         f'{args.seeds}, '
-        f'learner overrides {learner_configs(args) or "none"}',
+        f'learner overrides {learner_configs(args) or "none"}, algorithm overrides '
+        f'{algorithm_overrides(args) or "none"}',
         flush=True,
     )
     with multiprocessing.get_context('spawn').Pool(args.jobs) as pool:
