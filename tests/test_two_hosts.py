@@ -3,7 +3,8 @@ host, a cell on another, joined by a link of their own (a veth pair between two 
 namespaces, grasp_bringup.host_link). DDS discovers across the link (UDP only: no shared
 memory), each host reaches PostgreSQL over TLS with a role of its own
 (grasp_common.store_roles), and a learn_grasp goal in the remote cell learns the
-knowledge on the other side."""
+knowledge on the other side. Twice: over the bare link, and over a WireGuard tunnel on it
+(every packet on the veth pair but WireGuard's dropped, DDS on the tunnel only)."""
 
 import json
 import os
@@ -20,10 +21,10 @@ FLEET = os.path.join(ROOT, 'src', 'grasp_bringup', 'config', 'fleet.yaml')
 DRIVER = os.path.join(ROOT, 'tests', 'two_hosts_driver.py')
 
 
-@pytest.fixture
-def link():
+@pytest.fixture(params=['veth', 'wireguard'])
+def link(request):
     try:
-        made = host_link.HostLink().start()
+        made = host_link.HostLink(tunnel=request.param == 'wireguard').start()
     except host_link.HostLinkUnavailable as why:
         if os.environ.get('CELL_REQUIRE_LINK') == '1':
             raise
@@ -53,7 +54,7 @@ def test_a_cell_on_another_host_learns_the_knowledge_across_the_link(link, postg
     knowledge_url = postgres.tcp_url(local, 'knowledge', 'k-secret')
     cell_url = postgres.tcp_url(local, 'cell_0', 'zero-secret')
     description = fleet.load(FLEET, cells=1)
-    env = dict(os.environ, **host_link.dds_environment())
+    env = dict(os.environ, **host_link.dds_environment(tunnel=link.tunnel))
     hosts = {
         'knowledge': runner.Cell(
             fleet.part(description, 'knowledge'),
@@ -95,6 +96,8 @@ def test_a_cell_on_another_host_learns_the_knowledge_across_the_link(link, postg
     assert row['trials'] >= 1 and row['best_trial'] >= 1, row
     received, sent = (now - then for now, then in zip(link.traffic(), before, strict=True))
     assert received > 100_000 and sent > 100_000, 'the hosts talked across the link'
+    if link.tunnel:  # ... and only through the tunnel
+        assert link.dropped() == 0, "packets other than WireGuard's were sent on the veth"
     store = Store(local)
     # written across the link: the remote supervisor's trials (over TLS, as cell_0) ...
     assert {t['object_name'] for t in store.trials()} == {'ledge_3'}
