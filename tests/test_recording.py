@@ -1,12 +1,15 @@
 """cell_recorder writes what the simulator publishes to an MCAP file that a reader decodes:
 channels with their ros2msg schemas, every message deserializable with its own type."""
 
+import json
 import math
 import threading
 
 from mcap.reader import NonSeekingReader, make_reader
+from rclpy.qos import DurabilityPolicy, QoSProfile
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
+from std_msgs.msg import String
 
 from grasp_bringup import cell_description, recording, runner
 from grasp_bringup.testing import SIM_NODE, spin_until, write_cell
@@ -73,6 +76,13 @@ def test_a_recording_of_the_simulator_reads_back(ros_node, tmp_path):
             return all(seen.count(t) >= 20 for t in ('/joint_states', '/clock'))
 
         assert spin_until(ros_node, recorded, 60.0), outcome
+        # what it says it has written (the learn job waits on it before a stop)
+        said = {}
+        latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        ros_node.create_subscription(
+            String, '/cell_recorder/counts', lambda m: said.update(json.loads(m.data)), latched
+        )
+        assert spin_until(ros_node, lambda: said.get('/joint_states', 0) >= 20, 30.0), said
     finally:
         cell.request_stop('test over')
         thread.join(30.0)
@@ -95,3 +105,8 @@ def test_a_recording_of_the_simulator_reads_back(ros_node, tmp_path):
         assert last is not None and len(last.name) == len(last.position) >= 7
         assert all(math.isfinite(p) for p in last.position)
         assert summary.statistics.channel_message_counts
+        written = {
+            summary.channels[k].topic: n
+            for k, n in summary.statistics.channel_message_counts.items()
+        }
+        assert 20 <= said['/joint_states'] <= written['/joint_states']

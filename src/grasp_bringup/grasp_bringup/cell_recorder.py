@@ -8,13 +8,15 @@ a crash loses at most that much; on a stop it writes the file's index. A topic t
 appears is named in the log at the end.
 """
 
+import json
 import os
 import time
 
 from ament_index_python.packages import get_package_share_directory
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import String
 
 from grasp_bringup import recording
 from grasp_common import node_main, parameters
@@ -77,7 +79,11 @@ class CellRecorder(Node):
         self._qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(v['discovery_period'], self._discover, clock=steady)
-        self.create_timer(v['flush_period'], self.recording.flush, clock=steady)
+        # what it has written so far, per topic (JSON, latched): the learn job waits on it
+        # before it stops the cell, so that no message still on its way here is lost
+        latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self._counts = self.create_publisher(String, '~/counts', latched)
+        self.create_timer(v['flush_period'], self._flush, clock=steady)
         self.get_logger().info(f'recording {len(self.wanted)} topics to {path}')
         self._discover()
 
@@ -103,6 +109,10 @@ class CellRecorder(Node):
                 raw=True,
             )
             self.get_logger().info(f'recording {topic} ({type_name})')
+
+    def _flush(self):
+        self.recording.flush()
+        self._counts.publish(String(data=json.dumps(self.recording.counts, sort_keys=True)))
 
     def _on_message(self, topic, data):
         self.recording.write(topic, data, time.time_ns())

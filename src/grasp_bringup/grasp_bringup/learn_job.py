@@ -12,6 +12,7 @@ learning loop never sees it.
 import argparse
 import contextlib
 import csv
+import json
 import math
 import os
 import queue
@@ -25,6 +26,7 @@ from action_msgs.msg import GoalStatus
 from ament_index_python.packages import get_package_share_directory
 from rclpy.action import ActionClient
 from rclpy.qos import DurabilityPolicy, QoSProfile
+from std_msgs.msg import String
 
 from grasp_bringup import cell_description, fleet, headline, runner
 from grasp_common import node_main
@@ -304,6 +306,42 @@ def present_in_cells(plans, args, store, outcome):
     return [row for ns in sorted(answers) for row in answers[ns]]
 
 
+def wait_for_recordings(node, timeout, expected):
+    """Wait until each cell's cell_recorder has written a valuation of every trial of the
+    session (``expected``: namespace -> trials, from its ``~/counts``): the last ones may
+    still be on their way to a busy recorder when the goals end, and stopping the cell then
+    would lose them. The namespaces whose recorder had not caught up."""
+    counts = {}
+
+    def on_counts(namespace, msg):
+        try:
+            counts[namespace] = json.loads(msg.data)
+        except ValueError:
+            pass  # not a recorder's counts: wait for the next
+
+    qos = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    for namespace in expected:
+        topic = f'{namespace}/cell_recorder/counts'
+        node.create_subscription(String, topic, lambda m, ns=namespace: on_counts(ns, m), qos)
+
+    def caught_up(namespace):
+        written = counts.get(namespace, {}).get(f'{namespace}/self_valuation/valuation', 0)
+        return written >= expected[namespace]
+
+    spin_until(node, lambda: all(caught_up(ns) for ns in expected), timeout)
+    return [ns or '/' for ns in expected if not caught_up(ns)]
+
+
+def trials_per_cell(rows, objects, cells):
+    """namespace -> trials of the rows (object i in cell i mod N, as fleet_plans puts it)."""
+    if cells == 1:
+        return {'': sum(r['trials'] for r in rows)}
+    expected = {fleet.cell_namespace(k): 0 for k in range(cells)}
+    for r in rows:
+        expected[fleet.cell_namespace(objects.index(r['object']) % cells)] += r['trials']
+    return expected
+
+
 def fleet_plans(objects, presentations, cells):
     """``[(presentation, object)]`` per cell: object i stays with cell i mod N, so that its
     presentations come in order; each cell's in presentation-major order."""
@@ -456,6 +494,15 @@ def main(argv):
         else:
             rows = present_in_cells(plan, args, store, outcome)
         elapsed = time.monotonic() - started
+        if args.record:
+            behind = wait_for_recordings(  # a trial without a valuation: 30 s at most
+                node, min(args.timeout, 30.0), trials_per_cell(rows, args.objects, args.cells)
+            )
+            if behind:
+                print(
+                    f'cell: the recording of {", ".join(behind)} lacks trials of the session',
+                    file=sys.stderr,
+                )
     except KeyboardInterrupt:
         print('\ncell: learning interrupted; stopping the cell', file=sys.stderr)
         return 130

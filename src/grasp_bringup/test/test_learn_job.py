@@ -38,3 +38,15 @@ def test_a_goal_that_ends_without_an_optimal_grasp_is_a_result():
     client = Client(GoalStatus.STATUS_SUCCEEDED, 'no optimal grasp in 3 steps')
     result = learn_job.learn_object(None, client, 'ledge_5', 3, {}, bar=False)
     assert result.message == 'no optimal grasp in 3 steps' and not result.success
+
+
+def test_each_cells_trials_are_counted_where_its_objects_went():
+    rows = [
+        {'object': 'ledge_3', 'trials': 2},
+        {'object': 'ledge_5', 'trials': 3},
+        {'object': 'l_shape', 'trials': 1},
+        {'object': 'ledge_3', 'trials': 4},
+    ]
+    objects = ['ledge_3', 'ledge_5', 'l_shape']  # object i in cell i mod 2
+    assert learn_job.trials_per_cell(rows, objects, 2) == {'/cell_0': 7, '/cell_1': 3}
+    assert learn_job.trials_per_cell(rows, objects, 1) == {'': 10}
