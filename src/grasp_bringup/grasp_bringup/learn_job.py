@@ -332,13 +332,15 @@ def wait_for_recordings(node, timeout, expected):
     return [ns or '/' for ns in expected if not caught_up(ns)]
 
 
-def trials_per_cell(rows, objects, cells):
-    """namespace -> trials of the rows (object i in cell i mod N, as fleet_plans puts it)."""
-    if cells == 1:
+def trials_per_cell(rows, plan):
+    """namespace -> trials of the rows, each object's in the cell its ``plan`` gave it to
+    (``fleet_plans``; one plan: the cell without a namespace)."""
+    if len(plan) == 1:
         return {'': sum(r['trials'] for r in rows)}
-    expected = {fleet.cell_namespace(k): 0 for k in range(cells)}
+    cell_of = {name: fleet.cell_namespace(k) for k, steps in enumerate(plan) for _, name in steps}
+    expected = dict.fromkeys(map(fleet.cell_namespace, range(len(plan))), 0)
     for r in rows:
-        expected[fleet.cell_namespace(objects.index(r['object']) % cells)] += r['trials']
+        expected[cell_of[r['object']]] += r['trials']
     return expected
 
 
@@ -496,7 +498,7 @@ def main(argv):
         elapsed = time.monotonic() - started
         if args.record:
             behind = wait_for_recordings(  # a trial without a valuation: 30 s at most
-                node, min(args.timeout, 30.0), trials_per_cell(rows, args.objects, args.cells)
+                node, min(args.timeout, 30.0), trials_per_cell(rows, plan)
             )
             if behind:
                 print(

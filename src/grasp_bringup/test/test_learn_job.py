@@ -48,5 +48,6 @@ def test_each_cells_trials_are_counted_where_its_objects_went():
         {'object': 'ledge_3', 'trials': 4},
     ]
     objects = ['ledge_3', 'ledge_5', 'l_shape']  # object i in cell i mod 2
-    assert learn_job.trials_per_cell(rows, objects, 2) == {'/cell_0': 7, '/cell_1': 3}
-    assert learn_job.trials_per_cell(rows, objects, 1) == {'': 10}
+    plans = learn_job.fleet_plans(objects, 2, 2)
+    assert learn_job.trials_per_cell(rows, plans) == {'/cell_0': 7, '/cell_1': 3}
+    assert learn_job.trials_per_cell(rows, learn_job.fleet_plans(objects, 2, 1)) == {'': 10}
