@@ -64,7 +64,10 @@ def test_a_commanded_grasp_lifts_the_ledge_and_the_wrench_steps_by_its_weight(ce
         ),
     ]
     client = ActionClient(ros_node, ExecuteGrasp, 'execute_grasp')
-    _, response = run_goal(ros_node, client, grasp_goal())
+    # a hold of 3 s of sim time (1 s of wall time, paced): the ground truth asked for at the
+    # HOLD event must be answered before the lowering, also on a busy machine (CI once had
+    # it answered after a 1 s hold, the ledge back on the table)
+    _, response = run_goal(ros_node, client, grasp_goal(hold_time=3.0))
     assert spin_until(ros_node, lambda: 'state' in held and TrialPhase.DONE in phases, 10.0), (
         held,
         phases,
@@ -81,6 +84,12 @@ def test_a_commanded_grasp_lifts_the_ledge_and_the_wrench_steps_by_its_weight(ce
     ), 'no wrench stamped after the lowering began'
     assert stamp(result.phase_stamps[TrialPhase.LIFT]) == pytest.approx(phases[TrialPhase.LIFT])
     lifted = held['state']
+    taken = stamp(lifted.pose.header.stamp)
+    assert phases[TrialPhase.HOLD] <= taken < phases[TrialPhase.LOWER], (
+        'the ground truth was answered outside the hold',
+        taken,
+        phases,
+    )
     assert lifted.pose.pose.position.z > 0.05 and not lifted.touching_table
     w = np.array(wrenches)
     free = w[
