@@ -4,6 +4,7 @@ cancel abort with a reason; camera poses come with every image; bad requests are
 rejected while the nodes keep running."""
 
 import math
+import os
 
 import numpy as np
 import pytest
@@ -16,6 +17,7 @@ from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 from grasp_bringup.testing import (
     EXECUTOR_NODE,
     PACED_SIM_NODE,
+    ROOT,
     call_service,
     grasp_goal,
     remove_object,
@@ -28,11 +30,20 @@ from grasp_msgs.action import ExecuteGrasp, GripperCommand, MoveHandCamera
 from grasp_msgs.msg import TrialPhase
 from grasp_msgs.srv import GetObjectState, ListObjects, RemoveObject, SpawnObject
 
+# at the wall clock's pace: the ground truth asked for at the HOLD event must be answered
+# before the lowering, also on a busy machine (CI had it answered after a 1 s hold paced
+# at 3x, the ledge back on the table; a 3 s hold instead let the ledge slip)
+REAL_TIME_SIM_NODE = dict(
+    PACED_SIM_NODE,
+    parameters=PACED_SIM_NODE['parameters']
+    + [os.path.join(ROOT, 'tests', 'data', 'sim_real_time.yaml')],
+)
+
 
 @pytest.fixture(scope='module')
 def cell(tmp_path_factory, ros_node):
     yield from running_cell(
-        tmp_path_factory.mktemp('cell'), [PACED_SIM_NODE, EXECUTOR_NODE], ros_node
+        tmp_path_factory.mktemp('cell'), [REAL_TIME_SIM_NODE, EXECUTOR_NODE], ros_node
     )
 
 
@@ -64,10 +75,7 @@ def test_a_commanded_grasp_lifts_the_ledge_and_the_wrench_steps_by_its_weight(ce
         ),
     ]
     client = ActionClient(ros_node, ExecuteGrasp, 'execute_grasp')
-    # a hold of 3 s of sim time (1 s of wall time, paced): the ground truth asked for at the
-    # HOLD event must be answered before the lowering, also on a busy machine (CI once had
-    # it answered after a 1 s hold, the ledge back on the table)
-    _, response = run_goal(ros_node, client, grasp_goal(hold_time=3.0))
+    _, response = run_goal(ros_node, client, grasp_goal())
     assert spin_until(ros_node, lambda: 'state' in held and TrialPhase.DONE in phases, 10.0), (
         held,
         phases,
