@@ -128,6 +128,31 @@ def test_bad_and_unreachable_goals_abort_with_a_reason(cell, ros_node, fields, c
     assert response.result.message
 
 
+def test_a_goal_sent_again_under_its_trial_id_gets_its_result_and_the_arm_stays(cell, ros_node):
+    # a supervisor whose acceptance got lost sends its goal again: the grasp must not run
+    # twice. Nothing lies at y = 0.1: the fingers close on air.
+    phases = []
+    _sub = ros_node.create_subscription(
+        TrialPhase, 'grasp_executor/phase', lambda m: phases.append((m.trial_id, m.phase)), 50
+    )
+    client = ActionClient(ros_node, ExecuteGrasp, 'execute_grasp')
+    goal = grasp_goal(y=0.1, hold_time=0.2, trial_id='sent-twice')
+    _, first = run_goal(ros_node, client, goal)
+    assert first.result.result_code == ExecuteGrasp.Result.SUCCEEDED, first.result.message
+    assert spin_until(ros_node, lambda: ('sent-twice', TrialPhase.DONE) in phases, 10.0)
+    _, again = run_goal(ros_node, client, goal)
+    assert again.status == first.status and again.result == first.result  # same phase stamps
+    spin_until(ros_node, lambda: False, 1.0)
+    assert phases.count(('sent-twice', TrialPhase.MOVE_ABOVE)) == 1  # no motion began
+    # another goal under the same id is a trial of its own
+    _, changed = run_goal(
+        ros_node, client, grasp_goal(y=0.1, hold_time=0.3, trial_id='sent-twice')
+    )
+    assert changed.result.result_code == ExecuteGrasp.Result.SUCCEEDED, changed.result.message
+    lift = TrialPhase.LIFT
+    assert stamp(changed.result.phase_stamps[lift]) > stamp(first.result.phase_stamps[lift])
+
+
 def test_cancel_stops_a_trial(cell, ros_node):
     client = ActionClient(ros_node, ExecuteGrasp, 'execute_grasp')
     canceled = {}

@@ -1,6 +1,7 @@
 """Helpers of the cross-package tests and the benchmarks: spinning, service calls, cell
 commands, cell files and node specs (an installed module, so that both import it)."""
 
+import itertools
 import math
 import os
 import subprocess
@@ -62,13 +63,18 @@ def run_goal(node, client, goal, on_feedback=None, timeout=180.0):
     return handle, result.result()
 
 
-def grasp_goal(x=0.5, y=0.0, yaw=math.pi / 2, trial_id='test', **fields):
+_TRIALS = itertools.count()
+
+
+def grasp_goal(x=0.5, y=0.0, yaw=math.pi / 2, trial_id=None, **fields):
     """An ``execute_grasp`` goal across a flat part lying at ``(x, y)`` on the table: the
-    heights and force of the cell's default trial; ``fields`` set other goal fields."""
+    heights and force of the cell's default trial; ``fields`` set other goal fields. Each
+    goal has a trial_id of its own unless one is given (a goal equal to one run under its
+    id gets that result again)."""
     from grasp_msgs.action import ExecuteGrasp
 
     goal = ExecuteGrasp.Goal(
-        trial_id=trial_id,
+        trial_id=f'test-{next(_TRIALS)}' if trial_id is None else trial_id,
         approach_height=0.10,
         grasp_height=0.012,
         gripper_force=20.0,

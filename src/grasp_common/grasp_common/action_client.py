@@ -9,9 +9,10 @@ move_hand_camera goal that "did not answer". This is ros2/rclpy#1123, fixed upst
 ros2/rclpy#1308 (backported in #1519) but not in the pinned wheel. Sending and taking are
 serialized here.
 
-A goal sent just after discovery can still be lost on a loaded machine (a fleet test's
-first move_hand_camera goal never got its acceptance within 120 s): ``call_idempotent``
-sends a goal that may safely run twice again when its acceptance (or its result) is late.
+A goal sent just after discovery can still be lost on a loaded machine (in fleet tests a
+first move_hand_camera goal, and later a first execute_grasp goal, never got their
+acceptance within 120 s): ``call_idempotent`` sends a goal that may safely run twice again
+when its acceptance (or its result) is late.
 """
 
 import threading
@@ -37,12 +38,15 @@ class SafeActionClient(ActionClient):
         with self._request_lock:
             return super()._get_result_async(*args, **kwargs)
 
-    def call_idempotent(self, goal, timeout, resend_after=5.0):
+    def call_idempotent(self, goal, timeout, resend_after=5.0, retry_rejected=False):
         """Send ``goal`` and wait (wall time) for its result: the GetResult response, or
         None when the goal was rejected. Only for goals that may run twice (a move to a
-        pose): a goal whose acceptance has not come within ``resend_after`` s is sent
-        again, and so is a result request; a rejection while an earlier copy is unanswered
-        (it may be the one running) is waited out. TimeoutError after ``timeout`` s."""
+        pose, a grasp its server runs once per trial_id): a goal whose acceptance has not
+        come within ``resend_after`` s is sent again, and so is a result request; a
+        rejection while an earlier copy is unanswered (it may be the one running) is waited
+        out, and with ``retry_rejected`` (a server that rejects only while busy) every
+        rejection is. Copies accepted besides the one answered are cancelled. TimeoutError
+        after ``timeout`` s."""
         deadline = time.monotonic() + timeout
         answered = threading.Event()
         sent = []
@@ -55,11 +59,13 @@ class SafeActionClient(ActionClient):
                 handles = [f.result() for f in sent if f.done()]
                 accepted = [h for h in handles if h.accepted]
                 if accepted:
+                    cancel_other_copies(sent, accepted[0])
                     return first_answer(accepted[0].get_result_async, deadline, resend_after)
-                if len(handles) == len(sent):
+                if len(handles) == len(sent) and not retry_rejected:
                     return None
             if time.monotonic() >= deadline:
-                raise TimeoutError(f'no acceptance of {len(sent)} goals')
+                rejected = sum(f.done() for f in sent)
+                raise TimeoutError(f'no acceptance of {len(sent)} goals ({rejected} rejected)')
 
     async def execute(self, taken_data):
         with (
@@ -67,6 +73,19 @@ class SafeActionClient(ActionClient):
         ):  # a request being sent is registered before its response is handled
             pass
         return await super().execute(taken_data)
+
+
+def cancel_other_copies(futures, chosen):
+    """Cancel every goal that ``futures`` (send_goal_async futures) get accepted, now or
+    later, except ``chosen``: a copy accepted late must not keep its server busy."""
+
+    def cancel(future):
+        handle = future.result() if future.exception() is None else None
+        if handle is not None and handle is not chosen and handle.accepted:
+            handle.cancel_goal_async()
+
+    for future in futures:
+        future.add_done_callback(cancel)
 
 
 def first_answer(send, deadline, resend_after):

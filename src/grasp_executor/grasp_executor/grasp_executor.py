@@ -219,6 +219,8 @@ class GraspExecutor(Node):
             maxlen=200
         )  # (stamp s, force N in the sensor frame)
         self._busy = threading.Lock()
+        # the last trials run, by trial_id: (goal, result, GoalStatus), for goals sent again
+        self._trials = collections.OrderedDict()
         callbacks = ReentrantCallbackGroup()
         # The high-rate streams (joint states, wrench, /clock: 100 Hz of sim time each) go to a
         # node of their own that a SingleThreadedExecutor spins (main()): rclpy's
@@ -631,6 +633,32 @@ class GraspExecutor(Node):
         return ''
 
     def _execute_grasp(self, goal_handle):
+        """A goal equal to one already run under the same non-empty trial_id is answered
+        with that trial's result, the arm left still: a client whose acceptance or result
+        got lost on the way (a loaded machine) sends its goal again, and the grasp must not
+        run twice (the part has been moved since)."""
+        goal = goal_handle.request
+        with self._busy:
+            earlier = self._trials.get(goal.trial_id) if goal.trial_id else None
+        if earlier is not None and earlier[0] == goal:
+            _, result, status = earlier
+            self.get_logger().info(
+                f'execute_grasp {goal.trial_id!r}: sent again; answered with its result'
+            )
+            if status == GoalStatus.STATUS_SUCCEEDED:
+                goal_handle.succeed()
+            else:
+                goal_handle.abort()
+            return result
+        result = self._run_grasp(goal_handle)
+        if goal.trial_id and goal_handle.status != GoalStatus.STATUS_CANCELED:
+            with self._busy:
+                self._trials[goal.trial_id] = (goal, result, goal_handle.status)
+                while len(self._trials) > 16:
+                    self._trials.popitem(last=False)
+        return result
+
+    def _run_grasp(self, goal_handle):
         goal = goal_handle.request
         result = ExecuteGrasp.Result()
         stamps = {}

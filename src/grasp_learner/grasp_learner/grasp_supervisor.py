@@ -327,26 +327,25 @@ class Supervisor(Node):
             raise Failure(f'{what}: {response.message}')
         return response
 
-    def _action(self, client, goal, what, idempotent=False):
+    def _action(self, client, goal, what):
+        """Both actions may be sent again when an answer is late (SafeActionClient): a
+        camera pose to move to, and a grasp the executor runs once per trial_id and answers
+        again from its record."""
         if not client.wait_for_server(timeout_sec=self.timeout):
             raise Failure(f'{what}: action server not available')
-        if idempotent:  # sent again when an answer is late (SafeActionClient)
-            try:
-                response = client.call_idempotent(goal, self.timeout)
-            except TimeoutError as error:
-                raise Failure(f'{what} did not answer ({error})') from None
-            if response is None:
-                raise Failure(f'{what}: goal rejected')
-            return response.result
-        handle = self._wait_future(client.send_goal_async(goal), what)
-        if not handle.accepted:
+        try:
+            # the executor rejects a goal only while a motion runs
+            response = client.call_idempotent(goal, self.timeout, retry_rejected=True)
+        except TimeoutError as error:
+            raise Failure(f'{what} did not answer ({error})') from None
+        if response is None:
             raise Failure(f'{what}: goal rejected')
-        return self._wait_future(handle.get_result_async(), what).result
+        return response.result
 
     def look(self, x, y, yaw):
         goal = MoveHandCamera.Goal(height=float(self.view_height))
         goal.view.x, goal.view.y, goal.view.yaw = float(x), float(y), float(yaw)
-        result = self._action(self.camera, goal, 'move_hand_camera', idempotent=True)
+        result = self._action(self.camera, goal, 'move_hand_camera')
         if not result.success:
             raise Failure(f'camera: {result.message}')
         if not self.camera_trigger:  # streaming: an image taken once the camera was at rest
