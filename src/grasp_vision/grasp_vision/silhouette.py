@@ -316,8 +316,8 @@ def simplify_outline(xy, tolerance):
     """A closed outline (its first point repeated last) by Douglas-Peucker within
     ``tolerance`` of the line through each kept pair: split at the point farthest from the
     first, as skimage's approximate_polygon splits it, each half by OpenCV's approxPolyDP
-    (30 times faster than skimage's here: 0.14 against 4.3 ms an outline; the two
-    polygons within 0.35 mm of each other). Returns the vertices, the first not repeated."""
+    (which replaced skimage's: timings and the two polygons' distance in
+    docs/results/profile/README.md). Returns the vertices, the first not repeated."""
     if len(xy) < 3:
         return np.asarray(xy, float)
     origin = xy[0]
