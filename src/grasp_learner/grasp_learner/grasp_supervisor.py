@@ -26,7 +26,7 @@ from rclpy.node import Node
 from std_srvs.srv import Trigger
 
 from grasp_common import node_main, parameters
-from grasp_common.action_client import SafeActionClient
+from grasp_common.action_client import SafeActionClient, first_answer
 from grasp_common.parameters import Parameter
 from grasp_common.stamps import seconds
 from grasp_common.store import STORE_URL, Store, default_store_url
@@ -318,11 +318,20 @@ class Supervisor(Node):
             raise Failure(f'{what} did not answer')
         return future.result()
 
-    def _call(self, client, request, what):
+    def _call(self, client, request, what, resend=False):
+        """``resend``: a request that changes nothing (a query, an image trigger) is sent
+        again each 5 s without an answer, as a lost action goal is (SafeActionClient)."""
         # discovery is part of the call's wall time: a loaded machine finds servers late
         if not client.wait_for_service(timeout_sec=self.timeout):
             raise Failure(f'{what}: service not available')
-        response = self._wait_future(client.call_async(request), what)
+        if resend:
+            deadline = time.monotonic() + self.timeout
+            try:
+                response = first_answer(lambda: client.call_async(request), deadline, 5.0)
+            except TimeoutError as error:
+                raise Failure(f'{what} did not answer ({error})') from None
+        else:
+            response = self._wait_future(client.call_async(request), what)
         if hasattr(response, 'success') and not response.success:
             raise Failure(f'{what}: {response.message}')
         return response
@@ -362,7 +371,7 @@ class Supervisor(Node):
         for attempt in range(3):  # an image can be lost on a busy machine: trigger again
             with self._cond:
                 count = self._observation_count
-            self._call(self.trigger, Trigger.Request(), 'hand_camera/trigger')
+            self._call(self.trigger, Trigger.Request(), 'hand_camera/trigger', resend=True)
             with self._cond:
                 if self._cond.wait_for(lambda count=count: self._observation_count > count, 10.0):
                     break
@@ -408,7 +417,9 @@ class Supervisor(Node):
             max_opening=float(self.max_opening), use_observation=True, observation=obs
         )
         request.grasp.x, request.grasp.y, request.grasp.yaw = x, y, yaw
-        return self._call(self.features_client, request, 'compute_grasp_features').features
+        return self._call(
+            self.features_client, request, 'compute_grasp_features', resend=True
+        ).features
 
     def run_trial(self, grasp, obs, object_name, learner, episode, step, graded=False):
         """Execute one grasp; return (valuation, observation after, hold torque in the
@@ -573,7 +584,7 @@ class Supervisor(Node):
         request = KamonChoose.Request(
             observation=obs, max_opening=float(self.max_opening), heuristic_only=heuristic_only
         )
-        chosen = self._call(self.kamon_choose, request, 'kamon_learner/choose')
+        chosen = self._call(self.kamon_choose, request, 'kamon_learner/choose', resend=True)
         if not chosen.found:
             return chosen, None
         g = chosen.grasp
@@ -649,6 +660,7 @@ class Supervisor(Node):
                     self.similar,
                     QuerySimilarObject.Request(tree=obs.tree),
                     'object_similarity/query',
+                    resend=True,
                 )
                 self.get_logger().info(f'{name}: {answer.message}')
             except Failure as failure:  # no library (or it refused the tree): a new learner
@@ -666,6 +678,7 @@ class Supervisor(Node):
                 self.create_position,
                 CreateLearner.Request(learner_id=learner_id, copy_from=copy_from),
                 'position_learner/create',
+                resend=True,  # one that exists is answered as such
             )
             self.get_logger().info(f'{name}: position learner {created.message}')
 
@@ -682,6 +695,7 @@ class Supervisor(Node):
             self.selects[kind],
             SelectAction.Request(learner_id=learner_id, state=state),
             f'{kind} select',
+            resend=True,
         ).action
 
     def learn(self, kind, learner_id, transition):
