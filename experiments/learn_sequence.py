@@ -8,6 +8,7 @@ choosing the position learner (A/B/C). The same physics, images, vision, valuati
 learners as the node graph (``in_process_cell.InProcessCell``), without DDS, so a seed's run is
 reproducible. Learner settings can be overridden to compare representations
 (``--orientation-phi`` and ``--position-x``: intervals,order of the action dimension;
+``--orientation-theta``: of the four contour angles;
 ``--orientation-actions``: how many rotations; ``--orientation-tolerance``: the local
 criterion's bound).
 
@@ -47,6 +48,14 @@ def learner_configs(args):
             dimensions = [list(d) for d in DEFAULTS[kind]['dimensions']]
             dimensions[dimension][2:4] = [intervals, order]
             configs[kind] = {'dimensions': dimensions}
+    if args.orientation_theta:
+        intervals, order = (int(v) for v in args.orientation_theta.split(','))
+        dimensions = configs.get(ORIENTATION, {}).get('dimensions') or [
+            list(d) for d in DEFAULTS[ORIENTATION]['dimensions']
+        ]
+        for theta in range(1, 5):
+            dimensions[theta][2:4] = [intervals, order]
+        configs.setdefault(ORIENTATION, {})['dimensions'] = dimensions
     if args.orientation_actions:
         rotations = np.linspace(-math.pi / 2, math.pi / 2, args.orientation_actions)
         configs.setdefault(ORIENTATION, {})['actions'] = [[float(a)] for a in rotations]
@@ -142,6 +151,11 @@ def main():
     parser.add_argument('--steps', type=int, default=12, help='steps_max per presentation')
     parser.add_argument(
         '--orientation-phi', default='', help="intervals,order of phi (default: the learner's)"
+    )
+    parser.add_argument(
+        '--orientation-theta',
+        default='',
+        help="intervals,order of Theta1..4 (default: the learner's)",
     )
     parser.add_argument(
         '--position-x', default='', help="intervals,order of x (default: the learner's)"
