@@ -19,8 +19,14 @@ import yaml
 from rclpy.action import ActionClient
 
 from grasp_bringup import cell_description, runner
-from grasp_bringup.testing import ROOT, SIM_NODE, call_idempotent, spin_until, write_cell
-from grasp_common import node_main
+from grasp_bringup.testing import (
+    ROOT,
+    SIM_NODE,
+    call_idempotent,
+    leave_graph,
+    spin_until,
+    write_cell,
+)
 from grasp_common.store import Store
 from grasp_msgs.action import ExecuteGrasp, LearnGrasp
 from grasp_msgs.srv import SpawnObject
@@ -132,9 +138,8 @@ def test_the_real_cell_learns_through_its_remappings_alone(tmp_path):
         assert ExecuteGrasp.Result.SUCCEEDED in ran, ran
         assert all(c.process.poll() is None for cell in cells for c in cell.children)
     finally:
+        leave_graph(node)  # before the cells' nodes leave (testing.leave_graph)
         for cell in cells:
             cell.request_stop('test over')
         for thread in threads:
             thread.join(30.0)
-        node_main.destroy_node(node)  # its action clients too (conftest)
-        rclpy.try_shutdown()

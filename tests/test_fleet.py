@@ -8,7 +8,7 @@ import threading
 import pytest
 
 from grasp_bringup import cell_description, fleet
-from grasp_bringup.testing import ROOT, call_idempotent, spin_until
+from grasp_bringup.testing import ROOT, call_idempotent, leave_graph, spin_until
 
 CELL = os.path.join(ROOT, 'src', 'grasp_bringup', 'config', 'cell.yaml')
 FLEET = os.path.join(ROOT, 'src', 'grasp_bringup', 'config', 'fleet.yaml')
@@ -83,7 +83,6 @@ def knowledge_store(tmp_path_factory):
 
 
 def test_two_cells_learn_into_one_knowledge_at_once(ros_node, knowledge_store):
-    import rclpy
     from rclpy.action import ActionClient
 
     from grasp_bringup import runner
@@ -122,6 +121,7 @@ def test_two_cells_learn_into_one_knowledge_at_once(ros_node, knowledge_store):
             assert not any(s.startswith(f'/cell_0/{node}/') for s in services)
         assert all(c.process.poll() is None for c in cell.children)
     finally:
+        leave_graph(ros_node)  # before the fleet's nodes leave (testing.leave_graph)
         cell.request_stop('test over')
         thread.join(60.0)
     store = Store(knowledge_store)
@@ -130,4 +130,3 @@ def test_two_cells_learn_into_one_knowledge_at_once(ros_node, knowledge_store):
         assert store.load_traces('orientation', f'{namespace}/grasp_supervisor') is not None
     assert {t['object_name'] for t in store.trials()} == set(objects.values())
     assert len(store.learner_ids('position')) >= 2  # one per object, in the shared store
-    rclpy.spin_once(ros_node, timeout_sec=0.0)

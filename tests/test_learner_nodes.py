@@ -14,6 +14,7 @@ from grasp_bringup.testing import (
     ORIENTATION_NODE,
     POSITION_NODE,
     call_service,
+    leave_graph,
     spin_until,
     write_cell,
 )
@@ -117,6 +118,7 @@ def learners(tmp_path_factory, ros_node):
     directory = tmp_path_factory.mktemp('learners')
     cell, thread, _ = start(directory, str(directory / 'cell.db'), ros_node)
     yield cell
+    leave_graph(ros_node)  # the module's tests are over: the probe leaves first
     cell.request_stop('tests over')
     thread.join(30.0)
 

@@ -5,7 +5,7 @@ grade and keeps its knowledge base in the store across sessions."""
 import csv
 import subprocess
 
-from grasp_bringup.testing import cell_learn
+from grasp_bringup.testing import cell_learn, leave_graph
 from grasp_common.store import Store
 from grasp_learner.kamon import KnowledgeBase
 
@@ -151,6 +151,7 @@ def test_the_kamon_node_rejects_bad_requests_and_keeps_what_it_learned(tmp_path,
         )
         assert again.found and again.source == 'knowledge' and again.estimate == 96.0
     finally:
+        leave_graph(ros_node)  # before the cell's nodes leave (testing.leave_graph)
         cell.request_stop('test over')
         thread.join(30.0)
     knowledge = KnowledgeBase.from_dict(Store(store_path).load_knowledge('kamon'))

@@ -154,8 +154,34 @@ def running_cell(directory, nodes, node=None):
         spin_until(node, lambda: node.count_publishers('/clock') >= 1, 30.0)
         _wait_until_the_simulator_serves(node)
     yield cell
+    if node is not None:  # the module's tests are over: the probe leaves first
+        leave_graph(node)
     cell.request_stop('tests over')
     thread.join(30.0)
+
+
+def leave_graph(node):
+    """Destroy ``node`` (its action clients and servers too) and shut its context down,
+    once; call it before stopping the cells it talked to. Fast DDS 2.14 can deadlock a
+    participant's receive and event threads while it handles remote endpoints leaving
+    (eProsima/Fast-DDS#6502: PDP::check_remote_participant_liveliness against
+    ResourceEvent::unregister_timer), and every clean-up of that participant then waits
+    forever holding the GIL: CI had a test process hang in its probe's destroy after a
+    fleet had stopped. A probe gone before the cell stops sees none of its endpoints leave."""
+    import rclpy
+    from rclpy.utilities import get_default_context
+
+    from grasp_common import node_main
+
+    if getattr(node, '_left_graph', False):
+        return
+    node._left_graph = True
+    context = node.context
+    node_main.destroy_node(node)
+    if context is get_default_context():
+        rclpy.try_shutdown()  # a new default context for the next rclpy.init()
+    else:
+        rclpy.try_shutdown(context=context)
 
 
 def _wait_until_the_simulator_serves(node, attempts=6):
