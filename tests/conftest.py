@@ -15,6 +15,17 @@ CLEANUP = 60.0  # s of steady time the probe's clean-up may take
 @pytest.fixture(scope='module')
 def ros_node():
     """An rclpy node for talking to the graph under test."""
+    yield from _probe()
+
+
+@pytest.fixture
+def probe():
+    """A node of one test's own, for a test that stops its cell itself: it calls
+    ``leave_graph(probe)`` before stopping the cell (see testing.leave_graph)."""
+    yield from _probe()
+
+
+def _probe():
     import rclpy
 
     rclpy.init()

@@ -5,6 +5,7 @@ import os
 import signal
 import subprocess
 import threading
+import time
 
 import pytest
 from rclpy.qos import DurabilityPolicy, QoSProfile
@@ -16,6 +17,7 @@ from grasp_bringup.testing import (
     SIM_NODE,
     call_service,
     descendants,
+    leave_graph,
     run_cell_command,
     spin_until,
     write_cell,
@@ -44,35 +46,44 @@ def test_tests_run_isolated():
         assert isolation.interfaces() == ['lo']
 
 
-def test_topic_and_service_cross_between_two_runner_processes(ros_node, tmp_path):
+def test_topic_and_service_cross_between_two_runner_processes(probe, tmp_path):
     description = cell_description.load(write_cell(tmp_path, [SIM_NODE, MONITOR_NODE]))
     cell = runner.Cell(description)
     outcome = {}
     thread = threading.Thread(target=lambda: outcome.update(result=cell.run()), daemon=True)
     thread.start()
     try:
-        latest = status_listener(ros_node)
+        latest = status_listener(probe)
         # /clock (topic) goes sim -> cell_monitor, sim/list_objects (grasp_msgs service)
         # cell_monitor -> sim; the monitor's status shows both arrived.
-        assert spin_until(ros_node, lambda: cell_ready(latest), 60.0), latest.get('msg')
+        assert spin_until(probe, lambda: cell_ready(latest), 60.0), latest.get('msg')
         status = latest['msg']
         assert 'ledge_3' in status.catalog and 'ledge_bolt' in status.catalog
         assert {'/sim', '/cell_monitor'} <= set(status.nodes)
-        spawn = ros_node.create_client(SpawnObject, 'sim/spawn_object')
+        spawn = probe.create_client(SpawnObject, 'sim/spawn_object')
         request = SpawnObject.Request(name='ledge_3', random_pose=True)
-        response = call_service(ros_node, spawn, request)
+        response = call_service(probe, spawn, request)
         assert response.success, response.message
         listing = call_service(
-            ros_node,
-            ros_node.create_client(ListObjects, 'sim/list_objects'),
+            probe,
+            probe.create_client(ListObjects, 'sim/list_objects'),
             ListObjects.Request(),
         )
         assert response.object_id in listing.object_ids
     finally:
+        leave_graph(probe)  # before the cell's nodes leave
         cell.request_stop('test over')
         thread.join(30.0)
     assert outcome['result'] == (0, 'test over')
     assert all(code is not None for code in cell.exit_codes().values())
+
+
+def until(predicate, timeout):
+    """Poll ``predicate`` until it holds or ``timeout`` s of wall time passed."""
+    deadline = time.monotonic() + timeout
+    while not predicate() and time.monotonic() < deadline:
+        time.sleep(0.1)
+    return predicate()
 
 
 def up_until_ready(ros_node, path, *extra):
@@ -94,8 +105,9 @@ def up_until_ready(ros_node, path, *extra):
     return up, latest, sims[0]
 
 
-def test_up_stops_the_cell_and_names_the_node_that_died(ros_node, tmp_path):
-    up, _, sim = up_until_ready(ros_node, write_cell(tmp_path, [SIM_NODE, MONITOR_NODE]))
+def test_up_stops_the_cell_and_names_the_node_that_died(probe, tmp_path):
+    up, _, sim = up_until_ready(probe, write_cell(tmp_path, [SIM_NODE, MONITOR_NODE]))
+    leave_graph(probe)  # before the cell's nodes leave
     try:
         os.kill(sim, signal.SIGKILL)
         out, err = up.communicate(timeout=60)
@@ -108,15 +120,16 @@ def test_up_stops_the_cell_and_names_the_node_that_died(ros_node, tmp_path):
     assert not [pid for pid, command in descendants(up.pid)]
 
 
-def test_up_records_the_cell_to_mcap_when_asked(ros_node, tmp_path):
+def test_up_records_the_cell_to_mcap_when_asked(probe, tmp_path):
     from mcap.reader import make_reader
 
     path = tmp_path / 'up.mcap'
     up, _, _ = up_until_ready(
-        ros_node, write_cell(tmp_path, [SIM_NODE, MONITOR_NODE]), '--record', str(path)
+        probe, write_cell(tmp_path, [SIM_NODE, MONITOR_NODE]), '--record', str(path)
     )
+    leave_graph(probe)  # before the cell's nodes leave
     try:
-        assert spin_until(ros_node, lambda: path.exists() and path.stat().st_size > 20000, 60.0)
+        assert until(lambda: path.exists() and path.stat().st_size > 20000, 60.0)
         up.send_signal(signal.SIGINT)
         up.communicate(timeout=60)
     finally:

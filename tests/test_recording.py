@@ -12,7 +12,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
 from grasp_bringup import cell_description, recording, runner
-from grasp_bringup.testing import SIM_NODE, spin_until, write_cell
+from grasp_bringup.testing import SIM_NODE, leave_graph, spin_until, write_cell
 
 TOPICS = ['joint_states', 'force_torque_sensor_broadcaster/wrench', '/clock', 'not/there']
 
@@ -41,7 +41,7 @@ def test_the_definition_carries_every_nested_type_once():
     ]
 
 
-def test_a_recording_of_the_simulator_reads_back(ros_node, tmp_path):
+def test_a_recording_of_the_simulator_reads_back(probe, tmp_path):
     path = tmp_path / 'cell.mcap'
     settings = tmp_path / 'recorder.yaml'
     topics = ', '.join(f"'{t}'" for t in TOPICS)
@@ -75,15 +75,16 @@ def test_a_recording_of_the_simulator_reads_back(ros_node, tmp_path):
                         pass
             return all(seen.count(t) >= 20 for t in ('/joint_states', '/clock'))
 
-        assert spin_until(ros_node, recorded, 60.0), outcome
+        assert spin_until(probe, recorded, 60.0), outcome
         # what it says it has written (the learn job waits on it before a stop)
         said = {}
         latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        ros_node.create_subscription(
+        probe.create_subscription(
             String, '/cell_recorder/counts', lambda m: said.update(json.loads(m.data)), latched
         )
-        assert spin_until(ros_node, lambda: said.get('/joint_states', 0) >= 20, 30.0), said
+        assert spin_until(probe, lambda: said.get('/joint_states', 0) >= 20, 30.0), said
     finally:
+        leave_graph(probe)  # before the cell's nodes leave (testing.leave_graph)
         cell.request_stop('test over')
         thread.join(30.0)
     assert outcome['result'][0] == 0, outcome

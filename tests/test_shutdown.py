@@ -13,8 +13,7 @@ import pytest
 import rclpy
 
 from grasp_bringup import cell_description, runner
-from grasp_bringup.testing import spin_until
-from grasp_common import node_main
+from grasp_bringup.testing import leave_graph, spin_until
 
 CELL = os.path.join(
     os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
@@ -30,8 +29,7 @@ def ros_node():
     rclpy.init()
     node = rclpy.create_node('shutdown_watcher')
     yield node
-    node_main.destroy_node(node)  # its action clients too (conftest)
-    rclpy.try_shutdown()
+    leave_graph(node)  # its action clients too, once (conftest)
 
 
 @pytest.mark.parametrize(
@@ -65,6 +63,7 @@ def test_every_node_ends_with_exit_code_0_on_a_stop_signal(tmp_path, ros_node, f
         assert up, f'not up: {expected - set(ros_node.get_node_names())}'
         exited = {n: p.poll() for n, p in processes.items() if p.poll() is not None}
         assert not exited, f'ended before the signal: {exited}'
+        leave_graph(ros_node)  # before the cell's nodes leave (testing.leave_graph)
         os.killpg(group, first)
         time.sleep(0.2)
         for p in processes.values():
