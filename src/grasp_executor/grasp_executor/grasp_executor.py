@@ -636,107 +636,107 @@ class GraspExecutor(Node):
         """A goal equal to one already run under the same non-empty trial_id is answered
         with that trial's result, the arm left still: a client whose acceptance or result
         got lost on the way (a loaded machine) sends its goal again, and the grasp must not
-        run twice (the part has been moved since)."""
+        run twice (the part has been moved since). The record is read and written under the
+        motion lock, so two copies of one goal cannot both run."""
         goal = goal_handle.request
         with self._busy:
             earlier = self._trials.get(goal.trial_id) if goal.trial_id else None
-        if earlier is not None and earlier[0] == goal:
-            _, result, status = earlier
-            self.get_logger().info(
-                f'execute_grasp {goal.trial_id!r}: sent again; answered with its result'
-            )
-            if status == GoalStatus.STATUS_SUCCEEDED:
-                goal_handle.succeed()
-            else:
-                goal_handle.abort()
-            return result
-        result = self._run_grasp(goal_handle)
-        if goal.trial_id and goal_handle.status != GoalStatus.STATUS_CANCELED:
-            with self._busy:
+            if earlier is not None and earlier[0] == goal:
+                _, result, status = earlier
+                self.get_logger().info(
+                    f'execute_grasp {goal.trial_id!r}: sent again; answered with its result'
+                )
+                if status == GoalStatus.STATUS_SUCCEEDED:
+                    goal_handle.succeed()
+                else:
+                    goal_handle.abort()
+                return result
+            result = self._run_grasp(goal_handle)
+            if goal.trial_id and goal_handle.status != GoalStatus.STATUS_CANCELED:
                 self._trials[goal.trial_id] = (goal, result, goal_handle.status)
                 while len(self._trials) > 16:
                     self._trials.popitem(last=False)
         return result
 
     def _run_grasp(self, goal_handle):
+        """One grasp trial; the caller holds the motion lock."""
         goal = goal_handle.request
         result = ExecuteGrasp.Result()
         stamps = {}
         P = TrialPhase
         above, opening = None, self.open_position
-        with self._busy:
+        try:
+            problem = self._check_goal(goal)
+            if problem:
+                raise Abort(ExecuteGrasp.Result.INVALID_GOAL, problem)
+            if not self.wait_for_joints():
+                raise Abort(ExecuteGrasp.Result.TRAJECTORY_TIMEOUT, 'no joint_states received')
             try:
-                problem = self._check_goal(goal)
-                if problem:
-                    raise Abort(ExecuteGrasp.Result.INVALID_GOAL, problem)
-                if not self.wait_for_joints():
-                    raise Abort(ExecuteGrasp.Result.TRAJECTORY_TIMEOUT, 'no joint_states received')
-                try:
-                    executed_yaw, above, at, lifted = grasp_plan.plan_grasp(
-                        self.kinematics,
-                        goal.grasp.x,
-                        goal.grasp.y,
-                        goal.grasp.yaw,
-                        goal.approach_height,
-                        goal.grasp_height,
-                        goal.lift_height,
-                        self.joints(),
-                    )
-                except KinematicsError as error:
-                    raise Abort(ExecuteGrasp.Result.UNREACHABLE, str(error)) from None
-                result.executed_yaw = float(executed_yaw)
-                opening = goal.opening if goal.opening > 0 else self.open_position
+                executed_yaw, above, at, lifted = grasp_plan.plan_grasp(
+                    self.kinematics,
+                    goal.grasp.x,
+                    goal.grasp.y,
+                    goal.grasp.yaw,
+                    goal.approach_height,
+                    goal.grasp_height,
+                    goal.lift_height,
+                    self.joints(),
+                )
+            except KinematicsError as error:
+                raise Abort(ExecuteGrasp.Result.UNREACHABLE, str(error)) from None
+            result.executed_yaw = float(executed_yaw)
+            opening = goal.opening if goal.opening > 0 else self.open_position
 
-                def phase(ph):
-                    self._phase(goal.trial_id, ph, goal_handle, ExecuteGrasp.Feedback, stamps)
+            def phase(ph):
+                self._phase(goal.trial_id, ph, goal_handle, ExecuteGrasp.Feedback, stamps)
 
-                phase(P.MOVE_ABOVE)
-                self.command_gripper(opening, self.open_effort, goal_handle, 'opening')
-                self.move_joints(
-                    above, goal_handle, 'move above', still=self.timing.still_before_descent
-                )
-                phase(P.DESCEND)
-                self.move_joints(
-                    at,
-                    goal_handle,
-                    'descend',
-                    guard=self.contact_guard(),
-                    still=self.timing.still_before_close,
-                )
-                phase(P.CLOSE)
-                closed = self.command_gripper(0.0, goal.gripper_force, goal_handle, 'close')
-                result.stalled, result.closed_position = closed.stalled, closed.position
-                phase(P.LIFT)
-                self.move_joints(lifted, goal_handle, 'lift', still=self.timing.still_before_hold)
-                phase(P.HOLD)
-                self._sleep(goal.hold_time, goal_handle, 'hold')
-                phase(P.LOWER)
-                self.move_joints(at, goal_handle, 'lower')
-                phase(P.OPEN)
-                self.command_gripper(opening, self.open_effort, goal_handle, 'open')
-                phase(P.RETREAT)
-                self.move_joints(above, goal_handle, 'retreat')
-                phase(P.DONE)
-                self.get_logger().info(
-                    f'execute_grasp {goal.trial_id!r}: done (stalled {result.stalled}, '
-                    f'gap {result.closed_position * 1000:.1f} mm)'
-                )
-                result.result_code, result.message = (
-                    ExecuteGrasp.Result.SUCCEEDED,
-                    'every phase ran',
-                )
-                goal_handle.succeed()
-            except Abort as abort:
-                code = ExecuteGrasp.Result.TRAJECTORY_TIMEOUT if abort.code is None else abort.code
-                result.result_code, result.message = code, str(abort)
-                self._phase(goal.trial_id, P.ABORTED, goal_handle, ExecuteGrasp.Feedback, stamps)
-                if above is not None and code != ExecuteGrasp.Result.CANCELED:
-                    result.message += '; ' + self._back_off(above, opening, goal_handle)
-                self.get_logger().warning(f'execute_grasp {goal.trial_id!r}: {result.message}')
-                if abort.code == ExecuteGrasp.Result.CANCELED:
-                    goal_handle.canceled()
-                else:
-                    goal_handle.abort()
+            phase(P.MOVE_ABOVE)
+            self.command_gripper(opening, self.open_effort, goal_handle, 'opening')
+            self.move_joints(
+                above, goal_handle, 'move above', still=self.timing.still_before_descent
+            )
+            phase(P.DESCEND)
+            self.move_joints(
+                at,
+                goal_handle,
+                'descend',
+                guard=self.contact_guard(),
+                still=self.timing.still_before_close,
+            )
+            phase(P.CLOSE)
+            closed = self.command_gripper(0.0, goal.gripper_force, goal_handle, 'close')
+            result.stalled, result.closed_position = closed.stalled, closed.position
+            phase(P.LIFT)
+            self.move_joints(lifted, goal_handle, 'lift', still=self.timing.still_before_hold)
+            phase(P.HOLD)
+            self._sleep(goal.hold_time, goal_handle, 'hold')
+            phase(P.LOWER)
+            self.move_joints(at, goal_handle, 'lower')
+            phase(P.OPEN)
+            self.command_gripper(opening, self.open_effort, goal_handle, 'open')
+            phase(P.RETREAT)
+            self.move_joints(above, goal_handle, 'retreat')
+            phase(P.DONE)
+            self.get_logger().info(
+                f'execute_grasp {goal.trial_id!r}: done (stalled {result.stalled}, '
+                f'gap {result.closed_position * 1000:.1f} mm)'
+            )
+            result.result_code, result.message = (
+                ExecuteGrasp.Result.SUCCEEDED,
+                'every phase ran',
+            )
+            goal_handle.succeed()
+        except Abort as abort:
+            code = ExecuteGrasp.Result.TRAJECTORY_TIMEOUT if abort.code is None else abort.code
+            result.result_code, result.message = code, str(abort)
+            self._phase(goal.trial_id, P.ABORTED, goal_handle, ExecuteGrasp.Feedback, stamps)
+            if above is not None and code != ExecuteGrasp.Result.CANCELED:
+                result.message += '; ' + self._back_off(above, opening, goal_handle)
+            self.get_logger().warning(f'execute_grasp {goal.trial_id!r}: {result.message}')
+            if abort.code == ExecuteGrasp.Result.CANCELED:
+                goal_handle.canceled()
+            else:
+                goal_handle.abort()
         zero = rclpy.time.Time().to_msg()
         result.phase_stamps = [stamps.get(k, zero) for k in range(P.ABORTED + 1)]
         return result
