@@ -14,7 +14,6 @@ franka_gripper's), so the executor's conversion is on the path."""
 import os
 import threading
 
-import rclpy
 import yaml
 from rclpy.action import ActionClient
 
@@ -107,9 +106,8 @@ def drivers(tmp_path):
     return write_cell(directory, [sim], namespace=DRIVERS)
 
 
-def test_the_real_cell_learns_through_its_remappings_alone(tmp_path):
-    rclpy.init()
-    node = rclpy.create_node('real_cell_probe')
+def test_the_real_cell_learns_through_its_remappings_alone(tmp_path, probe):
+    node = probe
     cells, threads = [], []
     try:
         store = str(tmp_path / 'cell.db')

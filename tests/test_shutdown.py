@@ -10,7 +10,6 @@ import subprocess
 import time
 
 import pytest
-import rclpy
 
 from grasp_bringup import cell_description, runner
 from grasp_bringup.testing import leave_graph, spin_until
@@ -24,23 +23,15 @@ CELL = os.path.join(
 )
 
 
-@pytest.fixture
-def ros_node():
-    rclpy.init()
-    node = rclpy.create_node('shutdown_watcher')
-    yield node
-    leave_graph(node)  # its action clients too, once (conftest)
-
-
 @pytest.mark.parametrize(
     'first, second',
     [(signal.SIGINT, signal.SIGINT), (signal.SIGTERM, None)],
     ids=['launch-ctrl-c', 'sigterm'],
 )
-def test_every_node_ends_with_exit_code_0_on_a_stop_signal(tmp_path, ros_node, first, second):
+def test_every_node_ends_with_exit_code_0_on_a_stop_signal(tmp_path, probe, first, second):
     description = cell_description.load(CELL)
     names = {spec.name for spec in description.nodes}
-    gone = spin_until(ros_node, lambda: not names & set(ros_node.get_node_names()), 30.0)
+    gone = spin_until(probe, lambda: not names & set(probe.get_node_names()), 30.0)
     assert gone, 'nodes of an earlier test are still in the graph'
     env = dict(os.environ, CELL_STORE=str(tmp_path / 'cell.db'))
     group = None
@@ -59,11 +50,11 @@ def test_every_node_ends_with_exit_code_0_on_a_stop_signal(tmp_path, ros_node, f
         group = group or processes[spec.name].pid
     try:
         expected = set(processes)
-        up = spin_until(ros_node, lambda: expected <= set(ros_node.get_node_names()), 120.0)
-        assert up, f'not up: {expected - set(ros_node.get_node_names())}'
+        up = spin_until(probe, lambda: expected <= set(probe.get_node_names()), 120.0)
+        assert up, f'not up: {expected - set(probe.get_node_names())}'
         exited = {n: p.poll() for n, p in processes.items() if p.poll() is not None}
         assert not exited, f'ended before the signal: {exited}'
-        leave_graph(ros_node)  # before the cell's nodes leave (testing.leave_graph)
+        leave_graph(probe)  # before the cell's nodes leave (testing.leave_graph)
         os.killpg(group, first)
         time.sleep(0.2)
         for p in processes.values():

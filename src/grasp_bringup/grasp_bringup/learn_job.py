@@ -29,6 +29,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile
 from std_msgs.msg import String
 
 from grasp_bringup import cell_description, fleet, headline, runner
+from grasp_bringup.graph_calls import call_service, spin_until
 from grasp_common import node_main
 from grasp_common.store import POSTGRES_SCHEMES, Store, sqlite_path
 from grasp_learner.supervisor_core import distance_from_line
@@ -37,22 +38,6 @@ from grasp_msgs.msg import CellStatus
 from grasp_msgs.srv import GetObjectState, RemoveObject, SpawnObject
 
 DEFAULT_OBJECTS = ['ledge_3', 'ledge_5', 'ledge_bolt', 'l_shape']
-
-
-def spin_until(node, predicate, timeout):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline and not predicate():
-        rclpy.spin_once(node, timeout_sec=0.05)
-    return predicate()
-
-
-def call(node, client, request, timeout=30.0):
-    if not client.wait_for_service(timeout_sec=timeout):
-        raise RuntimeError(f'{client.srv_name} not available')
-    future = client.call_async(request)
-    if not spin_until(node, future.done, timeout):
-        raise RuntimeError(f'{client.srv_name} did not answer')
-    return future.result()
 
 
 def wait_for_cell(node, timeout, namespace=''):
@@ -197,14 +182,14 @@ def _present_one(node, clients, presentation, name, pose, args, store, outcome, 
     request = SpawnObject.Request(name=name, random_pose=pose is None)
     if pose is not None:
         request.pose.x, request.pose.y, request.pose.yaw = (float(v) for v in pose)
-    spawned = call(node, spawn, request)
+    spawned = call_service(node, spawn, request)
     if not spawned.success:
         raise RuntimeError(spawned.message)
     t0 = time.monotonic()
     result = learn_object(
         node, client, name, args.steps, outcome, args.strategy, args.use_learned, not log
     )
-    state = call(node, truth, GetObjectState.Request(object_id=spawned.object_id))
+    state = call_service(node, truth, GetObjectState.Request(object_id=spawned.object_id))
     com = state.center_of_mass
     trials = store.trials(name)
     centre = trials[-1]['centre_of_area'] if trials else {'x': math.nan, 'y': math.nan}
@@ -235,7 +220,7 @@ def _present_one(node, clients, presentation, name, pose, args, store, outcome, 
         'orientation_penalties': list(result.orientation_penalties),
         'position_penalties': list(result.position_penalties),
     }
-    call(node, remove, RemoveObject.Request(object_id=spawned.object_id))
+    call_service(node, remove, RemoveObject.Request(object_id=spawned.object_id))
     return row
 
 

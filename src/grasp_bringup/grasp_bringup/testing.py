@@ -5,30 +5,11 @@ import itertools
 import math
 import os
 import subprocess
-import time
+
+from grasp_bringup.graph_calls import call_service, spin_until
 
 ROOT = os.environ.get('CELL_ROOT', os.getcwd())  # the repository: ./cell runs from there
 CELL = os.path.join(ROOT, 'cell')
-
-
-def spin_until(node, predicate, timeout):
-    """Spin ``node`` until ``predicate()`` is true or ``timeout`` s of wall time passed."""
-    import rclpy
-
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if predicate():
-            return True
-        rclpy.spin_once(node, timeout_sec=0.05)
-    return predicate()
-
-
-def call_service(node, client, request, timeout=20.0):
-    """Call a service by spinning the node once at a time (no growing wait cost)."""
-    assert client.wait_for_service(timeout_sec=timeout), f'{client.srv_name} not available'
-    future = client.call_async(request)
-    assert spin_until(node, future.done, timeout), f'{client.srv_name} did not answer'
-    return future.result()
 
 
 def spawn_object(node, name, x=0.5, y=0.0, yaw=0.0):

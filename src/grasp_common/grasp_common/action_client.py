@@ -48,24 +48,29 @@ class SafeActionClient(ActionClient):
         rejection is. Copies accepted besides the one answered are cancelled. TimeoutError
         after ``timeout`` s."""
         deadline = time.monotonic() + timeout
-        answered = threading.Event()
         sent = []
-        while True:
-            future = self.send_goal_async(goal)
-            future.add_done_callback(lambda _f: answered.set())
-            sent.append(future)
-            while answered.wait(max(0.0, min(resend_after, deadline - time.monotonic()))):
-                answered.clear()
-                handles = [f.result() for f in sent if f.done()]
-                accepted = [h for h in handles if h.accepted]
-                if accepted:
-                    cancel_other_copies(sent, accepted[0])
-                    return first_answer(accepted[0].get_result_async, deadline, resend_after)
-                if len(handles) == len(sent) and not retry_rejected:
-                    return None
-            if time.monotonic() >= deadline:
-                rejected = sum(f.done() for f in sent)
-                raise TimeoutError(f'no acceptance of {len(sent)} goals ({rejected} rejected)')
+
+        def send():
+            sent.append(self.send_goal_async(goal))
+            return sent[-1]
+
+        def decide(handles, unanswered):
+            accepted = [h for h in handles if h.accepted]
+            if accepted:
+                return True, accepted[0]
+            return unanswered == 0 and not retry_rejected, None  # every copy rejected
+
+        try:
+            handle = first_answer(send, deadline, resend_after, decide)
+        except TimeoutError:
+            rejected = sum(f.done() for f in sent)
+            raise TimeoutError(
+                f'no acceptance of {len(sent)} goals ({rejected} rejected)'
+            ) from None
+        if handle is None:
+            return None
+        cancel_other_copies(sent, handle)
+        return first_answer(handle.get_result_async, deadline, resend_after)
 
     async def execute(self, taken_data):
         with (
@@ -88,17 +93,25 @@ def cancel_other_copies(futures, chosen):
         future.add_done_callback(cancel)
 
 
-def first_answer(send, deadline, resend_after):
+def first_answer(send, deadline, resend_after, decide=None):
     """The first answer to any of the requests ``send()`` makes, one now and one more each
-    ``resend_after`` s without an answer, until ``deadline`` (time.monotonic)."""
+    ``resend_after`` s without an answer, until ``deadline`` (time.monotonic); TimeoutError
+    after it. ``decide(answers, unanswered)``, given the answers so far and the number of
+    requests still unanswered, returns ``(True, value)`` to end with ``value`` or
+    ``(False, None)`` to wait on; without it, the first answer ends."""
     answered = threading.Event()
     futures = []
     while True:
         future = send()
         future.add_done_callback(lambda _f: answered.set())
         futures.append(future)
-        left = deadline - time.monotonic()
-        if answered.wait(max(0.0, min(resend_after, left))):
-            return next(f for f in futures if f.done()).result()
-        if left <= resend_after:
+        while answered.wait(max(0.0, min(resend_after, deadline - time.monotonic()))):
+            answered.clear()
+            answers = [f.result() for f in futures if f.done()]
+            if decide is None:
+                return answers[0]
+            done, value = decide(answers, len(futures) - len(answers))
+            if done:
+                return value
+        if time.monotonic() >= deadline:
             raise TimeoutError(f'no answer to {len(futures)} requests')
