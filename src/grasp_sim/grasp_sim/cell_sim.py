@@ -303,6 +303,14 @@ class CellSim:
         half = c.gripper_max_opening / 2.0
         for j in self.finger_joints:
             pb.resetJointState(self.arm, j, half, **self._pb)
+        # the arm's controller gains and effort limits, as lists once: the control is set at
+        # every physics step
+        efforts = [self.joint_limits[n][2] or 87.0 for n in c.arm_joints]
+        self._arm_gains = dict(
+            forces=efforts,
+            positionGains=[c.position_gain] * len(efforts),
+            velocityGains=[c.velocity_gain] * len(efforts),
+        )
         self._arm_target = np.array(c.home_positions, dtype=float)
         self._arm_velocity = np.zeros(len(self.arm_joints))
         self.trajectory = None
@@ -343,27 +351,25 @@ class CellSim:
     def hand_contact_force(self):
         """The sum of the contact forces on the hand and fingers (N, world frame): what
         the arm's external-force estimate sees; a squeeze between the fingers cancels."""
-        total = np.zeros(3)
+        # in plain floats, summed in numpy's order: this runs at every step of a motion
+        x = y = z = 0.0
         for cp in pb.getContactPoints(bodyA=self.arm, **self._pb):
             if cp[3] in self._hand_links:
-                total += (
-                    cp[9] * np.asarray(cp[7])
-                    + cp[10] * np.asarray(cp[11])
-                    + cp[12] * np.asarray(cp[13])
-                )
-        return total
+                n, d1, d2 = cp[7], cp[11], cp[13]  # normal, friction directions
+                f, f1, f2 = cp[9], cp[10], cp[12]
+                x += f * n[0] + f1 * d1[0] + f2 * d2[0]
+                y += f * n[1] + f1 * d1[1] + f2 * d2[1]
+                z += f * n[2] + f1 * d1[2] + f2 * d2[2]
+        return np.array([x, y, z])
 
     def _apply_arm_control(self):
-        forces = [self.joint_limits[n][2] or 87.0 for n in self.config.arm_joints]
         pb.setJointMotorControlArray(
             self.arm,
             self.arm_joints,
             pb.POSITION_CONTROL,
-            targetPositions=list(self._arm_target),
-            targetVelocities=list(self._arm_velocity),
-            forces=forces,
-            positionGains=[self.config.position_gain] * len(forces),
-            velocityGains=[self.config.velocity_gain] * len(forces),
+            targetPositions=self._arm_target.tolist(),
+            targetVelocities=self._arm_velocity.tolist(),
+            **self._arm_gains,
             **self._pb,
         )
 
@@ -376,21 +382,18 @@ class CellSim:
         wrist sensor sees it as internal, as on a real hand.
         """
         c = self.config
-        states = pb.getJointStates(self.arm, self.finger_joints, **self._pb)
-        q = np.array([s[0] for s in states])
-        v = np.array([s[1] for s in states])
+        (q0, v0, *_), (q1, v1, *_) = pb.getJointStates(self.arm, self.finger_joints, **self._pb)
         half = self._gripper_target / 2.0
         speed = c.gripper_speed / 2.0
-        wanted = np.clip((half - q) * 20.0, -speed, speed)
         pb.setJointMotorControlArray(
             self.arm,
             self.finger_joints,
             pb.VELOCITY_CONTROL,
-            targetVelocities=list(wanted),
+            targetVelocities=[min(max((half - q) * 20.0, -speed), speed) for q in (q0, q1)],
             forces=[self._gripper_force] * 2,
             **self._pb,
         )
-        asymmetry, asymmetry_rate = q[0] - q[1], v[0] - v[1]
+        asymmetry, asymmetry_rate = q0 - q1, v0 - v1
         coupling = (
             -c.finger_coupling_stiffness * asymmetry - c.finger_coupling_damping * asymmetry_rate
         )
@@ -495,12 +498,10 @@ class CellSim:
         """
         c = self.config
         reaction = np.array(pb.getJointState(self.arm, self._ft_joint, **self._pb)[2])
-        force = (
-            -reaction[:3] + np.array(c.ft_bias_force) + self._rng.normal(0, c.ft_noise_force, 3)
-        )
-        torque = (
-            -reaction[3:] + np.array(c.ft_bias_torque) + self._rng.normal(0, c.ft_noise_torque, 3)
-        )
+        # one draw of six: the same numbers as two normal(0, std, 3) draws, at half the cost
+        noise = self._rng.standard_normal(6)
+        force = -reaction[:3] + np.array(c.ft_bias_force) + c.ft_noise_force * noise[:3]
+        torque = -reaction[3:] + np.array(c.ft_bias_torque) + c.ft_noise_torque * noise[3:]
         return force, torque
 
     # ---------------------------------------------------------------- cameras
@@ -633,16 +634,21 @@ class CellSim:
         pb.removeBody(obj.body, **self._pb)
         del self.objects[object_id]
 
-    def object_state(self, object_id):
-        """Ground truth (tests and evaluation only): link pose, COM, velocity, mass, contacts."""
+    def object_pose(self, object_id):
+        """Ground truth (tests and evaluation only): ``(position, orientation)`` of the
+        object's link frame in the table frame, as tuples (xyz m, xyzw quaternion)."""
         obj = self._object(object_id)
         com_position, com_orientation = pb.getBasePositionAndOrientation(obj.body, **self._pb)
         inv_position, inv_orientation = pb.invertTransform(
             obj.inertial_position, obj.inertial_orientation
         )
-        position, orientation = pb.multiplyTransforms(
-            com_position, com_orientation, inv_position, inv_orientation
-        )
+        return pb.multiplyTransforms(com_position, com_orientation, inv_position, inv_orientation)
+
+    def object_state(self, object_id):
+        """Ground truth (tests and evaluation only): link pose, COM, velocity, mass, contacts."""
+        obj = self._object(object_id)
+        com_position, _ = pb.getBasePositionAndOrientation(obj.body, **self._pb)
+        position, orientation = self.object_pose(object_id)
         linear, angular = pb.getBaseVelocity(obj.body, **self._pb)
         mass = pb.getDynamicsInfo(obj.body, -1, **self._pb)[0]
         touching_table = bool(pb.getContactPoints(obj.body, self.table, **self._pb))

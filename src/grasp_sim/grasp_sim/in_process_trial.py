@@ -66,8 +66,7 @@ class InProcessTrial:
         self.sim.step()
         force, torque = self.sim.wrench()
         if self.object_id is not None:
-            state = self.sim.object_state(self.object_id)
-            position, orientation = state['position'], state['orientation']
+            position, orientation = (np.array(v) for v in self.sim.object_pose(self.object_id))
         else:
             position, orientation = np.zeros(3), np.array([0, 0, 0, 1.0])
         self._rows.append(
