@@ -358,21 +358,25 @@ class SimNode(Node):
                         'collision reflex: the arm stopped, %.0f N on the hand'
                         % self.sim.reflexes[-1][1]
                     )
-                stamp = to_time(now)
+                stamp = None  # made only for a step that publishes: most steps do not
                 if now + 1e-9 >= next_clock:
                     next_clock = now + 1.0 / self.clock_rate
+                    stamp = to_time(now)
                     self.clock_pub.publish(Clock(clock=stamp))
                 if now + 1e-9 >= next_ft:
                     next_ft = now + 1.0 / self.ft_rate
+                    stamp = stamp or to_time(now)
                     self._publish_wrench(stamp)
                 if now + 1e-9 >= next_joint:
                     next_joint = now + 1.0 / self.joint_state_rate
+                    stamp = stamp or to_time(now)
                     self._publish_joints(stamp)
                 for name, cam in self.cameras.items():
                     streaming = cam['config'].rate > 0 and now + 1e-9 >= cam['next']
                     if streaming or cam['triggers']:
                         if streaming:
                             cam['next'] = now + 1.0 / cam['config'].rate
+                        stamp = stamp or to_time(now)
                         self._publish_camera(name, cam, stamp)
                         while cam['triggers']:
                             cam['triggers'].popleft().set()
