@@ -10,7 +10,7 @@ reproducible. Learner settings can be overridden to compare representations
 (``--orientation-phi`` and ``--position-x``: intervals,order of the action dimension;
 ``--orientation-theta``: of the four contour angles;
 ``--orientation-actions``: how many rotations; ``--orientation-tolerance``: the local
-criterion's bound).
+criterion's bound; ``--orientation-ties``: the greedy choice among equal values).
 
 Run: ./cell experiment learn_sequence [--seeds 1 2 3 4] [--jobs 2]
 ``--global-only``: Algorithm 1's final test is the global criterion alone (``optimal_needs_both:
@@ -31,7 +31,7 @@ import time
 import numpy as np
 
 from grasp_evaluation.in_process_cell import InProcessCell, grasp_error
-from grasp_learner.learner_core import DEFAULTS, ORIENTATION, POSITION
+from grasp_learner.learner_core import DEFAULTS, ORIENTATION, POSITION, SARSA
 from grasp_learner.supervisor_core import AlgorithmParameters
 
 OBJECTS = ['ledge_3', 'ledge_5', 'ledge_bolt', 'l_shape']
@@ -59,6 +59,8 @@ def learner_configs(args):
     if args.orientation_actions:
         rotations = np.linspace(-math.pi / 2, math.pi / 2, args.orientation_actions)
         configs.setdefault(ORIENTATION, {})['actions'] = [[float(a)] for a in rotations]
+    if args.orientation_ties:
+        configs.setdefault(ORIENTATION, {})['sarsa'] = dict(SARSA, ties=args.orientation_ties)
     for kind, value in (
         (ORIENTATION, args.orientation_initial_q),
         (POSITION, args.position_initial_q),
@@ -172,6 +174,13 @@ def main():
     )
     parser.add_argument(
         '--position-initial-q', type=float, default=None, help="a new position learner's Q"
+    )
+    parser.add_argument(
+        '--orientation-ties',
+        choices=('random', 'least'),
+        default=None,
+        help="the orientation learner's greedy choice among equally valued rotations "
+        "(default: the learner's, random)",
     )
     parser.add_argument(
         '--orientation-tolerance',

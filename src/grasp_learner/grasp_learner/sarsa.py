@@ -37,6 +37,7 @@ class SarsaParameters:
     epsilon: float = 0.1
     trace: str = 'replacing'  # or accumulating
     step: str = 'normalized'  # or gradient (see the module docstring)
+    ties: str = 'random'  # or least: among equally valued actions, the smallest (norm)
 
     def check(self):
         if not (
@@ -50,6 +51,8 @@ class SarsaParameters:
             raise ValueError("trace must be 'replacing' or 'accumulating'")
         if self.step not in ('normalized', 'gradient'):
             raise ValueError("step must be 'normalized' or 'gradient'")
+        if self.ties not in ('random', 'least'):
+            raise ValueError("ties must be 'random' or 'least'")
 
 
 def wrap_rotation(angle, half_range=math.pi / 2):
@@ -86,10 +89,15 @@ class SarsaLearner:
         return self.q.value(self._x(state, action))
 
     def greedy(self, state):
-        """The best action; ties (an untrained Q is flat) are broken at random."""
+        """The best action; ties (an untrained Q is flat) are broken at random, or with
+        ``ties`` 'least' at random among the smallest of them (a rotation that turns the
+        least, a move that moves the least)."""
         values = np.array([self.q_value(state, a) for a in self.actions])
         best_value = values.max()
         best = np.flatnonzero(values >= best_value - 1e-12)
+        if len(best) > 1 and self.parameters.ties == 'least':
+            size = np.linalg.norm(self.actions[best], axis=1)
+            best = best[size <= size.min() + 1e-12]
         choice = int(best[0] if len(best) == 1 else self.rng.choice(best))
         return self.actions[choice].copy(), float(values[choice])
 

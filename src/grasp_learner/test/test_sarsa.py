@@ -115,3 +115,44 @@ def test_the_step_between_knots(step):
         assert moved == pytest.approx(-0.5 * 0.5**5)  # the paper's gradient step: sum(phi^2) of it
     with pytest.raises(ValueError, match='step must be'):
         SarsaParameters(step='newton').check()
+
+
+def rotation_learner(ties, seed=0):
+    """One state; 13 rotations 15 deg apart on phi knots 30 deg apart (the orientation
+    learner's action grid)."""
+    q = BSplineApproximator(
+        [Dimension(0.0, 1.0, 1, 2), Dimension(-math.pi / 2, math.pi / 2, 6, 2)]
+    )
+    q.weights[:] = -1.0  # the orientation learner's initial_q
+    return SarsaLearner(
+        q,
+        np.linspace(-math.pi / 2, math.pi / 2, 13)[:, None],
+        SarsaParameters(alpha=0.5, epsilon=0.0, ties=ties),
+        seed=seed,
+    )
+
+
+def test_ties_least_takes_the_smallest_of_equally_valued_actions():
+    # a reward at +15 deg, midway between the knots at 0 and 30 deg, raises both knots
+    # alike: 0, 15 and 30 deg tie exactly
+    chosen = {}
+    for ties in ('random', 'least'):
+        chosen[ties] = set()
+        for seed in range(20):
+            learner = rotation_learner(ties, seed)
+            learner.learn([0.0], [math.radians(15)], -0.27, terminal=True)
+            values = [learner.q_value([0.0], [math.radians(d)]) for d in (0, 15, 30)]
+            assert max(values) - min(values) < 1e-12
+            chosen[ties].add(round(math.degrees(learner.greedy([0.0])[0][0])))
+    assert chosen['least'] == {0}
+    assert chosen['random'] == {0, 15, 30}
+
+
+def test_ties_least_keeps_a_strictly_better_action_and_breaks_equal_sizes_at_random():
+    learner = rotation_learner('least')
+    learner.learn([0.0], [math.radians(60)], 0.0, terminal=True)  # on its knot: 60 deg best
+    assert learner.greedy([0.0])[0][0] == pytest.approx(math.radians(60))
+    signs = {np.sign(rotation_learner('least', seed).greedy([0.0])[0][0]) for seed in range(20)}
+    assert signs == {0.0}  # a flat Q: no turn at all
+    with pytest.raises(ValueError, match='ties'):
+        SarsaParameters(ties='smallest').check()
