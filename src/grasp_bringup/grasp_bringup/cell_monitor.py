@@ -11,8 +11,10 @@ launch file then stop the cell as they do when a node dies.
 
 import time
 
+import rclpy
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile
 from rosgraph_msgs.msg import Clock as ClockMsg
@@ -90,7 +92,23 @@ class CellMonitor(Node):
         self._pending = None
         self._health = HealthBook(self.get_parameter('heartbeat_timeout').value)
         self._rejected_beats = 0
-        self.create_subscription(ClockMsg, '/clock', self._on_clock, 10)
+        # /clock comes at 100 Hz of sim time, and a rclpy callback per message cost this node
+        # 0.77 CPU s per committed trial of the learning loop (docs/results/profile): a
+        # report needs only the newest stamp. Its subscription (depth 1: DDS keeps the newest
+        # message, the rest never reach Python) lives on a node of its own that only the
+        # report spins, once.
+        self._clock_node = rclpy.create_node(
+            f'{self.get_name()}_clock',
+            namespace=self.get_namespace(),
+            context=self.context,
+            use_global_arguments=False,
+            start_parameter_services=False,
+        )
+        self._clock_node.create_subscription(
+            ClockMsg, self.resolve_topic_name('/clock'), self._on_clock, 1
+        )
+        self._clock_executor = SingleThreadedExecutor(context=self.context)
+        self._clock_executor.add_node(self._clock_node)
         self.create_subscription(Heartbeat, HEARTBEAT_TOPIC, self._on_heartbeat, 50)
         self._publisher = self.create_publisher(
             CellStatus,
@@ -130,7 +148,13 @@ class CellMonitor(Node):
         if response is not None:
             self._catalog = list(response.catalog)
 
+    def close(self):
+        """The clock node's end (node_main calls this once no executor spins)."""
+        self._clock_executor.shutdown(timeout_sec=1.0)
+        node_main.destroy_node(self._clock_node)
+
     def _report(self):
+        self._clock_executor.spin_once(timeout_sec=0.0)  # the newest /clock, if one came
         if not self._catalog and self._pending is None and self._list_objects.service_is_ready():
             self._pending = self._list_objects.call_async(ListObjects.Request())
             self._pending.add_done_callback(self._on_catalog)
