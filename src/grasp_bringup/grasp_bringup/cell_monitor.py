@@ -11,7 +11,6 @@ launch file then stop the cell as they do when a node dies.
 
 import time
 
-import rclpy
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
 from rclpy.executors import SingleThreadedExecutor
@@ -97,13 +96,7 @@ class CellMonitor(Node):
         # report needs only the newest stamp. Its subscription (depth 1: DDS keeps the newest
         # message, the rest never reach Python) lives on a node of its own that only the
         # report spins, once.
-        self._clock_node = rclpy.create_node(
-            f'{self.get_name()}_clock',
-            namespace=self.get_namespace(),
-            context=self.context,
-            use_global_arguments=False,
-            start_parameter_services=False,
-        )
+        self._clock_node = node_main.companion_node(self, '_clock')
         self._clock_node.create_subscription(
             ClockMsg, self.resolve_topic_name('/clock'), self._on_clock, 1
         )

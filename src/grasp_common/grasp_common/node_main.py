@@ -171,6 +171,23 @@ def destroy_node(node, with_actions=True):
     node.destroy_node()
 
 
+def companion_node(node, suffix):
+    """A second node of ``node``'s process for a subscription that must not reach ``node``'s
+    executor (a high-rate stream, or one read only now and then): named ``node``'s name +
+    ``suffix``, in its namespace and context, without the process's arguments (``node``'s
+    remappings would rename it too: subscribe it to ``node.resolve_topic_name(...)``) and
+    without parameter services."""
+    import rclpy
+
+    return rclpy.create_node(
+        node.get_name() + suffix,
+        namespace=node.get_namespace(),
+        context=node.context,
+        use_global_arguments=False,
+        start_parameter_services=False,
+    )
+
+
 def beat(thread):
     """Mark that `thread` of this process still runs: call it from every turn of a loop
     that node_main does not spin itself (the simulator's stepping loop calls beat('loop'))."""

@@ -227,13 +227,7 @@ class GraspExecutor(Node):
         # MultiThreadedExecutor, which the blocking actions need, costs more CPU per message
         # (docs/results/profile). It subscribes
         # to this node's resolved (remapped) names and takes no parameters.
-        self.intake = rclpy.create_node(
-            f'{self.get_name()}_intake',
-            namespace=self.get_namespace(),
-            context=self.context,
-            use_global_arguments=False,
-            start_parameter_services=False,
-        )
+        self.intake = node_main.companion_node(self, '_intake')
         self.intake.create_subscription(
             JointState, self.resolve_topic_name('joint_states'), self._on_joints, 20
         )
