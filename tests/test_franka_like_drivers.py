@@ -16,9 +16,13 @@ from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from grasp_bringup import testing
 from grasp_bringup.testing import spin_until
-from grasp_msgs.action import ExecuteGrasp, FollowJointTrajectory, GripperCommand
-from grasp_msgs.msg import JointTolerance, TrialPhase
+from grasp_msgs.action import ExecuteGrasp
+from grasp_msgs.msg import TrialPhase
 from grasp_msgs.srv import GetObjectState
+
+FollowJointTrajectory = testing.action_type('FollowJointTrajectory')
+JointTolerance = testing.action_message(FollowJointTrajectory, 'JointTolerance')
+GripperCommand = testing.action_type('GripperCommand')
 
 FRANKA_LIKE = os.path.join(testing.ROOT, 'tests', 'data', 'franka_like_drivers.yaml')
 ARM = [f'panda_joint{i}' for i in range(1, 8)]

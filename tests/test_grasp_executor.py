@@ -14,6 +14,7 @@ from sensor_msgs.msg import CameraInfo, JointState
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
+from grasp_bringup import testing
 from grasp_bringup.testing import (
     EXECUTOR_NODE,
     PACED_SIM_NODE,
@@ -26,9 +27,11 @@ from grasp_bringup.testing import (
     spawn_object,
     spin_until,
 )
-from grasp_msgs.action import ExecuteGrasp, GripperCommand, MoveHandCamera
+from grasp_msgs.action import ExecuteGrasp, MoveHandCamera
 from grasp_msgs.msg import TrialPhase
 from grasp_msgs.srv import GetObjectState, ListObjects, RemoveObject, SpawnObject
+
+GripperCommand = testing.action_type('GripperCommand')
 
 # at the wall clock's pace: the ground truth asked for at the HOLD event must be answered
 # before the lowering, also on a busy machine (CI had it answered after a 1 s hold paced

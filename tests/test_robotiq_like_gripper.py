@@ -12,7 +12,9 @@ from sensor_msgs.msg import JointState
 
 from grasp_bringup import testing
 from grasp_bringup.testing import spin_until
-from grasp_msgs.action import ExecuteGrasp, GripperCommand
+from grasp_msgs.action import ExecuteGrasp
+
+GripperCommand = testing.action_type('GripperCommand')
 
 ROBOTIQ_LIKE = os.path.join(testing.ROOT, 'tests', 'data', 'robotiq_like_gripper.yaml')
 CLOSED, STROKE = 0.7929, 0.085

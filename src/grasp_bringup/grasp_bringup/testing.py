@@ -12,6 +12,23 @@ ROOT = os.environ.get('CELL_ROOT', os.getcwd())  # the repository: ./cell runs f
 CELL = os.path.join(ROOT, 'cell')
 
 
+def action_type(name):
+    """The class of the driver action ``name`` (GripperCommand, FollowJointTrajectory) that
+    the cell's nodes speak by default (their *_action_type parameters, auto): control_msgs'
+    where it is installed, grasp_msgs' mirror otherwise."""
+    from grasp_common import interfaces
+
+    return interfaces.action_type(name)[0]
+
+
+def action_message(action, name):
+    """The message ``name`` of the package that the action class ``action`` comes from (a
+    FollowJointTrajectory goal's JointTolerance: control_msgs' or the mirror's)."""
+    import importlib
+
+    return getattr(importlib.import_module(action.__module__.split('.')[0] + '.msg'), name)
+
+
 def spawn_object(node, name, x=0.5, y=0.0, yaw=0.0):
     """Spawn ``name`` at rest at (x, y, yaw) through ``sim/spawn_object``; its id."""
     from grasp_msgs.msg import GraspPose2D
