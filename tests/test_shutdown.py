@@ -51,7 +51,7 @@ def test_every_node_ends_with_exit_code_0_on_a_stop_signal(tmp_path, probe, firs
     try:
         expected = set(processes)
         up = spin_until(probe, lambda: expected <= set(probe.get_node_names()), 120.0)
-        assert up, f'not up: {expected - set(probe.get_node_names())}'
+        assert up, f'not up: {not_up(processes, expected - set(probe.get_node_names()))}'
         exited = {n: p.poll() for n, p in processes.items() if p.poll() is not None}
         assert not exited, f'ended before the signal: {exited}'
         leave_graph(probe)  # before the cell's nodes leave (testing.leave_graph)
@@ -80,3 +80,20 @@ def test_every_node_ends_with_exit_code_0_on_a_stop_signal(tmp_path, probe, firs
             if p.poll() is None:
                 p.kill()
                 p.wait()
+
+
+def not_up(processes, missing):
+    """Why each of ``missing`` did not show on the graph: its exit code, or its threads'
+    stacks (node_main registers faulthandler on SIGUSR1), and the end of its stderr."""
+    lines = []
+    for name in sorted(missing):
+        p = processes[name]
+        alive = p.poll() is None
+        if alive:
+            p.send_signal(signal.SIGUSR1)
+            time.sleep(1.0)
+            p.kill()
+        _, stderr = p.communicate()
+        state = 'running (killed after its stacks)' if alive else f'exited {p.returncode}'
+        lines.append(f'{name}: {state}\n{stderr[-3000:]}')
+    return '\n'.join(lines)
