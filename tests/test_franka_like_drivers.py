@@ -11,6 +11,7 @@ import pytest
 from action_msgs.msg import GoalStatus
 from rclpy.action import ActionClient
 from rclpy.duration import Duration
+from rclpy.time import Time
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
@@ -159,18 +160,35 @@ def test_the_executor_grasps_a_ledge_in_openings(cell, ros_node):
     object_id = testing.spawn_object(ros_node, 'ledge_3')
     state = ros_node.create_client(GetObjectState, 'sim/get_object_state')
     assert state.wait_for_service(timeout_sec=30.0)
-    held = {}
+    phases, states = [], []
+
+    # the part's state asked for again and again from HOLD on: on a loaded machine an
+    # answer can come from after the hold (the part put back), so each is judged by its
+    # stamp against the hold's own stamps
+    def ask():
+        state.call_async(GetObjectState.Request(object_id=object_id)).add_done_callback(answered)
+
+    def answered(future):
+        states.append(future.result())
+        if phases[-1] == TrialPhase.HOLD:
+            ask()
 
     def on_phase(msg):
+        phases.append(msg.phase)
         if msg.phase == TrialPhase.HOLD:
-            future = state.call_async(GetObjectState.Request(object_id=object_id))
-            future.add_done_callback(lambda f: held.update(state=f.result()))
+            ask()
 
     _sub = ros_node.create_subscription(TrialPhase, 'grasp_executor/phase', on_phase, 20)
-    result = execute(ros_node, testing.grasp_goal(hold_time=0.3))
+    result = execute(ros_node, testing.grasp_goal(hold_time=1.0))
     assert result.result_code == ExecuteGrasp.Result.SUCCEEDED, result.message
     # the ledge's 20 mm between the fingers, as an opening (the driver said about 10 mm)
     assert result.stalled and 0.015 < result.closed_position < 0.03
-    assert spin_until(ros_node, lambda: 'state' in held, 10.0)
-    assert held['state'].pose.pose.position.z > 0.05 and not held['state'].touching_table
+    hold, lower = (
+        Time.from_msg(result.phase_stamps[p]) for p in (TrialPhase.HOLD, TrialPhase.LOWER)
+    )
+    assert spin_until(ros_node, lambda: len(states) >= 1 and phases[-1] != TrialPhase.HOLD, 10.0)
+    during = [s for s in states if hold <= Time.from_msg(s.pose.header.stamp) < lower]
+    assert during, f'no state read during the hold of {hold} to {lower}'
+    for s in during:
+        assert s.pose.pose.position.z > 0.05 and not s.touching_table, s
     testing.remove_object(ros_node, object_id)
