@@ -215,6 +215,7 @@ class InProcessCell:
             theta3=f.theta[2],
             theta4=f.theta[3],
             distance=f.distance,
+            fingers_clear=f.fingers_clear,
             raw=f,
         )
 

@@ -11,5 +11,7 @@ float64 a1                    # rad, grasp line vs boundary normal at P1
 float64 a2                    # rad, grasp line vs boundary normal at P2
 float64 d                     # 1, distance centre of mass to grasp line / main-axis length
 bool fingers_cover            # the gripper opens wide enough and the line crosses the object
+bool fingers_clear            # neither open fingertip's footprint overlaps the silhouette:
+                              #   the descent does not come down on the part
 geometry_msgs/Point contact1  # m, table frame
 geometry_msgs/Point contact2

@@ -16,6 +16,11 @@ the outermost crossings of the line with the contour.
   at P1, P2 (0: the line is along the normal, the ideal); d: distance from the centre of
   mass (the centre of area: vision assumes uniform density) to the grasp line, divided
   by the main-axis length.
+
+And whether the open fingers come down clear of the part (``fingers_clear``): each
+fingertip's footprint on the table, a rectangle just outside +-opening/2 on the line
+(:class:`FingerFootprint`), must not overlap the silhouette; a finger that lands on the
+part stops the descent (or tilts the part) and the trial holds nothing.
 """
 
 import dataclasses
@@ -24,6 +29,22 @@ import math
 import numpy as np
 
 from grasp_vision.contour_search import Contour
+
+
+@dataclasses.dataclass(frozen=True)
+class FingerFootprint:
+    """An open fingertip's outline on the table plane, relative to the grasp line: from
+    ``opening/2 - inset`` to ``opening/2 - inset + depth`` along the line (each side) and
+    ``half_width`` across it. The defaults are the simulated Franka Hand's fingertip (the
+    lowest 18 mm of its collision mesh: 17.5 mm wide, 14.3 mm deep; fully open, 77.8 mm
+    between the fingers' collision shapes, i.e. inner faces 1.1 mm inside opening/2), with
+    2 mm across the line and 3 mm outwards for the silhouette's error; none inwards: the
+    train split's grips 15 deg off ledge_3's axis, its ends 0.4 mm inside the open fingers,
+    held, and a margin there would veto them (docs/results/finger_veto)."""
+
+    inset: float = 0.001  # m
+    depth: float = 0.0173  # m
+    half_width: float = 0.011  # m
 
 
 @dataclasses.dataclass
@@ -35,6 +56,7 @@ class Features:
     a2: float = 0.0
     d: float = 0.0
     fingers_cover: bool = False
+    fingers_clear: bool = True
     contact1: tuple = (0.0, 0.0)
     contact2: tuple = (0.0, 0.0)
 
@@ -69,8 +91,53 @@ def _directed(u, v):
     return angle % math.pi
 
 
-def compute(contour, centroid, major_length, centre, yaw, max_opening, flank=0.005):
-    """Features of the grasp line through ``centre`` at ``yaw`` on a closed polygon."""
+def _inside(polygon, points):
+    """Which of ``points`` lie inside the closed ``polygon`` (even-odd rule)."""
+    x, y = points[:, :1], points[:, 1:]
+    x1, y1 = polygon[None, :, 0], polygon[None, :, 1]
+    x2, y2 = np.roll(polygon[:, 0], -1)[None], np.roll(polygon[:, 1], -1)[None]
+    with np.errstate(divide='ignore', invalid='ignore'):
+        crossing = ((y1 > y) != (y2 > y)) & (x < x1 + (y - y1) * (x2 - x1) / (y2 - y1))
+    return crossing.sum(axis=1) % 2 == 1
+
+
+def fingers_clear(contour, centre, yaw, opening, finger=FingerFootprint()):
+    """Whether both open fingers' footprints (:class:`FingerFootprint`) around the grasp
+    line through ``centre`` at ``yaw`` miss the closed polygon ``contour``: no contour
+    vertex inside a footprint, and no point of a 5 x 5 grid over it inside the polygon."""
+    contour = np.asarray(contour, dtype=float)
+    centre = np.asarray(centre, dtype=float)
+    direction = np.array([math.cos(yaw), math.sin(yaw)])
+    normal = np.array([-direction[1], direction[0]])
+    along, across = (contour - centre) @ direction, (contour - centre) @ normal
+    near, far = opening / 2 - finger.inset, opening / 2 - finger.inset + finger.depth
+    grid_t, grid_s = np.meshgrid(
+        np.linspace(near, far, 5), np.linspace(-finger.half_width, finger.half_width, 5)
+    )
+    for side in (1.0, -1.0):
+        t = side * along
+        if np.any((t > near) & (t < far) & (np.abs(across) < finger.half_width)):
+            return False
+        grid = (
+            centre + np.outer(side * grid_t.ravel(), direction) + np.outer(grid_s.ravel(), normal)
+        )
+        if np.any(_inside(contour, grid)):
+            return False
+    return True
+
+
+def compute(
+    contour,
+    centroid,
+    major_length,
+    centre,
+    yaw,
+    max_opening,
+    flank=0.005,
+    finger=FingerFootprint(),
+):
+    """Features of the grasp line through ``centre`` at ``yaw`` on a closed polygon, the
+    fingers open to ``max_opening``."""
     contour = np.asarray(contour, dtype=float)
     centre = np.asarray(centre, dtype=float)
     centroid = np.asarray(centroid, dtype=float)
@@ -85,6 +152,7 @@ def compute(contour, centroid, major_length, centre, yaw, max_opening, flank=0.0
     crossings = _crossings(contour, centre, direction)
     features = Features()
     features.d = abs(float((centroid - centre) @ normal_to_line)) / max(major_length, 1e-9)
+    features.fingers_clear = fingers_clear(contour, centre, yaw, max_opening, finger)
     if not crossings:
         return features  # the line misses the object
     t_max = max(crossings, key=lambda c: c[0])

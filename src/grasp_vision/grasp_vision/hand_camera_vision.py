@@ -25,6 +25,7 @@ from grasp_vision.image_messages import (
 )
 
 _S = silhouette.SilhouetteParameters()
+_F = grasp_features.FingerFootprint()
 _TREE = {
     name: p.default
     for name, p in inspect.signature(medial_axis_tree.medial_axis_tree).parameters.items()
@@ -86,6 +87,20 @@ PARAMETERS = (
     Parameter('tree.min_branch', _TREE['min_branch'], 'shorter branches are merged', 'm', 0.0),
     Parameter('use_depth', True, 'wait for the depth image of each colour image'),
     Parameter('table_frame', 'table', 'frame of the metric fields'),
+    Parameter(
+        'fingers.inset',
+        _F.inset,
+        "an open fingertip's footprint starts this far inside opening/2 (fingers_clear)",
+        'm',
+    ),
+    Parameter('fingers.depth', _F.depth, "the footprint's extent along the grasp line", 'm', 0.0),
+    Parameter(
+        'fingers.half_width',
+        _F.half_width,
+        "the footprint's half extent across the line",
+        'm',
+        0.0,
+    ),
 )
 _SILHOUETTE_NAMES = {
     'method': 'segmentation.method',
@@ -113,6 +128,9 @@ class HandCameraVision(Node):
         }
         self.use_depth = values['use_depth']
         self.table_frame = values['table_frame']
+        self.finger = grasp_features.FingerFootprint(
+            values['fingers.inset'], values['fingers.depth'], values['fingers.half_width']
+        )
         needed = {'rgb', 'info', 'pose'} | ({'depth'} if self.use_depth else set())
         self._matcher = StampMatcher(needed, self._process, self._dropped)
         self._latest = None
@@ -210,6 +228,7 @@ class HandCameraVision(Node):
                 (g.x, g.y),
                 g.yaw,
                 request.max_opening,
+                finger=self.finger,
             )
         except ValueError as error:
             response.success, response.message = False, str(error)
@@ -218,6 +237,7 @@ class HandCameraVision(Node):
         out.length, out.distance, out.a1, out.a2, out.d = f.length, f.distance, f.a1, f.a2, f.d
         out.theta1, out.theta2, out.theta3, out.theta4 = f.theta
         out.fingers_cover = bool(f.fingers_cover)
+        out.fingers_clear = bool(f.fingers_clear)
         out.contact1 = Point(x=f.contact1[0], y=f.contact1[1])
         out.contact2 = Point(x=f.contact2[0], y=f.contact2[1])
         response.success, response.message = True, 'ok'

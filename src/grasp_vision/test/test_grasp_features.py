@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from grasp_vision.grasp_features import compute
+from grasp_vision.grasp_features import compute, fingers_clear
 
 RECT = [(-0.03, -0.01), (0.03, -0.01), (0.03, 0.01), (-0.03, 0.01)]
 HALF_PI = math.pi / 2
@@ -59,6 +59,37 @@ def test_opening_decides_whether_the_fingers_cover():
     assert features(0.0, 0.0, 0.0, opening=0.08).fingers_cover
     assert features(0.0, 0.0, 0.0, opening=0.08).length == pytest.approx(0.06)
     assert not features(0.0, 0.0, 0.0, opening=0.05).fingers_cover
+
+
+def test_open_fingers_clear_the_part_outside_the_opening():
+    assert features(0.0, 0.0, HALF_PI).fingers_clear  # fingertips 39..56 mm off a 20 mm width
+    assert features(0.0, 0.0, 0.0, opening=0.08).fingers_clear  # beyond the 60 mm length
+    # opened to 60 mm along the 60 mm length: the fingertips (29..46 mm) land on its ends
+    assert not features(0.0, 0.0, 0.0, opening=0.06).fingers_clear
+
+
+# an L: a 100 x 20 mm arm along x and a 20 x 100 mm arm along y at its left end
+L_SHAPE = [
+    (-0.05, -0.01),
+    (0.05, -0.01),
+    (0.05, 0.01),
+    (-0.03, 0.01),
+    (-0.03, 0.09),
+    (-0.05, 0.09),
+]
+
+
+def test_a_finger_beside_the_other_arm_of_an_l_lands_on_it():
+    # across the long arm 5 mm from the other arm's edge: the +y fingertip (11 mm either
+    # side of the line) comes down on the other arm
+    assert not fingers_clear(L_SHAPE, (-0.025, 0.0), HALF_PI, 0.08)
+    # 40 mm from that edge it comes down beside it
+    assert fingers_clear(L_SHAPE, (0.01, 0.0), HALF_PI, 0.08)
+
+
+def test_a_footprint_inside_a_large_part_is_not_clear():
+    plate = [(-0.1, -0.1), (0.1, -0.1), (0.1, 0.1), (-0.1, 0.1)]  # no vertex near the fingers
+    assert not fingers_clear(plate, (0.0, 0.0), 0.0, 0.08)
 
 
 def test_a_line_that_misses():
