@@ -111,6 +111,7 @@ def run(job):
                         hold_torque_mNm=float('nan'),
                         grasp_to_centre_of_mass_mm=float('nan'),
                         case='',
+                        vetoes=0,
                         message='',
                     )
                     try:
@@ -119,6 +120,7 @@ def run(job):
                         row.update(
                             optimal=out.success,
                             both_criteria=out.optimal,
+                            vetoes=out.vetoes,
                             hold_torque_mNm=1000 * out.hold_torque,
                             grasp_to_centre_of_mass_mm=1000 * to_mass,
                             case='ABC'[out.match.decision]

@@ -158,6 +158,13 @@ PARAMETERS = (
         'an orientation episode also when the grasp it starts from was locally optimal in its '
         'last trial (false: the episode has met its goal, the trial goes to the position learner)',
     ),
+    Parameter(
+        'veto_landing',
+        _A.veto_landing,
+        "a learner's grasp whose open fingers the hand camera sees coming down on the part is "
+        'not executed: learned as the failed trial it would be, and the learner chooses again',
+    ),
+    Parameter('vetoes_max', _A.vetoes_max, 'vetoes per learn_grasp goal at most', '', 0),
     # looking and grasping (supervisor_core.TrialSettings)
     Parameter('search_view', _T.search_view, 'x, y, height to look for the object', 'm'),
     Parameter('view_height', _T.view_height, 'above the table for observations', 'm', 0.05),
@@ -578,6 +585,8 @@ class Supervisor(Node):
         result.message = (
             'optimal grasp found' if out.success else f'no optimal grasp in {out.steps} steps'
         )
+        if out.vetoes:
+            result.message += f'; {out.vetoes} grasps not tried (fingers on the part)'
 
     def _kamon_grasp(self, obs, heuristic_only):
         """Kamon's candidate on the observation: ``(answer, ObjectGrasp or None)``."""

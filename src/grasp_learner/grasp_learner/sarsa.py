@@ -151,8 +151,10 @@ class SarsaLearner:
 
     def learn_trail(self, first_state, actions, final_reward, compose):
         """Accumulating trail: the composition of an episode's actions, from its first
-        state straight to its final reward (a terminal one-step transition)."""
-        if len(actions) < 2:
+        state straight to its final reward (a terminal one-step transition), the running
+        episode's traces put aside. One action is learned alone the same way (a grasp the
+        supervisor vetoed, learned as the failure it would be)."""
+        if not actions:
             return 0.0
         composed = actions[0]
         for action in actions[1:]:

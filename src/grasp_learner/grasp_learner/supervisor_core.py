@@ -13,6 +13,7 @@ import typing
 import numpy as np
 
 from grasp_learner.sarsa import wrap_rotation
+from grasp_learner.valuation import ValuationParameters
 from grasp_vision.contour_search import Contour
 
 
@@ -214,6 +215,11 @@ class AlgorithmParameters:
     # was locally optimal in its last trial; False: the episode has met its goal with no
     # step, and the trial goes to the position learner (no gain measured on the train split:
     # docs/results/position_learner)
+    veto_landing: bool = True  # a learner's grasp whose open fingers the hand camera sees
+    # coming down on the part (features' fingers_clear false) is not executed: the learner
+    # learns it as the failed trial it would be (the valuation's constant penalty) and
+    # chooses again; a vetoed grasp is not a trial (docs/results/finger_veto)
+    vetoes_max: int = 12  # vetoes per goal at most; then the learner's grasps are executed
 
     def __post_init__(self):
         if self.hand_on not in HAND_ON:
@@ -238,6 +244,7 @@ class LearningOutcome:
     optimal: bool = False  # the last trial was optimal by both criteria (local and global)
     best: 'TrialScore' = None  # the goal's best trial by the cell's own valuation (grasp_score)
     last_grasp: ObjectGrasp = None  # the grasp of the goal's last trial
+    vetoes: int = 0  # the learners' grasps not executed: the fingers would land on the part
 
 
 @dataclasses.dataclass
@@ -401,6 +408,8 @@ def learn_grasp(cell, observation, learner_id, params, grasp=None, try_first=Fal
     """
     if grasp is None:
         grasp = cell.initial_grasp(observation) if params.start_on_part else ObjectGrasp()
+    elif params.veto_landing:
+        grasp = _clear_start(cell, observation, grasp)
     out = LearningOutcome(grasp=grasp, observation=observation)
     if try_first and params.steps_max > 0 and not cell.cancelled():
         if first_trial(cell, out, params):
@@ -423,6 +432,25 @@ def learn_grasp(cell, observation, learner_id, params, grasp=None, try_first=Fal
         if out.steps == steps_before:  # no learner could act (position_steps 0, a skip)
             break
     return _finish(out)
+
+
+def _clear_start(cell, observation, grasp):
+    """A given start grasp (a known object's learned grasp, another scheme's proposal) whose
+    open fingers the hand camera sees coming down on the part: its twin across the centre
+    of area, when that one's fingers clear the part, else the cell's first grasp on the
+    part when that one's do, else the grasp as it is. The object frame's axis is the
+    least-inertia axis, defined modulo pi: an object presented again may come with its
+    frame turned by pi, and a grasp learned in one frame lands on the part's mirror image
+    in the other (an L's learned grip, off its diagonal axis, at the bend's inside)."""
+    if cell.features(grasp, observation).fingers_clear:
+        return grasp
+    for other in (
+        ObjectGrasp(-grasp.u, -grasp.v, grasp.yaw, grasp.direction),
+        cell.initial_grasp(observation),
+    ):
+        if cell.features(other, observation).fingers_clear:
+            return other
+    return grasp
 
 
 def _finish(out):
@@ -468,8 +496,9 @@ def orientation_episode(cell, out, params, max_steps):
         if cell.cancelled():
             break
         state = orientation_state(cell.features(out.grasp, out.observation))
-        action = list(cell.select('orientation', '', state))
-        out.grasp = out.grasp.rotated(action[0])
+        action, out.grasp = _unvetoed(
+            cell, out, params, 'orientation', '', state, lambda g, a: g.rotated(a[0])
+        )
         trail.append((state, action))
         valuation, _ = _valued_trial(cell, out, params, 'orientation')
         penalty = float(valuation.orientation_penalty)
@@ -495,6 +524,32 @@ def orientation_episode(cell, out, params, max_steps):
     return len(trail), bool(trail) and local
 
 
+# what a vetoed grasp is learned as: the valuation of a trial that never reached the hold
+_VALUATION = ValuationParameters()
+_VETO_PENALTY = {'orientation': -_VALUATION.p_const, 'position': -_VALUATION.position_const}
+
+
+def _unvetoed(cell, out, params, kind, learner_id, state, move):
+    """The ``kind`` learner's action in ``state`` and the grasp it makes of ``out.grasp``
+    (``move(grasp, action)``). With ``params.veto_landing``, a grasp whose open fingers the
+    hand camera sees coming down on the part (its features' ``fingers_clear`` false) is
+    not executed: the learner learns it alone, as the trial it would be (fingers on the
+    part stop the descent: no hold, the valuation's constant penalty), its episode's
+    traces left as they were, and chooses again; at most ``params.vetoes_max`` vetoes per
+    goal."""
+    while True:
+        action = list(cell.select(kind, learner_id, state))
+        grasp = move(out.grasp, action)
+        if (
+            not params.veto_landing
+            or out.vetoes >= params.vetoes_max
+            or cell.features(grasp, out.observation).fingers_clear
+        ):
+            return action, grasp
+        out.vetoes += 1
+        cell.learn_trail(kind, learner_id, state, [action], _VETO_PENALTY[kind])
+
+
 def position_episode(cell, out, learner_id, params, max_steps):
     """Position steps until the grasp is globally optimal (stable, hold torque under the
     threshold), ``max_steps``, or ``params.position_unstable`` grips in a row that did not
@@ -504,8 +559,15 @@ def position_episode(cell, out, learner_id, params, max_steps):
         if cell.cancelled():
             break
         state = _position_state(cell, out)
-        action = list(cell.select('position', learner_id, state))
-        out.grasp = out.grasp.translated(action[0], action[1], params.grasp_limit)
+        action, out.grasp = _unvetoed(
+            cell,
+            out,
+            params,
+            'position',
+            learner_id,
+            state,
+            lambda g, a: g.translated(a[0], a[1], params.grasp_limit),
+        )
         trail.append((state, action))
         valuation, optimal = _valued_trial(cell, out, params, 'position')
         penalty = float(valuation.position_penalty)

@@ -144,7 +144,7 @@ class ScriptedCell:
     def __init__(self, actions, penalties, stable, torques=None):
         self.actions, self.penalties, self.stable = list(actions), list(penalties), list(stable)
         self.torques = None if torques is None else list(torques)
-        self.learned, self.kinds = [], []
+        self.learned, self.kinds, self.trails = [], [], []
 
     def initial_grasp(self, obs):
         return ObjectGrasp()
@@ -153,8 +153,17 @@ class ScriptedCell:
         from types import SimpleNamespace
 
         return SimpleNamespace(
-            length=0.02, theta1=1.5, theta2=1.5, theta3=1.5, theta4=1.5, distance=0.0
+            length=0.02,
+            theta1=1.5,
+            theta2=1.5,
+            theta3=1.5,
+            theta4=1.5,
+            distance=0.0,
+            fingers_clear=self.fingers_clear(grasp),
         )
+
+    def fingers_clear(self, grasp):
+        return True
 
     def select(self, kind, learner_id, state):
         return [self.actions[0]] if kind == 'orientation' else [0.01, 0.0]
@@ -178,13 +187,109 @@ class ScriptedCell:
         self.learned.append((kind, learner_id, *transition))
 
     def learn_trail(self, *args):
-        pass
+        self.trails.append(args)
 
     def report(self, *args):
         pass
 
     def cancelled(self):
         return False
+
+
+class LandingCell(ScriptedCell):
+    """The learner proposes the rotations of ``proposals`` in turn; a grasp whose yaw is in
+    ``landing`` has the hand camera see its fingers come down on the part."""
+
+    def __init__(self, proposals, landing, penalties, stable):
+        super().__init__([0.0] * len(penalties), penalties, stable)
+        self.proposals, self.landing, self.executed = list(proposals), landing, []
+
+    def fingers_clear(self, grasp):
+        return not any(math.isclose(grasp.yaw, y) for y in self.landing)
+
+    def select(self, kind, learner_id, state):
+        return [self.proposals[0] if self.proposals else 0.0]  # then: the Sarsa step's a'
+
+    def trial(self, grasp, obs, kind, episode, step):
+        self.executed.append(grasp.yaw)
+        self.proposals.pop(0)
+        return super().trial(grasp, obs, kind, episode, step)
+
+    def learn_trail(self, *args):
+        super().learn_trail(*args)
+        if len(args[3]) == 1:  # a vetoed proposal: the learner chooses again
+            self.proposals.pop(0)
+
+
+class MirroredStartCell(ScriptedCell):
+    """A known object's learned grasp at u = +20 mm lands a finger on the part; its twin
+    across the centre of area (u = -20 mm) and the first grasp (u = 0) do not."""
+
+    def __init__(self, clear):
+        super().__init__([0.0], [-0.01], [True], torques=[0.0])
+        self.clear, self.executed = clear, []
+
+    def fingers_clear(self, grasp):
+        return self.clear(grasp)
+
+    def initial_grasp(self, obs):
+        return ObjectGrasp(0.0, 0.0)
+
+    def trial(self, grasp, obs, kind, episode, step):
+        self.executed.append((kind, round(grasp.u, 3)))
+        return super().trial(grasp, obs, kind, episode, step)
+
+
+@pytest.mark.parametrize(
+    'clear, veto, started',
+    [
+        (lambda g: g.u < 0.01, True, -0.02),  # the twin clears the part: the twin
+        (lambda g: abs(g.u) < 0.01, True, 0.0),  # only the first grasp does: that one
+        (lambda g: False, True, 0.02),  # none does: the learned grasp as it is
+        (lambda g: g.u < 0.01, False, 0.02),  # no veto: the learned grasp as it is
+    ],
+)
+def test_a_learned_start_grasp_on_the_part_is_tried_from_its_twin(clear, veto, started):
+    from grasp_learner.supervisor_core import AlgorithmParameters, learn_grasp
+
+    cell = MirroredStartCell(clear)
+    params = AlgorithmParameters(steps_max=1, veto_landing=veto)
+    out = learn_grasp(cell, None, 'x', params, ObjectGrasp(0.02, 0.0), try_first=True)
+    assert cell.executed == [('start', started)] and out.success
+
+
+@pytest.mark.parametrize(
+    'veto, vetoes_max, executed, vetoes',
+    [
+        (True, 12, [0.2], 2),  # both landing proposals vetoed, the third executed
+        (True, 1, [0.6], 1),  # one veto allowed: the second landing proposal runs
+        (False, 12, [0.4], 0),  # no veto: the first proposal runs as it is
+    ],
+)
+def test_a_grasp_whose_fingers_land_on_the_part_is_learned_without_a_trial(
+    veto, vetoes_max, executed, vetoes
+):
+    from grasp_learner.supervisor_core import (
+        AlgorithmParameters,
+        LearningOutcome,
+        orientation_episode,
+    )
+
+    half = math.pi / 2
+    # rotations 0.4 and 0.6 from the start put a finger on the part; 0.2 does not
+    cell = LandingCell([0.4, 0.6, 0.2], [half + 0.4, half + 0.6], [-0.1], [True])
+    out = LearningOutcome(grasp=ObjectGrasp(), observation=None)
+    params = AlgorithmParameters(veto_landing=veto, vetoes_max=vetoes_max)
+    steps, reached = orientation_episode(cell, out, params, 1)
+    assert steps == 1 and reached and out.vetoes == vetoes
+    assert cell.executed == pytest.approx([half + e for e in executed])
+    # each veto learned alone, as a trial that never held: the valuation's constant penalty
+    assert [(t[0], t[3], t[4]) for t in cell.trails] == [
+        ('orientation', [[a]], -3.0) for a in (0.4, 0.6)[:vetoes]
+    ]
+    # the executed step is the episode's first Sarsa step
+    assert len(cell.learned) == 1 and cell.learned[0][3] == pytest.approx(executed)
+    assert cell.learned[0][-1]  # episode_start
 
 
 @pytest.mark.parametrize(
