@@ -102,6 +102,12 @@ def test_observation_and_features_of_a_ledge(cell, ros_node):
     assert response.success and response.features.fingers_cover
     assert response.features.length == pytest.approx(0.022, abs=0.002)
     assert response.features.distance < 0.001
+    assert response.features.fingers_clear  # across the ledge: the fingers beside it
+    # closing along the 125 mm ledge: the open fingers come down on it
+    request.grasp.yaw = obs.axis_angle
+    along = call_service(ros_node, features, request)
+    assert along.success and not along.features.fingers_cover
+    assert not along.features.fingers_clear
 
 
 def test_bad_images_are_rejected_and_the_node_keeps_running(cell, ros_node):
