@@ -17,17 +17,15 @@ per object, how many trials of each outcome the check called blocked.
 import argparse
 import collections
 import csv
-import math
 import multiprocessing
 import os
 import tempfile
 
-import numpy as np
+from learn_sequence import add_sequence_arguments, presented
 
 from grasp_evaluation.in_process_cell import InProcessCell
 from grasp_learner.supervisor_core import AlgorithmParameters
 
-OBJECTS = ['ledge_3', 'ledge_5', 'ledge_bolt', 'l_shape']
 GOOD_GRADE = 80.0
 
 
@@ -55,40 +53,31 @@ def run(job):
             return trial(grasp, obs, *rest)
 
         cell.trial = checked_trial
-        rng = np.random.default_rng(seed)
-        c = cell.sim.config
         try:
-            for presentation in range(1, args.rounds + 1):
-                for name in args.objects:
-                    pose = (
-                        float(rng.uniform(*c.spawn_x)),
-                        float(rng.uniform(*c.spawn_y)),
-                        float(rng.uniform(-math.pi, math.pi)),
-                    )
-                    cell.present(name, pose)
-                    cell.trial_log.clear()
-                    checks.clear()
-                    try:
-                        cell.learn_grasp(name, steps_max=args.steps, similarity=True)
-                    except RuntimeError as error:  # vision or a camera move failed
-                        print(f'  seed {seed} {name} #{presentation}: {error}', flush=True)
-                    for entry, clear in zip(cell.trial_log, checks, strict=False):
-                        rows.append(
-                            dict(
-                                seed=seed,
-                                presentation=presentation,
-                                object=name,
-                                kind=entry['kind'],
-                                fingers_clear=clear,
-                                outcome=outcome(entry),
-                                grade=entry['grade'],
-                                aborted=entry['aborted'],
-                            )
+            for presentation, name in presented(cell, seed, args):
+                cell.trial_log.clear()
+                checks.clear()
+                try:
+                    cell.learn_grasp(name, steps_max=args.steps, similarity=True)
+                except RuntimeError as error:  # vision or a camera move failed
+                    print(f'  seed {seed} {name} #{presentation}: {error}', flush=True)
+                for entry, clear in zip(cell.trial_log, checks, strict=False):
+                    rows.append(
+                        dict(
+                            seed=seed,
+                            presentation=presentation,
+                            object=name,
+                            kind=entry['kind'],
+                            fingers_clear=clear,
+                            outcome=outcome(entry),
+                            grade=entry['grade'],
+                            aborted=entry['aborted'],
                         )
-                    print(
-                        f'  seed {seed} {name:11s} #{presentation}: {len(cell.trial_log)} trials',
-                        flush=True,
                     )
+                print(
+                    f'  seed {seed} {name:11s} #{presentation}: {len(cell.trial_log)} trials',
+                    flush=True,
+                )
         finally:
             cell.close()
     return rows
@@ -96,10 +85,7 @@ def run(job):
 
 def main():
     parser = argparse.ArgumentParser(prog='./cell experiment finger_veto')
-    parser.add_argument('--seeds', type=int, nargs='+', default=[1, 2, 3, 4])
-    parser.add_argument('--objects', nargs='+', default=OBJECTS)
-    parser.add_argument('--rounds', type=int, default=3, help='presentations of each object')
-    parser.add_argument('--steps', type=int, default=12, help='steps_max per presentation')
+    add_sequence_arguments(parser)
     parser.add_argument('--jobs', type=int, default=2)
     parser.add_argument('--out', default='/tmp/finger_veto')
     args = parser.parse_args()

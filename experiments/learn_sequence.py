@@ -77,6 +77,31 @@ def algorithm_overrides(args):
     return {'orientation_tolerance': args.orientation_tolerance}
 
 
+def add_sequence_arguments(parser):
+    """The sequence's options: ``--seeds``, ``--objects``, ``--rounds``, ``--steps``."""
+    parser.add_argument('--seeds', type=int, nargs='+', default=[1, 2, 3, 4])
+    parser.add_argument('--objects', nargs='+', default=OBJECTS)
+    parser.add_argument('--rounds', type=int, default=3, help='presentations of each object')
+    parser.add_argument('--steps', type=int, default=12, help='steps_max per presentation')
+
+
+def presented(cell, seed, args):
+    """The sequence of ``seed``: ``args.rounds`` rounds over ``args.objects``, each object
+    put on the table at a random pose drawn from the seed; yields ``(presentation, name)``
+    once the object lies there."""
+    rng = np.random.default_rng(seed)
+    c = cell.sim.config
+    for presentation in range(1, args.rounds + 1):
+        for name in args.objects:
+            pose = (
+                float(rng.uniform(*c.spawn_x)),
+                float(rng.uniform(*c.spawn_y)),
+                float(rng.uniform(-math.pi, math.pi)),
+            )
+            cell.present(name, pose)
+            yield presentation, name
+
+
 def run(job):
     seed, args = job
     rows = []
@@ -89,59 +114,46 @@ def run(job):
                 optimal_needs_both=not args.global_only, **algorithm_overrides(args)
             ),
         )
-        rng = np.random.default_rng(seed)
-        c = cell.sim.config
         try:
-            for presentation in range(1, args.rounds + 1):
-                for name in args.objects:
-                    pose = (
-                        float(rng.uniform(*c.spawn_x)),
-                        float(rng.uniform(*c.spawn_y)),
-                        float(rng.uniform(-math.pi, math.pi)),
+            for presentation, name in presented(cell, seed, args):
+                before, started = cell.trials, time.monotonic()
+                row = dict(
+                    seed=seed,
+                    presentation=presentation,
+                    object=name,
+                    trials=0,
+                    optimal=False,
+                    both_criteria=False,
+                    hold_torque_mNm=float('nan'),
+                    grasp_to_centre_of_mass_mm=float('nan'),
+                    case='',
+                    vetoes=0,
+                    message='',
+                )
+                try:
+                    out = cell.learn_grasp(name, steps_max=args.steps, similarity=True)
+                    to_area, to_mass = grasp_error(cell, out)
+                    row.update(
+                        optimal=out.success,
+                        both_criteria=out.optimal,
+                        vetoes=out.vetoes,
+                        hold_torque_mNm=1000 * out.hold_torque,
+                        grasp_to_centre_of_mass_mm=1000 * to_mass,
+                        case='ABC'[out.match.decision] if out.match and out.match.found else 'C',
                     )
-                    cell.present(name, pose)
-                    before, started = cell.trials, time.monotonic()
-                    row = dict(
-                        seed=seed,
-                        presentation=presentation,
-                        object=name,
-                        trials=0,
-                        optimal=False,
-                        both_criteria=False,
-                        hold_torque_mNm=float('nan'),
-                        grasp_to_centre_of_mass_mm=float('nan'),
-                        case='',
-                        vetoes=0,
-                        message='',
-                    )
-                    try:
-                        out = cell.learn_grasp(name, steps_max=args.steps, similarity=True)
-                        to_area, to_mass = grasp_error(cell, out)
-                        row.update(
-                            optimal=out.success,
-                            both_criteria=out.optimal,
-                            vetoes=out.vetoes,
-                            hold_torque_mNm=1000 * out.hold_torque,
-                            grasp_to_centre_of_mass_mm=1000 * to_mass,
-                            case='ABC'[out.match.decision]
-                            if out.match and out.match.found
-                            else 'C',
-                        )
-                    except RuntimeError as error:  # vision or a camera move failed
-                        row['message'] = str(error)
-                    row['trials'] = cell.trials - before
-                    rows.append(row)
-                    moved = (
-                        '' if row['both_criteria'] or not row['optimal'] else '(the object moved) '
-                    )
-                    print(
-                        f'  seed {seed} {name:11s} #{presentation}: '
-                        f'{"optimal" if row["optimal"] else "missed ":7s} '
-                        f'{moved}in {row["trials"]:2d} trials '
-                        f'({time.monotonic() - started:.0f} s) '
-                        f'{row["message"]}',
-                        flush=True,
-                    )
+                except RuntimeError as error:  # vision or a camera move failed
+                    row['message'] = str(error)
+                row['trials'] = cell.trials - before
+                rows.append(row)
+                moved = '' if row['both_criteria'] or not row['optimal'] else '(the object moved) '
+                print(
+                    f'  seed {seed} {name:11s} #{presentation}: '
+                    f'{"optimal" if row["optimal"] else "missed ":7s} '
+                    f'{moved}in {row["trials"]:2d} trials '
+                    f'({time.monotonic() - started:.0f} s) '
+                    f'{row["message"]}',
+                    flush=True,
+                )
         finally:
             cell.close()
     return rows
@@ -149,10 +161,7 @@ def run(job):
 
 def main():
     parser = argparse.ArgumentParser(prog='./cell experiment learn_sequence')
-    parser.add_argument('--seeds', type=int, nargs='+', default=[1, 2, 3, 4])
-    parser.add_argument('--objects', nargs='+', default=OBJECTS)
-    parser.add_argument('--rounds', type=int, default=3, help='presentations of each object')
-    parser.add_argument('--steps', type=int, default=12, help='steps_max per presentation')
+    add_sequence_arguments(parser)
     parser.add_argument(
         '--orientation-phi', default='', help="intervals,order of phi (default: the learner's)"
     )
