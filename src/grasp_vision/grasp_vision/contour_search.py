@@ -24,6 +24,17 @@ import numpy as np
 MAX_BEND = math.radians(30)  # rad; see the module docstring
 
 
+def inside(polygon, points):
+    """Which of ``points`` (N x 2) lie inside the closed ``polygon`` (M x 2), by the
+    even-odd rule: a boolean array of N."""
+    x, y = points[:, :1], points[:, 1:]
+    a, b = polygon[None], np.roll(polygon, -1, axis=0)[None]
+    crossing = (a[..., 1] > y) != (b[..., 1] > y)
+    with np.errstate(divide='ignore', invalid='ignore'):
+        xs = a[..., 0] + (y - a[..., 1]) * (b[..., 0] - a[..., 0]) / (b[..., 1] - a[..., 1])
+    return np.count_nonzero(crossing & (xs > x), axis=1) % 2 == 1
+
+
 @dataclasses.dataclass
 class GraspPoints:
     p1: np.ndarray
@@ -79,12 +90,7 @@ class Contour:
 
     def contains(self, point):
         """Even-odd rule."""
-        x, y = point
-        a, b = self.points, np.roll(self.points, -1, axis=0)
-        crossing = (a[:, 1] > y) != (b[:, 1] > y)
-        with np.errstate(divide='ignore', invalid='ignore'):
-            xs = a[:, 0] + (y - a[:, 1]) * (b[:, 0] - a[:, 0]) / (b[:, 1] - a[:, 1])
-        return bool(np.count_nonzero(crossing & (xs > x)) % 2)
+        return bool(inside(self.points, np.asarray(point, float)[None])[0])
 
     def ray(self, origin, direction, t_min=1e-9):
         """``(point, arc)`` of the first boundary crossing along the ray beyond ``t_min``,

@@ -28,7 +28,7 @@ import math
 
 import numpy as np
 
-from grasp_vision.contour_search import Contour
+from grasp_vision.contour_search import Contour, inside
 
 
 @dataclasses.dataclass(frozen=True)
@@ -91,16 +91,6 @@ def _directed(u, v):
     return angle % math.pi
 
 
-def _inside(polygon, points):
-    """Which of ``points`` lie inside the closed ``polygon`` (even-odd rule)."""
-    x, y = points[:, :1], points[:, 1:]
-    x1, y1 = polygon[None, :, 0], polygon[None, :, 1]
-    x2, y2 = np.roll(polygon[:, 0], -1)[None], np.roll(polygon[:, 1], -1)[None]
-    with np.errstate(divide='ignore', invalid='ignore'):
-        crossing = ((y1 > y) != (y2 > y)) & (x < x1 + (y - y1) * (x2 - x1) / (y2 - y1))
-    return crossing.sum(axis=1) % 2 == 1
-
-
 def fingers_clear(contour, centre, yaw, opening, finger=FingerFootprint()):
     """Whether both open fingers' footprints (:class:`FingerFootprint`) around the grasp
     line through ``centre`` at ``yaw`` miss the closed polygon ``contour``: no contour
@@ -121,7 +111,7 @@ def fingers_clear(contour, centre, yaw, opening, finger=FingerFootprint()):
         grid = (
             centre + np.outer(side * grid_t.ravel(), direction) + np.outer(grid_s.ravel(), normal)
         )
-        if np.any(_inside(contour, grid)):
+        if np.any(inside(contour, grid)):
             return False
     return True
 

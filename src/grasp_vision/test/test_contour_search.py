@@ -67,3 +67,15 @@ def test_s0_points_lie_on_the_boundary(rect):
 def test_bad_contours_are_rejected(points):
     with pytest.raises(ValueError, match='contour'):
         cs.Contour(points)
+
+
+def test_inside_an_l_by_the_even_odd_rule():
+    # an L: 60 x 60 mm with the upper right 40 x 40 mm cut away; a grid off the edges
+    ell = np.array([(0, 0), (0.06, 0), (0.06, 0.02), (0.02, 0.02), (0.02, 0.06), (0, 0.06)])
+    xs, ys = np.meshgrid(np.linspace(-0.0025, 0.0625, 14), np.linspace(-0.0025, 0.0625, 14))
+    points = np.column_stack([xs.ravel(), ys.ravel()])
+    inner = (points > 0).all(axis=1) & (points < 0.06).all(axis=1)
+    expected = inner & ~((points[:, 0] > 0.02) & (points[:, 1] > 0.02))
+    assert np.array_equal(cs.inside(ell, points), expected)
+    contour = cs.Contour(ell)
+    assert [contour.contains(p) for p in points] == list(expected)
