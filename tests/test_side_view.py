@@ -1,5 +1,6 @@
 """The side camera sees how far a held object hangs below the fingers (Kamon's grade
-input): a firm grip against one that let the object swing."""
+input), and the hand camera sees it from the hand (the hold view): a firm grip against one
+that let the object swing."""
 
 import math
 import os
@@ -11,6 +12,7 @@ from grasp_executor.arm_kinematics import ArmKinematics
 from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig
 from grasp_sim.in_process_trial import InProcessTrial
 from grasp_vision.camera_model import PinholeCamera
+from grasp_vision.hold_view import hang, held_part_min_height
 from grasp_vision.side_view import held_object_min_height
 
 CATALOG = os.path.join(get_package_share_directory('grasp_sim'), 'objects', 'catalog.yaml')
@@ -75,3 +77,43 @@ def test_a_firm_grip_and_a_swinging_one():
     # hanging steeply, its very lowest corner faces away from the camera: 10 mm
     assert swung_visible and swung_height == pytest.approx(swung['truth'], abs=0.010)
     assert swung_height < firm_height - 0.02
+
+
+def hand_hold_view(dx, force):
+    """The hand camera's lowest held point at the end of the hold, and the truth."""
+    sim = CellSim(SimConfig(catalog_file=CATALOG))
+    kinematics = ArmKinematics(PANDA_URDF, 'panda_link0', 'panda_grasptarget')
+    object_id = sim.spawn('ledge_bolt', (0.5, 0.0, 0.0))
+    seen = {}
+
+    def look(s):
+        image = s.render_hand_camera()
+        c = s.config.hand_camera
+        camera = PinholeCamera(
+            *c.intrinsics(), c.width, c.height, image.camera_position, image.camera_rotation
+        )
+        seen['view'] = held_part_min_height(image.depth, camera)
+        seen['truth'] = pb_lowest(s, object_id)
+
+    InProcessTrial(sim, kinematics, object_id).run(
+        0.5 + dx, 0.0, math.pi / 2, gripper_force=force, lift_height=0.2, on_hold=look
+    )
+    sim.close()
+    return seen
+
+
+def test_the_hand_camera_sees_a_part_hang():
+    firm = hand_hold_view(0.0232, 20.0)
+    swung = hand_hold_view(-0.06, 5.0)
+    print(
+        f'\nhand camera: firm {firm["view"]} (true lowest {firm["truth"] * 1000:.1f} mm), '
+        f'swung {swung["view"]} (true {swung["truth"] * 1000:.1f} mm)'
+    )
+    visible, low = firm['view']
+    # lifted to 0.2 m from a grasp 12 mm up: the part's underside 188 mm above the table
+    assert visible and low == pytest.approx(firm['truth'], abs=0.004)
+    assert hang(low, 0.2 - 0.012) < 0.004
+    visible, low = swung['view']
+    # it sees the part's side towards the camera: never lower than the truth
+    assert visible and swung['truth'] - 0.002 < low < swung['truth'] + 0.012
+    assert hang(low, 0.2 - 0.012) > 0.1
