@@ -66,6 +66,11 @@ def test_learners_killed_mid_session_lose_nothing_and_learning_goes_on(tmp_path)
     assert after[: len(before)] == before  # no committed trial lost
     new = after[len(before) :]
     assert 1 <= len(new) <= 3, output[-3000:]
+    # the hand camera's view of the holds came through the graph (hold_view): the parts
+    # it saw lifted firmly hang where a firm grip keeps them
+    seen = [t['hang'] for t in after if t['lifted'] and t.get('hang') is not None]
+    assert seen, [(t['lifted'], t.get('hang')) for t in after]
+    assert min(seen) < 0.004, seen
     steps = store.load_learner('orientation')[4]
     new_orientation = sum(t['learner'] == 'orientation' for t in new)
     assert steps == learned['orientation'] + new_orientation  # went on from the saved step

@@ -403,6 +403,15 @@ def valuation_errors(trials, d_scale=100.0, tolerance=0.3):
             trials=len(mine),
             stable_not_held=sum(1 for t in mine if t['stable'] and not t['held_truth']),
             held_not_stable=sum(1 for t in mine if t['held_truth'] and not t['stable']),
+            # held, but graded under success by the side camera: it hangs in the fingers
+            hanging_valued_stable=sum(
+                1 for t in mine if t['held_truth'] and t['grade'] < SUCCESS_GRADE and t['stable']
+            ),
+            firm_valued_unstable=sum(
+                1
+                for t in mine
+                if t['held_truth'] and t['grade'] >= SUCCESS_GRADE and not t['stable']
+            ),
             unmoved_valued_moved=sum(
                 1 for t, u in zip(mine, truly, strict=True) if t['stable'] and u and not t['local']
             ),
@@ -486,7 +495,7 @@ def write_report(rows, args, strategies, seconds):
     write_csv(os.path.join(args.out, 'presentations.csv'), presentation_fields, rows)
     trial_fields = (
         'strategy seed iteration object family trial kind grade stable local held_truth '
-        'torque moved_truth_mm turned_truth_deg aborted'
+        'torque hang moved_truth_mm turned_truth_deg aborted'
     ).split()
     write_csv(os.path.join(args.out, 'trials.csv'), trial_fields, trials)
     table = summarize(rows, strategies)
@@ -617,14 +626,15 @@ def write_report(rows, args, strategies, seconds):
         '',
         "Self-valuation against the ground truth (all strategies' trials but the final ones):",
         '',
-        '| family | trials | valued stable, not held | held, valued not stable | truly not moved '
-        '| '
-        'not moved, valued moved | moved, valued not moved |',
-        '|---|---|---|---|---|---|---|',
+        '| family | trials | valued stable, not held | held, valued not stable | '
+        'held hanging (grade < 80), valued stable | held firm (grade ≥ 80), valued not stable | '
+        'truly not moved | not moved, valued moved | moved, valued not moved |',
+        '|---|---|---|---|---|---|---|---|---|',
     ]
     for f, e in errors.items():
         lines.append(
             f'| {f} | {e["trials"]} | {e["stable_not_held"]} | {e["held_not_stable"]} | '
+            f'{e["hanging_valued_stable"]} | {e["firm_valued_unstable"]} | '
             f'{e["truly_unmoved"]} | {e["unmoved_valued_moved"]} | {e["moved_valued_unmoved"]} |'
         )
     lines += [

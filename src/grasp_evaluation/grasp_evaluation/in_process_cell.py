@@ -27,7 +27,7 @@ from grasp_learner.learner_core import ORIENTATION, POSITION, PersistentLearner
 from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig
 from grasp_sim.in_process_trial import InProcessTrial
 from grasp_similarity.library import TreeLibrary
-from grasp_vision import medial_axis_tree, silhouette
+from grasp_vision import hold_view, medial_axis_tree, silhouette
 from grasp_vision.camera_model import PinholeCamera
 from grasp_vision.grasp_features import compute
 from grasp_vision.side_view import held_object_min_height, side_view_grade
@@ -272,7 +272,14 @@ class InProcessCell:
         s = self.settings
         x, y, yaw = grasp.in_table((obs.centroid.x, obs.centroid.y), obs.axis_angle)
         grasp_height = max(0.006, 0.5 * obs.centroid.z + s.grasp_offset)
-        side = {}
+        side, held = {}, {}
+
+        def on_hold(sim):
+            if self.grade_trials:
+                side.update(self.side_view())
+            if self.algorithm.hold_view:
+                held.update(self.hold_view())
+
         record = self.driver.run(
             x,
             y,
@@ -283,7 +290,7 @@ class InProcessCell:
             lift_height=s.approach_height,
             hold_time=s.hold_time,
             opening=s.max_opening,
-            on_hold=(lambda sim: side.update(self.side_view())) if self.grade_trials else None,
+            on_hold=on_hold,
         )
         self.trials += 1
         phases = {PHASES[k]: t for k, t in record.phase_start.items() if k in PHASES}
@@ -306,6 +313,13 @@ class InProcessCell:
             v.hold_torque, record.executed_yaw, obs.axis_angle + grasp.direction
         )
         grade = side_view_grade(side['min_height'], grasp_height, v.stable) if side else 0.0
+        hang = (
+            hold_view.hang(held['min_height'], s.approach_height - grasp_height)
+            if held.get('visible')
+            else None
+        )
+        if self.algorithm.hold_view:
+            v = valuation_core.with_hold_view(v, hang, self.algorithm.hang_tolerance)
         if self.grade_trials:
             # a trial stopped on the descent never held anything: no side view, grade 0
             self.trial_log.append(
@@ -319,6 +333,7 @@ class InProcessCell:
                     local=v.stable
                     and v.orientation_penalty > -self.algorithm.orientation_tolerance,
                     min_height=side.get('min_height', float('nan')),
+                    hang=float('nan') if hang is None else hang,
                     aborted=record.aborted,
                     grade=grade,
                     **_truth_of(record),
@@ -340,6 +355,17 @@ class InProcessCell:
         )
         tool = self.kinematics.forward(self.sim.arm_positions())[0]
         visible, min_height = held_object_min_height(image.depth, camera, tool)
+        return {'visible': visible, 'min_height': min_height}
+
+    def hold_view(self):
+        """The hand camera's lowest point of what hangs from the hand (pixels only; the
+        camera's pose as the simulator renders it, as hand_camera/pose gives it)."""
+        image = self.sim.render_hand_camera()
+        c = self.sim.config.hand_camera
+        camera = PinholeCamera(
+            *c.intrinsics(), c.width, c.height, image.camera_position, image.camera_rotation
+        )
+        visible, min_height = hold_view.held_part_min_height(image.depth, camera)
         return {'visible': visible, 'min_height': min_height}
 
     def report(self, out, kind, penalty):

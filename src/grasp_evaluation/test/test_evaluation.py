@@ -122,6 +122,7 @@ def test_valuation_errors_against_the_truth():
         local=True,
         moved_truth_mm=0.5,
         turned_truth_deg=0.5,
+        grade=100.0,
     )
     trials = [
         t,
@@ -129,15 +130,20 @@ def test_valuation_errors_against_the_truth():
         dict(t, local=False),
         dict(t, moved_truth_mm=8.0),
         dict(t, kind='final', held_truth=False),
+        dict(t, grade=40.0),  # held, hanging in the fingers, valued stable
+        dict(t, grade=40.0, stable=False),  # the same, valued not stable
+        dict(t, stable=False),  # held firm, valued not stable
     ]
     e = evaluation.valuation_errors(trials)['box']
     assert e == dict(
-        trials=4,
+        trials=7,
         stable_not_held=1,
-        held_not_stable=0,
+        held_not_stable=2,
+        hanging_valued_stable=1,
+        firm_valued_unstable=1,
         unmoved_valued_moved=1,
         moved_valued_unmoved=1,
-        truly_unmoved=3,
+        truly_unmoved=6,
     )
 
 

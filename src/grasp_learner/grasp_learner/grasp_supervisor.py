@@ -45,9 +45,15 @@ from grasp_learner.supervisor_core import (
     position_torque,
     to_object_frame,
 )
-from grasp_learner.valuation import Valuation, with_side_view
+from grasp_learner.valuation import Valuation, with_hold_view, with_side_view
 from grasp_msgs.action import ExecuteGrasp, LearnGrasp, MoveHandCamera
-from grasp_msgs.msg import GraspValuation, ObjectObservation, SideView, TrialPhase
+from grasp_msgs.msg import (
+    GraspValuation,
+    HeldPartView,
+    ObjectObservation,
+    SideView,
+    TrialPhase,
+)
 from grasp_msgs.srv import (
     ComputeGraspFeatures,
     CreateLearner,
@@ -59,6 +65,7 @@ from grasp_msgs.srv import (
     SelectAction,
     StoreObject,
 )
+from grasp_vision.hold_view import hang
 from grasp_vision.side_view import side_view_grade
 
 USABLE = (ObjectObservation.STATUS_OK, ObjectObservation.STATUS_CUT_BY_BORDER)
@@ -165,6 +172,12 @@ PARAMETERS = (
         'not executed: learned as the failed trial it would be, and the learner chooses again',
     ),
     Parameter('vetoes_max', _A.vetoes_max, 'vetoes per learn_grasp goal at most', '', 0),
+    Parameter(
+        'hold_view',
+        _A.hold_view,
+        'a stable grip whose part the hand camera sees hanging low in the hold is not stable',
+    ),
+    Parameter('hang_tolerance', _A.hang_tolerance, 'below a firm grip, for hold_view', 'm', 0.0),
     # looking and grasping (supervisor_core.TrialSettings)
     Parameter('search_view', _T.search_view, 'x, y, height to look for the object', 'm'),
     Parameter('view_height', _T.view_height, 'above the table for observations', 'm', 0.05),
@@ -198,6 +211,22 @@ PARAMETERS = (
     Parameter('side_view_timeout', 10.0, 'of wall time to wait for the side view', 's', 0.1),
     STORE_URL,
 )
+
+
+def _plain(valuation):
+    """A GraspValuation message's stability and penalties as a ``valuation.Valuation``."""
+    return Valuation(
+        stable=valuation.stable,
+        orientation_penalty=valuation.orientation_penalty,
+        position_penalty=valuation.position_penalty,
+    )
+
+
+def _gate(valuation, gated):
+    """Write a gate's word (``with_side_view``, ``with_hold_view``) into the message."""
+    valuation.stable = gated.stable
+    valuation.orientation_penalty = gated.orientation_penalty
+    valuation.position_penalty = gated.position_penalty
 
 
 class Supervisor(Node):
@@ -243,6 +272,10 @@ class Supervisor(Node):
         self.create_subscription(
             SideView, 'vision/side_view', self._on_side_view, 10, callback_group=group
         )
+        self._hold_trial, self._hold = None, {}  # the trial whose hold the hand camera sees
+        self.create_subscription(
+            HeldPartView, 'vision/held_part', self._on_held_part, 10, callback_group=group
+        )
         c = self.create_client
         self.trigger = c(Trigger, 'hand_camera/trigger', callback_group=group)
         self.side_trigger = c(Trigger, 'side_camera/trigger', callback_group=group)
@@ -273,6 +306,7 @@ class Supervisor(Node):
         self._busy = threading.Lock()
         self._trial = 0
         self.last_grade = -1.0
+        self.last_hang = None
         self._grade_next = False  # grade the next Algorithm 1 trial (hybrid: Kamon's proposal)
         self._strategy, self._start_grade = self.strategy, -1.0
         ActionServer(
@@ -304,13 +338,36 @@ class Supervisor(Node):
             self._cond.notify_all()
 
     def _on_phase(self, msg):
-        """At the end of the hold of a trial to grade, one side-camera image."""
+        """At the end of the hold of a trial to grade, one side-camera image; at the start
+        of the hold (the part has come to rest in the fingers), one hand-camera image for
+        the hold view."""
         if (
             msg.trial_id == self._graded_trial
             and msg.phase == TrialPhase.LOWER
             and self.side_trigger.service_is_ready()
         ):
             self.side_trigger.call_async(Trigger.Request())
+        if msg.trial_id == self._hold_trial and msg.phase in (TrialPhase.HOLD, TrialPhase.LOWER):
+            with self._cond:
+                self._hold[msg.phase] = seconds(msg.header.stamp)
+                self._cond.notify_all()
+            if msg.phase == TrialPhase.HOLD and self.camera_trigger:
+                if self.trigger.service_is_ready():
+                    self.trigger.call_async(Trigger.Request())
+
+    def _on_held_part(self, msg):
+        with self._cond:
+            if self._hold_trial is not None:
+                self._hold.setdefault('views', []).append(msg)
+                self._cond.notify_all()
+
+    def _held_in_hold(self):
+        """The hold views stamped within the hold (between its HOLD and LOWER phases)."""
+        start = self._hold.get(TrialPhase.HOLD)
+        end = self._hold.get(TrialPhase.LOWER, float('inf'))
+        if start is None:
+            return []
+        return [v for v in self._hold.get('views', []) if start <= seconds(v.header.stamp) <= end]
 
     def _on_side_view(self, msg):
         with self._cond:
@@ -364,13 +421,13 @@ class Supervisor(Node):
         result = self._action(self.camera, goal, 'move_hand_camera')
         if not result.success:
             raise Failure(f'camera: {result.message}')
-        if not self.camera_trigger:  # streaming: an image taken once the camera was at rest
-            at_rest = seconds(result.camera_pose.header.stamp)
+        at_rest = seconds(result.camera_pose.header.stamp)
 
-            def seen():
-                last = self._observations[-1].header.stamp if self._observations else None
-                return last is not None and seconds(last) >= at_rest
+        def seen():  # an observation of an image taken once the camera was at rest
+            last = self._observations[-1].header.stamp if self._observations else None
+            return last is not None and seconds(last) >= at_rest
 
+        if not self.camera_trigger:  # streaming
             with self._cond:
                 if not self._cond.wait_for(seen, 10.0):
                     raise Failure('no observation of an image taken after the camera came to rest')
@@ -380,7 +437,10 @@ class Supervisor(Node):
                 count = self._observation_count
             self._call(self.trigger, Trigger.Request(), 'hand_camera/trigger', resend=True)
             with self._cond:
-                if self._cond.wait_for(lambda count=count: self._observation_count > count, 10.0):
+                # not a late one of an earlier image (the hold view's, of the last trial)
+                if self._cond.wait_for(
+                    lambda count=count: self._observation_count > count and seen(), 10.0
+                ):
                     break
             self.get_logger().warning(
                 f'no observation after trigger {attempt + 1}, triggering again'
@@ -448,6 +508,8 @@ class Supervisor(Node):
         goal.grasp.x, goal.grasp.y, goal.grasp.yaw = x, y, yaw
         with self._cond:
             self._graded_trial, self._side_views = (trial_id if graded else None), []
+            self._hold_trial = trial_id if self.algorithm.hold_view else None
+            self._hold = {}
         try:
             result = self._action(self.grasp, goal, 'execute_grasp')
             # a descent stopped by contact holds nothing: no side view to wait for, grade 0
@@ -460,9 +522,17 @@ class Supervisor(Node):
                 ):
                     self.get_logger().warning(f'{trial_id}: no side view of the hold; not graded')
                 views = list(self._side_views)
+            with self._cond:
+                held_part = self._hold_trial is not None and held and TrialPhase.HOLD in self._hold
+                if held_part and not self._cond.wait_for(
+                    lambda: TrialPhase.LOWER in self._hold and self._held_in_hold(),
+                    self.side_view_timeout,
+                ):
+                    self.get_logger().warning(f'{trial_id}: no hand-camera view of the hold')
+                hold_views = [v for v in self._held_in_hold() if v.part_visible]
         finally:
             with self._cond:
-                self._graded_trial = None
+                self._graded_trial, self._hold_trial = None, None
         after = self.observe(obs)
         with self._cond:
             if not self._cond.wait_for(lambda: trial_id in self._valuations, self.timeout):
@@ -475,6 +545,15 @@ class Supervisor(Node):
         if views:
             self.last_grade = side_view_grade(
                 min(v.min_height for v in views), grasp_height, valuation.stable, self.finger_reach
+            )
+        self.last_hang = None
+        if hold_views:  # the tool rose from grasp_height to approach_height for the hold
+            self.last_hang = hang(
+                min(v.min_height for v in hold_views), self.approach_height - grasp_height
+            )
+            _gate(
+                valuation,
+                with_hold_view(_plain(valuation), self.last_hang, self.algorithm.hang_tolerance),
             )
         self.store.add_trial(
             trial_id,
@@ -502,6 +581,7 @@ class Supervisor(Node):
                 'position_penalty': valuation.position_penalty,
                 'centre_of_area': {'x': obs.centroid.x, 'y': obs.centroid.y},
                 'grade': self.last_grade,
+                'hang': self.last_hang,  # m below a firm grip in the hold view, or None
                 # the trial's span on the clock of the header stamps (sim time under /clock):
                 # from its first phase to the view its valuation was made from; in a recording
                 # its phases also carry trial_id
@@ -733,20 +813,7 @@ class Supervisor(Node):
         if kind == 'start':
             self._start_grade = self.last_grade
         if hybrid and self.last_grade >= 0:  # the side camera's word on stability too
-            gated = with_side_view(
-                Valuation(
-                    stable=valuation.stable,
-                    orientation_penalty=valuation.orientation_penalty,
-                    position_penalty=valuation.position_penalty,
-                ),
-                self.last_grade,
-                SUCCESS_GRADE,
-            )
-            valuation.stable = gated.stable
-            valuation.orientation_penalty, valuation.position_penalty = (
-                gated.orientation_penalty,
-                gated.position_penalty,
-            )
+            _gate(valuation, with_side_view(_plain(valuation), self.last_grade, SUCCESS_GRADE))
         return valuation, after, torque
 
     def report(self, out, kind, penalty):

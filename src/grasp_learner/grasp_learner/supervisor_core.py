@@ -220,6 +220,10 @@ class AlgorithmParameters:
     # learns it as the failed trial it would be (the valuation's constant penalty) and
     # chooses again; a vetoed grasp is not a trial (docs/results/finger_veto)
     vetoes_max: int = 12  # vetoes per goal at most; then the learner's grasps are executed
+    hold_view: bool = True  # a grip the wrist calls stable whose part the hand camera sees
+    # hanging lower than a firm grip by more than hang_tolerance during the hold turned in
+    # the fingers: not stable (grasp_vision/hold_view.py; docs/results/hold_view)
+    hang_tolerance: float = 0.008  # m: where Kamon's side-view grade falls to 80
 
     def __post_init__(self):
         if self.hand_on not in HAND_ON:

@@ -114,15 +114,30 @@ def with_side_view(v, grade, success_grade=80.0, params=None):
     firm grip holds it (Kamon's grade under ``success_grade``: it tilted or turned in the
     fingers, which the wrench does not show, as a part that hangs about the grasp line
     pulls with little torque) is not stable; its penalties become the constants."""
-    p = params or ValuationParameters()
     if not v.stable or grade >= success_grade:
         return v
+    return _hanging(v, f'held, but hanging (side view grade {grade:.0f})', params)
+
+
+def with_hold_view(v, hang, tolerance, params=None):
+    """The valuation with the hand camera's view of the hold (``hold_view.hang``: how far
+    the part hangs below a firm grip, m): a grip the wrist calls stable whose part hangs
+    more than ``tolerance`` lower turned in the fingers during the lift, which the wrench
+    does not show; it is not stable, its penalties become the constants. ``hang`` None (no
+    view of the part in the hold) leaves the valuation as it is."""
+    if not v.stable or hang is None or hang <= tolerance:
+        return v
+    return _hanging(v, f'held, but hanging {hang * 1000:.0f} mm low (hand camera)', params)
+
+
+def _hanging(v, message, params):
+    p = params or ValuationParameters()
     return dataclasses.replace(
         v,
         stable=False,
         orientation_penalty=-p.p_const,
         position_penalty=-p.position_const,
-        message=f'held, but hanging (side view grade {grade:.0f})',
+        message=message,
     )
 
 

@@ -75,6 +75,22 @@ def test_the_side_view_can_take_stability_away_but_never_give_it():
     assert with_side_view(dropped, 100.0) == dropped
 
 
+def test_the_hold_view_takes_stability_from_a_part_that_hangs_low():
+    from grasp_learner.valuation import Valuation, with_hold_view
+
+    held = Valuation(stable=True, orientation_penalty=-0.05, position_penalty=-0.02)
+    hanging = with_hold_view(held, 0.046, 0.008)
+    assert not hanging.stable and (hanging.orientation_penalty, hanging.position_penalty) == (
+        -3.0,
+        -3.0,
+    )
+    assert '46 mm' in hanging.message
+    assert with_hold_view(held, 0.004, 0.008) == held  # within the tolerance
+    assert with_hold_view(held, None, 0.008) == held  # the part not in view: no word
+    dropped = Valuation(stable=False, orientation_penalty=-3.0, position_penalty=-3.0)
+    assert with_hold_view(dropped, 0.0, 0.008) == dropped
+
+
 def test_the_view_after_a_trial_counts_whichever_topic_comes_first():
     from grasp_learner.valuation import ABORTED, DONE, PendingTrials
 

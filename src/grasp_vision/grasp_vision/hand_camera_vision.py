@@ -2,7 +2,9 @@
 
 Subscribes hand_camera/{image_raw, camera_info, depth/image_raw} and hand_camera/pose
 (the camera pose for each image's stamp); publishes vision/observation
-(grasp_msgs/ObjectObservation) for every image; serves vision/compute_grasp_features.
+(grasp_msgs/ObjectObservation) for every image and vision/held_part
+(grasp_msgs/HeldPartView: the lowest point of what hangs from the hand, hold_view.py) for
+every image with depth; serves vision/compute_grasp_features.
 Bad images get an observation with a status and a logged warning; the node goes on.
 """
 
@@ -14,9 +16,9 @@ from sensor_msgs.msg import CameraInfo, Image
 
 from grasp_common import node_main, parameters
 from grasp_common.parameters import Parameter
-from grasp_msgs.msg import MedialAxisTree, ObjectObservation
+from grasp_msgs.msg import HeldPartView, MedialAxisTree, ObjectObservation
 from grasp_msgs.srv import ComputeGraspFeatures
-from grasp_vision import grasp_features, medial_axis_tree, silhouette
+from grasp_vision import grasp_features, hold_view, medial_axis_tree, silhouette
 from grasp_vision.camera_model import PinholeCamera
 from grasp_vision.image_messages import (
     StampMatcher,
@@ -26,6 +28,7 @@ from grasp_vision.image_messages import (
 
 _S = silhouette.SilhouetteParameters()
 _F = grasp_features.FingerFootprint()
+_H = hold_view.HoldViewParameters()
 _TREE = {
     name: p.default
     for name, p in inspect.signature(medial_axis_tree.medial_axis_tree).parameters.items()
@@ -101,6 +104,14 @@ PARAMETERS = (
         'm',
         0.0,
     ),
+    Parameter(
+        'hold_view.min_height_above_table',
+        _H.min_height_above_table,
+        'what hangs from the hand is higher (held_part)',
+        'm',
+        0.0,
+    ),
+    Parameter('hold_view.min_pixels', _H.min_pixels, 'fewer: nothing held in view', 'px', 1),
 )
 _SILHOUETTE_NAMES = {
     'method': 'segmentation.method',
@@ -131,6 +142,11 @@ class HandCameraVision(Node):
         self.finger = grasp_features.FingerFootprint(
             values['fingers.inset'], values['fingers.depth'], values['fingers.half_width']
         )
+        self.hold_params = hold_view.HoldViewParameters(
+            table_height=values['table_height'],
+            min_height_above_table=values['hold_view.min_height_above_table'],
+            min_pixels=values['hold_view.min_pixels'],
+        )
         needed = {'rgb', 'info', 'pose'} | ({'depth'} if self.use_depth else set())
         self._matcher = StampMatcher(needed, self._process, self._dropped)
         self._latest = None
@@ -142,6 +158,7 @@ class HandCameraVision(Node):
         ):
             self._matcher.subscribe(self, msg_type, topic, kind)
         self.publisher = self.create_publisher(ObjectObservation, 'vision/observation', 10)
+        self.held_publisher = self.create_publisher(HeldPartView, 'vision/held_part', 10)
         self.create_service(ComputeGraspFeatures, 'vision/compute_grasp_features', self._features)
 
     def _dropped(self, stamp, missing):
@@ -155,6 +172,7 @@ class HandCameraVision(Node):
         obs.header.stamp, obs.header.frame_id = rgb_msg.header.stamp, self.table_frame
         obs.camera_frame_id = rgb_msg.header.frame_id
         obs.camera_pose = entry['pose'].pose
+        depth, camera = None, None
         try:
             rgb = image_to_array(rgb_msg)
             depth = image_to_array(entry['depth']) if 'depth' in entry else None
@@ -180,6 +198,19 @@ class HandCameraVision(Node):
             self._fill(obs, result)
             self._latest = obs
         self.publisher.publish(obs)
+        if depth is not None and camera is not None:
+            self._held_part(obs.header, depth, camera)
+
+    def _held_part(self, header, depth, camera):
+        held = HeldPartView(header=header)
+        try:
+            held.part_visible, held.min_height = hold_view.held_part_min_height(
+                depth, camera, self.hold_params
+            )
+        except ValueError as error:  # logged with the observation's status already
+            held.part_visible, held.min_height = False, 0.0
+            self.get_logger().debug(f'held part: {error}')
+        self.held_publisher.publish(held)
 
     def _fill(self, obs, result):
         obs.centroid_u_px, obs.centroid_v_px = (float(v) for v in result.centroid_px)
