@@ -18,19 +18,25 @@ from grasp_vision.side_view import held_object_min_height
 CATALOG = os.path.join(get_package_share_directory('grasp_sim'), 'objects', 'catalog.yaml')
 
 
-def hold_and_look(dx, force):
+def hold_and_look(dx, force, hand_camera=False):
+    """Grip ledge_bolt ``dx`` off x = 0.5 m with ``force`` and, at the end of the hold,
+    look with the side camera (the lowest point relative to the tool frame) or the hand
+    camera (its lowest point above the table); with the true lowest corner alike."""
     sim = CellSim(SimConfig(catalog_file=CATALOG))
     kinematics = ArmKinematics(PANDA_URDF, 'panda_link0', 'panda_grasptarget')
     object_id = sim.spawn('ledge_bolt', (0.5, 0.0, 0.0))
     seen = {}
 
     def look(s):
-        image = s.render_side_camera()
-        c = s.config.side_camera
-        fx, fy, cx, cy = c.intrinsics()
+        image = s.render_hand_camera() if hand_camera else s.render_side_camera()
+        c = s.config.hand_camera if hand_camera else s.config.side_camera
         camera = PinholeCamera(
-            fx, fy, cx, cy, c.width, c.height, image.camera_position, image.camera_rotation
+            *c.intrinsics(), c.width, c.height, image.camera_position, image.camera_rotation
         )
+        if hand_camera:
+            seen['view'] = held_part_min_height(image.depth, camera)
+            seen['truth'] = pb_lowest(s, object_id)
+            return
         tool = kinematics.forward(s.arm_positions())[0]  # the executor's FK, not sim state
         seen['view'] = held_object_min_height(image.depth, camera, tool)
         seen['truth'] = pb_lowest(s, object_id) - tool[2]
@@ -79,32 +85,9 @@ def test_a_firm_grip_and_a_swinging_one():
     assert swung_height < firm_height - 0.02
 
 
-def hand_hold_view(dx, force):
-    """The hand camera's lowest held point at the end of the hold, and the truth."""
-    sim = CellSim(SimConfig(catalog_file=CATALOG))
-    kinematics = ArmKinematics(PANDA_URDF, 'panda_link0', 'panda_grasptarget')
-    object_id = sim.spawn('ledge_bolt', (0.5, 0.0, 0.0))
-    seen = {}
-
-    def look(s):
-        image = s.render_hand_camera()
-        c = s.config.hand_camera
-        camera = PinholeCamera(
-            *c.intrinsics(), c.width, c.height, image.camera_position, image.camera_rotation
-        )
-        seen['view'] = held_part_min_height(image.depth, camera)
-        seen['truth'] = pb_lowest(s, object_id)
-
-    InProcessTrial(sim, kinematics, object_id).run(
-        0.5 + dx, 0.0, math.pi / 2, gripper_force=force, lift_height=0.2, on_hold=look
-    )
-    sim.close()
-    return seen
-
-
 def test_the_hand_camera_sees_a_part_hang():
-    firm = hand_hold_view(0.0232, 20.0)
-    swung = hand_hold_view(-0.06, 5.0)
+    firm = hold_and_look(0.0232, 20.0, hand_camera=True)
+    swung = hold_and_look(-0.06, 5.0, hand_camera=True)
     print(
         f'\nhand camera: firm {firm["view"]} (true lowest {firm["truth"] * 1000:.1f} mm), '
         f'swung {swung["view"]} (true {swung["truth"] * 1000:.1f} mm)'
