@@ -209,6 +209,13 @@ PARAMETERS = (
     ),
     Parameter('call_timeout', 120.0, 'of wall time for one call', 's', 0.1),
     Parameter('side_view_timeout', 10.0, 'of wall time to wait for the side view', 's', 0.1),
+    Parameter(
+        'hold_view_timeout',
+        2.0,
+        "of wall time after the trial to wait for the hold's hand-camera view (hold_view)",
+        's',
+        0.1,
+    ),
     STORE_URL,
 )
 
@@ -248,6 +255,7 @@ class Supervisor(Node):
         self.strategy = v['strategy']
         self.finger_reach = v['finger_reach']
         self.side_view_timeout = v['side_view_timeout']
+        self.hold_view_timeout = v['hold_view_timeout']
         path = v['store_url'] or default_store_url()
         self.store = Store(path)
         group = ReentrantCallbackGroup()
@@ -526,9 +534,11 @@ class Supervisor(Node):
                 held_part = self._hold_trial is not None and held and TrialPhase.HOLD in self._hold
                 if held_part and not self._cond.wait_for(
                     lambda: TrialPhase.LOWER in self._hold and self._held_in_hold(),
-                    self.side_view_timeout,
-                ):
-                    self.get_logger().warning(f'{trial_id}: no hand-camera view of the hold')
+                    self.hold_view_timeout,
+                ):  # e.g. an image triggered on a busy machine that came after the hold
+                    self.get_logger().warning(
+                        f'{trial_id}: no hand-camera view of the hold; valued by the wrist alone'
+                    )
                 hold_views = [v for v in self._held_in_hold() if v.part_visible]
         finally:
             with self._cond:
