@@ -14,8 +14,8 @@ import os
 
 BEGIN = '<!-- headline results: made by ./cell results from the files named; do not edit -->'
 END = '<!-- end of headline results -->'
-EVAL_TEST = 'docs/results/eval_heldout/test'
-EVAL_TRAIN = 'docs/results/eval_heldout/train'
+EVAL_TEST = 'docs/results/hold_view/test'
+EVAL_TRAIN = 'docs/results/hold_view/train'
 LEARN = 'docs/results/learn_x_linear'
 SOURCES = (EVAL_TEST, EVAL_TRAIN, LEARN)
 
