@@ -364,6 +364,9 @@ class Supervisor(Node):
                     self.trigger.call_async(Trigger.Request())
 
     def _on_held_part(self, msg):
+        if msg.part_visible and not math.isfinite(msg.min_height):
+            self.get_logger().warning(f'held part view rejected: min_height {msg.min_height}')
+            return
         with self._cond:
             if self._hold_trial is not None:
                 self._hold.setdefault('views', []).append(msg)
