@@ -14,8 +14,8 @@ a known value to reach past the first check (a learner that exists, the arm's jo
 
 After every input, every node process of the cell must still run (`crash` otherwise: the
 input is kept in `findings`), and after every interface every node must have beaten within
-`silence` seconds (`hang`). `check_store` then reads the cell's store: every number it
-holds must be finite.
+`silence` seconds, or again within as long a grace after it (`hang`). `check_store` then
+reads the cell's store: every number it holds must be finite.
 """
 
 import importlib
@@ -122,9 +122,22 @@ class Campaign:
     def dead(self):
         return sorted(c.name for c in self.cell.children if c.process.poll() is not None)
 
-    def silent_nodes(self):
+    def silent_nodes(self, grace=None):
         """Nodes on the graph that stopped beating (a beat in another name is not a node:
-        the heartbeat topic itself is fuzzed)."""
+        the heartbeat topic itself is fuzzed) and did not beat again within `grace` seconds
+        (default: the silence itself). The grace tells a hung node from a starved machine:
+        on two loaded cores every process, this observer included, can stall for seconds
+        at once, and then every node beats again; a hung executor does not."""
+        grace = self._health.timeout if grace is None else grace
+        found = self._silent_now()
+        deadline = time.monotonic() + grace
+        while found and time.monotonic() < deadline:
+            time.sleep(0.1)
+            still = {node for node, _ in found}
+            found = [(node, what) for node, what in self._silent_now() if node in still]
+        return found
+
+    def _silent_now(self):
         on_graph = {
             (ns.rstrip('/') + '/' + name) for name, ns in self.node.get_node_names_and_namespaces()
         }
