@@ -42,6 +42,18 @@ PHASES = {
 }
 
 
+def rendered_camera(config, image):
+    """The pinhole model of a camera (`config`: its intrinsics and size) at the pose the
+    simulator rendered `image` from."""
+    return PinholeCamera(
+        *config.intrinsics(),
+        config.width,
+        config.height,
+        image.camera_position,
+        image.camera_rotation,
+    )
+
+
 class Observation:
     """A silhouette dressed as grasp_msgs/ObjectObservation for supervisor_core."""
 
@@ -178,10 +190,7 @@ class InProcessCell:
                 f'camera move stopped {missed:.2f} rad short (the arm met something)'
             )
         image = self.sim.render_hand_camera()
-        c = self.sim.config.hand_camera
-        camera = PinholeCamera(
-            *c.intrinsics(), c.width, c.height, image.camera_position, image.camera_rotation
-        )
+        camera = rendered_camera(self.sim.config.hand_camera, image)
         seen = silhouette.extract(image.rgb, image.depth, camera)
         if not seen.ok:
             raise RuntimeError(f'vision: {seen.message}')
@@ -349,10 +358,7 @@ class InProcessCell:
         """The side camera's minimal height of what hangs from the tool (pixels only; the
         tool pose from the arm's kinematics)."""
         image = self.sim.render_side_camera()
-        c = self.sim.config.side_camera
-        camera = PinholeCamera(
-            *c.intrinsics(), c.width, c.height, image.camera_position, image.camera_rotation
-        )
+        camera = rendered_camera(self.sim.config.side_camera, image)
         tool = self.kinematics.forward(self.sim.arm_positions())[0]
         visible, min_height = held_object_min_height(image.depth, camera, tool)
         return {'visible': visible, 'min_height': min_height}
@@ -361,10 +367,7 @@ class InProcessCell:
         """The hand camera's lowest point of what hangs from the hand (pixels only; the
         camera's pose as the simulator renders it, as hand_camera/pose gives it)."""
         image = self.sim.render_hand_camera()
-        c = self.sim.config.hand_camera
-        camera = PinholeCamera(
-            *c.intrinsics(), c.width, c.height, image.camera_position, image.camera_rotation
-        )
+        camera = rendered_camera(self.sim.config.hand_camera, image)
         visible, min_height = hold_view.held_part_min_height(image.depth, camera)
         return {'visible': visible, 'min_height': min_height}
 

@@ -18,6 +18,8 @@ import dataclasses
 
 import numpy as np
 
+from grasp_vision.side_view import robust_lowest
+
 
 @dataclasses.dataclass
 class HoldViewParameters:
@@ -42,9 +44,10 @@ def held_part_min_height(depth, camera, params=None):
     valid = np.isfinite(depth) & (depth > 0)
     heights = camera.heights_from_depth(np.where(valid, depth, 0.0))
     part = valid & (heights > p.table_height + p.min_height_above_table)
-    if np.count_nonzero(part) < p.min_pixels:
+    lowest = robust_lowest(heights, part, p.low_percentile, p.min_pixels)
+    if lowest is None:
         return False, 0.0
-    return True, float(np.percentile(heights[part], p.low_percentile))
+    return True, lowest
 
 
 def hang(min_height, lift):

@@ -31,11 +31,21 @@ def held_object_min_height(depth, camera, tool_position, params=None):
     tool = np.asarray(tool_position, dtype=float)
     near = np.hypot(points[:, 0] - tool[0], points[:, 1] - tool[1]) < p.radius
     above = points[:, 2] > p.table_height + p.min_height_above_table
-    candidates = points[near & above]
-    if len(candidates) == 0:
+    lowest = robust_lowest(points[:, 2], near & above)
+    if lowest is None:
         return False, 0.0
-    lowest = float(np.percentile(candidates[:, 2], 0.5)) - tool[2]  # robust to a stray pixel
+    lowest -= tool[2]
     return bool(lowest < -p.finger_reach), lowest
+
+
+def robust_lowest(heights, keep, percentile=0.5, min_pixels=1):
+    """The lowest of `heights` (m) where `keep` holds, as their `percentile` (robust to a
+    stray pixel); None when fewer than `min_pixels` are kept. The side view and the hold
+    view both measure a held part by it."""
+    kept = heights[keep]
+    if kept.size < max(1, min_pixels):
+        return None
+    return float(np.percentile(kept, percentile))
 
 
 @dataclasses.dataclass
