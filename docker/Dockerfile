@@ -13,11 +13,14 @@ RUN apt-get update \
       ros-jazzy-rosidl-default-generators ros-jazzy-common-interfaces ros-jazzy-control-msgs \
  && rm -rf /var/lib/apt/lists/*
 # Ubuntu 24.04 refuses system-wide pip installs; pybullet has no cp312 wheel, so pip
-# builds it from source here (minutes). numpy stays the system's (ROS's C extensions
-# are built against it).
+# builds it from source here (minutes). numpy (1.26), scipy, pillow and packaging stay
+# the system's (ROS's C extensions are built against its numpy); every other package is
+# pinned, to the last releases that take numpy 1.26 (pip's resolver, for cp312 against
+# those apt versions: opencv 4.10, scikit-image 0.24) and otherwise to requirements.lock.
 RUN python3 -m venv --system-site-packages /opt/cell-venv \
  && /opt/cell-venv/bin/pip install --no-cache-dir pybullet==3.2.7 ikpy==4.2.1 \
-      'opencv-python-headless<4.11' 'scikit-image<0.25'
+      sympy==1.14.0 mpmath==1.3.0 opencv-python-headless==4.10.0.84 scikit-image==0.24.0 \
+      imageio==2.38.2 lazy-loader==0.6 networkx==3.6.1 tifffile==2026.3.3
 ENV PATH=/opt/cell-venv/bin:$PATH
 WORKDIR /cell
 COPY src /cell/ros_ws/src
