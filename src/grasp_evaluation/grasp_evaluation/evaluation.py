@@ -49,7 +49,7 @@ import numpy as np
 
 from grasp_bringup import headline
 from grasp_evaluation.in_process_cell import InProcessCell
-from grasp_learner.learner_core import POSITION, merged_config
+from grasp_learner.learner_core import ORIENTATION, POSITION, merged_config
 from grasp_learner.strategies import (
     STRATEGIES,
     SUCCESS_GRADE,
@@ -79,6 +79,16 @@ def pose_for(cell, seed, iteration, k):
     )
 
 
+def learner_configs(args):
+    """New learners' settings over learner_core.DEFAULTS (--orientation, --position)."""
+    configs = {
+        kind: value
+        for kind, value in ((ORIENTATION, args.orientation), (POSITION, args.position))
+        if value
+    }
+    return configs or None
+
+
 def run_job(job):
     """All presentations of one strategy and seed in its own cell and store; the rows."""
     strategy, seed, args = job
@@ -90,7 +100,7 @@ def run_job(job):
             object_dirs=args.object_dirs,
             settings=TrialSettings(gripper_force=args.gripper_force),
             algorithm=algorithm_of(args),
-            learner_configs={'position': args.position} if args.position else None,
+            learner_configs=learner_configs(args),
         )
         cell.grade_trials = True
         cell.side_view_stability = strategy == 'hybrid'
@@ -516,6 +526,7 @@ def write_report(rows, args, strategies, seconds):
         f'{args.budget}'
         + f' --strategies {" ".join(strategies)}'
         + ''.join(f' --set {k}={v}' for k, v in sorted(args.algorithm.items()))
+        + (f" --orientation '{json.dumps(args.orientation)}'" if args.orientation else '')
         + (f" --position '{json.dumps(args.position)}'" if args.position else '')
     )
     summary = dict(
@@ -524,6 +535,7 @@ def write_report(rows, args, strategies, seconds):
         minutes=round(seconds / 60, 1),
         budget=args.budget,
         algorithm=dataclasses.asdict(algorithm_of(args)),
+        orientation_learner=merged_config(ORIENTATION, args.orientation),
         position_learner=merged_config(POSITION, args.position),
         objects=len(args.objects),
         seeds=args.seeds,
@@ -919,6 +931,14 @@ def main(argv=None):
         'e.g. --set torque_threshold=0.001 lever_threshold=0.005',
     )
     parser.add_argument(
+        '--orientation',
+        type=json.loads,
+        default=None,
+        metavar='JSON',
+        help="zhang, hybrid: the new orientation learner's settings over learner_core.DEFAULTS, "
+        'e.g. \'{"initial_q": 0.0}\'',
+    )
+    parser.add_argument(
         '--position',
         type=json.loads,
         default=None,
@@ -945,9 +965,10 @@ def main(argv=None):
         return 0
     try:
         args.algorithm = algorithm_settings(args.algorithm)
-        if args.position is not None and not isinstance(args.position, dict):
-            raise ValueError('--position: a JSON object of learner settings')
-        merged_config(POSITION, args.position)
+        for kind, value in ((ORIENTATION, args.orientation), (POSITION, args.position)):
+            if value is not None and not isinstance(value, dict):
+                raise ValueError(f'--{kind}: a JSON object of learner settings')
+            merged_config(kind, value)
     except ValueError as error:
         parser.error(str(error))
     if args.iterations < 1 or args.budget < 1:

@@ -159,6 +159,8 @@ def test_a_short_evaluation_writes_its_report(tmp_path):
             '2',
             '--budget',
             '3',
+            '--orientation',
+            '{"initial_q": -2.0}',
             '--jobs',
             '1',
             '--out',
@@ -184,6 +186,8 @@ def test_a_short_evaluation_writes_its_report(tmp_path):
     summary = json.loads((tmp_path / 'summary.json').read_text())
     assert set(summary['strategies']) == {'zhang', 'centroid'}
     assert summary['strategies']['zhang']['presentations'] == 2
+    assert summary['orientation_learner']['initial_q'] == -2.0
+    assert '--orientation \'{"initial_q": -2.0}\'' in summary['command']
     assert summary['wilcoxon_final_grade'][0]['a'] == 'zhang'
     assert set(summary['first_trial_success_by_presentation']['zhang']) == {'1', '2'}
     assert summary['learning_first_to_last']['zhang']['first_trial']['pairs'] == 1
@@ -201,10 +205,11 @@ def test_bad_arguments_are_refused(tmp_path, capsys):
     assert 'no URDF file' in capsys.readouterr().err
     with pytest.raises(SystemExit):
         evaluation.main(['--iterations', '0'])
-    for position, message in [('[1]', 'a JSON object'), ('{"no_such": 1}', 'no_such')]:
-        with pytest.raises(SystemExit):
-            evaluation.main(['--position', position])
-        assert message in capsys.readouterr().err
+    for option in ('--orientation', '--position'):
+        for value, message in [('[1]', 'a JSON object'), ('{"no_such": 1}', 'no_such')]:
+            with pytest.raises(SystemExit):
+                evaluation.main([option, value])
+            assert message in capsys.readouterr().err
 
 
 def test_algorithm_settings_are_typed_and_checked():
