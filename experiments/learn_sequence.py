@@ -178,7 +178,7 @@ def main():
         type=int,
         default=0,
         help="the orientation learner's rotations: this many, evenly over +-90 deg "
-        "(default: the learner's 13)",
+        "(default: the learner's 7)",
     )
     parser.add_argument(
         '--orientation-initial-q', type=float, default=None, help="a new orientation learner's Q"

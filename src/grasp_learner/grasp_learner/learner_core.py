@@ -41,7 +41,13 @@ DEFAULTS = {
         'dimensions': [[0.0, 0.08, 2, 2]]
         + [[0.0, math.pi, 2, 2]] * 4
         + [[-math.pi / 2, math.pi / 2, 6, 2]],
-        'actions': [[a] for a in np.linspace(-math.pi / 2, math.pi / 2, 13)],
+        # 7 rotations 30 deg apart, one on each knot of phi: every greedy turn keeps the grasp
+        # on the first grasp's lattice (square to the axis, then 30 deg steps), where the
+        # perpendicular stays one action away. With 13 rotations 15 deg apart the ones midway
+        # between knots tie with their neighbours, and a 15 deg-off grip rewarded on a light
+        # ledge left ledge_bolt on the 15 + 30 k lattice, off its one locally optimal grasp
+        # (docs/results/orientation_actions, docs/results/ledge_bolt_misses)
+        'actions': [[a] for a in np.linspace(-math.pi / 2, math.pi / 2, 7)],
         'sarsa': dict(SARSA),
         'mirror': [],
         # Q of a new learner, flat: below a grip that reached the goal (penalties -0.3..0),

@@ -106,8 +106,8 @@ def test_a_new_learner_starts_flat_at_initial_q_and_keeps_to_what_reached_the_go
     values = [learner.sarsa.q_value(state, a) for a in learner.config['actions']]
     assert values == pytest.approx([-1.0] * len(values))
     # one rotation that reached the goal at a small penalty: greedy keeps to it (with Q
-    # starting at 0, above every penalty, it would try the 12 untried rotations first)
-    chosen = learner.config['actions'][6]
+    # starting at 0, above every penalty, it would try every untried rotation first)
+    chosen = learner.config['actions'][len(learner.config['actions']) // 2]
     learner.learn(state, chosen, -0.02, terminal=True)
     assert learner.select(state, greedy=True)[0] == pytest.approx(chosen)
     # a learner created with initial_q 0 starts at 0; the store keeps what it started with
