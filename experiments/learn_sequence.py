@@ -11,6 +11,8 @@ reproducible. Learner settings can be overridden to compare representations
 ``--orientation-theta``: of the four contour angles;
 ``--orientation-actions``: how many rotations; ``--orientation-tolerance``: the local
 criterion's bound; ``--orientation-ties``: the greedy choice among equal values).
+``--trace OBJECT ..`` prints every trial of those objects: the cell's own valuation beside
+the simulator's truth (how far each grip turned and moved the part).
 
 Run: ./cell experiment learn_sequence [--seeds 1 2 3 4] [--jobs 2]
 ``--global-only``: Algorithm 1's final test is the global criterion alone (``optimal_needs_both:
@@ -114,9 +116,11 @@ def run(job):
                 optimal_needs_both=not args.global_only, **algorithm_overrides(args)
             ),
         )
+        cell.grade_trials = bool(args.trace)  # the cell logs every trial with the truth
         try:
             for presentation, name in presented(cell, seed, args):
                 before, started = cell.trials, time.monotonic()
+                logged = len(cell.trial_log)
                 row = dict(
                     seed=seed,
                     presentation=presentation,
@@ -154,9 +158,26 @@ def run(job):
                     f'{row["message"]}',
                     flush=True,
                 )
+                if name in args.trace:
+                    print(trace(seed, name, presentation, cell.trial_log[logged:]), flush=True)
         finally:
             cell.close()
     return rows
+
+
+def trace(seed, name, presentation, trials):
+    """One line per trial of a presentation: what the cell's own valuation said (stable,
+    locally optimal, the signed hold torque in the position learner's frame, the hang) and
+    what the simulator knows (held, how far the grip turned and moved the part)."""
+    lines = [f'  trace seed {seed} {name} #{presentation}:']
+    for t in trials:
+        lines.append(
+            f'    {t["kind"]:11s} stable {int(t["stable"])} local {int(t["local"])} '
+            f'T {1000 * t["torque"]:7.2f} mN m  hang {1000 * t["hang"]:5.1f} mm | truth: '
+            f'held {int(t["held_truth"])} turned {t["turned_truth_deg"]:5.1f} deg '
+            f'moved {t["moved_truth_mm"]:5.1f} mm'
+        )
+    return '\n'.join(lines)
 
 
 def main():
@@ -203,6 +224,14 @@ def main():
         '--global-only',
         action='store_true',
         help='the final test is the global criterion alone (optimal_needs_both: false)',
+    )
+    parser.add_argument(
+        '--trace',
+        nargs='+',
+        default=[],
+        metavar='OBJECT',
+        help="print every trial of these objects' presentations: the cell's own valuation "
+        "beside the simulator's truth",
     )
     parser.add_argument('--jobs', type=int, default=2)
     parser.add_argument('--out', default='/tmp/learn_sequence')
