@@ -44,9 +44,9 @@ DEFAULTS = {
         # 7 rotations 30 deg apart, one on each knot of phi: every greedy turn keeps the grasp
         # on the first grasp's lattice (square to the axis, then 30 deg steps), where the
         # perpendicular stays one action away. With 13 rotations 15 deg apart the ones midway
-        # between knots tie with their neighbours, and a 15 deg-off grip rewarded on a light
-        # ledge left ledge_bolt on the 15 + 30 k lattice, off its one locally optimal grasp
-        # (docs/results/orientation_actions, docs/results/ledge_bolt_misses)
+        # between knots are never strictly greedy: once one 15 deg step had put ledge_bolt's
+        # grasp 15 deg off, greedy 30 deg steps kept it on the 15 + 30 k lattice, off its one
+        # locally optimal grasp (docs/results/orientation_actions, ledge_bolt_misses)
         'actions': [[a] for a in np.linspace(-math.pi / 2, math.pi / 2, 7)],
         'sarsa': dict(SARSA),
         'mirror': [],
