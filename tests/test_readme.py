@@ -108,5 +108,10 @@ def test_headline_results_follow_a_new_eval(tmp_path):
     ]
     (tmp_path / headline.EVAL_TEST / 'presentations.csv').write_text('\n'.join(flipped) + '\n')
     assert headline.refresh(str(tmp_path))
-    train = headline.final_success(str(tmp_path / headline.EVAL_TRAIN))['zhang']
+    train = headline.train_success(str(tmp_path))['zhang']
+    # each strategy's train figure from the first train run that holds it
+    first, second = (headline.final_success(str(tmp_path / d)) for d in headline.EVAL_TRAIN[:2])
+    merged = headline.train_success(str(tmp_path))
+    assert all(merged[s] == first[s] for s in first)
+    assert all(merged[s] == second[s] for s in second if s not in first)
     assert f'`zhang` 0.00 / {train:.2f}' in (tmp_path / 'README.md').read_text()

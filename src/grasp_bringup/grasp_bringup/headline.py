@@ -14,10 +14,12 @@ import os
 
 BEGIN = '<!-- headline results: made by ./cell results from the files named; do not edit -->'
 END = '<!-- end of headline results -->'
-EVAL_TEST = 'docs/results/hold_view/test'
-EVAL_TRAIN = 'docs/results/hold_view/train'
-LEARN = 'docs/results/learn_x_linear'
-SOURCES = (EVAL_TEST, EVAL_TRAIN, LEARN)
+EVAL_TEST = 'docs/results/orientation_actions/test'
+# the train split's runs, the first one's strategies first: a change that touches one
+# strategy is re-run for it alone (the others' code did not change)
+EVAL_TRAIN = ('docs/results/orientation_actions/train', 'docs/results/hold_view/train')
+LEARN = 'docs/results/orientation_actions/learn'
+SOURCES = (EVAL_TEST, *EVAL_TRAIN, LEARN)
 
 
 def _read_csv(path):
@@ -33,6 +35,15 @@ def final_success(directory):
     return {s: sum(v) / len(v) for s, v in by.items()}
 
 
+def train_success(root):
+    """final_success over the EVAL_TRAIN runs: each strategy from the first run that has it."""
+    merged = {}
+    for directory in EVAL_TRAIN:
+        for strategy, value in final_success(os.path.join(root, directory)).items():
+            merged.setdefault(strategy, value)
+    return merged
+
+
 def _summary(directory):
     with open(os.path.join(directory, 'summary.json')) as f:
         return json.load(f)
@@ -41,9 +52,9 @@ def _summary(directory):
 def render(root):
     """The table (with its markers) from the result files under ``root``."""
     lines = [BEGIN, '', '| study | result | source |', '|---|---|---|']
-    test_dir, train_dir = os.path.join(root, EVAL_TEST), os.path.join(root, EVAL_TRAIN)
-    if os.path.isdir(test_dir) and os.path.isdir(train_dir):
-        test, train = final_success(test_dir), final_success(train_dir)
+    test_dir = os.path.join(root, EVAL_TEST)
+    if os.path.isdir(test_dir) and all(os.path.isdir(os.path.join(root, d)) for d in EVAL_TRAIN):
+        test, train = final_success(test_dir), train_success(root)
         summary = _summary(test_dir)
         figures = ', '.join(
             f'`{s}` {test[s]:.2f} / {train[s]:.2f}' for s in summary['strategies'] if s in train
@@ -60,7 +71,9 @@ def render(root):
         lines.append(
             f'| held-out objects: final success, test / train split ({summary["objects"]} '
             f'test objects never tuned on) | {figures}{wilcoxon} | [{EVAL_TEST}]({EVAL_TEST}/'
-            f'report.md) (`{summary["command"]}`, {summary["commit"]}) |'
+            f'report.md) (`{summary["command"]}`, {summary["commit"]}); train: '
+            + ', '.join(f'[{d}]({d}/report.md)' for d in EVAL_TRAIN)
+            + ' |'
         )
     learn_csv = os.path.join(root, LEARN, 'learn.csv')
     if os.path.isfile(learn_csv):
