@@ -79,6 +79,8 @@ PARAMETERS = (
 
 EXIT_UNRESPONSIVE = 3
 
+CATALOG_RETRY = 5.0  # s of steady time without an answer: sim/list_objects is asked again
+
 
 class CellMonitor(Node):
     def __init__(self):
@@ -88,6 +90,7 @@ class CellMonitor(Node):
         self._last_clock = None
         self._clock_at_last_report = None
         self._catalog = []
+        self._asked = 0.0  # steady time of the last catalog request
         self._pending = None
         self._health = HealthBook(self.get_parameter('heartbeat_timeout').value)
         self._rejected_beats = 0
@@ -148,7 +151,14 @@ class CellMonitor(Node):
 
     def _report(self):
         self._clock_executor.spin_once(timeout_sec=0.0)  # the newest /clock, if one came
+        pending = self._pending
+        if pending is not None and time.monotonic() - self._asked > CATALOG_RETRY:
+            # a response lost on the way (a loaded machine: the server's send timed out)
+            # never arrives: forget the request and ask again
+            self._list_objects.remove_pending_request(pending)
+            self._pending = None
         if not self._catalog and self._pending is None and self._list_objects.service_is_ready():
+            self._asked = time.monotonic()
             self._pending = self._list_objects.call_async(ListObjects.Request())
             self._pending.add_done_callback(self._on_catalog)
         names = sorted(
