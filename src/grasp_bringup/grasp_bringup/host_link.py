@@ -250,6 +250,11 @@ class HostLink:
         if self._holder is not None and self._holder.poll() is None:
             self._holder.kill()
             self._holder.wait(10)
+        # the kernel removes the veth pair with the holder's namespace, later on a loaded
+        # machine: the link is gone when stop returns, so that the next one can start
+        deadline = time.monotonic() + 10.0
+        while self.local_device in isolation.interfaces() and time.monotonic() < deadline:
+            time.sleep(0.05)
 
     def __enter__(self):
         return self.start()
