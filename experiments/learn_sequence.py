@@ -10,7 +10,8 @@ reproducible. Learner settings can be overridden to compare representations
 (``--orientation-phi`` and ``--position-x``: intervals,order of the action dimension;
 ``--orientation-theta``: of the four contour angles;
 ``--orientation-actions``: how many rotations; ``--orientation-tolerance``: the local
-criterion's bound; ``--orientation-ties``: the greedy choice among equal values).
+criterion's bound; ``--orientation-ties``, ``--position-ties``: the greedy choice among
+equal values; ``--set NAME=VALUE ..``: Algorithm 1's parameters, as ``./cell eval``'s).
 ``--trace OBJECT ..`` prints every trial of those objects: the cell's own valuation beside
 the simulator's truth (how far each grip turned and moved the part).
 
@@ -32,6 +33,7 @@ import time
 
 import numpy as np
 
+from grasp_evaluation.evaluation import algorithm_settings
 from grasp_evaluation.in_process_cell import InProcessCell, grasp_error
 from grasp_learner.learner_core import DEFAULTS, ORIENTATION, POSITION, SARSA
 from grasp_learner.supervisor_core import AlgorithmParameters
@@ -61,8 +63,9 @@ def learner_configs(args):
     if args.orientation_actions:
         rotations = np.linspace(-math.pi / 2, math.pi / 2, args.orientation_actions)
         configs.setdefault(ORIENTATION, {})['actions'] = [[float(a)] for a in rotations]
-    if args.orientation_ties:
-        configs.setdefault(ORIENTATION, {})['sarsa'] = dict(SARSA, ties=args.orientation_ties)
+    for kind, ties in ((ORIENTATION, args.orientation_ties), (POSITION, args.position_ties)):
+        if ties:
+            configs.setdefault(kind, {})['sarsa'] = dict(SARSA, ties=ties)
     for kind, value in (
         (ORIENTATION, args.orientation_initial_q),
         (POSITION, args.position_initial_q),
@@ -74,9 +77,10 @@ def learner_configs(args):
 
 def algorithm_overrides(args):
     """Algorithm 1's settings given on the command line (the rest: its defaults)."""
-    if args.orientation_tolerance is None:
-        return {}
-    return {'orientation_tolerance': args.orientation_tolerance}
+    overrides = dict(args.algorithm)
+    if args.orientation_tolerance is not None:
+        overrides['orientation_tolerance'] = args.orientation_tolerance
+    return overrides
 
 
 def add_sequence_arguments(parser):
@@ -84,7 +88,9 @@ def add_sequence_arguments(parser):
     parser.add_argument('--seeds', type=int, nargs='+', default=[1, 2, 3, 4])
     parser.add_argument('--objects', nargs='+', default=OBJECTS)
     parser.add_argument('--rounds', type=int, default=3, help='presentations of each object')
-    parser.add_argument('--steps', type=int, default=12, help='steps_max per presentation')
+    parser.add_argument(
+        '--steps', type=int, default=20, help="steps_max per presentation (./cell learn's)"
+    )
 
 
 def presented(cell, seed, args):
@@ -113,7 +119,7 @@ def run(job):
             seed=seed,
             learner_configs=learner_configs(args),
             algorithm=AlgorithmParameters(
-                optimal_needs_both=not args.global_only, **algorithm_overrides(args)
+                **dict({'optimal_needs_both': not args.global_only}, **algorithm_overrides(args))
             ),
         )
         cell.grade_trials = bool(args.trace)  # the cell logs every trial with the truth
@@ -215,6 +221,21 @@ def main():
         "(default: the learner's, random)",
     )
     parser.add_argument(
+        '--position-ties',
+        choices=('random', 'least'),
+        default=None,
+        help="the position learner's greedy choice among equally valued moves "
+        "(default: the learner's, random)",
+    )
+    parser.add_argument(
+        '--set',
+        nargs='+',
+        default=[],
+        metavar='NAME=VALUE',
+        dest='algorithm',
+        help="Algorithm 1's parameters (the supervisor's: docs/parameters.md)",
+    )
+    parser.add_argument(
         '--orientation-tolerance',
         type=float,
         default=None,
@@ -236,6 +257,10 @@ def main():
     parser.add_argument('--jobs', type=int, default=2)
     parser.add_argument('--out', default='/tmp/learn_sequence')
     args = parser.parse_args()
+    try:
+        args.algorithm = algorithm_settings(args.algorithm)
+    except ValueError as error:
+        parser.error(str(error))
     print(
         f'learn sequence {args.objects} x {args.rounds}, at most {args.steps} steps, seeds '
         f'{args.seeds}, '
