@@ -18,7 +18,7 @@ EVAL_TEST = 'docs/results/orientation_actions/test'
 # the train split's runs, the first one's strategies first: a change that touches one
 # strategy is re-run for it alone (the others' code did not change)
 EVAL_TRAIN = ('docs/results/orientation_actions/train', 'docs/results/hold_view/train')
-LEARN = 'docs/results/orientation_actions/learn'
+LEARN = 'docs/results/learn_budget/learn20'
 SOURCES = (EVAL_TEST, *EVAL_TRAIN, LEARN)
 
 
