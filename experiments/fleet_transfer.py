@@ -72,10 +72,12 @@ def run(name, seed, args):
     )
     rclpy.init()
     node = rclpy.create_node('fleet_transfer')
-    job = argparse.Namespace(steps=args.steps, strategy='', use_learned=False)
+    job = argparse.Namespace(
+        steps=args.steps, strategy='', use_learned=False, timeout=args.timeout
+    )
     rows = []
     try:
-        status = learn_job.wait_for_cells(node, 120.0, 2)
+        status = learn_job.wait_for_cells(node, args.timeout, 2)
         if status is None or status.missing:
             raise RuntimeError(f'the fleet did not come up (logs: {out}/cell.log)')
         first, second = poses(seed)
@@ -105,7 +107,15 @@ def main(argv):
     parser = argparse.ArgumentParser(prog='./cell experiment fleet_transfer')
     parser.add_argument('--objects', nargs='+', default=['ledge_5', 'l_shape'])
     parser.add_argument('--seeds', nargs='+', type=int, default=[1, 2, 3, 4, 5])
-    parser.add_argument('--steps', type=int, default=12, help='steps_max per presentation')
+    parser.add_argument(
+        '--steps', type=int, default=20, help="steps_max per presentation (./cell learn's)"
+    )
+    parser.add_argument(
+        '--timeout',
+        type=float,
+        default=120.0,
+        help="s (wall) to wait for the fleet (./cell learn's)",
+    )
     parser.add_argument('--out', default='/tmp/fleet_transfer')
     args = parser.parse_args(argv)
     os.makedirs(args.out, exist_ok=True)
