@@ -33,7 +33,7 @@ import time
 
 import numpy as np
 
-from grasp_evaluation.evaluation import algorithm_settings
+from grasp_evaluation.evaluation import add_algorithm_argument, algorithm_settings
 from grasp_evaluation.in_process_cell import InProcessCell, grasp_error
 from grasp_learner.learner_core import DEFAULTS, ORIENTATION, POSITION, SARSA
 from grasp_learner.supervisor_core import AlgorithmParameters
@@ -227,14 +227,7 @@ def main():
         help="the position learner's greedy choice among equally valued moves "
         "(default: the learner's, random)",
     )
-    parser.add_argument(
-        '--set',
-        nargs='+',
-        default=[],
-        metavar='NAME=VALUE',
-        dest='algorithm',
-        help="Algorithm 1's parameters (the supervisor's: docs/parameters.md)",
-    )
+    add_algorithm_argument(parser)
     parser.add_argument(
         '--orientation-tolerance',
         type=float,

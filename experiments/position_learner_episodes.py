@@ -29,7 +29,7 @@ import time
 
 import numpy as np
 
-from grasp_evaluation.evaluation import algorithm_settings
+from grasp_evaluation.evaluation import add_algorithm_argument, algorithm_settings
 from grasp_evaluation.in_process_cell import InProcessCell
 from grasp_learner.supervisor_core import (
     AlgorithmParameters,
@@ -154,7 +154,7 @@ def main():
     parser.add_argument('--presentations', type=int, default=48)
     parser.add_argument('--budget', type=int, default=5, help='trials per goal at most')
     parser.add_argument('--window', type=int, default=8, help='goals per point of the plot')
-    parser.add_argument('--set', nargs='+', default=[], dest='algorithm', metavar='NAME=VALUE')
+    add_algorithm_argument(parser)
     parser.add_argument(
         '--position',
         type=json.loads,

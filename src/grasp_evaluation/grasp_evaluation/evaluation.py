@@ -875,6 +875,20 @@ def algorithm_settings(pairs):
     return settings
 
 
+def add_algorithm_argument(parser, scope=''):
+    """``--set NAME=VALUE ..`` into ``args.algorithm`` (read it with
+    :func:`algorithm_settings`); ``scope`` starts the help (which strategies it is for)."""
+    parser.add_argument(
+        '--set',
+        nargs='+',
+        default=[],
+        metavar='NAME=VALUE',
+        dest='algorithm',
+        help=f"{scope}Algorithm 1's parameters (the supervisor's: docs/parameters.md), "
+        'e.g. --set torque_threshold=0.001 lever_threshold=0.005',
+    )
+
+
 def main(argv=None):
     from grasp_sim.world_files import DEFAULT_DIR
 
@@ -921,15 +935,7 @@ def main(argv=None):
         help='zhang: the first grasp on the medial axis when the centre of area is off the part, '
         'or always at the centre of area',
     )
-    parser.add_argument(
-        '--set',
-        nargs='+',
-        default=[],
-        metavar='NAME=VALUE',
-        dest='algorithm',
-        help="zhang, hybrid: Algorithm 1's parameters (the supervisor's: docs/parameters.md), "
-        'e.g. --set torque_threshold=0.001 lever_threshold=0.005',
-    )
+    add_algorithm_argument(parser, 'zhang, hybrid: ')
     parser.add_argument(
         '--orientation',
         type=json.loads,
