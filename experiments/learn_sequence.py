@@ -78,6 +78,8 @@ def learner_configs(args):
 def algorithm_overrides(args):
     """Algorithm 1's settings given on the command line (the rest: its defaults)."""
     overrides = dict(args.algorithm)
+    if args.global_only:
+        overrides['optimal_needs_both'] = False
     if args.orientation_tolerance is not None:
         overrides['orientation_tolerance'] = args.orientation_tolerance
     return overrides
@@ -118,9 +120,7 @@ def run(job):
             os.path.join(directory, 'cell.db'),
             seed=seed,
             learner_configs=learner_configs(args),
-            algorithm=AlgorithmParameters(
-                **dict({'optimal_needs_both': not args.global_only}, **algorithm_overrides(args))
-            ),
+            algorithm=AlgorithmParameters(**algorithm_overrides(args)),
         )
         cell.grade_trials = bool(args.trace)  # the cell logs every trial with the truth
         try:

@@ -378,9 +378,9 @@ def main(argv):
     parser.add_argument(
         '--presentations', type=int, default=2, help='times each object is presented'
     )
-    # 20: a fresh cell's first part with its centre of mass off the centre of area needs up
-    # to 17 trials (its position learner knows nothing yet of which way T points); with 12,
-    # ledge_bolt #1 missed in 2 of 4 seeds (docs/results/learn_budget)
+    # 20, not 12: a fresh cell's first part with its centre of mass off the centre of area
+    # can take more than 12 trials while its position learner finds out which way the hold
+    # torque points (docs/results/learn_budget)
     parser.add_argument('--steps', type=int, default=20, help='steps_max per presentation')
     parser.add_argument(
         '--strategy',
