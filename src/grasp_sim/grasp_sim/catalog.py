@@ -113,23 +113,27 @@ def _positive(value, where):
 
 
 def _ledge_boxes(holes, geometry):
-    """Boxes (centre x, length x, y offset, width y) of a ledge with square holes."""
+    """Boxes (centre x, length x, y offset, width y) of a ledge with square holes.
+
+    Two rails the ledge's whole length and, between them, a block before, between and
+    after the holes: the same solid as a row of rail pieces beside each hole, with
+    ``holes + 3`` boxes instead of ``3 holes + 1``. Each box is one more compound child
+    that meets the table and the fingers (a box on a face makes up to four contact
+    points), so fewer boxes make every physics step cheaper; the long faces the fingers
+    close on are one box each, with no seams between pieces.
+    """
     pitch, width, hole = geometry['pitch'], geometry['width'], geometry['hole']
     length = holes * pitch
-    boxes = []
     rail = (width - hole) / 2.0
+    boxes = [(0.0, length, side * (hole + rail) / 2.0, rail) for side in (-1, 1)]
     edges = [-length / 2.0]
     for i in range(holes):
         centre = (i - (holes - 1) / 2.0) * pitch
         edges += [centre - hole / 2.0, centre + hole / 2.0]
     edges.append(length / 2.0)
-    for k in range(0, len(edges), 2):  # solid blocks between the holes
+    for k in range(0, len(edges), 2):  # between the rails: solid blocks between the holes
         a, b = edges[k], edges[k + 1]
-        boxes.append(((a + b) / 2.0, b - a, 0.0, width))
-    for k in range(1, len(edges) - 1, 2):  # side rails beside each hole
-        a, b = edges[k], edges[k + 1]
-        for side in (-1, 1):
-            boxes.append(((a + b) / 2.0, b - a, side * (hole + rail) / 2.0, rail))
+        boxes.append(((a + b) / 2.0, b - a, 0.0, hole))
     return boxes
 
 

@@ -42,6 +42,27 @@ def test_ledge_volume_leaves_out_the_holes():
     assert com == pytest.approx([0, 0, 0.005])
 
 
+@pytest.mark.parametrize('holes', [1, 3, 7])
+def test_ledge_is_its_solid_in_few_boxes(holes):
+    """holes + 3 boxes (each one more compound child, up to four contacts on a face), none
+    overlapping, that cover the ledge's outline except its holes, point for point."""
+    boxes = one([{'type': 'ledge', 'holes': holes, 'material': 'wood'}]).primitives
+    assert len(boxes) == holes + 3
+    length = holes * LEDGE['pitch']
+    xs = np.linspace(-length / 2, length / 2, 6 * holes * 25 + 1)[1:-1] + 1e-6
+    ys = np.linspace(-LEDGE['width'] / 2, LEDGE['width'] / 2, 45)[1:-1] + 1e-6
+    x, y = np.meshgrid(xs, ys)
+    covering = np.zeros(x.shape, int)
+    for box in boxes:
+        (cx, cy, _), (lx, wy, _) = box.xyz, box.size
+        covering += (np.abs(x - cx) < lx / 2) & (np.abs(y - cy) < wy / 2)
+    centres = (np.arange(holes) - (holes - 1) / 2) * LEDGE['pitch']
+    in_hole = np.zeros(x.shape, bool)
+    for c in centres:
+        in_hole |= (np.abs(x - c) < LEDGE['hole'] / 2) & (np.abs(y) < LEDGE['hole'] / 2)
+    assert np.array_equal(covering, (~in_hole).astype(int))
+
+
 def test_two_parts_parallel_axis_and_com():
     obj = one(
         [
