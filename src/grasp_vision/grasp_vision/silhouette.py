@@ -148,31 +148,44 @@ def extract(rgb, depth, camera, params=None):
         return Silhouette(STATUS_BAD_IMAGE, 'depth image size differs from the colour image')
     score, threshold, from_depth = score_image(rgb, depth, camera, params)
     mask = (score > threshold).astype(np.uint8)
+    # The opening and the components on the box of the pixels over the threshold, widened
+    # by the kernel's reach: the same result as on the whole image (nothing outside it is
+    # set, and the opening reaches no farther), at the cost of the object's region only.
+    bu, bv, bw, bh = cv2.boundingRect(mask)
+    if bw == 0:
+        return Silhouette(STATUS_NO_OBJECT, 'no object in the image')
+    pad = params.open_px
+    cu, cv_ = max(bu - pad, 0), max(bv - pad, 0)
+    region = mask[cv_ : min(bv + bh + pad, mask.shape[0]), cu : min(bu + bw + pad, mask.shape[1])]
     kernel = np.ones((params.open_px, params.open_px), np.uint8)
-    mask = cv2.morphologyEx(mask, cv2.MORPH_OPEN, kernel)
-    count, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
+    region = cv2.morphologyEx(region, cv2.MORPH_OPEN, kernel)
+    count, labels, stats, _ = cv2.connectedComponentsWithStats(region, connectivity=8)
     if count <= 1 or stats[1:, cv2.CC_STAT_AREA].max() < params.min_area_px:
         return Silhouette(STATUS_NO_OBJECT, 'no object in the image')
     label = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
-    u0, v0, w, h = (
+    lu, lv, w, h = (
         int(stats[label, k])
         for k in (cv2.CC_STAT_LEFT, cv2.CC_STAT_TOP, cv2.CC_STAT_WIDTH, cv2.CC_STAT_HEIGHT)
     )
-    component = np.zeros(labels.shape, bool)  # its holes lie inside its bounding box
-    component[v0 : v0 + h, u0 : u0 + w] = fill_holes(labels[v0 : v0 + h, u0 : u0 + w] == label)
+    own = fill_holes(labels[lv : lv + h, lu : lu + w] == label)  # holes lie inside its box
+    u0, v0 = lu + cu, lv + cv_
+    component = np.zeros(mask.shape, bool)
+    component[v0 : v0 + h, u0 : u0 + w] = own
     cut = u0 == 0 or v0 == 0 or u0 + w >= camera.width or v0 + h >= camera.height
     result = Silhouette(
         STATUS_CUT_BY_BORDER if cut else STATUS_OK,
         'object cut by the image border' if cut else 'ok',
         mask_px=component,
     )
-    m = cv2.moments(component.astype(np.uint8), binaryImage=True)
-    result.area_px = float(m['m00'])
-    result.centroid_px = (m['m10'] / m['m00'], m['m01'] / m['m00'])
+    # moments of the component's box, moved to the image: sums of integers, exact in float
+    m = cv2.moments(own.astype(np.uint8), binaryImage=True)
+    m00, m10, m01 = m['m00'], m['m10'] + u0 * m['m00'], m['m01'] + v0 * m['m00']
+    result.area_px = float(m00)
+    result.centroid_px = (m10 / m00, m01 / m00)
     result.axis_angle_px = wrap_half_turn(0.5 * math.atan2(2 * m['mu11'], m['mu20'] - m['mu02']))
     result.bbox_px = (u0, v0, w, h)
     contours, _ = cv2.findContours(
-        component.astype(np.uint8), cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE
+        own.astype(np.uint8), cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE, offset=(u0, v0)
     )
     outline = max(contours, key=cv2.contourArea)
     result.contour_px = cv2.approxPolyDP(outline, 1.0, True).reshape(-1, 2).astype(float)
