@@ -89,7 +89,7 @@ def ros_trials(count, real_time_factor=None, arm_command='topic'):
         view.view.x, view.view.y = POSE[0], POSE[1]
         goal = grasp_goal(POSE[0], POSE[1], math.pi / 2, trial_id='bench')
         action(node, camera, view)  # warm-up: first motion from home
-        start = time.monotonic()
+        start, outcomes, stamps = time.monotonic(), [], []
         for _ in range(count):
             call_service(
                 node,
@@ -100,16 +100,20 @@ def ros_trials(count, real_time_factor=None, arm_command='topic'):
             )
             for step in (view, goal, view):
                 result = action(node, camera if step is view else grasp, step)
+                if step is goal:
+                    outcomes.append((result.result_code, result.stalled))
                 if step is view:
                     seen = len(images)
                     call_service(node, trigger, Trigger.Request())
                     spin_until(node, lambda seen=seen: len(images) > seen, 10.0)
+                    stamps.append(images[-1].sec + 1e-9 * images[-1].nanosec)
         elapsed = time.monotonic() - start
         node.destroy_node()
         rclpy.try_shutdown()
         cell.request_stop()
         thread.join(30)
-        return count / elapsed, result
+        # sim time from the first view's image to the last: the trials less one reset
+        return count / elapsed, (stamps[-1] - stamps[0]) / max(count - 0.5, 0.5), outcomes
 
 
 def in_process_trials(count):
@@ -155,7 +159,9 @@ def main():
     )
     args = parser.parse_args()
     plain, sim_seconds = in_process_trials(args.trials)
-    graph, _ = ros_trials(args.trials, args.real_time_factor, args.arm_command)
+    graph, graph_sim_seconds, outcomes = ros_trials(
+        args.trials, args.real_time_factor, args.arm_command
+    )
     print(
         f'grasp trials (view, grasp, view) on ledge_3, {args.trials} each '
         f'(arm_command {args.arm_command}):'
@@ -164,6 +170,8 @@ def main():
     print(f'  through the ROS graph  : {graph:6.3f} trials/s')
     print(f'  ratio graph / plain    : {graph / plain:6.3f}')
     print(f'  sim time per plain trial: {sim_seconds / args.trials:.1f} s')
+    print(f'  sim time per graph trial: {graph_sim_seconds:.1f} s')
+    print(f'  graph grasps (result code, stalled): {outcomes}')
 
 
 if __name__ == '__main__':
