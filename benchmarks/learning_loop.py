@@ -3,10 +3,12 @@ supervisor running Algorithm 1, every trial viewed, valued, learned and committe
 Run: ./cell bench learning_loop [--objects NAME ...] [--steps N]
 
 Prints the job's own figure (trials over the wall time of the learn_grasp goals) and the
-spread of the time between consecutive committed trials, read from the store.
+spread of the time between consecutive committed trials, read from the store, and the
+sim time between their starts (what the simulator had to step through for each).
 """
 
 import argparse
+import json
 import sqlite3
 import sys
 import tempfile
@@ -37,15 +39,23 @@ def main():
             print(f'learning_loop: the learn job failed with {code}', file=sys.stderr)
             return code
         with sqlite3.connect(f'{out}/cell.db') as db:
-            created = np.array(
-                [r[0] for r in db.execute('SELECT created FROM trials ORDER BY id')]
-            )
+            rows = db.execute('SELECT created, record FROM trials ORDER BY id').fetchall()
+    created = np.array([r[0] for r in rows])
+    # sim time: each trial's stamps (its first phase, its valuation), from the record
+    stamps = [json.loads(r[1]).get('stamps') or {} for r in rows]
+    starts = np.array([s.get('start') or np.nan for s in stamps], float)
+    spans = np.array([(s.get('end') or np.nan) - (s.get('start') or np.nan) for s in stamps])
     gaps = np.diff(created)
     print(f'\nwhole learning loop: {len(created)} trials on {", ".join(args.objects)}')
     print(
         f'  between committed trials: median {np.median(gaps):.2f} s, p90 '
         f'{np.percentile(gaps, 90):.2f} s '
         f'({1 / np.median(gaps):.3f} trials/s)'
+    )
+    print(
+        f'  sim time between the starts of consecutive trials: median '
+        f"{np.nanmedian(np.diff(starts)):.1f} s; from a grasp's start to its valuation: "
+        f'median {np.nanmedian(spans):.1f} s'
     )
     print(
         f'  including bring-up and shut-down of the cell: {total:.0f} s, '

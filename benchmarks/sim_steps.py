@@ -3,7 +3,8 @@ share that is pybullet's own stepping, and a fingerprint of every state they pro
 Run: ./cell bench sim_steps [--repeats K] [--against DIR]
 
 Nine grasp trials (ledge_bolt, l_shape, ledge_5; three grasp angles each) by the
-in-process trial driver, seed 3. The fingerprint hashes each step's sim time, wrench,
+in-process trial driver, seed 3, then each part's contact points at rest on the table
+(a step's cost grows with them). The fingerprint hashes each step's sim time, wrench,
 arm joints and object pose: a change meant to make the stepping cheaper without changing
 the physics must leave it equal. ``--against DIR`` runs another version's grasp_sim (DIR
 holds its ``grasp_sim/``, e.g. ``git archive REV src/grasp_sim | tar -x -C /tmp/old``
@@ -61,12 +62,21 @@ def run(version):
                 for value in row:
                     digest.update(np.asarray(value, float).tobytes())
         sim.remove(object_id)
-    wall, steps = time.perf_counter() - start, sim._steps - steps
+    wall, steps, stepped = time.perf_counter() - start, sim._steps - steps, stepping[0]
+    # what a step's cost grows with: the contact points of each part at rest on the table
+    resting = []
+    for name, yaw in TRIALS:
+        object_id = sim.spawn(name, (0.5, 0.02, yaw))
+        for _ in range(240):
+            sim.step()
+        body = sim.objects[object_id].body
+        resting.append(f'{name} {len(pb.getContactPoints(bodyA=body, **sim._pb))}')
+        sim.remove(object_id)
     sim.close()
     return (
         f'{steps} steps in {wall:6.2f} s: {steps / wall:6.0f} steps/s, pybullet stepping '
-        f'{100 * stepping[0] / wall:4.1f} % of it; fingerprint {digest.hexdigest()[:16]} '
-        f'({os.path.dirname(cell_sim.__file__)})'
+        f'{100 * stepped / wall:4.1f} % of it; fingerprint {digest.hexdigest()[:16]}; '
+        f'contact points at rest: {", ".join(resting)} ({os.path.dirname(cell_sim.__file__)})'
     )
 
 
