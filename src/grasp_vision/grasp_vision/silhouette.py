@@ -155,8 +155,9 @@ def extract(rgb, depth, camera, params=None):
     if bw == 0:
         return Silhouette(STATUS_NO_OBJECT, 'no object in the image')
     pad = params.open_px
-    cu, cv_ = max(bu - pad, 0), max(bv - pad, 0)
-    region = mask[cv_ : min(bv + bh + pad, mask.shape[0]), cu : min(bu + bw + pad, mask.shape[1])]
+    left, top = max(bu - pad, 0), max(bv - pad, 0)
+    right, bottom = min(bu + bw + pad, mask.shape[1]), min(bv + bh + pad, mask.shape[0])
+    region = mask[top:bottom, left:right]
     kernel = np.ones((params.open_px, params.open_px), np.uint8)
     region = cv2.morphologyEx(region, cv2.MORPH_OPEN, kernel)
     count, labels, stats, _ = cv2.connectedComponentsWithStats(region, connectivity=8)
@@ -168,7 +169,7 @@ def extract(rgb, depth, camera, params=None):
         for k in (cv2.CC_STAT_LEFT, cv2.CC_STAT_TOP, cv2.CC_STAT_WIDTH, cv2.CC_STAT_HEIGHT)
     )
     own = fill_holes(labels[lv : lv + h, lu : lu + w] == label)  # holes lie inside its box
-    u0, v0 = lu + cu, lv + cv_
+    u0, v0 = left + lu, top + lv
     component = np.zeros(mask.shape, bool)
     component[v0 : v0 + h, u0 : u0 + w] = own
     cut = u0 == 0 or v0 == 0 or u0 + w >= camera.width or v0 + h >= camera.height
