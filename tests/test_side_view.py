@@ -97,6 +97,8 @@ def test_the_hand_camera_sees_a_part_hang():
     assert visible and low == pytest.approx(firm['truth'], abs=0.004)
     assert hang(low, 0.2 - 0.012) < 0.004
     visible, low = swung['view']
-    # it sees the part's side towards the camera: never lower than the truth
-    assert visible and swung['truth'] - 0.002 < low < swung['truth'] + 0.012
+    # it sees the part's side towards the camera: never lower than the truth, and no higher
+    # than one cross-section of the ledge (22 x 10 mm: its diagonal) above it, where the
+    # lowest corner is on the side turned away (the tilt decides how much is hidden)
+    assert visible and swung['truth'] - 0.002 < low < swung['truth'] + math.hypot(0.022, 0.010)
     assert hang(low, 0.2 - 0.012) > 0.1
