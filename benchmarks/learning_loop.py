@@ -61,6 +61,22 @@ def main():
         f'  including bring-up and shut-down of the cell: {total:.0f} s, '
         f'{len(created) / total:.3f} trials/s'
     )
+    # where a trial's sim time goes: each phase to the next, the last to the next trial
+    durations = {}
+    for k, s in enumerate(stamps):
+        phases = sorted((s.get('phases') or {}).items(), key=lambda item: item[1])
+        if k + 1 < len(stamps) and phases and not np.isnan(starts[k + 1]):
+            phases.append(('next trial', starts[k + 1]))
+        for (name, t), (_, following) in zip(phases, phases[1:], strict=False):
+            durations.setdefault(name, []).append(following - t)
+    if durations:
+        print('  sim time of each phase to the next (medians, s; done: to the next trial):')
+        print(
+            '    '
+            + ', '.join(
+                f'{name} {np.median(d):.2f}' for name, d in durations.items() if name != 'idle'
+            )
+        )
     if args.print_span:
         print(f'  committed trials: {len(created)} from {created[0]:.3f} to {created[-1]:.3f}')
     return 0

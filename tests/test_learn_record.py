@@ -1,5 +1,6 @@
 """./cell learn --record: the session's topics in an MCAP file, one valuation per trial."""
 
+import pytest
 from mcap.reader import make_reader
 from rclpy.serialization import deserialize_message
 
@@ -40,6 +41,15 @@ def test_a_recorded_session_holds_one_valuation_per_stored_trial(tmp_path):
         assert end == seconds(valuation.header.stamp) and start < end
         mine = [seconds(p.header.stamp) for p in phases if p.trial_id == trial['trial_id']]
         assert mine and all(start <= t <= end for t in mine)
+        # and the start of each of its phases by name
+        named = trial['stamps']['phases']
+        assert sorted(named.values()) == pytest.approx(sorted(mine), abs=1e-9)
+        for name, t in named.items():
+            assert any(
+                p.phase == getattr(TrialPhase, name.upper()) and seconds(p.header.stamp) == t
+                for p in phases
+                if p.trial_id == trial['trial_id']
+            )
 
 
 def seconds(stamp):

@@ -71,11 +71,35 @@ from grasp_vision.side_view import side_view_grade
 USABLE = (ObjectObservation.STATUS_OK, ObjectObservation.STATUS_CUT_BY_BORDER)
 
 
+PHASE_NAMES = (
+    'idle',
+    'move_above',
+    'descend',
+    'close',
+    'lift',
+    'hold',
+    'lower',
+    'open',
+    'retreat',
+    'done',
+    'aborted',
+)  # TrialPhase's constants, by value
+
+
 def trial_span(phase_stamps, valuation_stamp):
-    """``{'start', 'end'}`` (s): the earliest nonzero phase stamp of a trial (its phases
-    that ran) and its valuation's stamp; start None when no phase ran."""
-    started = [seconds(t) for t in phase_stamps if t.sec or t.nanosec]
-    return {'start': min(started) if started else None, 'end': seconds(valuation_stamp)}
+    """``{'start', 'end', 'phases'}`` (s): the earliest nonzero phase stamp of a trial (its
+    phases that ran), its valuation's stamp, and the start of each phase that ran by name
+    (``PHASE_NAMES``); start None when no phase ran."""
+    phases = {
+        PHASE_NAMES[k]: seconds(t)
+        for k, t in enumerate(phase_stamps)
+        if (t.sec or t.nanosec) and k < len(PHASE_NAMES)
+    }
+    return {
+        'start': min(phases.values()) if phases else None,
+        'end': seconds(valuation_stamp),
+        'phases': phases,
+    }
 
 
 class Failure(Exception):
