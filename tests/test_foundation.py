@@ -36,7 +36,12 @@ def status_listener(node):
 
 def cell_ready(latest):
     msg = latest.get('msg')
-    return msg is not None and msg.clock_running and bool(msg.catalog) and not msg.missing
+    return (
+        msg is not None
+        and (msg.clock_running or msg.sim_paused)
+        and bool(msg.catalog)
+        and not msg.missing
+    )
 
 
 def test_tests_run_isolated():

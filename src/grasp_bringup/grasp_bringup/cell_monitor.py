@@ -1,7 +1,8 @@
 """cell_monitor: reports which nodes of the cell are alive, answering, and whether sim time runs.
 
 Publishes grasp_msgs/CellStatus on ``cell/status`` (latched) every ``period`` seconds of
-wall time (a stopped /clock must not stop the report), and asks the simulator's
+wall time (a stopped /clock must not stop the report; a simulator paused while idle says
+so on ``sim/paused``), and asks the simulator's
 ``sim/list_objects`` for the catalog it offers. It watches every node's heartbeat
 (``/cell/heartbeat``, sent by grasp_common.node_main): a node still on the graph whose beats
 stop, or one of whose threads stops running, is reported as unresponsive and, with
@@ -17,6 +18,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile
 from rosgraph_msgs.msg import Clock as ClockMsg
+from std_msgs.msg import Bool
 
 from grasp_common import node_main, parameters
 from grasp_common.heartbeat import TOPIC as HEARTBEAT_TOPIC
@@ -106,6 +108,13 @@ class CellMonitor(Node):
         self._clock_executor = SingleThreadedExecutor(context=self.context)
         self._clock_executor.add_node(self._clock_node)
         self.create_subscription(Heartbeat, HEARTBEAT_TOPIC, self._on_heartbeat, 50)
+        self._sim_paused = False  # a paused simulator (pause_when_idle) stops /clock
+        self.create_subscription(
+            Bool,
+            'sim/paused',
+            self._on_sim_paused,
+            QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL),
+        )
         self._publisher = self.create_publisher(
             CellStatus,
             'cell/status',
@@ -131,6 +140,9 @@ class CellMonitor(Node):
 
     def _on_clock(self, msg):
         self._last_clock = msg.clock.sec + msg.clock.nanosec * 1e-9
+
+    def _on_sim_paused(self, msg):
+        self._sim_paused = bool(msg.data)
 
     def _on_heartbeat(self, msg):
         reason = self._health.record(msg.node, msg.threads, msg.silent, time.monotonic())
@@ -185,6 +197,7 @@ class CellMonitor(Node):
             self._last_clock is not None and self._last_clock != self._clock_at_last_report
         )
         self._clock_at_last_report = self._last_clock
+        msg.sim_paused = self._sim_paused
         msg.catalog = self._catalog
         self._publisher.publish(msg)
         if msg.missing != self._last_missing:

@@ -47,7 +47,11 @@ def wait_for_cell(node, timeout, namespace=''):
     node.create_subscription(CellStatus, topic, lambda m: latest.update(msg=m), qos)
     spin_until(
         node,
-        lambda: 'msg' in latest and not latest['msg'].missing and latest['msg'].clock_running,
+        lambda: (
+            'msg' in latest
+            and not latest['msg'].missing
+            and (latest['msg'].clock_running or latest['msg'].sim_paused)
+        ),
         timeout,
     )
     return latest.get('msg')

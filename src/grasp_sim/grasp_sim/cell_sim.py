@@ -197,6 +197,46 @@ class TrajectoryWatch:
         return None
 
 
+class IdleWatch:
+    """When a simulator may stop stepping: once nothing has been commanded and nothing has
+    moved more than ``tolerance`` (m or rad, any coordinate of the world's state) for
+    ``pause_after`` s of sim time (0: never). A simulator paused this way still renders,
+    answers and takes commands; the next command steps it on.
+
+    Stepping a world at rest only advances the clock. While the other nodes of a learning
+    cell compute (vision, learners, the store) the simulator stepped on at full speed:
+    9 s of sim time between two trials whose motions take under 1 s of it
+    (docs/results/profile/), physics that cost a core and sensor streams that every
+    subscriber took in. ``pause_after`` must cover the longest wait in sim time a client
+    makes with no command running (the executor stands still 0.3 s after a lift and then
+    holds for the goal's hold_time: 1.1 s by default).
+
+    Rest is judged by displacement, not by speed: a part resting on the table can report
+    a steady angular speed of a few mrad/s (the contact solver's) while its pose stays the
+    same to 1e-9."""
+
+    def __init__(self, pause_after, tolerance=1e-4):
+        self.pause_after, self.tolerance = pause_after, tolerance
+        self.quiet_since = None  # sim time since which nothing moved and nothing came
+        self._reference = None  # the state then
+
+    def update(self, now, quiet, state=None):
+        """True when the simulator may pause at sim time ``now``. ``quiet``: no command
+        came since the last update and none runs; ``state()``: the world's coordinates
+        (joint positions, object poses), called only when quiet."""
+        if self.pause_after <= 0 or not quiet:
+            self.quiet_since = self._reference = None
+            return False
+        current = np.asarray(state(), dtype=float) if state is not None else np.zeros(0)
+        if (
+            self.quiet_since is None
+            or current.shape != self._reference.shape
+            or (current.size and float(np.max(np.abs(current - self._reference))) > self.tolerance)
+        ):
+            self.quiet_since, self._reference = now, current
+        return now - self.quiet_since >= self.pause_after - 1e-9
+
+
 class CellSim:
     """One pybullet world; every method runs in the caller's thread (guard it with a lock)."""
 
@@ -341,6 +381,21 @@ class CellSim:
             if force > self.config.reflex_force + self._reflex_base:
                 self.stop()
                 self.reflexes.append((self.time, float(force)))
+
+    def motion_planned(self):
+        """True while the arm follows a trajectory that has not ended."""
+        return self.trajectory is not None and self.time < self.trajectory.end_time
+
+    def rest_state(self):
+        """The world's coordinates for telling rest from motion: the arm and finger joint
+        positions (rad, m), then each object's position (m) and orientation quaternion."""
+        joints = pb.getJointStates(self.arm, self.arm_joints + self.finger_joints, **self._pb)
+        state = [j[0] for j in joints]
+        for obj in self.objects.values():
+            position, orientation = pb.getBasePositionAndOrientation(obj.body, **self._pb)
+            state.extend(position)
+            state.extend(orientation)
+        return state
 
     def stop(self):
         """Hold the arm where it is (what an empty trajectory means to

@@ -7,6 +7,12 @@ joint_trajectory_controller does); serves the gripper_controller/gripper_cmd act
 sim-only services sim/{spawn,remove,reset}_object, sim/get_object_state (ground truth,
 for tests and evaluation) and sim/list_objects. Physics runs in the main thread; ROS
 callbacks run in an executor thread and touch the simulator only under a lock.
+
+With ``pause_when_idle`` > 0 the physics stops once nothing has been commanded and
+everything has been at rest for that long (sim time; ``cell_sim.IdleWatch``): /clock and
+the sensor streams stop with it, triggered cameras still render, and the next command
+(a trajectory, a gripper goal, a spawn, remove or reset) steps it on. ``sim/paused``
+(std_msgs/Bool, latched) says which.
 """
 
 import collections
@@ -24,9 +30,10 @@ from grasp_executor.grasp_plan import quaternion_from_matrix
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.node import Node
-from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, Image, JointState
+from std_msgs.msg import Bool
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory
 
@@ -34,7 +41,14 @@ from grasp_common import interfaces, node_main, parameters
 from grasp_common.parameters import Parameter
 from grasp_common.stamps import seconds
 from grasp_msgs.srv import GetObjectState, ListObjects, RemoveObject, ResetObject, SpawnObject
-from grasp_sim.cell_sim import CellSim, GripperWatch, SimConfig, SimError, TrajectoryWatch
+from grasp_sim.cell_sim import (
+    CellSim,
+    GripperWatch,
+    IdleWatch,
+    SimConfig,
+    SimError,
+    TrajectoryWatch,
+)
 
 
 def to_time(t):
@@ -135,6 +149,22 @@ PARAMETERS = (
     Parameter('time_step', _D.time_step, 'of sim time per physics step', 's', 1e-4, 0.05),
     Parameter('solver_iterations', _D.solver_iterations, 'contact solver iterations', '', 1),
     Parameter('real_time_factor', 0.0, 'sim s per wall s; 0: as fast as possible', '', 0.0),
+    Parameter(
+        'pause_when_idle',
+        0.0,
+        'of sim time with no command and everything at rest, after which the physics '
+        'pauses until the next command; 0: never (it must cover the longest wait in sim '
+        "time a client makes with no command running: the executor's still time and hold)",
+        's',
+        0.0,
+    ),
+    Parameter(
+        'rest_tolerance',
+        1e-4,
+        'a world whose joints and objects move less than this in pause_when_idle is at rest',
+        'm, rad',
+        1e-9,
+    ),
     Parameter('arm_urdf', '', "the arm's URDF; empty: pybullet_data's Franka Panda"),
     Parameter(
         'reflex_force',
@@ -226,6 +256,10 @@ class SimNode(Node):
         self.trajectory_type, trajectory_package = types['FollowJointTrajectory']
         self.config = self._config(values)
         self.real_time_factor = values['real_time_factor']
+        self.idle = IdleWatch(values['pause_when_idle'], values['rest_tolerance'])
+        self._commanded = False  # a command came since the loop last looked (under the lock)
+        self._wake = threading.Event()  # a command or a trigger for a paused loop
+        self.paused = False
         self.table_frame = values['table_frame']
         self.ft_frame = values['ft_frame']
         self.ft_rate = values['ft_rate']
@@ -249,6 +283,10 @@ class SimNode(Node):
         self._callbacks = ReentrantCallbackGroup()
         sensor_qos = QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE)
         self.clock_pub = self.create_publisher(Clock, '/clock', 10)
+        self.paused_pub = self.create_publisher(
+            Bool, 'sim/paused', QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        )
+        self.paused_pub.publish(Bool(data=False))
         self.joint_pub = self.create_publisher(JointState, 'joint_states', 10)
         self.wrench_pub = self.create_publisher(
             WrenchStamped, 'force_torque_sensor_broadcaster/wrench', 200
@@ -336,7 +374,6 @@ class SimNode(Node):
     # ------------------------------------------------------------ the loop
     def run(self):
         """Step the physics and publish, until shutdown."""
-        next_joint = next_ft = next_clock = 0.0
         self._reflexes_logged = len(self.sim.reflexes)
         wall_start, sim_start = time.monotonic(), self.sim.time
         # This loop holds the GIL but for pybullet's steps. The ROS threads (services, the
@@ -345,41 +382,15 @@ class SimNode(Node):
         # after each step gave it to them too, but made the loop give up its core to the
         # other nodes' processes at every step (measured: docs/results/profile/).
         sys.setswitchinterval(GIL_SWITCH_INTERVAL)
+        published = {}  # stream -> sim time it was last published at
         while rclpy.ok():
             node_main.beat('loop')
             with self.lock:
-                self.sim.step()
-                now = self.sim.time
-                self._check_gripper(now)
-                self._check_trajectory(now)
-                if len(self.sim.reflexes) > self._reflexes_logged:
-                    self._reflexes_logged = len(self.sim.reflexes)
-                    self.get_logger().warning(
-                        'collision reflex: the arm stopped, %.0f N on the hand'
-                        % self.sim.reflexes[-1][1]
-                    )
-                stamp = None  # made only for a step that publishes: most steps do not
-                if now + 1e-9 >= next_clock:
-                    next_clock = now + 1.0 / self.clock_rate
-                    stamp = to_time(now)
-                    self.clock_pub.publish(Clock(clock=stamp))
-                if now + 1e-9 >= next_ft:
-                    next_ft = now + 1.0 / self.ft_rate
-                    stamp = stamp or to_time(now)
-                    self._publish_wrench(stamp)
-                if now + 1e-9 >= next_joint:
-                    next_joint = now + 1.0 / self.joint_state_rate
-                    stamp = stamp or to_time(now)
-                    self._publish_joints(stamp)
-                for name, cam in self.cameras.items():
-                    streaming = cam['config'].rate > 0 and now + 1e-9 >= cam['next']
-                    if streaming or cam['triggers']:
-                        if streaming:
-                            cam['next'] = now + 1.0 / cam['config'].rate
-                        stamp = stamp or to_time(now)
-                        self._publish_camera(name, cam, stamp)
-                        while cam['triggers']:
-                            cam['triggers'].popleft().set()
+                paused = self._pause_or_step(published)
+            if paused:
+                self._wake.wait(0.01)
+                self._wake.clear()
+                continue
             self.lock.yield_to_waiters()
             if self.real_time_factor > 0:
                 ahead = (self.sim.time - sim_start) / self.real_time_factor - (
@@ -387,6 +398,77 @@ class SimNode(Node):
                 )
                 if ahead > 0:
                     time.sleep(ahead)
+
+    def _quiet(self):
+        """Nothing commanded since the last look, and no goal or motion running."""
+        commanded, self._commanded = self._commanded, False
+        return not (
+            commanded
+            or self._gripper_goal is not None
+            or self._trajectory_goal is not None
+            or self.sim.motion_planned()
+        )
+
+    def _pause_or_step(self, published):
+        """One pass of the loop under the lock: a physics step and what it publishes, or,
+        paused, only the triggered images; True when paused."""
+        now = self.sim.time
+        if self.idle.update(now, self._quiet(), self.sim.rest_state):
+            if not self.paused:  # the streams' last samples at the time the clock stops at
+                self.paused = True
+                self._publish_streams(now, published, force=True)
+                self.paused_pub.publish(Bool(data=True))
+            self._publish_cameras(now, None, streaming=False)
+            return True
+        if self.paused:
+            self.paused = False
+            self.paused_pub.publish(Bool(data=False))
+        self.sim.step()
+        now = self.sim.time
+        self._check_gripper(now)
+        self._check_trajectory(now)
+        if len(self.sim.reflexes) > self._reflexes_logged:
+            self._reflexes_logged = len(self.sim.reflexes)
+            self.get_logger().warning(
+                'collision reflex: the arm stopped, %.0f N on the hand' % self.sim.reflexes[-1][1]
+            )
+        stamp = self._publish_streams(now, published)
+        self._publish_cameras(now, stamp, streaming=True)
+        return False
+
+    def _publish_streams(self, now, published, force=False):
+        """/clock, wrench and joint states, each when its period has passed since it was
+        last published (``force``: unless it was published at ``now``); the stamp made, or
+        None (made only for a step that publishes: most steps do not)."""
+        stamp = None
+        for name, rate, publish in (
+            ('clock', self.clock_rate, lambda t: self.clock_pub.publish(Clock(clock=t))),
+            ('wrench', self.ft_rate, self._publish_wrench),
+            ('joints', self.joint_state_rate, self._publish_joints),
+        ):
+            last = published.get(name)
+            due = last is None or now + 1e-9 >= last + 1.0 / rate
+            if due or (force and now > last + 1e-9):
+                published[name] = now
+                stamp = stamp or to_time(now)
+                publish(stamp)
+        return stamp
+
+    def _publish_cameras(self, now, stamp, streaming):
+        for name, cam in self.cameras.items():
+            due = streaming and cam['config'].rate > 0 and now + 1e-9 >= cam['next']
+            if due or cam['triggers']:
+                if due:
+                    cam['next'] = now + 1.0 / cam['config'].rate
+                stamp = stamp or to_time(now)
+                self._publish_camera(name, cam, stamp)
+                while cam['triggers']:
+                    cam['triggers'].popleft().set()
+
+    def _command(self):
+        """A command came (under the lock): a paused simulator steps on."""
+        self._commanded = True
+        self._wake.set()
 
     def _publish_wrench(self, stamp):
         force, torque = self.sim.wrench()
@@ -435,6 +517,7 @@ class SimNode(Node):
         """Software trigger: one image at the next physics step (as trigger-mode cameras do)."""
         done = threading.Event()
         self.cameras[name]['triggers'].append(done)
+        self._wake.set()  # a paused simulator renders it too
         response.success = done.wait(10.0)
         response.message = 'image published' if response.success else 'timed out'
         return response
@@ -444,9 +527,11 @@ class SimNode(Node):
         if not msg.points:
             with self.lock:  # an empty trajectory stops the arm where it is
                 self.sim.stop()
+                self._command()
             return
         try:
             with self.lock:
+                self._command()
                 self._follow(msg)
         except (SimError, ValueError, TypeError, IndexError) as error:
             self.get_logger().error(f'trajectory rejected: {error}')
@@ -496,6 +581,7 @@ class SimNode(Node):
             goal_handle.abort()
             return Result(error_code=Result.INVALID_JOINTS, error_string=why)
         with self.lock:
+            self._command()
             try:
                 self._follow(request.trajectory)
             except (SimError, ValueError, TypeError, IndexError) as error:
@@ -566,6 +652,7 @@ class SimNode(Node):
     def _gripper_execute(self, goal_handle):
         command = goal_handle.request.command
         with self.lock:
+            self._command()
             if self._gripper_goal is not None:
                 self._gripper_goal.canceled = True
                 self._gripper_goal.done.set()
@@ -621,6 +708,7 @@ class SimNode(Node):
         pose = None if request.random_pose else (request.pose.x, request.pose.y, request.pose.yaw)
         try:
             with self.lock:
+                self._command()
                 response.object_id = self.sim.spawn(request.name, pose)
             response.success, response.message = True, f'spawned {request.name}'
         except SimError as error:
@@ -631,6 +719,7 @@ class SimNode(Node):
     def _remove(self, request, response):
         try:
             with self.lock:
+                self._command()
                 self.sim.remove(request.object_id)
             response.success, response.message = True, f'removed {request.object_id}'
         except SimError as error:
@@ -641,6 +730,7 @@ class SimNode(Node):
         pose = None if request.random_pose else (request.pose.x, request.pose.y, request.pose.yaw)
         try:
             with self.lock:
+                self._command()
                 x, y, yaw = self.sim.place(request.object_id, pose)
             response.pose.header.frame_id = self.table_frame
             response.pose.x, response.pose.y, response.pose.yaw = x, y, yaw
