@@ -87,10 +87,12 @@ def ros_trials(count, real_time_factor=None, arm_command='topic'):
         grasp.wait_for_server(timeout_sec=60)
         view = MoveHandCamera.Goal(height=0.40)
         view.view.x, view.view.y = POSE[0], POSE[1]
-        goal = grasp_goal(POSE[0], POSE[1], math.pi / 2, trial_id='bench')
         action(node, camera, view)  # warm-up: first motion from home
         start, outcomes, stamps = time.monotonic(), [], []
-        for _ in range(count):
+        for k in range(count):
+            # a trial_id of its own: the executor answers a goal equal to one it ran under
+            # the same id from its record, without moving
+            goal = grasp_goal(POSE[0], POSE[1], math.pi / 2, trial_id=f'bench-{k}')
             call_service(
                 node,
                 reset,
@@ -112,8 +114,11 @@ def ros_trials(count, real_time_factor=None, arm_command='topic'):
         rclpy.try_shutdown()
         cell.request_stop()
         thread.join(30)
-        # sim time from the first view's image to the last: the trials less one reset
-        return count / elapsed, (stamps[-1] - stamps[0]) / max(count - 0.5, 0.5), outcomes
+        # sim time per trial: from one trial's first view to the next trial's (one reset
+        # between them); with one trial, its two views
+        first = stamps[::2]
+        per_trial = (first[-1] - first[0]) / (count - 1) if count > 1 else stamps[-1] - stamps[0]
+        return count / elapsed, per_trial, outcomes
 
 
 def in_process_trials(count):
