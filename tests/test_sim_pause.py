@@ -1,7 +1,7 @@
 """The simulator with pause_when_idle: a world at rest with nothing commanded stops the
-clock and the sensor streams, says so on sim/paused and in the monitor's cell/status,
-still renders a triggered image (stamped at the stopped time), and steps on at the next
-command."""
+clock and the sensor streams (repeating its last instant for a late subscriber), says so
+on sim/paused and in the monitor's cell/status, still renders a triggered image (stamped
+at the stopped time), and steps on at the next command."""
 
 import os
 
@@ -49,13 +49,25 @@ def test_an_idle_simulator_pauses_renders_and_steps_on_at_a_command(cell, ros_no
     ]
     for kind, topic, callback, qos in subscriptions:
         ros_node.create_subscription(kind, topic, callback, qos)
-    assert spin_until(ros_node, lambda: seen['paused'] is True and seen['joints'], 60.0)
+    assert spin_until(ros_node, lambda: seen['paused'] is True, 60.0)  # idle from the start
     assert spin_until(ros_node, lambda: seen['status'] and seen['status'].sim_paused, 30.0)
+    # a spawn steps it on: the part falls onto the table, comes to rest, and it pauses again
+    before = len(said)
+    object_id = testing.spawn_object(ros_node, 'ledge_3')
+    assert spin_until(ros_node, lambda: said[before:] == [False, True], 60.0), said
+    assert seen['joints'] is not None
     stopped = seen['clock']
     spin_until(ros_node, lambda: False, 0.5)  # half a second of wall time: the clock stands
     assert seen['clock'] == stopped and seen['paused'] is True
     # the joint states' last sample is at the time the clock stopped at
     assert seconds(seen['joints'].header.stamp) == pytest.approx(stopped, abs=1e-9)
+    # and a subscriber that comes now gets that instant too (repeated in wall time)
+    late = {}
+    ros_node.create_subscription(
+        JointState, 'joint_states', lambda m: late.update(stamp=seconds(m.header.stamp)), 10
+    )
+    assert spin_until(ros_node, lambda: 'stamp' in late, 30.0)
+    assert late['stamp'] == pytest.approx(stopped, abs=1e-9)
 
     trigger = ros_node.create_client(Trigger, 'hand_camera/trigger')
     assert trigger.wait_for_service(timeout_sec=30.0)
@@ -80,3 +92,4 @@ def test_an_idle_simulator_pauses_renders_and_steps_on_at_a_command(cell, ros_no
     assert moved['panda_joint1'] == pytest.approx(goal[0], abs=0.01)
     # paused no sooner than 0.3 s of sim time after the motion's end
     assert seen['clock'] >= stopped + 0.4 + 0.3 - 0.05
+    testing.remove_object(ros_node, object_id)

@@ -302,8 +302,11 @@ class GraspExecutor(Node):
         if not np.all(np.isfinite(q)):
             self.get_logger().warning('joint_states with NaN rejected')
             return
+        stamp = seconds(msg.header.stamp)
         with self._joint_lock:
-            self._joint_history.append((seconds(msg.header.stamp), q))
+            if self._joint_history and self._joint_history[-1][0] == stamp:
+                return  # the same instant again (a paused simulator repeats it)
+            self._joint_history.append((stamp, q))
             if all(n in index for n in self.finger_joints):
                 self._gap = self.finger_position.opening(
                     sum(msg.position[index[n]] for n in self.finger_joints)
@@ -488,9 +491,28 @@ class GraspExecutor(Node):
             f'{what} (settling)',
         )
         if still > 0:
-            self._sleep(
-                max(0.0, still - (self.now() - ended)), goal_handle, f'{what} (standing still)'
+            remaining = still - (self.now() - ended)
+            self.hold(goal_q, remaining, goal_handle, f'{what} (standing still)')
+
+    def hold(self, goal_q, duration, goal_handle, what):
+        """Stand at ``goal_q`` (the last motion's goal) for ``duration`` s of sim time, as a
+        trajectory: its first point at time 0 is the controller's setpoint itself (no
+        motion on joint_trajectory_controller), the second the same at ``duration``. The
+        arm does what it did standing after the motion; the controller knows it is
+        commanded (a simulator with pause_when_idle steps on)."""
+        if duration <= 0:
+            return
+        msg = JointTrajectory(joint_names=list(self.kinematics.joint_names))
+        for t in (0.0, duration):
+            msg.points.append(
+                JointTrajectoryPoint(
+                    positions=[float(x) for x in goal_q],
+                    velocities=[0.0] * len(goal_q),
+                    time_from_start=Duration(seconds=float(t)).to_msg(),
+                )
             )
+        self._send_trajectory(msg, goal_handle, what)
+        self._sleep(duration, goal_handle, what)
 
     def _send_trajectory(self, msg, goal_handle, what):
         """Send a planned motion by ``arm_command``: published (None), or as a
@@ -703,7 +725,7 @@ class GraspExecutor(Node):
             phase(P.LIFT)
             self.move_joints(lifted, goal_handle, 'lift', still=self.timing.still_before_hold)
             phase(P.HOLD)
-            self._sleep(goal.hold_time, goal_handle, 'hold')
+            self.hold(lifted, goal.hold_time, goal_handle, 'hold')
             phase(P.LOWER)
             self.move_joints(at, goal_handle, 'lower')
             phase(P.OPEN)

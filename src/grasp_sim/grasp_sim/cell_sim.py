@@ -207,9 +207,11 @@ class IdleWatch:
     cell compute (vision, learners, the store) the simulator stepped on at full speed:
     9 s of sim time between two trials whose motions take under 1 s of it
     (docs/results/profile/), physics that cost a core and sensor streams that every
-    subscriber took in. ``pause_after`` must cover the longest wait in sim time a client
-    makes with no command running (the executor stands still 0.3 s after a lift and then
-    holds for the goal's hold_time: 1.1 s by default).
+    subscriber took in. ``pause_after`` must cover every wait in sim time a client makes
+    with no command running: the executor commands its still times and holds as
+    trajectories (``GraspExecutor.hold``), waits for the arm to settle (it is then not at
+    rest) and, after a motion's planned end (``CellSim.motion_planned``), watches the joint
+    states 0.3 s more for an arm stopped short of its goal.
 
     Rest is judged by displacement, not by speed: a part resting on the table can report
     a steady angular speed of a few mrad/s (the contact solver's) while its pose stays the
@@ -354,6 +356,7 @@ class CellSim:
         self._arm_target = np.array(c.home_positions, dtype=float)
         self._arm_velocity = np.zeros(len(self.arm_joints))
         self.trajectory = None
+        self._planned_until = 0.0  # s: the planned end of the last trajectory followed
         self._gripper_target = c.gripper_max_opening
         self._gripper_force = c.gripper_max_force
         self._apply_arm_control()
@@ -380,11 +383,15 @@ class CellSim:
             force = np.linalg.norm(self.hand_contact_force())
             if force > self.config.reflex_force + self._reflex_base:
                 self.stop()
+                self._planned_until = math.inf  # a fault: no pause until the next motion
                 self.reflexes.append((self.time, float(force)))
 
     def motion_planned(self):
-        """True while the arm follows a trajectory that has not ended."""
-        return self.trajectory is not None and self.time < self.trajectory.end_time
+        """True until the planned end of the last trajectory followed, even when an empty
+        trajectory stopped it early (a client that watches the joint states for the arm
+        stopping short of its goal needs them until then), and after a collision reflex
+        until the next trajectory (a client may wait out its own timeout in sim time)."""
+        return self.trajectory is not None and self.time < self._planned_until
 
     def rest_state(self):
         """The world's coordinates for telling rest from motion: the arm and finger joint
@@ -509,6 +516,7 @@ class CellSim:
             )
         except ValueError as error:
             raise SimError(str(error)) from None
+        self._planned_until = self.trajectory.end_time
         self._reflex_base = float(np.linalg.norm(self.hand_contact_force()))
 
     def command_gripper(self, gap, max_effort):

@@ -9,10 +9,11 @@ for tests and evaluation) and sim/list_objects. Physics runs in the main thread;
 callbacks run in an executor thread and touch the simulator only under a lock.
 
 With ``pause_when_idle`` > 0 the physics stops once nothing has been commanded and
-everything has been at rest for that long (sim time; ``cell_sim.IdleWatch``): /clock and
-the sensor streams stop with it, triggered cameras still render, and the next command
-(a trajectory, a gripper goal, a spawn, remove or reset) steps it on. ``sim/paused``
-(std_msgs/Bool, latched) says which.
+everything has been at rest for that long (sim time; ``cell_sim.IdleWatch``): the clock
+stops, /clock and joint_states repeat the stopped instant every 0.1 s of wall time (for a
+subscriber that joins late), the wrench stops, triggered cameras still render, and the
+next command (a trajectory, a gripper goal, a spawn, remove or reset) steps it on.
+``sim/paused`` (std_msgs/Bool, latched) says which.
 """
 
 import collections
@@ -49,6 +50,8 @@ from grasp_sim.cell_sim import (
     SimError,
     TrajectoryWatch,
 )
+
+PAUSED_REPEAT = 0.1  # s of wall time: a paused simulator repeats /clock and joint_states
 
 
 def to_time(t):
@@ -153,8 +156,8 @@ PARAMETERS = (
         'pause_when_idle',
         0.0,
         'of sim time with no command and everything at rest, after which the physics '
-        'pauses until the next command; 0: never (it must cover the longest wait in sim '
-        "time a client makes with no command running: the executor's still time and hold)",
+        'pauses until the next command; 0: never (it must cover every wait in sim time a '
+        "client makes with no command running: the executor's 0.3 s after a motion's end)",
         's',
         0.0,
     ),
@@ -260,6 +263,7 @@ class SimNode(Node):
         self._commanded = False  # a command came since the loop last looked (under the lock)
         self._wake = threading.Event()  # a command or a trigger for a paused loop
         self.paused = False
+        self._repeated = 0.0  # wall time a paused simulator last repeated its state
         self.table_frame = values['table_frame']
         self.ft_frame = values['ft_frame']
         self.ft_rate = values['ft_rate']
@@ -390,8 +394,11 @@ class SimNode(Node):
             if paused:
                 self._wake.wait(0.01)
                 self._wake.clear()
+                wall_start, sim_start = None, None  # paced from where it steps on
                 continue
             self.lock.yield_to_waiters()
+            if wall_start is None:
+                wall_start, sim_start = time.monotonic(), self.sim.time
             if self.real_time_factor > 0:
                 ahead = (self.sim.time - sim_start) / self.real_time_factor - (
                     time.monotonic() - wall_start
@@ -418,6 +425,14 @@ class SimNode(Node):
                 self.paused = True
                 self._publish_streams(now, published, force=True)
                 self.paused_pub.publish(Bool(data=True))
+                self._repeated = time.monotonic()
+            elif time.monotonic() - self._repeated >= PAUSED_REPEAT:
+                # for a subscriber that joins a paused simulator (its driver is up, the arm
+                # stands): the same instant again; a consumer drops a repeated stamp
+                self._repeated = time.monotonic()
+                stamp = to_time(now)
+                self.clock_pub.publish(Clock(clock=stamp))
+                self._publish_joints(stamp)
             self._publish_cameras(now, None, streaming=False)
             return True
         if self.paused:

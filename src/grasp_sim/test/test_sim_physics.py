@@ -124,7 +124,10 @@ def test_the_arm_reflex_stops_a_descent_nothing_else_guards(kinematics):
     assert (
         len(sim.reflexes) == 1 and np.linalg.norm(sim.hand_contact_force()) > 1.0
     )  # stopped, pressing
+    # a reflex is a fault: a simulator that pauses when idle steps on until the next motion
+    assert sim.motion_planned()
     assert driver.move(above)
+    assert not sim.motion_planned()
     assert len(sim.reflexes) == 1
     assert sim.arm_positions() == pytest.approx(above, abs=0.01)
     sim.close()
