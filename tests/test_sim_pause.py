@@ -56,18 +56,18 @@ def test_an_idle_simulator_pauses_renders_and_steps_on_at_a_command(cell, ros_no
     object_id = testing.spawn_object(ros_node, 'ledge_3')
     assert spin_until(ros_node, lambda: said[before:] == [False, True], 60.0), said
     assert seen['joints'] is not None
-    stopped = seen['clock']
-    spin_until(ros_node, lambda: False, 0.5)  # half a second of wall time: the clock stands
-    assert seen['clock'] == stopped and seen['paused'] is True
-    # the joint states' last sample is at the time the clock stopped at
-    assert seconds(seen['joints'].header.stamp) == pytest.approx(stopped, abs=1e-9)
-    # and a subscriber that comes now gets that instant too (repeated in wall time)
+    # a subscriber that comes now gets the instant the clock stopped at (repeated in wall
+    # time; what was published as it paused may come after sim/paused: no order across topics)
     late = {}
     ros_node.create_subscription(
         JointState, 'joint_states', lambda m: late.update(stamp=seconds(m.header.stamp)), 10
     )
     assert spin_until(ros_node, lambda: 'stamp' in late, 30.0)
-    assert late['stamp'] == pytest.approx(stopped, abs=1e-9)
+    stopped = late['stamp']
+    assert spin_until(ros_node, lambda: seen['clock'] == stopped, 30.0), (seen['clock'], stopped)
+    spin_until(ros_node, lambda: False, 0.5)  # half a second of wall time: the clock stands
+    assert seen['clock'] == stopped and seen['paused'] is True and late['stamp'] == stopped
+    assert seconds(seen['joints'].header.stamp) == pytest.approx(stopped, abs=1e-9)
 
     trigger = ros_node.create_client(Trigger, 'hand_camera/trigger')
     assert trigger.wait_for_service(timeout_sec=30.0)
