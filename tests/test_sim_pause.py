@@ -88,8 +88,12 @@ def test_an_idle_simulator_pauses_renders_and_steps_on_at_a_command(cell, ros_no
     publisher.publish(JointTrajectory(joint_names=ARM, points=[point]))
     assert spin_until(ros_node, lambda: seen['clock'] > stopped + 0.4, 60.0), seen['clock']
     assert spin_until(ros_node, lambda: said[before:] == [False, True], 60.0), said
-    moved = dict(zip(seen['joints'].name, seen['joints'].position, strict=True))
+    # where it paused: the repeated instant, from a subscriber made now (no order across topics)
+    again = {}
+    ros_node.create_subscription(JointState, 'joint_states', lambda m: again.update(m=m), 10)
+    assert spin_until(ros_node, lambda: 'm' in again, 30.0)
+    moved = dict(zip(again['m'].name, again['m'].position, strict=True))
     assert moved['panda_joint1'] == pytest.approx(goal[0], abs=0.01)
     # paused no sooner than 0.3 s of sim time after the motion's end
-    assert seen['clock'] >= stopped + 0.4 + 0.3 - 0.05
+    assert seconds(again['m'].header.stamp) >= stopped + 0.4 + 0.3 - 0.05
     testing.remove_object(ros_node, object_id)
