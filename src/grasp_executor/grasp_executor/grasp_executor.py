@@ -445,16 +445,7 @@ class GraspExecutor(Node):
         ):
             return  # already there
         duration = self.timing.duration(start, goal_q)
-        times, positions, velocities = minimum_jerk(start, goal_q, duration, self.points)
-        msg = JointTrajectory(joint_names=list(self.kinematics.joint_names))
-        for t, q, v in zip(times, positions, velocities, strict=True):
-            msg.points.append(
-                JointTrajectoryPoint(
-                    positions=[float(x) for x in q],
-                    velocities=[float(x) for x in v],
-                    time_from_start=Duration(seconds=float(t)).to_msg(),
-                )
-            )
+        msg = self._trajectory(*minimum_jerk(start, goal_q, duration, self.points))
         sent = self.now()
         controller = self._send_trajectory(msg, goal_handle, what)
         watch = (
@@ -502,17 +493,24 @@ class GraspExecutor(Node):
         commanded (a simulator with pause_when_idle steps on)."""
         if duration <= 0:
             return
+        still = [0.0] * len(goal_q)
+        msg = self._trajectory((0.0, duration), (goal_q, goal_q), (still, still))
+        self._send_trajectory(msg, goal_handle, what)
+        self._sleep(duration, goal_handle, what)
+
+    def _trajectory(self, times, positions, velocities):
+        """A JointTrajectory of the arm's joints through ``positions`` (rad) with
+        ``velocities`` (rad/s) at ``times`` (s from its start)."""
         msg = JointTrajectory(joint_names=list(self.kinematics.joint_names))
-        for t in (0.0, duration):
+        for t, q, v in zip(times, positions, velocities, strict=True):
             msg.points.append(
                 JointTrajectoryPoint(
-                    positions=[float(x) for x in goal_q],
-                    velocities=[0.0] * len(goal_q),
+                    positions=[float(x) for x in q],
+                    velocities=[float(x) for x in v],
                     time_from_start=Duration(seconds=float(t)).to_msg(),
                 )
             )
-        self._send_trajectory(msg, goal_handle, what)
-        self._sleep(duration, goal_handle, what)
+        return msg
 
     def _send_trajectory(self, msg, goal_handle, what):
         """Send a planned motion by ``arm_command``: published (None), or as a

@@ -204,9 +204,9 @@ class IdleWatch:
     answers and takes commands; the next command steps it on.
 
     Stepping a world at rest only advances the clock. While the other nodes of a learning
-    cell compute (vision, learners, the store) the simulator stepped on at full speed:
-    9 s of sim time between two trials whose motions take under 1 s of it
-    (docs/results/profile/), physics that cost a core and sensor streams that every
+    cell compute (vision, learners, the store) the simulator stepped on at full speed
+    through many times the sim time the motions between two trials take (measured:
+    docs/results/profile/), physics that cost a core and sensor streams that every
     subscriber took in. ``pause_after`` must cover every wait in sim time a client makes
     with no command running: the executor commands its still times and holds as
     trajectories (``GraspExecutor.hold``), waits for the arm to settle (it is then not at
