@@ -3,8 +3,11 @@
 rclpy's TimeSource raises in its /clock callback on a negative time (Time.from_msg), which
 ends the executor thread that spins it and with it the node; one bad message on /clock
 stopped every node with use_sim_time. This one logs the message (throttled) and keeps
-the clock where it was.
+the clock where it was, and keeps what a stalled clock's report needs: how many messages
+came and when (steady time) the last one did.
 """
+
+import time
 
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.time_source import CLOCK_TOPIC, TimeSource
@@ -21,6 +24,22 @@ class CheckedTimeSource(TimeSource):
         super().__init__(node=node)
         self._logger = node.get_logger() if node is not None else None
         self.rejected = 0
+        self.received = 0  # /clock messages taken
+        self.last_received = None  # time.monotonic() of the last one
+
+    def stall_report(self):
+        """Where the clock stands, for a wait that ran out of wall time: the number of
+        /clock messages taken and how long ago (wall s) the last one came."""
+        if self.last_received is None:
+            return f'no /clock message on {self._topic} yet'
+        return (
+            f'{self.received} /clock messages on {self._topic}, the last '
+            f'{time.monotonic() - self.last_received:.1f} s ago'
+        )
+
+    def ticking(self, within):
+        """True when a /clock message came in the last ``within`` s of wall time."""
+        return self.last_received is not None and time.monotonic() - self.last_received < within
 
     def _subscribe_to_clock_topic(self):
         # rclpy's, on ``topic`` instead of its fixed /clock, with the same QoS
@@ -35,6 +54,8 @@ class CheckedTimeSource(TimeSource):
                 )
 
     def clock_callback(self, msg):
+        self.received += 1
+        self.last_received = time.monotonic()
         stamp = msg.clock
         if stamp.sec < 0 or not 0 <= stamp.nanosec < 1_000_000_000:
             self.rejected += 1

@@ -128,6 +128,15 @@ PARAMETERS = (
     Parameter('gripper_timeout', 5.0, 'for a gripper goal', 's', 0.0),
     Parameter('wall_timeout', 120.0, 'of wall time a wait may take (stalled clock)', 's', 0.1),
     Parameter('min_wall_wait', 2.0, 'of wall time before a sim-time timeout counts', 's', 0.0),
+    Parameter(
+        'resend_after',
+        2.0,
+        'of wall time with the clock standing still in a wait on a motion or hold that '
+        'arm_command topic sent, after which it is sent again (a simulator that pauses '
+        'when idle and missed it); 0: never',
+        's',
+        0.0,
+    ),
     Parameter('gripper.open_position', 0.08, 'finger gap when open', 'm', 0.0),
     Parameter('gripper.open_effort', 20.0, 'force of opening', 'N', 0.0),
     Parameter('trajectory_points', 10, 'points per planned motion', '', 2),
@@ -201,6 +210,7 @@ class GraspExecutor(Node):
         self.gripper_timeout = v['gripper_timeout']
         self.wall_timeout = v['wall_timeout']
         self.min_wait = v['min_wall_wait']
+        self.resend_after = v['resend_after']
         self.open_position = v['gripper.open_position']
         self.open_effort = v['gripper.open_effort']
         self.gripper_position = interfaces.gripper_position(v)
@@ -409,24 +419,48 @@ class GraspExecutor(Node):
         return self.get_clock().now().nanoseconds * 1e-9
 
     # ---------------------------------------------------------------- waiting
-    def _wait(self, done, sim_timeout, goal_handle, what, wall_timeout=None):
+    def _wait(self, done, sim_timeout, goal_handle, what, wall_timeout=None, resend=None):
         """Wait until ``done()``; raise Abort on timeout (sim time, and wall time for a
-        stalled clock) or cancel."""
+        stalled clock) or cancel. ``resend()``, if given, is called each time the clock has
+        stood still for ``resend_after`` s of wall time while /clock kept coming (a
+        simulator paused at that instant: nothing it runs can have missed the command's
+        end); it returns whether it sent anything."""
         deadline = self.now() + sim_timeout
         start = time.monotonic()
         wall_deadline = start + (wall_timeout or self.wall_timeout)
+        clock, moved = self.now(), start  # the clock, and when it last moved
         while not done():
+            if self.now() != clock:
+                clock, moved = self.now(), time.monotonic()
+            elif (
+                resend
+                and self.resend_after > 0
+                and time.monotonic() - moved > self.resend_after
+                and self.clock_source.ticking(within=1.0)
+            ):
+                moved = time.monotonic()
+                if resend():
+                    self.get_logger().warning(
+                        f'{what}: the clock stood at {clock:.3f} s for '
+                        f'{self.resend_after:.1f} s of wall time; the command was sent again'
+                    )
             if goal_handle.is_cancel_requested:
                 raise Abort(ExecuteGrasp.Result.CANCELED, f'canceled during {what}')
             # a fast sim must not time out what the messages have not had time to do
             late = self.now() > deadline and time.monotonic() - start > self.min_wait
-            if late or time.monotonic() > wall_deadline:
+            if late:
                 raise Abort(None, f'{what} timed out')
+            if time.monotonic() > wall_deadline:
+                raise Abort(
+                    None,
+                    f'{what} timed out after {time.monotonic() - start:.0f} s of wall time, '
+                    f'the clock at {self.now():.3f} s ({self.clock_source.stall_report()})',
+                )
             time.sleep(0.002)
 
-    def _sleep(self, duration, goal_handle, what):
+    def _sleep(self, duration, goal_handle, what, resend=None):
         end = self.now() + duration
-        self._wait(lambda: self.now() >= end, duration + 1.0, goal_handle, what)
+        self._wait(lambda: self.now() >= end, duration + 1.0, goal_handle, what, resend=resend)
 
     def _joint_speed(self):
         with self._joint_lock:
@@ -465,8 +499,20 @@ class GraspExecutor(Node):
             ended = controller is None or controller[1].done()
             return ended and self.now() >= sent + duration and self.timing.arrived(q, goal_q)
 
+        def resend():  # only a motion that never began: the arm still at its start
+            if not self.timing.arrived(self.joints(), start):
+                return False
+            self.trajectory_pub.publish(msg)
+            return True
+
         try:
-            self._wait(arrived, duration + self.timeout_margin, goal_handle, what)
+            self._wait(
+                arrived,
+                duration + self.timeout_margin,
+                goal_handle,
+                what,
+                resend=resend if controller is None else None,
+            )
         except Abort as abort:
             self._stop_arm(controller)
             raise Abort(abort.code or ExecuteGrasp.Result.TRAJECTORY_TIMEOUT, str(abort)) from None
@@ -495,8 +541,13 @@ class GraspExecutor(Node):
             return
         still = [0.0] * len(goal_q)
         msg = self._trajectory((0.0, duration), (goal_q, goal_q), (still, still))
-        self._send_trajectory(msg, goal_handle, what)
-        self._sleep(duration, goal_handle, what)
+        controller = self._send_trajectory(msg, goal_handle, what)
+
+        def resend():  # standing still: sent again at any time, it changes nothing
+            self.trajectory_pub.publish(msg)
+            return True
+
+        self._sleep(duration, goal_handle, what, resend=None if controller else resend)
 
     def _trajectory(self, times, positions, velocities):
         """A JointTrajectory of the arm's joints through ``positions`` (rad) with
