@@ -4,6 +4,7 @@ cell whose node dies; bad input gets a one-line error; tests run isolated."""
 import os
 import signal
 import subprocess
+import sys
 import threading
 import time
 
@@ -246,6 +247,55 @@ def test_nodes_die_with_a_killed_runner(ros_node, tmp_path):
         )
 
     assert spin_until(ros_node, gone, 30.0)
+
+
+SHM = '/dev/shm'
+PARTICIPANT = """
+import sys, time
+import rclpy
+from std_msgs.msg import String
+rclpy.init()
+node = rclpy.create_node(sys.argv[1])
+node.create_publisher(String, 'shm_probe', 1)
+print('up', flush=True)
+time.sleep(600)
+"""
+
+
+def _segments():
+    """Fast DDS's shared-memory segments in /dev/shm (fastrtps_ + 16 hex digits)."""
+    names = os.listdir(SHM) if os.path.isdir(SHM) else []
+    return {n for n in names if n.startswith('fastrtps_') and len(n) == 25}
+
+
+def _participant(name):
+    process = subprocess.Popen(
+        [sys.executable, '-c', PARTICIPANT, name], stdout=subprocess.PIPE, text=True
+    )
+    assert process.stdout.readline().strip() == 'up'
+    return process
+
+
+@pytest.mark.skipif(isolation.shutil.which('fastdds') is None, reason='no fastdds tool')
+def test_the_shared_memory_of_a_killed_participant_is_cleaned_and_a_live_ones_kept():
+    before = _segments()
+    killed = _participant('shm_killed')
+    mine = _segments() - before
+    live = _participant('shm_live')
+    theirs = _segments() - before - mine
+    try:
+        assert mine and theirs  # each participant made a segment of its own
+        killed.kill()  # no chance to close its participant: its segment stays behind
+        killed.wait(10)
+        assert mine <= _segments()
+        report = isolation.clean_shared_memory()
+        assert 'zombie segments cleaned' in report, report
+        assert not mine & _segments()
+        assert theirs <= _segments()  # a live participant's segment is left alone
+    finally:
+        live.kill()
+        live.wait(10)
+        isolation.clean_shared_memory()
 
 
 def test_setup_names_what_is_missing(tmp_path):

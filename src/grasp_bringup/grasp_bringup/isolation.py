@@ -109,3 +109,25 @@ class DomainLease:
         if self._file:
             self._file.close()
         return False
+
+
+def clean_shared_memory(timeout=60.0):
+    """Remove the shared-memory files of DDS participants that are gone: ``fastdds shm
+    clean`` (Fast DDS's own tool; it leaves every segment and port whose lock a live
+    process holds). A node that exits without closing its participant (SIGKILL, a crash,
+    the Fast DDS clean-up hang ``node_main`` cuts short) leaves its 32 MB segment
+    (config/fastdds.xml) and port files in /dev/shm: memory that is never given back, and
+    port files a new participant of the same domain opens again. Returns the tool's
+    report lines ('' where it is not installed or failed)."""
+    tool = shutil.which('fastdds')
+    if tool is None:
+        return ''
+    try:
+        done = subprocess.run(
+            [tool, 'shm', 'clean'], capture_output=True, text=True, timeout=timeout
+        )
+    except (OSError, subprocess.SubprocessError):
+        return ''
+    if done.returncode != 0:
+        return ''
+    return ' '.join(line.strip() for line in done.stdout.splitlines()[1:] if line.strip())

@@ -14,6 +14,8 @@ import time
 
 from ament_index_python.packages import PackageNotFoundError, get_package_prefix
 
+from grasp_bringup import isolation
+
 
 class RunnerError(RuntimeError):
     """A node cannot be started; the message is one line for the user."""
@@ -129,6 +131,8 @@ class Cell:
         Returns ``(exit_code, message)``: 0 when stopped on request, 1 when a node died.
         """
         commands = self.commands()
+        # what dead participants left in /dev/shm (a crashed or killed run) goes first
+        isolation.clean_shared_memory()
         for name, argv in commands:
             self.children.append(_Child(name, argv, self.env, self.output))
         dead = None
@@ -143,6 +147,7 @@ class Cell:
                 break
             self._stop.wait(poll_period)
         self.stop(stop_timeout)
+        isolation.clean_shared_memory()  # and what this cell's killed nodes left
         if dead:
             name, code, last = dead
             # a node that ended itself says why last; one killed by a signal said nothing of it
