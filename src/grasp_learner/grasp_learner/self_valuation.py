@@ -8,6 +8,7 @@ vision/observation, and publishes grasp_msgs/GraspValuation on self_valuation/va
 
 import collections
 import dataclasses
+import threading
 
 import numpy as np
 from geometry_msgs.msg import WrenchStamped
@@ -53,9 +54,17 @@ class SelfValuation(Node):
         values = parameters.declare(self, PARAMETERS)
         self.params = parameters.build(valuation.ValuationParameters, values)
         self.wrench = collections.deque(maxlen=int(values['buffer_seconds'] * WRENCH_RATE_BOUND))
+        self._wrench_lock = threading.Lock()  # the intake's thread appends, this one reads
         self.pending = valuation.PendingTrials(views=50)
-        self.create_subscription(
-            WrenchStamped, 'force_torque_sensor_broadcaster/wrench', self._on_wrench, 2000
+        # The wrench (100 Hz of sim time) goes to a node of its own on a SingleThreadedExecutor
+        # in a thread of its own (main()): on this node each message woke an executor whose
+        # wait set holds the parameter services and the other subscriptions too.
+        self.intake = node_main.companion_node(self, '_intake')
+        self.intake.create_subscription(
+            WrenchStamped,
+            self.resolve_topic_name('force_torque_sensor_broadcaster/wrench'),
+            self._on_wrench,
+            2000,
         )
         self.create_subscription(TrialPhase, 'grasp_executor/phase', self._on_phase, 50)
         self.create_subscription(ObjectObservation, 'vision/observation', self._on_observation, 10)
@@ -65,7 +74,8 @@ class SelfValuation(Node):
         f, t = msg.wrench.force, msg.wrench.torque
         values = (seconds(msg.header.stamp), f.x, f.y, f.z, t.x, t.y, t.z)
         if all(np.isfinite(values)):
-            self.wrench.append(values)
+            with self._wrench_lock:
+                self.wrench.append(values)
 
     def _on_phase(self, msg):
         ready = self.pending.phase(msg.trial_id, msg.phase, seconds(msg.header.stamp), msg.header)
@@ -79,9 +89,8 @@ class SelfValuation(Node):
 
     def _publish(self, trial_id, trial, after):
         start = trial['phases'].get(TrialPhase.MOVE_ABOVE, 0.0)
-        data = (
-            [w for w in reversed(self.wrench) if w[0] >= start - 1.0][::-1] if self.wrench else []
-        )
+        with self._wrench_lock:
+            data = [w for w in reversed(self.wrench) if w[0] >= start - 1.0][::-1]
         data = np.array(data) if data else np.zeros((0, 7))
         before = trial.get('before')
 
@@ -120,7 +129,7 @@ class SelfValuation(Node):
 
 
 def main(args=None):
-    node_main.entry(SelfValuation, args=args)
+    node_main.entry(SelfValuation, args=args, side_nodes=lambda node: [node.intake])
 
 
 if __name__ == '__main__':
