@@ -25,6 +25,7 @@ from grasp_common.parameters import Parameter
 DEFAULT_TOPICS = [
     'joint_states',
     'force_torque_sensor_broadcaster/wrench',
+    'arm_controller/joint_trajectory',  # what the arm was commanded (arm_command: topic)
     'grasp_executor/phase',
     'grasp_executor/tool_pose',
     'hand_camera/pose',
