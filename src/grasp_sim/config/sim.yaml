@@ -7,3 +7,6 @@
       rate: 0.0     # render only on hand_camera/trigger: the supervisor triggers every view
     side_camera:
       rate: 0.0     # only on side_camera/trigger: the supervisor triggers the graded views
+    pause_when_idle: 0.5  # s: no stepping through a world at rest while the other nodes
+                          # compute (docs/results/profile/); the executor watches the joint
+                          # states 0.3 s past a motion's planned end, and commands its holds
