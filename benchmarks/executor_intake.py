@@ -2,7 +2,8 @@
 valuation take (WrenchStamped and JointState), by executor.
 Run: ./cell bench executor_intake [--messages N] [--rate HZ] [--timeout S]
 
-For each executor (rclpy's SingleThreadedExecutor, its experimental EventsExecutor) a
+For each executor (rclpy's SingleThreadedExecutor, grasp_common.intake's polling loop,
+rclpy's experimental EventsExecutor) a
 subscriber process spins it on a thread, a publisher process sends ``--messages`` of
 each type at ``--rate`` Hz, and the subscriber prints its own CPU seconds per message
 received. A subscriber that gives no answer within ``--timeout`` s of wall time is
@@ -48,16 +49,25 @@ def subscribe(kind, messages):
     def taken(_):
         count[0] += 1
 
-    node.create_subscription(WrenchStamped, 'intake/wrench', taken, 100)
-    node.create_subscription(JointState, 'intake/joint_states', taken, 100)
-    if kind == 'events':
+    subscriptions = [
+        node.create_subscription(WrenchStamped, 'intake/wrench', taken, 100),
+        node.create_subscription(JointState, 'intake/joint_states', taken, 100),
+    ]
+    if kind == 'polling':
+        from grasp_common.intake import PollingIntake
+
+        intake = PollingIntake(subscriptions)
+        threading.Thread(target=intake.run, args=(rclpy.ok,), daemon=True).start()
+        executor = None
+    elif kind == 'events':
         from rclpy.experimental import EventsExecutor
 
         executor = EventsExecutor()
     else:
         executor = rclpy.executors.SingleThreadedExecutor()
-    executor.add_node(node)
-    threading.Thread(target=executor.spin, daemon=True).start()
+    if executor is not None:
+        executor.add_node(node)
+        threading.Thread(target=executor.spin, daemon=True).start()
     while count[0] == 0:
         time.sleep(0.01)
     cpu, first = time.process_time(), count[0]
@@ -74,6 +84,12 @@ def main():
     parser.add_argument('--messages', type=int, default=3000, help='of each type')
     parser.add_argument('--rate', type=float, default=500.0, help='Hz, of each type')
     parser.add_argument('--timeout', type=float, default=60.0, help='s for each executor')
+    parser.add_argument(
+        '--executors',
+        nargs='+',
+        default=['single_threaded', 'polling', 'events'],
+        choices=['single_threaded', 'polling', 'events'],
+    )
     parser.add_argument('--role', help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.role == 'publisher':
@@ -85,7 +101,7 @@ def main():
         f'rclpy subscriber, WrenchStamped + JointState at {args.rate:g} Hz each, '
         f'{args.messages} of each:'
     )
-    for kind in ('single_threaded', 'events'):
+    for kind in args.executors:
         subscriber = subprocess.Popen(
             [sys.executable, __file__, '--role', kind, *common],
             stdout=subprocess.PIPE,

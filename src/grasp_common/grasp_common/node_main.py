@@ -27,8 +27,9 @@ def run(make_node, args=None, *, threads=1, loop=None, fatal=(ValueError,), side
     threads: 1 for a SingleThreadedExecutor, more for a MultiThreadedExecutor.
     loop(node): a blocking body for the main thread (the simulator's stepping); the
         executor then spins in a thread of its own.
-    side_nodes(node): [node, ...] of the same process, spun by a SingleThreadedExecutor in
-        a thread of its own (high-rate subscriptions kept off the main executor).
+    side_nodes(node): [node, ...] of the same process holding only subscriptions, taken in
+        a thread of its own by a ``grasp_common.intake.PollingIntake`` (high-rate streams
+        kept off the main executor, and off any rclpy executor: they cost half the CPU).
     """
     import rclpy
     from rclpy.executors import (
@@ -54,7 +55,6 @@ def run(make_node, args=None, *, threads=1, loop=None, fatal=(ValueError,), side
     # the executors first: one made while a signal shuts the context down fails half-built
     executor = MultiThreadedExecutor(num_threads=threads) if threads > 1 else None
     executor = executor or SingleThreadedExecutor()
-    side_executor = SingleThreadedExecutor() if side_nodes else None
     try:
         node = make_node()
     except BaseException as error:
@@ -63,9 +63,8 @@ def run(make_node, args=None, *, threads=1, loop=None, fatal=(ValueError,), side
             _ignore_signals()
         elif isinstance(error, fatal):
             rclpy.logging.get_logger('node_main').fatal(f'cannot start: {error}')
-        for ex in (executor, side_executor):
-            if ex is not None:
-                ex.shutdown(timeout_sec=1.0)
+        if executor is not None:
+            executor.shutdown(timeout_sec=1.0)
         rclpy.try_shutdown()
         if stopped:
             return 0
@@ -73,14 +72,13 @@ def run(make_node, args=None, *, threads=1, loop=None, fatal=(ValueError,), side
             return 1
         raise
     side, code = side_nodes(node) if side_nodes else [], 0
-    spinners = []
+    spinners, taking = [], threading.Event()  # taking: set while the side nodes' intake may run
+    taking.set()
     try:
         _start_heartbeat(node, side)
         executor.add_node(node)
         if side:
-            for extra in side:
-                side_executor.add_node(extra)
-            spinners.append(threading.Thread(target=_spin, args=(side_executor,), daemon=True))
+            spinners.append(threading.Thread(target=_take, args=(side, taking), daemon=True))
             spinners[-1].start()
         if loop is None:
             executor.spin()
@@ -96,8 +94,7 @@ def run(make_node, args=None, *, threads=1, loop=None, fatal=(ValueError,), side
             raise
     finally:
         _ignore_signals()
-        if side_executor is not None:
-            side_executor.shutdown(timeout_sec=1.0)
+        taking.clear()
         executor.shutdown(timeout_sec=1.0)
         close = getattr(node, 'close', None)
         if close is not None:
@@ -231,9 +228,8 @@ def _start_heartbeat(node, side):
     def side_beat():
         _BEATS.beat('side')
 
-    if side:
+    if side:  # the side thread beats at each look of its intake (_take)
         side_beat()
-        side[0].create_timer(HEARTBEAT_PERIOD, side_beat, clock=steady)
 
 
 def _stop_requested(signum, frame):
@@ -260,6 +256,27 @@ def _spin(executor):
     except Exception:
         if rclpy.ok():  # an error while running, not the wait set of a context shut down
             # a thread's executor gone is a broken node: end the process (exit 1), named
+            traceback.print_exc()
+            _FAILED.set()
+            rclpy.try_shutdown()
+
+
+def _take(nodes, taking):
+    """The side nodes' subscriptions taken while ``taking`` is set and the context runs,
+    beating 'side'."""
+    import rclpy
+    from rclpy.exceptions import InvalidHandle
+
+    from grasp_common.intake import PollingIntake
+
+    subscriptions = [sub for n in nodes for sub in n.subscriptions]
+    intake = PollingIntake(subscriptions, on_look=lambda: _BEATS.beat('side'))
+    try:
+        intake.run(lambda: taking.is_set() and rclpy.ok())
+    except InvalidHandle:  # a subscription destroyed as the node ends
+        pass
+    except Exception:
+        if rclpy.ok():  # a callback's error: a broken node; end the process (exit 1), named
             traceback.print_exc()
             _FAILED.set()
             rclpy.try_shutdown()

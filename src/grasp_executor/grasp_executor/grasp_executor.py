@@ -233,10 +233,10 @@ class GraspExecutor(Node):
         self._trials = collections.OrderedDict()
         callbacks = ReentrantCallbackGroup()
         # The high-rate streams (joint states, wrench, /clock: 100 Hz of sim time each) go to a
-        # node of their own that a SingleThreadedExecutor spins (main()): rclpy's
-        # MultiThreadedExecutor, which the blocking actions need, costs more CPU per message
-        # (docs/results/profile). It subscribes
-        # to this node's resolved (remapped) names and takes no parameters.
+        # node of their own whose messages a thread takes without an executor (main():
+        # node_main's side nodes, grasp_common.intake): rclpy's MultiThreadedExecutor, which
+        # the blocking actions need, costs more CPU per message (docs/results/profile). It
+        # subscribes to this node's resolved (remapped) names and takes no parameters.
         self.intake = node_main.companion_node(self, '_intake')
         self.intake.create_subscription(
             JointState, self.resolve_topic_name('joint_states'), self._on_joints, 20

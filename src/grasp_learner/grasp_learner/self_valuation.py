@@ -56,9 +56,9 @@ class SelfValuation(Node):
         self.wrench = collections.deque(maxlen=int(values['buffer_seconds'] * WRENCH_RATE_BOUND))
         self._wrench_lock = threading.Lock()  # the intake's thread appends, this one reads
         self.pending = valuation.PendingTrials(views=50)
-        # The wrench (100 Hz of sim time) goes to a node of its own on a SingleThreadedExecutor
-        # in a thread of its own (main()): on this node each message woke an executor whose
-        # wait set holds the parameter services and the other subscriptions too.
+        # The wrench (100 Hz of sim time) goes to a node of its own whose messages a thread
+        # takes without an executor (main(): node_main's side nodes): on this node each
+        # message woke an executor whose wait set holds the parameter services too.
         self.intake = node_main.companion_node(self, '_intake')
         self.intake.create_subscription(
             WrenchStamped,
