@@ -29,7 +29,7 @@ def run(make_node, args=None, *, threads=1, loop=None, fatal=(ValueError,), side
         executor then spins in a thread of its own.
     side_nodes(node): [node, ...] of the same process holding only subscriptions, taken in
         a thread of its own by a ``grasp_common.intake.PollingIntake`` (high-rate streams
-        kept off the main executor, and off any rclpy executor: they cost half the CPU).
+        kept off the main executor, and off any rclpy executor: cheaper per message).
     """
     import rclpy
     from rclpy.executors import (
@@ -63,8 +63,7 @@ def run(make_node, args=None, *, threads=1, loop=None, fatal=(ValueError,), side
             _ignore_signals()
         elif isinstance(error, fatal):
             rclpy.logging.get_logger('node_main').fatal(f'cannot start: {error}')
-        if executor is not None:
-            executor.shutdown(timeout_sec=1.0)
+        executor.shutdown(timeout_sec=1.0)
         rclpy.try_shutdown()
         if stopped:
             return 0
@@ -225,11 +224,8 @@ def _start_heartbeat(node, side):
 
     node.create_timer(HEARTBEAT_PERIOD, send, clock=steady)
 
-    def side_beat():
+    if side:  # from now on the side thread beats at each look of its intake (_take)
         _BEATS.beat('side')
-
-    if side:  # the side thread beats at each look of its intake (_take)
-        side_beat()
 
 
 def _stop_requested(signum, frame):
@@ -246,7 +242,6 @@ def _ignore_signals():
 
 def _spin(executor):
     """An executor's spin in a thread of its own; the context's shutdown ends it quietly."""
-    import rclpy
     from rclpy.executors import ExternalShutdownException
 
     try:
@@ -254,11 +249,19 @@ def _spin(executor):
     except ExternalShutdownException:
         pass
     except Exception:
-        if rclpy.ok():  # an error while running, not the wait set of a context shut down
-            # a thread's executor gone is a broken node: end the process (exit 1), named
-            traceback.print_exc()
-            _FAILED.set()
-            rclpy.try_shutdown()
+        _thread_failed()
+
+
+def _thread_failed():
+    """In a spinning thread's ``except``: unless the context is shutting down (a wait set or
+    a handle of a context shut down), the thread gone is a broken node: end the process
+    (exit 1), the error named."""
+    import rclpy
+
+    if rclpy.ok():
+        traceback.print_exc()
+        _FAILED.set()
+        rclpy.try_shutdown()
 
 
 def _take(nodes, taking):
@@ -276,10 +279,7 @@ def _take(nodes, taking):
     except InvalidHandle:  # a subscription destroyed as the node ends
         pass
     except Exception:
-        if rclpy.ok():  # a callback's error: a broken node; end the process (exit 1), named
-            traceback.print_exc()
-            _FAILED.set()
-            rclpy.try_shutdown()
+        _thread_failed()
 
 
 def entry(make_node, **options):
