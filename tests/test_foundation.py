@@ -268,6 +268,26 @@ def _segments():
     return {n for n in names if n.startswith('fastrtps_') and len(n) == 25}
 
 
+def _segments_of(pid):
+    """The segments process ``pid`` owns: it holds the flock of each one's ``_el`` file
+    (/proc/locks; other runs on this machine make segments too, and a participant maps
+    its peers' segments as well)."""
+    with open('/proc/locks') as locks:
+        held = {
+            int(fields[5].rsplit(':', 1)[1])
+            for fields in (line.split() for line in locks)
+            if fields[1] == 'FLOCK' and fields[4] == str(pid)
+        }
+    owned = set()
+    for name in _segments():
+        try:
+            if os.stat(os.path.join(SHM, name + '_el')).st_ino in held:
+                owned.add(name)
+        except FileNotFoundError:
+            pass
+    return owned
+
+
 def _participant(name):
     process = subprocess.Popen(
         [sys.executable, '-c', PARTICIPANT, name], stdout=subprocess.PIPE, text=True
@@ -278,11 +298,9 @@ def _participant(name):
 
 @pytest.mark.skipif(isolation.shutil.which('fastdds') is None, reason='no fastdds tool')
 def test_the_shared_memory_of_a_killed_participant_is_cleaned_and_a_live_ones_kept():
-    before = _segments()
     killed = _participant('shm_killed')
-    mine = _segments() - before
     live = _participant('shm_live')
-    theirs = _segments() - before - mine
+    mine, theirs = _segments_of(killed.pid), _segments_of(live.pid)
     try:
         assert mine and theirs  # each participant made a segment of its own
         killed.kill()  # no chance to close its participant: its segment stays behind
