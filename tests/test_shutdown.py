@@ -50,7 +50,9 @@ def test_every_node_ends_with_exit_code_0_on_a_stop_signal(tmp_path, probe, firs
         group = group or processes[spec.name].pid
     try:
         expected = set(processes)
-        up = spin_until(probe, lambda: expected <= set(probe.get_node_names()), 120.0)
+        up = spin_until(probe, lambda: expected <= set(probe.get_node_names()), 90.0)
+        if not up:  # beside CPU burners the probe's graph twice missed a node that ran
+            up = expected <= seen_afresh(expected, 30.0)
         assert up, f'not up: {not_up(processes, expected - set(probe.get_node_names()))}'
         exited = {n: p.poll() for n, p in processes.items() if p.poll() is not None}
         assert not exited, f'ended before the signal: {exited}'
@@ -80,6 +82,28 @@ def test_every_node_ends_with_exit_code_0_on_a_stop_signal(tmp_path, probe, firs
             if p.poll() is None:
                 p.kill()
                 p.wait()
+
+
+def seen_afresh(expected, timeout):
+    """The node names that a participant of its own (a context of its own) sees once it
+    has seen ``expected`` or ``timeout`` s of wall time passed. Twice beside CPU burners
+    (CI) the probe's graph lacked object_similarity for 120 s while that node spun in
+    its executor: a second look by a new participant tells a node that is not up from a
+    graph that missed it."""
+    import rclpy
+
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    try:
+        node = rclpy.create_node(f'test_second_look_{os.getpid()}', context=context)
+        deadline = time.monotonic() + timeout
+        while not expected <= set(node.get_node_names()) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        seen = set(node.get_node_names())
+        node.destroy_node()
+        return seen
+    finally:
+        rclpy.try_shutdown(context=context)
 
 
 def not_up(processes, missing):
