@@ -72,7 +72,13 @@ class PinholeCamera:
         u = (np.arange(self.width) - self.cx) / self.fx
         v = (np.arange(self.height) - self.cy) / self.fy
         r = self.rotation[2]  # the table z of the optical axes
-        return self.position[2] + (r[0] * u[None, :] + r[1] * v[:, None] + r[2]) * depth
+        # in place: one image-sized array instead of four, the same operations in the same
+        # order (the same values to the bit)
+        height = r[0] * u[None, :] + r[1] * v[:, None]
+        height += r[2]
+        height *= depth
+        height += self.position[2]
+        return height
 
     def plane_homography(self, x0, y0, step, z):
         """The 3x3 homography from a metric grid on the plane at height ``z`` (column j,

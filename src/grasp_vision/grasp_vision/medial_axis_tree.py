@@ -89,8 +89,19 @@ def _skeleton_graph(skeleton):
     index = np.full((skeleton.shape[0] + 2, skeleton.shape[1] + 2), -1, np.int64)
     index[rows, cols] = np.arange(len(pixels))
     near = np.stack([index[rows + dr, cols + dc] for dr, dc in _NEIGHBOURS], axis=1)
-    neighbours = [[q for q in row if q >= 0] for row in near.tolist()]
-    number = {pixels[k]: k for k, q in enumerate(neighbours) if len(q) != 2}
+    present = near >= 0
+    degree = present.sum(axis=1)
+    # Inside a branch every pixel has two neighbours: the walk takes the one it did not
+    # come from. Those pairs come from arrays; only the nodes' lists are built one by one.
+    first = np.argmax(present, axis=1)
+    after = present.copy()
+    after[np.arange(len(pixels)), first] = False
+    pair = np.stack(
+        [near[np.arange(len(pixels)), first], near[np.arange(len(pixels)), np.argmax(after, 1)]],
+        axis=1,
+    ).tolist()
+    ends = np.flatnonzero(degree != 2).tolist()
+    number = {pixels[k]: k for k in ends}
     if not number:  # a closed loop: cut it anywhere
         number = {min(pixels): pixels.index(min(pixels))}
     nodes = {p for p in number}  # grown as before: a set's order depends on its growth
@@ -100,7 +111,7 @@ def _skeleton_graph(skeleton):
     branches, seen = [], set()
     for start in nodes:  # the set's order, as the paths were always found
         first = number[start]
-        for nxt in neighbours[first]:
+        for nxt in [q for q in near[first].tolist() if q >= 0]:
             if (first, nxt) in seen:
                 continue
             path, prev, cur = [first], first, nxt
@@ -110,11 +121,13 @@ def _skeleton_graph(skeleton):
                 on_path.add(cur)
                 if is_node[cur]:
                     break
-                # never step back onto the path: a blob of pixels would loop forever
-                options = [q for q in neighbours[cur] if q != prev and q not in on_path]
-                if not options:
+                # a branch pixel: its other neighbour, unless that is on the path already
+                # (never step back onto the path: a blob of pixels would loop forever)
+                a, b = pair[cur]
+                other = b if a == prev else a
+                if other in on_path:
                     break
-                prev, cur = cur, options[0]
+                prev, cur = cur, other
             seen.add((first, path[1]))
             seen.add((path[-1], path[-2]))
             branches.append([pixels[k] for k in path])
@@ -137,7 +150,16 @@ def skeleton_branches(grid, resolution, smoothing=0.001, spur_ratio=1.6, min_spu
         cv2.distanceTransform(smooth.astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
         * resolution
     )
-    skeleton = skeletonize(smooth)
+    # thinning on the box of the shape and a ring of background only: each step looks at a
+    # pixel's 3x3 neighbours, so the background beyond that ring changes nothing
+    skeleton = np.zeros_like(smooth)
+    rows, cols = np.nonzero(smooth.any(axis=1))[0], np.nonzero(smooth.any(axis=0))[0]
+    if len(rows):
+        box = (
+            slice(max(rows[0] - 1, 0), rows[-1] + 2),
+            slice(max(cols[0] - 1, 0), cols[-1] + 2),
+        )
+        skeleton[box] = skeletonize(smooth[box])
     size = math.sqrt(max(grid.sum(), 1)) * resolution
     while True:
         nodes, branches = _skeleton_graph(skeleton)

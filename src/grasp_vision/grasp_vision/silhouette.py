@@ -122,11 +122,10 @@ def score_image(rgb, depth, camera, params):
     if params.method == 'depth' and depth is None:
         raise ValueError('method depth needs a depth image')
     if use_depth:
-        height = (
-            camera.heights_from_depth(np.where(np.isfinite(depth), depth, 0.0))
-            - params.table_height
-        )
-        height[~np.isfinite(depth) | (depth <= 0)] = 0.0
+        finite = np.isfinite(depth)
+        height = camera.heights_from_depth(np.where(finite, depth, 0.0))
+        height -= params.table_height
+        height[~finite | (depth <= 0)] = 0.0
         return height.astype(np.float32), params.height_threshold, True
     border = np.concatenate([rgb[0], rgb[-1], rgb[:, 0], rgb[:, -1]]).astype(np.float32)
     table = np.median(border, axis=0)
