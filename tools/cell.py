@@ -11,6 +11,7 @@ import subprocess
 import sys
 
 from grasp_bringup import cell_description, isolation, runner
+from grasp_common import memory
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DEFAULT_CELL = 'package://grasp_bringup/config/cell.yaml'
@@ -158,6 +159,13 @@ def cmd_params(args):
     return parameter_docs.main(args.args)
 
 
+def cmd_policy(args):
+    from grasp_bringup import graph_policy
+
+    os.environ.setdefault('CELL_ROOT', ROOT)
+    return graph_policy.main(args.args)
+
+
 def cmd_results(args):
     from grasp_bringup import headline
 
@@ -173,6 +181,10 @@ def cmd_objects(args):
 
 def main(argv):
     command, rest = (argv[0], argv[1:]) if argv else ('help', [])
+    # freed memory kept for the next allocation, in this process (learn, eval) and in
+    # every process it starts (nodes, benchmarks, experiments, tests): grasp_common.memory
+    memory.keep_freed_memory()
+    os.environ.update(memory.environment())
     if command == 'test':
         return cmd_test(argparse.Namespace(pytest_args=rest))
     passing_on = {  # the subcommands that take their arguments as they come
@@ -182,6 +194,7 @@ def main(argv):
         'objects': cmd_objects,
         'params': cmd_params,
         'results': cmd_results,
+        'policy': cmd_policy,
         'experiment': functools.partial(cmd_bench, directory='experiments', what='experiment'),
     }
     if command in passing_on:
