@@ -38,6 +38,12 @@ _NODE_KEYS = {
 _TOP_KEYS = {'namespace', 'use_sim_time', 'nodes'}
 
 
+def _enclave_of(namespace, name):
+    from grasp_bringup.security import enclave_of
+
+    return enclave_of(namespace, name)
+
+
 class CellDescriptionError(ValueError):
     """The cell description is malformed; the message says where."""
 
@@ -59,12 +65,19 @@ class NodeSpec:
         """The node's name in logs and exit codes: with its own namespace, if it has one."""
         return f'{self.namespace.strip("/")}/{self.name}' if self.namespace else self.name
 
+    def enclave(self, namespace):
+        """The node process's SROS2 enclave (its fully qualified name: grasp_bringup.security),
+        in the cell's ``namespace`` unless it has its own."""
+        return _enclave_of(self.namespace if self.namespace is not None else namespace, self.name)
+
     def ros_arguments(self, namespace):
         """Return the ``--ros-args`` part of the node's command line."""
         args = ['--ros-args', '-r', f'__node:={self.name}']
         namespace = self.namespace if self.namespace is not None else namespace
         if namespace and namespace != '/':
             args += ['-r', f'__ns:={namespace}']
+        # its identity under DDS security; without security only a name on the graph
+        args += ['--enclave', self.enclave(namespace)]
         for path in self.parameters:
             args += ['--params-file', path]
         args += ['-p', f'use_sim_time:={"true" if self.use_sim_time else "false"}']

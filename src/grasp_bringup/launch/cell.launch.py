@@ -41,6 +41,7 @@ def _nodes(context):
             namespace=namespace or None,
             output='screen',
             arguments=spec.arguments,
+            ros_arguments=['--enclave', spec.enclave(description.namespace)],  # SROS2 identity
             parameters=[*spec.parameters, {'use_sim_time': spec.use_sim_time}],
             remappings=list(spec.remappings.items()),
         )
