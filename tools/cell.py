@@ -11,7 +11,6 @@ import subprocess
 import sys
 
 from grasp_bringup import cell_description, isolation, runner
-from grasp_common import memory
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DEFAULT_CELL = 'package://grasp_bringup/config/cell.yaml'
@@ -181,10 +180,6 @@ def cmd_objects(args):
 
 def main(argv):
     command, rest = (argv[0], argv[1:]) if argv else ('help', [])
-    # freed memory kept for the next allocation, in this process (learn, eval) and in
-    # every process it starts (nodes, benchmarks, experiments, tests): grasp_common.memory
-    memory.keep_freed_memory()
-    os.environ.update(memory.environment())
     if command == 'test':
         return cmd_test(argparse.Namespace(pytest_args=rest))
     passing_on = {  # the subcommands that take their arguments as they come

@@ -14,7 +14,7 @@ import sys
 import threading
 import traceback
 
-from grasp_common import memory, native_watchdog
+from grasp_common import native_watchdog
 from grasp_common.heartbeat import TOPIC as HEARTBEAT_TOPIC
 from grasp_common.heartbeat import Beats
 
@@ -39,7 +39,6 @@ def run(make_node, args=None, *, threads=1, loop=None, fatal=(ValueError,), side
     )
 
     faulthandler.register(signal.SIGUSR1)  # kill -USR1 <pid>: every thread's stack
-    memory.keep_freed_memory()  # image-sized arrays without fresh pages each time
     # rclpy's handler shuts the context down and then calls the handler it replaced; a
     # Python handler that does nothing keeps KeyboardInterrupt from cutting into rclpy's
     # own code (a half-made Task, a destroy_node): the shutdown ends spinning instead.
