@@ -24,6 +24,8 @@ import re
 
 import yaml
 
+from grasp_bringup.security import enclave_of
+
 _NAME = re.compile(r'^[A-Za-z_][A-Za-z0-9_]*$')
 _NAMESPACE = re.compile(r'^(/?[A-Za-z_][A-Za-z0-9_]*)*/?$')
 _NODE_KEYS = {
@@ -36,12 +38,6 @@ _NODE_KEYS = {
     'remappings',
 }
 _TOP_KEYS = {'namespace', 'use_sim_time', 'nodes'}
-
-
-def _enclave_of(namespace, name):
-    from grasp_bringup.security import enclave_of
-
-    return enclave_of(namespace, name)
 
 
 class CellDescriptionError(ValueError):
@@ -68,7 +64,7 @@ class NodeSpec:
     def enclave(self, namespace):
         """The node process's SROS2 enclave (its fully qualified name: grasp_bringup.security),
         in the cell's ``namespace`` unless it has its own."""
-        return _enclave_of(self.namespace if self.namespace is not None else namespace, self.name)
+        return enclave_of(self.namespace if self.namespace is not None else namespace, self.name)
 
     def ros_arguments(self, namespace):
         """Return the ``--ros-args`` part of the node's command line."""

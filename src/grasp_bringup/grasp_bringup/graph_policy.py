@@ -30,15 +30,14 @@ def snapshot(node, ignore=()):
     client's)."""
     from rclpy.action import graph as action_graph
 
+    def plain(entries):
+        return {n for n, _ in entries if _ACTION not in n}
+
     used = {}
     for name, namespace, enclave in node.get_node_names_and_namespaces_with_enclaves():
         if enclave in ('', '/') or name in ignore:
             continue
         grants = used.setdefault(enclave, security.empty())
-
-        def plain(entries):
-            return {n for n, _ in entries if _ACTION not in n}
-
         grants['publish'] |= plain(node.get_publisher_names_and_types_by_node(name, namespace))
         grants['subscribe'] |= plain(node.get_subscriber_names_and_types_by_node(name, namespace))
         grants['reply'] |= plain(node.get_service_names_and_types_by_node(name, namespace))

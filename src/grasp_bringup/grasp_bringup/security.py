@@ -56,15 +56,15 @@ class PolicyError(ValueError):
     """A policy file that cannot be read, or a policy that breaks a guard."""
 
 
-def enclave_of(namespace, name):
-    """The enclave of node ``name`` in ``namespace``: its fully qualified name."""
+def in_namespace(namespace, name):
+    """``name`` (relative) in ``namespace``, fully qualified: ``/cell_1/execute_grasp``."""
     parts = [p for p in (namespace or '').split('/') if p] + [name]
     return '/' + '/'.join(parts)
 
 
-def in_namespace(namespace, name):
-    """``name`` (relative) in ``namespace``, fully qualified."""
-    return enclave_of(namespace, name)
+def enclave_of(namespace, name):
+    """The enclave of node ``name`` in ``namespace``: its fully qualified name."""
+    return in_namespace(namespace, name)
 
 
 def empty():
