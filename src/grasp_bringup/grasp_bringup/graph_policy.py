@@ -82,13 +82,7 @@ def policy_of_running(description, namespaces, timeout=120.0):
 
     from grasp_bringup import runner
 
-    expected = {
-        security.enclave_of(
-            spec.namespace if spec.namespace is not None else description.namespace,
-            spec.name,
-        )
-        for spec in description.nodes
-    }
+    expected = {spec.enclave(description.namespace) for spec in description.nodes}
     with tempfile.TemporaryDirectory(prefix='cell_policy_') as scratch:
         env = dict(os.environ, CELL_STORE=os.path.join(scratch, 'cell.db'))
         cell = runner.Cell(description, env=env, output=sys.stderr.buffer)  # stdout: the policy
@@ -109,11 +103,10 @@ def policy_of_running(description, namespaces, timeout=120.0):
 
 def _resolve(path):
     """``package://PKG/PATH``: PATH in PKG's share directory; any other path as it is."""
-    if path.startswith('package://'):
-        from ament_index_python.packages import get_package_share_directory
+    from grasp_bringup import cell_description
 
-        package, _, relative = path[len('package://') :].partition('/')
-        return os.path.join(get_package_share_directory(package), relative)
+    if path.startswith('package://'):
+        return cell_description.resolve_package_path(path, './cell policy')
     return path
 
 

@@ -93,13 +93,11 @@ def _skeleton_graph(skeleton):
     degree = present.sum(axis=1)
     # Inside a branch every pixel has two neighbours: the walk takes the one it did not
     # come from. Those pairs come from arrays; only the nodes' lists are built one by one.
+    each = np.arange(len(pixels))
     first = np.argmax(present, axis=1)
     after = present.copy()
-    after[np.arange(len(pixels)), first] = False
-    pair = np.stack(
-        [near[np.arange(len(pixels)), first], near[np.arange(len(pixels)), np.argmax(after, 1)]],
-        axis=1,
-    ).tolist()
+    after[each, first] = False
+    pair = np.stack([near[each, first], near[each, np.argmax(after, axis=1)]], axis=1).tolist()
     ends = np.flatnonzero(degree != 2).tolist()
     number = {pixels[k]: k for k in ends}
     if not number:  # a closed loop: cut it anywhere
