@@ -61,11 +61,17 @@ class GeneralizedCone:
         return np.vstack([lower, upper])
 
     def mass(self, density):
-        return float(density * math.pi * np.trapezoid(self.r**2, self.x))
+        return float(density * math.pi * _trapezoid(self.r**2, self.x))
 
     def center_of_mass(self):
         w = self.r**2
-        return np.array([float(np.trapezoid(self.x * w, self.x) / np.trapezoid(w, self.x)), 0.0])
+        return np.array([float(_trapezoid(self.x * w, self.x) / _trapezoid(w, self.x)), 0.0])
+
+
+def _trapezoid(y, x):
+    """The trapezoidal rule as numpy 2's ``trapezoid`` computes it (numpy 1.x, which a
+    ROS install ships, has it only as ``trapz``)."""
+    return (np.diff(x) * (y[1:] + y[:-1]) / 2.0).sum()
 
 
 def random_cone(rng, samples=241):
