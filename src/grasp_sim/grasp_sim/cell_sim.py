@@ -21,6 +21,7 @@ from grasp_executor.trajectory import JointTrajectory
 from grasp_sim import catalog as catalog_module
 
 PANDA_URDF = os.path.join(pybullet_data.getDataPath(), 'franka_panda', 'panda.urdf')
+CULL_MARGIN = 0.02  # m around a link's collision box before a camera leaves it out
 
 
 class SimError(RuntimeError):
@@ -93,6 +94,11 @@ class SimConfig:
     side_camera: CameraConfig = dataclasses.field(default_factory=lambda: CameraConfig(rate=2.0))
     side_camera_eye: tuple = (0.5, -0.55, 0.20)  # m
     side_camera_target: tuple = (0.5, 0.0, 0.15)  # m
+    # a camera's image leaves out the arm's links that lie wholly outside its view (the same
+    # pixels: TinyRenderer transforms and clips every triangle it is given; the Panda's
+    # meshes cost a fifth of a hand-camera frame at a view pose, and more than half of a
+    # side-camera frame with the arm out of its view)
+    cull_unseen_links: bool = True
 
 
 def rotation_matrix(quaternion):
@@ -361,6 +367,13 @@ class CellSim:
         self._gripper_force = c.gripper_max_force
         self._apply_arm_control()
         self._apply_gripper_control()
+        # link -> rgba, of the links a camera may leave out: those with a collision shape,
+        # whose box bounds them
+        self._arm_visuals = {
+            v[1]: list(v[7])
+            for v in pb.getVisualShapeData(self.arm, **self._pb)
+            if pb.getCollisionShapeData(self.arm, v[1], **self._pb)
+        }
 
     # --------------------------------------------------------------- stepping
     def step(self):
@@ -568,6 +581,37 @@ class CellSim:
         return force, torque
 
     # ---------------------------------------------------------------- cameras
+    def _unseen_arm_links(self, camera, position, rotation):
+        """The arm's links whose collision box, widened by CULL_MARGIN, lies wholly outside
+        the camera's view frustum (behind its near plane, beyond its far plane or beside one
+        of its four sides). The visual meshes lie within the collision hulls of the Panda's
+        URDF; the margin covers what a mesh may stick out."""
+        tan_y = math.tan(camera.vertical_fov / 2.0)
+        tan_x = tan_y * camera.width / camera.height
+        unseen = []
+        for link in self._arm_visuals:
+            low, high = pb.getAABB(self.arm, link, **self._pb)
+            low, high = np.subtract(low, CULL_MARGIN), np.add(high, CULL_MARGIN)
+            corners = np.array(
+                [
+                    (x, y, z)
+                    for x in (low[0], high[0])
+                    for y in (low[1], high[1])
+                    for z in (low[2], high[2])
+                ]
+            )
+            x, y, z = ((corners - position) @ rotation).T  # optical frame: z along the view
+            if (
+                np.all(z < camera.near)
+                or np.all(z > camera.far)
+                or np.all(x > tan_x * z)
+                or np.all(x < -tan_x * z)
+                or np.all(y > tan_y * z)
+                or np.all(y < -tan_y * z)
+            ):
+                unseen.append(link)
+        return unseen
+
     def _camera_image(self, camera, position, rotation):
         view = np.eye(4)
         # OpenGL camera: x right, y up, looking along -z; optical frame: y down, z forward
@@ -580,17 +624,29 @@ class CellSim:
             camera.near,
             camera.far,
         )
-        _, _, rgba, depth_buffer, _ = pb.getCameraImage(
-            camera.width,
-            camera.height,
-            viewMatrix=view.T.flatten().tolist(),
-            projectionMatrix=projection,
-            renderer=pb.ER_TINY_RENDERER,
-            flags=pb.ER_NO_SEGMENTATION_MASK,
-            shadow=0,
-            lightDirection=[0.3, 0.2, 1.0],
-            **self._pb,
+        unseen = (
+            self._unseen_arm_links(camera, position, rotation)
+            if self.config.cull_unseen_links
+            else []
         )
+        for link in unseen:  # a transparent visual is not drawn
+            colour = self._arm_visuals[link]
+            pb.changeVisualShape(self.arm, link, rgbaColor=colour[:3] + [0.0], **self._pb)
+        try:
+            _, _, rgba, depth_buffer, _ = pb.getCameraImage(
+                camera.width,
+                camera.height,
+                viewMatrix=view.T.flatten().tolist(),
+                projectionMatrix=projection,
+                renderer=pb.ER_TINY_RENDERER,
+                flags=pb.ER_NO_SEGMENTATION_MASK,
+                shadow=0,
+                lightDirection=[0.3, 0.2, 1.0],
+                **self._pb,
+            )
+        finally:
+            for link in unseen:
+                pb.changeVisualShape(self.arm, link, rgbaColor=self._arm_visuals[link], **self._pb)
         rgb = np.asarray(rgba, dtype=np.uint8).reshape(camera.height, camera.width, 4)[:, :, :3]
         if camera.noise_std > 0:
             noisy = rgb.astype(np.float32) + self._rng.normal(0, camera.noise_std, rgb.shape)

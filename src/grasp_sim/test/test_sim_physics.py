@@ -190,6 +190,48 @@ def test_hand_camera_intrinsics_match_the_rendering(kinematics):
     assert image.depth[int(round(v)), int(round(u))] == pytest.approx(local[2], abs=0.003)
 
 
+def test_cameras_leave_out_only_the_links_they_cannot_see(kinematics):
+    """cull_unseen_links changes no pixel and no depth, at the view pose and in 20 random
+    arm configurations, of the hand and the side camera; at the view pose the hand camera
+    leaves out the links above the wrist."""
+    from grasp_sim.cell_sim import CameraConfig
+
+    sim = make_sim(
+        hand_camera=CameraConfig(width=640, height=480, noise_std=0),
+        side_camera=CameraConfig(noise_std=0),
+    )
+    sim.spawn('l_shape', (0.5, 0.02, 1.0))
+    position, rotation = grasp_plan.CameraMount(
+        sim.config.hand_camera_xyz, sim.config.hand_camera_rpy
+    ).tool_pose_for_view(0.5, 0.02, 0.40, 0.0)
+    InProcessTrial(sim, kinematics).move(
+        kinematics.inverse(position, rotation, sim.arm_positions())
+    )
+    hand = sim.config.hand_camera
+    assert {0, 1, 2} <= set(sim._unseen_arm_links(hand, *sim.hand_camera_pose()))
+    rng = np.random.default_rng(4)
+    limits = [sim.joint_limits[n][:2] for n in sim.config.arm_joints]
+    left_out = 0
+    for k in range(21):
+        if k:
+            for joint, (low, high) in zip(sim.arm_joints, limits, strict=True):
+                pb.resetJointState(sim.arm, joint, rng.uniform(low, high), **sim._pb)
+        for camera, pose in (
+            (hand, sim.hand_camera_pose),
+            (sim.config.side_camera, sim.side_camera_pose),
+        ):
+            left_out += len(sim._unseen_arm_links(camera, *pose()))
+            images = []
+            for cull in (True, False):
+                sim.config.cull_unseen_links = cull
+                images.append(sim._camera_image(camera, *pose()))
+            culled, whole = images
+            assert np.array_equal(culled.rgb, whole.rgb), (k, camera.width)
+            assert np.array_equal(culled.depth, whole.depth), (k, camera.width)
+    sim.close()
+    assert left_out > 100  # of 42 renders, 11 links each
+
+
 def test_bad_objects_get_clear_errors_and_the_sim_goes_on(tmp_path):
     sim = make_sim(object_dirs=(str(tmp_path),))
     broken = tmp_path / 'broken.urdf'
