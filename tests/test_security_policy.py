@@ -149,3 +149,17 @@ def test_in_the_fleet_policy_no_cell_reaches_into_another_cell():
         '/cell_1/arm_controller/follow_joint_trajectory',
         '/cell_1/gripper_controller/gripper_cmd',
     }
+
+
+@pytest.mark.parametrize(
+    'argv, says',
+    [
+        (['/nonexistent/cell.yaml'], 'cannot read /nonexistent/cell.yaml'),
+        (['package://no_such_package/cell.yaml'], "package 'no_such_package' not found"),
+        (['--fleet', '/nonexistent/fleet.yaml'], 'cannot read /nonexistent/fleet.yaml'),
+    ],
+)
+def test_a_bad_description_gets_one_line_and_no_cell(argv, says, capsys):
+    assert graph_policy.main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.startswith('cell policy: ') and says in err and 'Traceback' not in err

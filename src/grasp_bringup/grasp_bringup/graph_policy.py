@@ -120,15 +120,19 @@ def main(argv=None):
     parser.add_argument('--out', default='-', help='the policy file (default: standard output)')
     parser.add_argument('--timeout', type=float, default=120.0, help='s to wait for the graph')
     args = parser.parse_args(argv)
+    try:  # a bad description is refused before a cell starts
+        if args.fleet:
+            description = fleet.load(_resolve(args.fleet), args.cells)
+            namespaces = sorted(
+                {s.namespace for s in description.nodes if s.namespace and s.name == 'sim'}
+            )
+        else:
+            description = cell_description.load(_resolve(args.cell))
+            namespaces = [description.namespace]
+    except cell_description.CellDescriptionError as error:
+        print(f'cell policy: {error}', file=sys.stderr)
+        return 2
     isolation.isolate_or_continue([sys.executable, *sys.orig_argv[1:]])
-    if args.fleet:
-        description = fleet.load(_resolve(args.fleet), args.cells)
-        namespaces = sorted(
-            {s.namespace for s in description.nodes if s.namespace and s.name == 'sim'}
-        )
-    else:
-        description = cell_description.load(_resolve(args.cell))
-        namespaces = [description.namespace]
     try:
         policy = policy_of_running(description, namespaces, args.timeout)
     except TimeoutError as error:
