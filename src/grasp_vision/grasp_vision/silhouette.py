@@ -89,9 +89,13 @@ class Silhouette:
         )
 
 
-def second_moments_axis(points, weights=None):
+def second_moments_axis(points):
     """Least-inertia axis angle of a point set (image moments)."""
-    centred = points - points.mean(axis=0)
+    return _centred_axis(points - points.mean(axis=0))
+
+
+def _centred_axis(centred):
+    """:func:`second_moments_axis` of points less their mean."""
     mu20 = np.mean(centred[:, 0] ** 2)
     mu02 = np.mean(centred[:, 1] ** 2)
     mu11 = np.mean(centred[:, 0] * centred[:, 1])
@@ -123,9 +127,14 @@ def score_image(rgb, depth, camera, params):
         raise ValueError('method depth needs a depth image')
     if use_depth:
         finite = np.isfinite(depth)
-        height = camera.heights_from_depth(np.where(finite, depth, 0.0))
-        height -= params.table_height
-        height[~finite | (depth <= 0)] = 0.0
+        if finite.all():  # a simulated or filled depth image: no copy without the NaNs
+            height = camera.heights_from_depth(depth)
+            height -= params.table_height
+            height[depth <= 0] = 0.0
+        else:
+            height = camera.heights_from_depth(np.where(finite, depth, 0.0))
+            height -= params.table_height
+            height[~finite | (depth <= 0)] = 0.0
         return height.astype(np.float32), params.height_threshold, True
     border = np.concatenate([rgb[0], rgb[-1], rgb[:, 0], rgb[:, -1]]).astype(np.float32)
     table = np.median(border, axis=0)
@@ -190,12 +199,14 @@ def extract(rgb, depth, camera, params=None):
     outline = max(contours, key=cv2.contourArea)
     result.contour_px = cv2.approxPolyDP(outline, 1.0, True).reshape(-1, 2).astype(float)
 
+    # the object's scores: those of score[component] in the same order, from its box only
+    scores = score[v0 : v0 + h, u0 : u0 + w][own]
     # the plane of the silhouette: the object's top, from depth when there is depth
     if from_depth:
-        result.top_height = params.table_height + float(np.median(score[component]))
+        result.top_height = params.table_height + float(np.median(scores))
     else:
         result.top_height = params.table_height + params.object_height
-    _metric(result, score, threshold, component, camera, params, from_depth)
+    _metric(result, score, scores, threshold, component, camera, params, from_depth)
     return result
 
 
@@ -216,7 +227,8 @@ def grid_cell(bbox_px, top_height, camera, params):
     return max(params.resolution, footprint / params.cells_per_pixel)
 
 
-def _metric(result, score, threshold, component, camera, params, from_depth):
+def _metric(result, score, scores, threshold, component, camera, params, from_depth):
+    """The metric top-view quantities of ``result``; ``scores``: ``score[component]``."""
     r = grid_cell(result.bbox_px, result.top_height, camera, params)
     corners_u = np.array(
         [result.bbox_px[0] - 2, result.bbox_px[0] + result.bbox_px[2] + 2] * 2, float
@@ -234,7 +246,7 @@ def _metric(result, score, threshold, component, camera, params, from_depth):
         )
     xs = x0 + r * np.arange(int(math.ceil((x1 - x0) / r)) + 1)
     ys = y0 + r * np.arange(int(math.ceil((y1 - y0) / r)) + 1)
-    score32 = score.astype(np.float32)
+    score32 = np.asarray(score, dtype=np.float32)  # a float32 score is not copied
 
     def view(image, height, interpolation):
         """``image`` sampled on the grid at the table points (x, y, height)."""
@@ -255,7 +267,7 @@ def _metric(result, score, threshold, component, camera, params, from_depth):
         # some height h above it the pixel that sees (x, y, h) sees a surface at h. Parts
         # taller than the top plane would otherwise spill outward in perspective.
         consistent[:] = False
-        top = float(np.percentile(score[component], 99))
+        top = float(np.percentile(scores, 99))
         for h in np.arange(params.height_threshold, top + 0.002, 0.002):
             seen = view(score32, params.table_height + h, cv2.INTER_NEAREST)
             match = np.abs(seen - np.float32(h)) < np.float32(0.0025)  # float32 throughout
@@ -267,11 +279,7 @@ def _metric(result, score, threshold, component, camera, params, from_depth):
     # of the object's low parts, not of its median: where tall parts cover most of the
     # view (two cubes on a ledge), half their height would leave the ledge out, and the
     # silhouette would be one cube or the other from one look to the next
-    base = (
-        _base_height(score[component], params)
-        if from_depth
-        else float(np.median(score[component]))
-    )
+    base = _base_height(scores, params) if from_depth else float(np.median(scores))
     level = max(0.5 * base, threshold if not from_depth else 0.5 * threshold)
     field = np.where(
         near & cv2.dilate(consistent.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool),
@@ -279,21 +287,25 @@ def _metric(result, score, threshold, component, camera, params, from_depth):
         0.0,
     )
     grid = fill_holes(field > level)
-    labels, n = ndimage.label(grid)
+    # the components of ndimage.label's default (4-connected), counted by OpenCV's faster
+    # labelling; labelled again by ndimage only when there is more than one
+    n = cv2.connectedComponents(np.ascontiguousarray(grid, np.uint8), connectivity=4)[0] - 1
     if n > 1:
+        labels, n = ndimage.label(grid)
         sizes = ndimage.sum(grid, labels, range(1, n + 1))
         grid = labels == 1 + int(np.argmax(sizes))
     result.grid, result.grid_origin, result.resolution = grid, (x0, y0), r
-    points = result.cell_centres()
+    rows, cols = np.nonzero(grid)
+    points = np.column_stack([x0 + cols * r, y0 + rows * r])  # result.cell_centres()
     result.area = len(points) * r * r
     result.centroid = points.mean(axis=0)
-    result.axis_angle = second_moments_axis(points)
+    centred = points - result.centroid
+    result.axis_angle = _centred_axis(centred)  # second_moments_axis(points)
     axis = np.array([math.cos(result.axis_angle), math.sin(result.axis_angle)])
-    along = (points - result.centroid) @ axis
-    across = (points - result.centroid) @ np.array([-axis[1], axis[0]])
+    along = centred @ axis
+    across = centred @ np.array([-axis[1], axis[0]])
     result.major_length = float(along.max() - along.min() + r)
     result.minor_length = float(across.max() - across.min() + r)
-    rows, cols = np.nonzero(grid)
     heights = cell_height[rows, cols] if from_depth else np.ones(len(points))
     if _points_backwards(along, across, heights, params.direction_tolerance):
         result.axis_angle = (
@@ -306,9 +318,9 @@ def _metric(result, score, threshold, component, camera, params, from_depth):
     filled = np.where(grid, np.maximum(field, level * 2.0), np.minimum(field, level))
     filled = gaussian_filter(filled, pixel / r, np.float32)  # sub-cell to 1e-7 cells
     # marching squares only where the field reaches the level: the same contour
-    rows, cols = np.nonzero(filled >= level)
-    r0, c0 = (max(rows.min() - 1, 0), max(cols.min() - 1, 0)) if len(rows) else (0, 0)
-    r1, c1 = (rows.max() + 2, cols.max() + 2) if len(rows) else filled.shape
+    bc, br, bw, bh = cv2.boundingRect((filled >= level).view(np.uint8))
+    r0, c0 = (max(br - 1, 0), max(bc - 1, 0)) if bw else (0, 0)
+    r1, c1 = (br + bh + 1, bc + bw + 1) if bw else filled.shape
     filled = np.pad(filled[r0:r1, c0:c1], 1)
     contours = find_contours(filled, level)
     outline = max(contours, key=lambda c: _polygon_area(c))

@@ -75,3 +75,25 @@ def test_the_distance_map_is_scipy_s_exact_euclidean_one():
     mask[[0, -1]] = mask[:, [0, -1]] = False
     opencv = cv2.distanceTransform(mask.astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
     assert np.allclose(opencv, ndimage.distance_transform_edt(mask), atol=1e-5)
+
+
+def test_a_depth_image_without_gaps_scores_as_one_with_its_gaps_marked():
+    # the score's fast path for a depth image with every reading finite (the simulator's)
+    # gives what the path for missing readings (NaN, inf) gives: no reading, no height
+    from synthetic import camera, rectangle, render
+
+    from grasp_vision import silhouette
+
+    cam = camera()
+    params = silhouette.SilhouetteParameters()
+    _, depth = render(cam, [rectangle(0.01, -0.005, 0.06, 0.02, 0.4)])
+    gaps = np.zeros(depth.shape, bool)
+    gaps[::7, ::5] = True  # on the part and on the table
+    zeroed, marked = depth.copy(), depth.copy()
+    zeroed[gaps] = 0.0
+    marked[gaps] = np.where(np.arange(gaps.sum()) % 2, np.nan, np.inf)
+    fast, threshold, from_depth = silhouette.score_image(None, zeroed, cam, params)
+    slow, _, _ = silhouette.score_image(None, marked, cam, params)
+    assert from_depth and fast.dtype == np.float32
+    assert np.array_equal(fast, slow)
+    assert np.all(fast[gaps] == 0.0) and fast.max() > threshold  # the part stands out
