@@ -50,3 +50,40 @@ def test_minimum_jerk_ends_at_rest_within_the_speed_bound():
 def test_bad_trajectories_are_rejected(times, positions, message):
     with pytest.raises(TrajectoryError, match=message):
         JointTrajectory(0.0, [0.0], times, positions)
+
+
+def _array_sample(trajectory, t):
+    """The spline on arrays, as sample computed it before it took Python floats."""
+    tau = t - trajectory.start_time
+    k = int(np.searchsorted(trajectory.times, tau, side='right')) - 1
+    t0, t1 = trajectory.times[k], trajectory.times[k + 1]
+    h = t1 - t0
+    s = (tau - t0) / h
+    p0, p1 = trajectory.positions[k], trajectory.positions[k + 1]
+    if trajectory.velocities is None:
+        return p0 + s * (p1 - p0), (p1 - p0) / h
+    v0, v1 = trajectory.velocities[k] * h, trajectory.velocities[k + 1] * h
+    h00, h10 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s
+    h01, h11 = -2 * s**3 + 3 * s**2, s**3 - s**2
+    d00, d10 = 6 * s**2 - 6 * s, 3 * s**2 - 4 * s + 1
+    d01, d11 = -6 * s**2 + 6 * s, 3 * s**2 - 2 * s
+    position = h00 * p0 + h10 * v0 + h01 * p1 + h11 * v1
+    velocity = (d00 * p0 + d10 * v0 + d01 * p1 + d11 * v1) / h
+    return position, velocity
+
+
+@pytest.mark.parametrize('with_velocities', [True, False])
+def test_sampling_in_floats_gives_the_array_formula_to_the_bit(with_velocities):
+    # the simulator samples at every physics step: its trajectories (and so the physics)
+    # must not change with the way the spline is evaluated
+    rng = np.random.default_rng(7)
+    for _ in range(20):
+        start, goal = rng.uniform(-2.5, 2.5, 7), rng.uniform(-2.5, 2.5, 7)
+        times, positions, velocities = minimum_jerk(start, goal, rng.uniform(0.3, 2.0))
+        begin = rng.uniform(0.0, 50.0)
+        trajectory = JointTrajectory(
+            begin, start, times, positions, velocities if with_velocities else None
+        )
+        for t in begin + rng.uniform(1e-6, times[-1] - 1e-6, 50):
+            for got, want in zip(trajectory.sample(t), _array_sample(trajectory, t), strict=True):
+                assert got.tobytes() == want.tobytes()
