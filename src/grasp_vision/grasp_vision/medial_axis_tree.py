@@ -15,6 +15,7 @@ each node stores the length of the branch leading to it.
 """
 
 import dataclasses
+import itertools
 import math
 
 import cv2
@@ -133,12 +134,34 @@ def _skeleton_graph(skeleton):
 
 
 def _path_length(path, resolution):
-    steps = np.diff(np.array(path, dtype=float), axis=0)
+    """Length (m) of a pixel path ``[(row, col), ...]``: the sum of its steps' lengths."""
+    points = np.fromiter(itertools.chain.from_iterable(path), float, 2 * len(path))
+    steps = np.diff(points.reshape(-1, 2), axis=0)
     return float(np.sum(np.hypot(steps[:, 0], steps[:, 1]))) * resolution
 
 
-def skeleton_branches(grid, resolution, smoothing=0.001, spur_ratio=1.6, min_spur_fraction=0.08):
-    """Pruned skeleton of a top-view mask: list of pixel paths and the distance map."""
+class _PathLengths:
+    """:func:`_path_length` of each path measured once for one tree: the tree measures a
+    branch several times (as a spur, for the centre, for its children's order). A path
+    and its reverse are measured apart: they sum their steps in other orders."""
+
+    def __init__(self, resolution):
+        self.resolution, self._known = resolution, {}
+
+    def __call__(self, path):
+        key = tuple(path)
+        length = self._known.get(key)
+        if length is None:
+            length = self._known[key] = _path_length(path, self.resolution)
+        return length
+
+
+def skeleton_branches(
+    grid, resolution, smoothing=0.001, spur_ratio=1.6, min_spur_fraction=0.08, lengths=None
+):
+    """Pruned skeleton of a top-view mask: list of pixel paths and the distance map.
+    ``lengths``: a path's length in m (default: :func:`_path_length`)."""
+    lengths = lengths or _PathLengths(resolution)
     sigma = smoothing / resolution
     smooth = gaussian_filter(grid.astype(float), sigma) > 0.5
     smooth = fill_holes(smooth)
@@ -170,7 +193,7 @@ def skeleton_branches(grid, resolution, smoothing=0.001, spur_ratio=1.6, min_spu
             ends = [e for e in (path[0], path[-1]) if degree.get(e, 0) == 1]
             joints = [e for e in (path[0], path[-1]) if degree.get(e, 0) >= 3]
             if len(ends) == 1 and joints:
-                length = _path_length(path, resolution)
+                length = lengths(path)
                 width = distance[joints[0]]
                 if length < spur_ratio * width or length < min_spur_fraction * size:
                     spurs.append((length, path, ends[0]))
@@ -202,12 +225,13 @@ def _farthest(adjacency, start):
     return far, dist[far], previous
 
 
-def _centre_split(branches, resolution):
+def _centre_split(branches, resolution, lengths=None):
     """Split the skeleton at the middle of its longest path (the tree's metric centre,
     a canonical root that noise moves only a little); returns (root pixel, branches)."""
+    lengths = lengths or _PathLengths(resolution)
     adjacency = {}
     for path in branches:
-        length = _path_length(path, resolution)
+        length = lengths(path)
         adjacency.setdefault(path[0], []).append((path, length))
         adjacency.setdefault(path[-1], []).append((path[::-1], length))
     a, _, _ = _farthest(adjacency, branches[0][0])
@@ -219,7 +243,7 @@ def _centre_split(branches, resolution):
     walk.reverse()  # paths from a to b
     remaining = diameter / 2.0
     for path in walk:
-        length = _path_length(path, resolution)
+        length = lengths(path)
         if remaining <= length:
             steps = np.hypot(*np.diff(np.array(path, float), axis=0).T) * resolution
             k = int(np.searchsorted(np.cumsum(steps), remaining)) + 1
@@ -271,7 +295,10 @@ def medial_axis_tree(
 ):
     """The rooted ordered medial-axis tree of a :class:`Silhouette`."""
     r = silhouette.resolution
-    branches, _ = skeleton_branches(silhouette.grid, r, smoothing, spur_ratio, min_spur_fraction)
+    lengths = _PathLengths(r)
+    branches, _ = skeleton_branches(
+        silhouette.grid, r, smoothing, spur_ratio, min_spur_fraction, lengths
+    )
     x0, y0 = silhouette.grid_origin
 
     def xy(p):
@@ -279,7 +306,7 @@ def medial_axis_tree(
 
     if not branches:  # a blob: a single node
         return Tree([-1], [0.0], [tuple(silhouette.centroid)])
-    root, branches = _centre_split(branches, r)
+    root, branches = _centre_split(branches, r, lengths)
     adjacency = {}
     for path in branches:
         adjacency.setdefault(path[0], []).append(path)
@@ -295,14 +322,14 @@ def medial_axis_tree(
 
     def subtree_length(path, seen):
         """Total skeleton length beyond a branch (to pick a canonical first child)."""
-        total, stack = _path_length(path, r), [(path[-1], path)]
+        total, stack = lengths(path), [(path[-1], path)]
         seen = set(seen) | {path[0], path[-1]}
         while stack:
             pixel, incoming = stack.pop()
             for p in adjacency.get(pixel, []):
                 if p != incoming[::-1] and p[-1] not in seen:
                     seen.add(p[-1])
-                    total += _path_length(p, r)
+                    total += lengths(p)
                     stack.append((p[-1], p))
         return total
 
@@ -323,7 +350,7 @@ def medial_axis_tree(
         out.sort(key=lambda p: (direction(p) - reference) % (2 * math.pi))
         for p in out:
             parent.append(node_index)
-            length.append(_path_length(p, r))
+            length.append(lengths(p))
             position.append(xy(p[-1]))
             visit(p[-1], len(parent) - 1, p)
 

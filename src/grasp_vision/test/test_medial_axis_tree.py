@@ -90,3 +90,19 @@ def test_skeleton_walk_ends_on_pixel_blobs():
         _, branches = mat._skeleton_graph(pixels)
         for path in branches:
             assert len(path) == len(set(path)) or path[0] == path[-1]
+
+
+def test_a_tree_measures_each_path_as_it_is_walked():
+    # the tree's memo of branch lengths gives each path, and its reverse, what measuring
+    # it afresh gives, to the bit
+    from grasp_vision.medial_axis_tree import _path_length, _PathLengths
+
+    rng = np.random.default_rng(5)
+    lengths = _PathLengths(0.0007)
+    steps = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)]
+    for _ in range(200):
+        path = [(50, 50)]
+        for k in rng.integers(0, 8, rng.integers(1, 90)):
+            path.append((path[-1][0] + steps[k][0], path[-1][1] + steps[k][1]))
+        for walked in (path, path[::-1], list(path)):
+            assert lengths(walked) == _path_length(walked, 0.0007)
