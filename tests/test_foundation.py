@@ -160,13 +160,8 @@ def test_up_stops_a_cell_whose_node_hangs_and_names_it(ros_node, tmp_path):
         assert not latest['msg'].unresponsive
         os.kill(sim, signal.SIGSTOP)
 
-        # a stopped process is silent on both counts: its beats stop, and the last one
-        # said when its loop last ran. Either may reach the timeout first: on a loaded
-        # machine the loop's age in that last beat can bring its rule first (CI, fd73c86)
-        stopped = ('/sim: no heartbeat for', '/sim: its loop thread has not run for')
-
         def reported():
-            return any(line.startswith(stopped) for line in latest['msg'].unresponsive)
+            return any('/sim: no heartbeat' in line for line in latest['msg'].unresponsive)
 
         # the monitor publishes the status one period before it ends the cell
         assert spin_until(ros_node, lambda: reported() or up.poll() is not None, 90.0)
@@ -180,7 +175,7 @@ def test_up_stops_a_cell_whose_node_hangs_and_names_it(ros_node, tmp_path):
             os.kill(sim, signal.SIGKILL)
     assert up.returncode == 1
     assert "node 'cell_monitor' exited with code 3" in err, err
-    assert any(f'unresponsive: {reason}' in err for reason in stopped), err
+    assert 'unresponsive: /sim: no heartbeat for' in err, err
     assert not [pid for pid, command in descendants(up.pid)]
 
 

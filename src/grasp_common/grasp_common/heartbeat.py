@@ -46,7 +46,11 @@ class HealthBook:
 
     A node is unresponsive when no beat arrived for `timeout` seconds (its main executor
     stopped: a hung callback, a stopped process), or when a beat says one of its threads has
-    been silent for longer than `timeout` (the simulator's loop, a side executor).
+    been silent for longer than `timeout` (the simulator's loop, a side executor). A thread's
+    silence is counted on from the last beat only while the node still beats (its last beat
+    less than half the timeout ago): a stopped process, whose last beat gave its loop an age
+    of a few tenths of a second on a loaded machine, is reported for its missing beats, not
+    for its loop.
     """
 
     def __init__(self, timeout):
@@ -96,7 +100,10 @@ class HealthBook:
             if quiet > self.timeout:
                 found.append((node, f'no heartbeat for {quiet:.1f} s (its executor is stuck)'))
                 continue
-            late = [(t, now - at) for t, at in ran.items() if now - at > self.timeout]
+            # after the node's own silence passes half the timeout, only what its last beat
+            # said: a thread already silent then for longer than the timeout
+            until = now if quiet < self.timeout / 2 else received
+            late = [(t, now - at) for t, at in ran.items() if until - at > self.timeout]
             if late:
                 what = ', '.join(f'its {t} thread has not run for {s:.1f} s' for t, s in late)
                 found.append((node, what))

@@ -46,6 +46,23 @@ def test_a_thread_that_stopped_running_names_the_thread():
     assert book.unresponsive(now=12.2) == []
 
 
+def test_a_stopped_node_is_named_for_its_missing_beats_not_its_loop():
+    # its last beat gave the loop an age of 0.6 s (a loaded machine): by extrapolation the
+    # loop passes the timeout before the beats do, but the whole process stopped
+    book = HealthBook(timeout=3.0)
+    book.record('/sim', ['executor', 'loop'], [0.0, 0.6], now=10.0)
+    assert book.unresponsive(now=12.7) == []
+    [(node, what)] = book.unresponsive(now=13.1)
+    assert node == '/sim' and what.startswith('no heartbeat for 3.1 s')
+
+
+def test_a_thread_silent_at_the_last_beat_is_named_after_the_beats_stop():
+    book = HealthBook(timeout=3.0)
+    book.record('/sim', ['executor', 'loop'], [0.0, 3.5], now=10.0)  # the loop: stuck
+    [(node, what)] = book.unresponsive(now=11.8)  # the node silent too, for 1.8 s
+    assert node == '/sim' and what == 'its loop thread has not run for 5.3 s'
+
+
 def test_one_beat_claiming_a_long_silence_does_not_outweigh_fresh_ones():
     book = HealthBook(timeout=5.0)
     book.record('/sim', ['executor', 'loop'], [0.0, 0.0], now=10.0)
