@@ -80,13 +80,12 @@ class Silhouette:
         return self.status in (STATUS_OK, STATUS_CUT_BY_BORDER) and self.centroid is not None
 
     def cell_centres(self):
-        rows, cols = np.nonzero(self.grid)
-        return np.column_stack(
-            [
-                self.grid_origin[0] + cols * self.resolution,
-                self.grid_origin[1] + rows * self.resolution,
-            ]
-        )
+        return cell_centres(self.grid_origin, self.resolution, *np.nonzero(self.grid))
+
+
+def cell_centres(origin, resolution, rows, cols):
+    """Table (x, y) of the grid cells at ``rows``, ``cols`` (cell [0, 0] at ``origin``)."""
+    return np.column_stack([origin[0] + cols * resolution, origin[1] + rows * resolution])
 
 
 def second_moments_axis(points):
@@ -296,7 +295,7 @@ def _metric(result, score, scores, threshold, component, camera, params, from_de
         grid = labels == 1 + int(np.argmax(sizes))
     result.grid, result.grid_origin, result.resolution = grid, (x0, y0), r
     rows, cols = np.nonzero(grid)
-    points = np.column_stack([x0 + cols * r, y0 + rows * r])  # result.cell_centres()
+    points = cell_centres((x0, y0), r, rows, cols)  # result.cell_centres(), rows kept
     result.area = len(points) * r * r
     result.centroid = points.mean(axis=0)
     centred = points - result.centroid
