@@ -32,8 +32,7 @@ def listen(seconds):
 
     rclpy.init()
     node = rclpy.create_node('rate_listener')
-    count = [0]
-    node.create_subscription(JointState, 'joint_states', lambda m: count.__setitem__(0, 1), 10)
+    node.create_subscription(JointState, 'joint_states', lambda m: None, 10)
     node.create_subscription(
         WrenchStamped, 'force_torque_sensor_broadcaster/wrench', lambda m: None, 200
     )

@@ -53,7 +53,8 @@ class JointTrajectory:
 
         Joint by joint in Python floats, each the same operations in the same order as
         on arrays (a cubic Hermite spline: ``h00 * p0 + h10 * v0 + h01 * p1 + h11 * v1``,
-        ``v = velocity * h``): the same values to the bit, in a third of the time.
+        ``v = velocity * h``): the same values to the bit as the array formula, without
+        its per-call array overhead.
         """
         tau = t - self.start_time
         times, rows = self._times, self._positions
