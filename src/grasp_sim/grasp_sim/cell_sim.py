@@ -203,6 +203,20 @@ class TrajectoryWatch:
         return None
 
 
+def sensor_noise(rgb, rng, std):
+    """``rgb`` (uint8) with Gaussian sensor noise of ``std`` grey levels, rounded and
+    clipped to 0..255; one float64 ``rng.normal`` draw per channel value.
+
+    Worked in place on the draw: the same sums, to the bit, as
+    ``rgb.astype(np.float32) + draw`` (every grey level is exact in both types), without
+    that formula's three image-sized temporaries."""
+    noisy = rng.normal(0, std, rgb.shape)
+    noisy += rgb
+    np.rint(noisy, out=noisy)
+    np.clip(noisy, 0, 255, out=noisy)
+    return noisy.astype(np.uint8)
+
+
 class IdleWatch:
     """When a simulator may stop stepping: once nothing has been commanded and nothing has
     moved more than ``tolerance`` (m or rad, any coordinate of the world's state) for
@@ -573,12 +587,15 @@ class CellSim:
         the configured bias and Gaussian noise.
         """
         c = self.config
-        reaction = np.array(pb.getJointState(self.arm, self._ft_joint, **self._pb)[2])
+        r = pb.getJointState(self.arm, self._ft_joint, **self._pb)[2]
         # one draw of six: the same numbers as two normal(0, std, 3) draws, at half the cost
-        noise = self._rng.standard_normal(6)
-        force = -reaction[:3] + np.array(c.ft_bias_force) + c.ft_noise_force * noise[:3]
-        torque = -reaction[3:] + np.array(c.ft_bias_torque) + c.ft_noise_torque * noise[3:]
-        return force, torque
+        n = self._rng.standard_normal(6).tolist()
+        # in plain floats, each the array formula's operations in its order: this runs at
+        # every step of an in-process trial
+        bf, bt, sf, st = c.ft_bias_force, c.ft_bias_torque, c.ft_noise_force, c.ft_noise_torque
+        force = [-r[0] + bf[0] + sf * n[0], -r[1] + bf[1] + sf * n[1], -r[2] + bf[2] + sf * n[2]]
+        torque = [-r[3] + bt[0] + st * n[3], -r[4] + bt[1] + st * n[4], -r[5] + bt[2] + st * n[5]]
+        return np.array(force), np.array(torque)
 
     # ---------------------------------------------------------------- cameras
     def _unseen_arm_links(self, camera, position, rotation):
@@ -649,8 +666,7 @@ class CellSim:
                 pb.changeVisualShape(self.arm, link, rgbaColor=self._arm_visuals[link], **self._pb)
         rgb = np.asarray(rgba, dtype=np.uint8).reshape(camera.height, camera.width, 4)[:, :, :3]
         if camera.noise_std > 0:
-            noisy = rgb.astype(np.float32) + self._rng.normal(0, camera.noise_std, rgb.shape)
-            rgb = np.clip(np.rint(noisy), 0, 255).astype(np.uint8)
+            rgb = sensor_noise(rgb, self._rng, camera.noise_std)
         d = np.asarray(depth_buffer, dtype=np.float32).reshape(camera.height, camera.width)
         depth = camera.far * camera.near / (camera.far - (camera.far - camera.near) * d)
         return Image(self.time, rgb, depth.astype(np.float32), position, rotation)

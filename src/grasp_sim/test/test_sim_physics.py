@@ -2,6 +2,7 @@
 the papers' reasons, the wrist sensor measures them, and a seed fixes everything.
 Ground truth is used here to check the sensors; the learning loop never sees it."""
 
+import copy
 import math
 import os
 
@@ -11,7 +12,7 @@ import pytest
 from grasp_executor.arm_kinematics import ArmKinematics, KinematicsError
 
 from grasp_executor import grasp_plan
-from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig, SimError
+from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig, SimError, sensor_noise
 from grasp_sim.in_process_trial import InProcessTrial
 
 CATALOG = os.path.join(os.path.dirname(__file__), '..', 'objects', 'catalog.yaml')
@@ -160,6 +161,46 @@ def test_wrench_noise_and_bias_are_as_configured():
     assert samples[:, 2].mean() == pytest.approx(hand_weight, rel=0.01)
     assert samples[:, 5].mean() == pytest.approx(0.05, abs=0.001)
     assert samples[:, 1].std() == pytest.approx(0.01, rel=0.15)
+
+
+def test_wrench_in_floats_is_the_array_formula_to_the_bit():
+    # the wrench is computed in Python floats (cheaper at every step); it must stay the
+    # array formula's numbers exactly, or every trial's valuation would drift
+    sim = make_sim(
+        seed=11,
+        ft_noise_force=0.02,
+        ft_noise_torque=0.003,
+        ft_bias_force=(0.3, -1.25, 2.0),
+        ft_bias_torque=(0.01, 0.0, -0.07),
+    )
+    c = sim.config
+    try:
+        for _ in range(200):
+            sim.step()
+            draws = copy.deepcopy(sim._rng)
+            reaction = np.array(pb.getJointState(sim.arm, sim._ft_joint, **sim._pb)[2])
+            force, torque = sim.wrench()
+            noise = draws.standard_normal(6)
+            expected_force = (
+                -reaction[:3] + np.array(c.ft_bias_force) + c.ft_noise_force * noise[:3]
+            )
+            expected_torque = (
+                -reaction[3:] + np.array(c.ft_bias_torque) + c.ft_noise_torque * noise[3:]
+            )
+            assert force.tobytes() == expected_force.tobytes()
+            assert torque.tobytes() == expected_torque.tobytes()
+    finally:
+        sim.close()
+
+
+def test_sensor_noise_in_place_is_the_array_formula_to_the_bit():
+    image = np.random.default_rng(2).integers(0, 256, (48, 64, 4), dtype=np.uint8)
+    rgb = image[:, :, :3]  # a view, as the rendered RGBA's first three channels are
+    for std in (2.0, 40.0):  # 40: many values clipped at 0 and 255
+        got = sensor_noise(rgb, np.random.default_rng(5), std)
+        noisy = rgb.astype(np.float32) + np.random.default_rng(5).normal(0, std, rgb.shape)
+        assert got.dtype == np.uint8
+        assert np.array_equal(got, np.clip(np.rint(noisy), 0, 255).astype(np.uint8))
 
 
 def test_hand_camera_intrinsics_match_the_rendering(kinematics):
