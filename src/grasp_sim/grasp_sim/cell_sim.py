@@ -227,11 +227,12 @@ class IdleWatch:
     cell compute (vision, learners, the store) the simulator stepped on at full speed
     through many times the sim time the motions between two trials take (measured:
     docs/results/profile/), physics that cost a core and sensor streams that every
-    subscriber took in. ``pause_after`` must cover every wait in sim time a client makes
-    with no command running: the executor commands its still times and holds as
-    trajectories (``GraspExecutor.hold``), waits for the arm to settle (it is then not at
-    rest) and, after a motion's planned end (``CellSim.motion_planned``), watches the joint
-    states 0.3 s more for an arm stopped short of its goal.
+    subscriber took in. Every wait in sim time a client makes with no command running
+    must count as not quiet, or lie within ``pause_after``: the executor commands its
+    still times and holds as trajectories (``GraspExecutor.hold``), waits for the arm to
+    settle (it is then not at rest) and, after a motion's planned end, watches the joint
+    states 0.3 s more for an arm stopped short of its goal (the simulator node counts
+    that as motion: its ``motion_watch``, ``CellSim.motion_planned``).
 
     Rest is judged by displacement, not by speed: a part resting on the table can report
     a steady angular speed of a few mrad/s (the contact solver's) while its pose stays the
@@ -377,6 +378,7 @@ class CellSim:
         self._arm_velocity = np.zeros(len(self.arm_joints))
         self.trajectory = None
         self._planned_until = 0.0  # s: the planned end of the last trajectory followed
+        self._planned_goal = None  # its last point (rad, the arm joints)
         self._gripper_target = c.gripper_max_opening
         self._gripper_force = c.gripper_max_force
         self._apply_arm_control()
@@ -413,12 +415,26 @@ class CellSim:
                 self._planned_until = math.inf  # a fault: no pause until the next motion
                 self.reflexes.append((self.time, float(force)))
 
-    def motion_planned(self):
+    def motion_planned(self, watch=0.0, tolerance=None):
         """True until the planned end of the last trajectory followed, even when an empty
         trajectory stopped it early (a client that watches the joint states for the arm
         stopping short of its goal needs them until then), and after a collision reflex
-        until the next trajectory (a client may wait out its own timeout in sim time)."""
-        return self.trajectory is not None and self.time < self._planned_until
+        until the next trajectory (a client may wait out its own timeout in sim time).
+
+        Then ``watch`` s (sim time) more while the arm stands farther than ``tolerance``
+        (rad, any joint; None: wherever it stands) from that trajectory's last point: a
+        client may watch that long for an arm stopped short; one that has arrived has
+        nothing left to watch for."""
+        if self.trajectory is None:
+            return False
+        if self.time < self._planned_until:
+            return True
+        if self.time >= self._planned_until + watch:
+            return False
+        if tolerance is None or self._planned_goal is None:
+            return True
+        q = self.arm_positions().tolist()
+        return max(abs(a - b) for a, b in zip(q, self._planned_goal, strict=True)) > tolerance
 
     def rest_state(self):
         """The world's coordinates for telling rest from motion: the arm and finger joint
@@ -544,6 +560,7 @@ class CellSim:
         except ValueError as error:
             raise SimError(str(error)) from None
         self._planned_until = self.trajectory.end_time
+        self._planned_goal = self.trajectory.positions[-1].tolist()
         self._reflex_base = float(np.linalg.norm(self.hand_contact_force()))
 
     def command_gripper(self, gap, max_effort):

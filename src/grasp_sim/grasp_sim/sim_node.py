@@ -8,11 +8,13 @@ sim-only services sim/{spawn,remove,reset}_object, sim/get_object_state (ground 
 for tests and evaluation) and sim/list_objects. Physics runs in the main thread; ROS
 callbacks run in an executor thread and touch the simulator only under a lock.
 
-With ``pause_when_idle`` > 0 the physics stops once nothing has been commanded and
-everything has been at rest for that long (sim time; ``cell_sim.IdleWatch``): the clock
-stops, /clock and joint_states repeat the stopped instant every 0.1 s of wall time (for a
-subscriber that joins late), the wrench stops, triggered cameras still render, and the
-next command (a trajectory, a gripper goal, a spawn, remove or reset) steps it on.
+With ``pause_when_idle`` > 0 the physics stops once nothing has been commanded (a
+trajectory counts until ``motion_watch`` past its planned end while the arm has not
+arrived), everything has been at rest for that long (sim time; ``cell_sim.IdleWatch``) and
+each streaming camera has published a frame since: the clock stops, /clock and
+joint_states repeat the stopped instant every 0.1 s of wall time (for a subscriber that
+joins late), the wrench stops, triggered cameras still render, and the next command (a
+trajectory, a gripper goal, a spawn, remove or reset) steps it on.
 ``sim/paused`` (std_msgs/Bool, latched) says which.
 """
 
@@ -156,9 +158,27 @@ PARAMETERS = (
         'pause_when_idle',
         0.0,
         'of sim time with no command and everything at rest, after which the physics '
-        'pauses until the next command; 0: never (it must cover every wait in sim time a '
-        "client makes with no command running: the executor's 0.3 s after a motion's end)",
+        'pauses until the next command; 0: never (with motion_watch, it must cover every '
+        'wait in sim time a client makes with no command running)',
         's',
+        0.0,
+    ),
+    Parameter(
+        'motion_watch',
+        0.0,
+        "of sim time after a trajectory's planned end that count as motion for "
+        'pause_when_idle while the arm has not arrived (motion_watch_tolerance): the '
+        "executor watches the joint states 0.3 s past a motion's end for an arm stopped "
+        'short of its goal',
+        's',
+        0.0,
+    ),
+    Parameter(
+        'motion_watch_tolerance',
+        0.01,
+        "joint error within which the arm has arrived at its trajectory's last point (the "
+        "executor's goal_tolerance)",
+        'rad',
         0.0,
     ),
     Parameter(
@@ -260,6 +280,9 @@ class SimNode(Node):
         self.config = self._config(values)
         self.real_time_factor = values['real_time_factor']
         self.idle = IdleWatch(values['pause_when_idle'], values['rest_tolerance'])
+        self.motion_watch = values['motion_watch']
+        self.motion_watch_tolerance = values['motion_watch_tolerance']
+        self._idle_since = None  # sim time the world first might have paused, while it might
         self._commanded = False  # a command came since the loop last looked (under the lock)
         self._wake = threading.Event()  # a command or a trigger for a paused loop
         self.paused = False
@@ -413,14 +436,31 @@ class SimNode(Node):
             commanded
             or self._gripper_goal is not None
             or self._trajectory_goal is not None
-            or self.sim.motion_planned()
+            or self.sim.motion_planned(self.motion_watch, self.motion_watch_tolerance)
+        )
+
+    def _streamed_since_idle(self, now):
+        """Whether every streaming camera has published a frame since the world first
+        might have paused (``now`` the first time): a client of a streaming camera waits
+        in sim time for an image of the arm at rest, which a paused simulator never makes."""
+        if self._idle_since is None:
+            self._idle_since = now
+        return all(
+            cam['config'].rate <= 0
+            or cam['next'] - 1.0 / cam['config'].rate >= self._idle_since - 1e-9
+            for cam in self.cameras.values()
         )
 
     def _pause_or_step(self, published):
         """One pass of the loop under the lock: a physics step and what it publishes, or,
         paused, only the triggered images; True when paused."""
         now = self.sim.time
-        if self.idle.update(now, self._quiet(), self.sim.rest_state):
+        idle = self.idle.update(now, self._quiet(), self.sim.rest_state)
+        if not idle:
+            self._idle_since = None
+        elif not self.paused:
+            idle = self._streamed_since_idle(now)
+        if idle:
             if not self.paused:  # the streams' last samples at the time the clock stops at
                 self.paused = True
                 self._publish_streams(now, published, force=True)

@@ -74,3 +74,38 @@ def test_rest_state_holds_the_joints_and_every_objects_pose_and_motion_planned_t
         assert np.max(np.abs(np.array(sim.rest_state())[: len(q)] - state[: len(q)])) > 0.01
     finally:
         sim.close()
+
+
+def test_the_watch_past_a_motions_end_counts_only_while_the_arm_has_not_arrived():
+    sim = CellSim(SimConfig(catalog_file=CATALOG))
+    try:
+        q = sim.arm_positions()
+        sim.follow(sim.config.arm_joints, [0.2], [list(q + 0.02)])
+        while sim.motion_planned():
+            sim.step()
+        # at the planned end the arm still trails its last point by about 0.2 mrad
+        assert sim.motion_planned(0.4)  # wherever it stands
+        assert sim.motion_planned(0.4, tolerance=1e-6)  # it never comes this close
+        while sim.motion_planned(0.4, tolerance=5e-5):
+            sim.step()
+        arrived = sim.time
+        assert 0.2 + DT < arrived < 0.6 - 2 * DT  # it arrived within the watch
+        assert np.max(np.abs(sim.arm_positions() - (q + 0.02))) <= 5e-5
+        assert sim.motion_planned(0.4)  # without a tolerance the whole watch counts
+        while sim.motion_planned(0.4):
+            sim.step()
+        assert abs(sim.time - 0.6) < 2 * DT
+
+        # an arm held short of its goal (an empty trajectory stops it where it is): the
+        # whole watch counts, whatever the tolerance
+        start = sim.time
+        q = sim.arm_positions()
+        sim.follow(sim.config.arm_joints, [0.3], [list(q + 0.3)])
+        for _ in range(48):  # 0.1 s
+            sim.step()
+        sim.stop()
+        while sim.motion_planned(0.4, tolerance=0.01):
+            sim.step()
+        assert abs(sim.time - (start + 0.7)) < 2 * DT
+    finally:
+        sim.close()
