@@ -5,7 +5,8 @@ camera cannot see (``SimConfig.cull_unseen_links``), alternated in one process.
 Run: ./cell bench renders [--repeats K]
 
 Prints the median wall time of a whole image as the simulator node makes it (pybullet's
-TinyRenderer, depth, sensor noise) and whether the two images were identical.
+TinyRenderer, depth, sensor noise) and whether the two images were identical; then what
+TinyRenderer's pixels cost alone: a frame of nothing, of the table, of one quad.
 """
 
 import argparse
@@ -47,6 +48,48 @@ def measure(label, world, render, repeats):
     )
 
 
+def pixel_cost(repeats):
+    """What TinyRenderer's pixels cost, without the cell: one 640x480 frame looking down
+    from 0.5 m at nothing, at the cell's table box alone, and at a single quad of the
+    table's top covering the whole view (median ms)."""
+    import pybullet as pb
+
+    client = pb.connect(pb.DIRECT)
+    kw = dict(physicsClientId=client)
+    view = pb.computeViewMatrix([0.5, 0, 0.5], [0.5, 0, 0], [1, 0, 0], **kw)
+    projection = pb.computeProjectionMatrixFOV(45, 640 / 480, 0.02, 2.0, **kw)
+    top = [[-0.6, -0.5, 0.025], [0.6, -0.5, 0.025], [0.6, 0.5, 0.025], [-0.6, 0.5, 0.025]]
+    scenes = {
+        'nothing': None,
+        'the table box': dict(shapeType=pb.GEOM_BOX, halfExtents=[0.6, 0.5, 0.025]),
+        "the table's top, one quad": dict(
+            shapeType=pb.GEOM_MESH, vertices=top, indices=[0, 1, 2, 0, 2, 3]
+        ),
+    }
+    print('TinyRenderer, one 640x480 frame from 0.5 m above (median ms):')
+    for label, shape in scenes.items():
+        pb.resetSimulation(**kw)
+        if shape is not None:
+            visual = pb.createVisualShape(**shape, **kw)
+            pb.createMultiBody(0, -1, visual, [0.45, 0, -0.025], **kw)
+        times = []
+        for _ in range(repeats):
+            start = time.perf_counter()
+            pb.getCameraImage(
+                640,
+                480,
+                view,
+                projection,
+                renderer=pb.ER_TINY_RENDERER,
+                flags=pb.ER_NO_SEGMENTATION_MASK,
+                shadow=0,
+                **kw,
+            )
+            times.append(time.perf_counter() - start)
+        print(f'  {label:38s} {1e3 * statistics.median(times):6.1f}')
+    pb.disconnect(**kw)
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument('--repeats', type=int, default=10)
@@ -68,6 +111,7 @@ def main():
 
     driver.run(0.5, 0.0, math.pi / 2, on_hold=in_the_hold)
     sim.close()
+    pixel_cost(args.repeats)
 
 
 if __name__ == '__main__':
