@@ -282,7 +282,6 @@ class SimNode(Node):
         self.idle = IdleWatch(values['pause_when_idle'], values['rest_tolerance'])
         self.motion_watch = values['motion_watch']
         self.motion_watch_tolerance = values['motion_watch_tolerance']
-        self._idle_since = None  # sim time the world first might have paused, while it might
         self._commanded = False  # a command came since the loop last looked (under the lock)
         self._wake = threading.Event()  # a command or a trigger for a paused loop
         self.paused = False
@@ -439,15 +438,14 @@ class SimNode(Node):
             or self.sim.motion_planned(self.motion_watch, self.motion_watch_tolerance)
         )
 
-    def _streamed_since_idle(self, now):
+    def _streamed_since_idle(self):
         """Whether every streaming camera has published a frame since the world first
-        might have paused (``now`` the first time): a client of a streaming camera waits
-        in sim time for an image of the arm at rest, which a paused simulator never makes."""
-        if self._idle_since is None:
-            self._idle_since = now
+        might have paused (``pause_when_idle`` into its rest): a client of a streaming
+        camera waits in sim time for an image of the arm at rest, which a paused simulator
+        never makes."""
+        since = self.idle.quiet_since + self.idle.pause_after
         return all(
-            cam['config'].rate <= 0
-            or cam['next'] - 1.0 / cam['config'].rate >= self._idle_since - 1e-9
+            cam['config'].rate <= 0 or cam['next'] - 1.0 / cam['config'].rate >= since - 1e-9
             for cam in self.cameras.values()
         )
 
@@ -456,10 +454,8 @@ class SimNode(Node):
         paused, only the triggered images; True when paused."""
         now = self.sim.time
         idle = self.idle.update(now, self._quiet(), self.sim.rest_state)
-        if not idle:
-            self._idle_since = None
-        elif not self.paused:
-            idle = self._streamed_since_idle(now)
+        if idle and not self.paused:
+            idle = self._streamed_since_idle()
         if idle:
             if not self.paused:  # the streams' last samples at the time the clock stops at
                 self.paused = True
