@@ -22,7 +22,6 @@ import time
 
 JOINTS = [f'panda_joint{i}' for i in range(1, 8)]
 POSES = ([0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8], [0.3, -0.1, 0.2, -2.0, 0.1, 2.1, 0.6])
-STEP = 1.0 / 480.0  # s, sim.yaml's physics step
 
 
 def listen(seconds):
@@ -89,7 +88,10 @@ def drive(seconds, warmup):
         return 1
     (w0, s0), (w1, s1) = samples[0], samples[-1]
     rate = (s1 - s0) / (w1 - w0)
-    print(f'{rate:.3f} sim s per wall s, {rate / STEP:.0f} steps/s, {len(JOINTS)} joints')
+    from grasp_sim.cell_sim import SimConfig  # the node's physics step (sim.yaml sets none)
+
+    step = SimConfig.time_step
+    print(f'{rate:.3f} sim s per wall s, {rate / step:.0f} steps/s, {len(JOINTS)} joints')
     return 0
 
 

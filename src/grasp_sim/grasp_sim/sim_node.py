@@ -408,7 +408,7 @@ class SimNode(Node):
         # after each step gave it to them too, but made the loop give up its core to the
         # other nodes' processes at every step (measured: docs/results/profile/).
         sys.setswitchinterval(GIL_SWITCH_INTERVAL)
-        published = {}  # stream -> sim time it was last published at
+        published = {}  # stream -> (sim time it was last published at, next due)
         while rclpy.ok():
             node_main.beat('loop')
             with self.lock:
@@ -488,19 +488,25 @@ class SimNode(Node):
         return False
 
     def _publish_streams(self, now, published, force=False):
-        """/clock, wrench and joint states, each when its period has passed since it was
-        last published (``force``: unless it was published at ``now``); the stamp made, or
-        None (made only for a step that publishes: most steps do not)."""
+        """/clock, wrench and joint states, each at its rate of sim time: at the first step
+        at or after each multiple of its period (a 100 Hz broadcaster over 240 Hz steps
+        publishes at 12.5 and 8.3 ms, 100 a second), and with ``force`` now, unless it was
+        published at ``now``. Returns the stamp made, or None (made only for a step that
+        publishes: most steps do not)."""
         stamp = None
         for name, rate, publish in (
             ('clock', self.clock_rate, lambda t: self.clock_pub.publish(Clock(clock=t))),
             ('wrench', self.ft_rate, self._publish_wrench),
             ('joints', self.joint_state_rate, self._publish_joints),
         ):
-            last = published.get(name)
-            due = last is None or now + 1e-9 >= last + 1.0 / rate
-            if due or (force and now > last + 1e-9):
-                published[name] = now
+            last, due = published.get(name, (None, -math.inf))
+            on_time = now + 1e-9 >= due
+            if on_time or (force and now > last + 1e-9):
+                if on_time:  # the next multiple; a step longer than a period drops some
+                    due = due + 1.0 / rate
+                    if due <= now + 1e-9:
+                        due = now + 1.0 / rate
+                published[name] = (now, due)
                 stamp = stamp or to_time(now)
                 publish(stamp)
         return stamp
