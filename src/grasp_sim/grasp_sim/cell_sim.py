@@ -52,7 +52,9 @@ class CameraConfig:
 @dataclasses.dataclass
 class SimConfig:
     seed: int = 0
-    time_step: float = 1.0 / 480.0  # s
+    # s; pybullet's default 1/240 s measured against it and not adopted:
+    # docs/results/profile/physics_240/
+    time_step: float = 1.0 / 480.0
     solver_iterations: int = 100
     position_gain: float = 0.1  # pybullet POSITION_CONTROL gains
     velocity_gain: float = 1.0
