@@ -219,6 +219,16 @@ def sensor_noise(rgb, rng, std):
     return noisy.astype(np.uint8)
 
 
+def next_due(due, now, period):
+    """When a stream of ``period`` s (sim time) that was due at ``due`` and published at the
+    step at ``now`` is due next: at the next multiple of its period, so that a stream whose
+    period is no multiple of the physics step keeps its rate (100 Hz over 240 Hz steps:
+    published 12.5 and 8.3 ms apart, 100 a second); a period after ``now`` when a step
+    longer than a period passed that multiple (samples are dropped, not bunched)."""
+    due += period
+    return due if due > now + 1e-9 else now + period
+
+
 class IdleWatch:
     """When a simulator may stop stepping: once nothing has been commanded and nothing has
     moved more than ``tolerance`` (m or rad, any coordinate of the world's state) for

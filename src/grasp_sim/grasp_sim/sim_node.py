@@ -51,6 +51,7 @@ from grasp_sim.cell_sim import (
     SimConfig,
     SimError,
     TrajectoryWatch,
+    next_due,
 )
 
 PAUSED_REPEAT = 0.1  # s of wall time: a paused simulator repeats /clock and joint_states
@@ -325,7 +326,8 @@ class SimNode(Node):
             self.cameras[name] = dict(
                 config=camera,
                 frame=frame,
-                next=0.0,
+                next=0.0,  # s of sim time: the next streamed frame is due
+                last=-math.inf,  # s of sim time: the last streamed frame
                 triggers=collections.deque(),
                 image=self.create_publisher(Image, f'{name}/image_raw', sensor_qos),
                 info=self.create_publisher(CameraInfo, f'{name}/camera_info', sensor_qos),
@@ -445,8 +447,7 @@ class SimNode(Node):
         never makes."""
         since = self.idle.quiet_since + self.idle.pause_after
         return all(
-            cam['config'].rate <= 0 or cam['next'] - 1.0 / cam['config'].rate >= since - 1e-9
-            for cam in self.cameras.values()
+            cam['config'].rate <= 0 or cam['last'] >= since - 1e-9 for cam in self.cameras.values()
         )
 
     def _pause_or_step(self, published):
@@ -489,10 +490,9 @@ class SimNode(Node):
 
     def _publish_streams(self, now, published, force=False):
         """/clock, wrench and joint states, each at its rate of sim time: at the first step
-        at or after each multiple of its period (a 100 Hz broadcaster over 240 Hz steps
-        publishes at 12.5 and 8.3 ms, 100 a second), and with ``force`` now, unless it was
-        published at ``now``. Returns the stamp made, or None (made only for a step that
-        publishes: most steps do not)."""
+        at or after each multiple of its period (``cell_sim.next_due``), and with ``force``
+        now, unless it was published at ``now``. Returns the stamp made, or None (made only
+        for a step that publishes: most steps do not)."""
         stamp = None
         for name, rate, publish in (
             ('clock', self.clock_rate, lambda t: self.clock_pub.publish(Clock(clock=t))),
@@ -502,10 +502,8 @@ class SimNode(Node):
             last, due = published.get(name, (None, -math.inf))
             on_time = now + 1e-9 >= due
             if on_time or (force and now > last + 1e-9):
-                if on_time:  # the next multiple; a step longer than a period drops some
-                    due = due + 1.0 / rate
-                    if due <= now + 1e-9:
-                        due = now + 1.0 / rate
+                if on_time:
+                    due = next_due(due, now, 1.0 / rate)
                 published[name] = (now, due)
                 stamp = stamp or to_time(now)
                 publish(stamp)
@@ -515,8 +513,9 @@ class SimNode(Node):
         for name, cam in self.cameras.items():
             due = streaming and cam['config'].rate > 0 and now + 1e-9 >= cam['next']
             if due or cam['triggers']:
-                if due:
-                    cam['next'] = now + 1.0 / cam['config'].rate
+                if due:  # on the grid of its period, as the other streams
+                    cam['next'] = next_due(cam['next'], now, 1.0 / cam['config'].rate)
+                    cam['last'] = now
                 stamp = stamp or to_time(now)
                 self._publish_camera(name, cam, stamp)
                 while cam['triggers']:

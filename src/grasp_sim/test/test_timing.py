@@ -1,5 +1,6 @@
 """The trial's timing (grasp_plan.Timing, joint_speed) and the gripper's end-of-goal rule
-(cell_sim.GripperWatch), shared by the executor and the in-process trial."""
+(cell_sim.GripperWatch), shared by the executor and the in-process trial; the simulator's
+stream rates (cell_sim.next_due)."""
 
 import math
 
@@ -8,7 +9,7 @@ import pytest
 from grasp_executor.grasp_plan import Timing, joint_speed, motion_duration
 from grasp_executor.trajectory import minimum_jerk
 
-from grasp_sim.cell_sim import GripperWatch
+from grasp_sim.cell_sim import GripperWatch, next_due
 
 
 @pytest.mark.parametrize('distance', [0.05, 0.3, 0.8, 2.0])
@@ -75,3 +76,30 @@ def test_a_gripper_that_does_not_move_ends_by_its_timeout_rules():
     moving = GripperWatch(target=0.0, start_time=0.0, timeout=1.0)
     t, _ = run_watch(moving, [(0.05, 0.01, 1.0)] * 1000)
     assert t == pytest.approx(1.0, abs=0.01)
+
+
+def _published(rate, step, seconds, due=0.0):
+    """Sim times at which a stream of ``rate`` Hz publishes over steps of ``step`` s."""
+    times = []
+    for k in range(1, int(round(seconds / step)) + 1):
+        now = k * step
+        if now + 1e-9 >= due:
+            times.append(now)
+            due = next_due(due, now, 1.0 / rate)
+    return np.array(times)
+
+
+@pytest.mark.parametrize(
+    'rate, step', [(100.0, 1 / 240), (100.0, 1 / 480), (7.0, 1 / 480), (30.0, 1 / 240)]
+)
+def test_a_stream_keeps_its_rate_over_steps_that_are_no_multiple_of_its_period(rate, step):
+    times = _published(rate, step, 10.0)
+    assert len(times) == pytest.approx(10.0 * rate, abs=1)
+    # never more than a step late against its grid, so never bunched or drifting
+    lateness = times - np.floor(times * rate + 1e-6) / rate
+    assert lateness.max() < step + 1e-9
+
+
+def test_a_step_longer_than_the_period_drops_samples_instead_of_bunching_them():
+    assert next_due(0.0, 0.035, 0.01) == pytest.approx(0.045)
+    assert next_due(0.0, 0.005, 0.01) == pytest.approx(0.01)
