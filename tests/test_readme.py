@@ -110,8 +110,10 @@ def test_headline_results_follow_a_new_eval(tmp_path):
     assert headline.refresh(str(tmp_path))
     train = headline.train_success(str(tmp_path))['zhang']
     # each strategy's train figure from the first train run that holds it
-    first, second = (headline.final_success(str(tmp_path / d)) for d in headline.EVAL_TRAIN[:2])
+    runs = [headline.final_success(str(tmp_path / d)) for d in headline.EVAL_TRAIN]
     merged = headline.train_success(str(tmp_path))
-    assert all(merged[s] == first[s] for s in first)
-    assert all(merged[s] == second[s] for s in second if s not in first)
+    for k, run in enumerate(runs):
+        earlier = set().union(*runs[:k])
+        assert all(merged[s] == run[s] for s in run if s not in earlier)
+    assert set(merged) == set().union(*runs)
     assert f'`zhang` 0.00 / {train:.2f}' in (tmp_path / 'README.md').read_text()

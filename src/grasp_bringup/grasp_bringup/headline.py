@@ -14,12 +14,18 @@ import os
 
 BEGIN = '<!-- headline results: made by ./cell results from the files named; do not edit -->'
 END = '<!-- end of headline results -->'
-EVAL_TEST = 'docs/results/orientation_actions/test'
+EVAL_TEST = 'docs/results/headline/test'
 # the train split's runs, the first one's strategies first: a change that touches one
-# strategy is re-run for it alone (the others' code did not change)
-EVAL_TRAIN = ('docs/results/orientation_actions/train', 'docs/results/hold_view/train')
-LEARN = 'docs/results/learn_budget/learn20'
-SOURCES = (EVAL_TEST, *EVAL_TRAIN, LEARN)
+# strategy may be re-run for it alone (the others' code did not change)
+EVAL_TRAIN = ('docs/results/headline/train',)
+# runs of the default learn job, the same command each: through the node graph a run is
+# not repeatable (timing decides what the learners see), so the table gives their spread
+LEARN = (
+    'docs/results/headline/learn',
+    'docs/results/headline/learn_b',
+    'docs/results/headline/learn_c',
+)
+SOURCES = (EVAL_TEST, *EVAL_TRAIN, *LEARN)
 
 
 def _read_csv(path):
@@ -42,6 +48,27 @@ def train_success(root):
         for strategy, value in final_success(os.path.join(root, directory)).items():
             merged.setdefault(strategy, value)
     return merged
+
+
+def learn_run(directory):
+    """(presentations optimal, presentations, trials, wall s of learning) of a learn job's
+    learn.csv, or None when there is none."""
+    path = os.path.join(directory, 'learn.csv')
+    if not os.path.isfile(path):
+        return None
+    rows = _read_csv(path)
+    return (
+        sum(r['success'] == 'True' for r in rows),
+        len(rows),
+        sum(int(r['trials']) for r in rows),
+        sum(float(r['wall_s']) for r in rows),
+    )
+
+
+def _span(values, form):
+    """'a' or 'a–b' of the smallest and largest value."""
+    low, high = (form.format(v) for v in (min(values), max(values)))
+    return low if low == high else f'{low}–{high}'
 
 
 def _summary(directory):
@@ -75,15 +102,19 @@ def render(root):
             + ', '.join(f'[{d}]({d}/report.md)' for d in EVAL_TRAIN)
             + ' |'
         )
-    learn_csv = os.path.join(root, LEARN, 'learn.csv')
-    if os.path.isfile(learn_csv):
-        rows = _read_csv(learn_csv)
-        optimal = sum(r['success'] == 'True' for r in rows)
-        trials = sum(int(r['trials']) for r in rows)
-        wall = sum(float(r['wall_s']) for r in rows)
+    runs = [learn_run(os.path.join(root, d)) for d in LEARN]
+    runs = [(d, r) for d, r in zip(LEARN, runs, strict=True) if r is not None]
+    if runs:
+        optimal = ', '.join(str(r[0]) for _, r in runs)
+        presentations = sorted({r[1] for _, r in runs})
+        trials = _span([r[2] for _, r in runs], '{:d}')
+        wall = _span([r[3] for _, r in runs], '{:.0f}')
         lines.append(
-            f'| `./cell learn` (defaults) | {optimal} of {len(rows)} presentations optimal, '
-            f'{trials} trials in {wall:.0f} s of learning | [{LEARN}]({LEARN}/learn.csv) |'
+            f'| `./cell learn` (defaults), {len(runs)} run{"s" if len(runs) > 1 else ""} | '
+            f'{optimal} of {"/".join(map(str, presentations))} presentations optimal, '
+            f'{trials} trials in {wall} s of learning | '
+            + ', '.join(f'[{d}]({d}/learn.csv)' for d, _ in runs)
+            + ' |'
         )
     lines += ['', END]
     return '\n'.join(lines)
