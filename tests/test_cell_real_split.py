@@ -14,6 +14,7 @@ franka_gripper's), so the executor's conversion is on the path."""
 import os
 import threading
 
+import pytest
 import yaml
 from rclpy.action import ActionClient
 
@@ -106,6 +107,7 @@ def drivers(tmp_path):
     return write_cell(directory, [sim], namespace=DRIVERS)
 
 
+@pytest.mark.slow
 def test_the_real_cell_learns_through_its_remappings_alone(tmp_path, probe):
     node = probe
     cells, threads = [], []

@@ -82,6 +82,7 @@ def knowledge_store(tmp_path_factory):
     server.stop()
 
 
+@pytest.mark.slow
 def test_two_cells_learn_into_one_knowledge_at_once(ros_node, knowledge_store):
     from rclpy.action import ActionClient
 

@@ -126,6 +126,7 @@ def test_up_stops_the_cell_and_names_the_node_that_died(probe, tmp_path):
     assert not [pid for pid, command in descendants(up.pid)]
 
 
+@pytest.mark.slow
 def test_up_records_the_cell_to_mcap_when_asked(probe, tmp_path):
     from mcap.reader import make_reader
 
@@ -149,6 +150,7 @@ def test_up_records_the_cell_to_mcap_when_asked(probe, tmp_path):
     assert topics.get('/joint_states', 0) > 10 and '/cell/status' in topics
 
 
+@pytest.mark.slow
 def test_up_stops_a_cell_whose_node_hangs_and_names_it(ros_node, tmp_path):
     """A stopped process stays in the process table and on the graph: only its silence
     tells. cell_monitor names it from its heartbeats and ends the cell."""

@@ -50,6 +50,7 @@ def cell(tmp_path_factory):
         rclpy.try_shutdown()
 
 
+@pytest.mark.slow
 def test_every_interface_survives_fuzzed_input_and_the_store_stays_finite(cell):
     the_cell, campaign, store, outcome = cell
     assert fuzz_campaign.prepare(campaign, EXPECTED), campaign.interfaces()

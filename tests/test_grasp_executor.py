@@ -31,6 +31,10 @@ from grasp_msgs.action import ExecuteGrasp, MoveHandCamera
 from grasp_msgs.msg import TrialPhase
 from grasp_msgs.srv import GetObjectState, ListObjects, RemoveObject, SpawnObject
 
+# CI runs this module again beside CPU burners:
+# the guarded descent and the wrench windows live in sim time.
+pytestmark = pytest.mark.load
+
 GripperCommand = testing.action_type('GripperCommand')
 
 # at the wall clock's pace: the ground truth asked for at the HOLD event must be answered
@@ -131,6 +135,7 @@ def test_bad_and_unreachable_goals_abort_with_a_reason(cell, ros_node, fields, c
     assert response.result.message
 
 
+@pytest.mark.slow
 def test_a_goal_sent_again_under_its_trial_id_gets_its_result_and_the_arm_stays(cell, ros_node):
     # a supervisor whose acceptance got lost sends its goal again: the grasp must not run
     # twice. Nothing lies at y = 0.1: the fingers close on air.

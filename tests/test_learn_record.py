@@ -15,6 +15,7 @@ def _learn_recorded(out, options):
     return job
 
 
+@pytest.mark.slow
 def test_a_recorded_session_holds_one_valuation_per_stored_trial(tmp_path):
     job = _learn_recorded(tmp_path, '--objects ledge_3 --presentations 1 --steps 3')
     assert 'kB a trial' in job.stdout
@@ -56,6 +57,7 @@ def seconds(stamp):
     return stamp.sec + stamp.nanosec * 1e-9
 
 
+@pytest.mark.slow
 def test_a_recorded_fleet_session_holds_each_cells_trials_in_its_own_file(tmp_path):
     _learn_recorded(tmp_path, '--cells 2 --objects ledge_3 ledge_5 --presentations 1 --steps 2')
     trials = Store(str(tmp_path / 'cell.db')).trials()

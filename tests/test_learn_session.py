@@ -6,9 +6,14 @@ import signal
 import time
 
 import numpy as np
+import pytest
 
 from grasp_bringup.testing import cell_learn, descendants
 from grasp_common.store import Store
+
+# CI runs this module again beside CPU burners:
+# killed learners and a learning session on a busy machine.
+pytestmark = pytest.mark.load
 
 LEARNERS = ('lib/grasp_learner/orientation_learner', 'lib/grasp_learner/position_learner')
 
@@ -22,6 +27,7 @@ def wait_for_trials(store_path, count, job, timeout=300.0):
     return False
 
 
+@pytest.mark.slow
 def test_learners_killed_mid_session_lose_nothing_and_learning_goes_on(tmp_path):
     store_path = str(tmp_path / 'cell.db')
     job = cell_learn(tmp_path, '--objects', 'ledge_3', 'l_shape', '--presentations', '3')

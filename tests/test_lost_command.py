@@ -14,6 +14,10 @@ from grasp_bringup import testing
 from grasp_bringup.testing import ROOT, grasp_goal, remove_object, run_goal, spawn_object
 from grasp_msgs.action import ExecuteGrasp
 
+# CI runs this module again beside CPU burners:
+# a lost command is found by a clock standing still, not by a wall timeout.
+pytestmark = pytest.mark.load
+
 RELAYED = 'arm_controller/joint_trajectory_relayed'  # the executor's side of the relay
 PAUSING = os.path.join(ROOT, 'tests', 'data', 'sim_pausing.yaml')
 LOSING = os.path.join(ROOT, 'tests', 'data', 'executor_lost_command.yaml')

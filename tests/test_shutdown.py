@@ -23,6 +23,7 @@ CELL = os.path.join(
 )
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     'first, second',
     [(signal.SIGINT, signal.SIGINT), (signal.SIGTERM, None)],

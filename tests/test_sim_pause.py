@@ -17,6 +17,9 @@ from grasp_bringup import testing
 from grasp_bringup.testing import spin_until
 from grasp_msgs.msg import CellStatus
 
+# CI runs this module again beside CPU burners: the pause follows the world at rest in sim time.
+pytestmark = pytest.mark.load
+
 PAUSING = os.path.join(testing.ROOT, 'tests', 'data', 'sim_pausing.yaml')
 LATCHED = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 ARM = [f'panda_joint{k}' for k in range(1, 8)]

@@ -14,6 +14,9 @@ from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 from grasp_bringup import testing
 from grasp_bringup.testing import spin_until
 
+# CI runs this module again beside CPU burners: the frame before the pause is timed in sim time.
+pytestmark = pytest.mark.load
+
 STREAMING = os.path.join(testing.ROOT, 'tests', 'data', 'sim_pausing_streaming.yaml')
 LATCHED = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 ARM = [f'panda_joint{k}' for k in range(1, 8)]

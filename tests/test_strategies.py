@@ -5,6 +5,8 @@ grade and keeps its knowledge base in the store across sessions."""
 import csv
 import subprocess
 
+import pytest
+
 from grasp_bringup.testing import cell_learn, leave_graph
 from grasp_common.store import Store
 from grasp_learner.kamon import KnowledgeBase
@@ -17,6 +19,7 @@ def learn(out, *extra):
     return subprocess.CompletedProcess(job.args, job.returncode, stdout)
 
 
+@pytest.mark.slow
 def test_kamon_learns_from_side_view_grades_and_keeps_its_knowledge(tmp_path):
     store_path = str(tmp_path / 'cell.db')
     job = learn(
@@ -158,6 +161,7 @@ def test_the_kamon_node_rejects_bad_requests_and_keeps_what_it_learned(tmp_path,
     assert knowledge.trials == 1 and len(knowledge.examples) == 1
 
 
+@pytest.mark.slow
 def test_hybrid_learns_and_a_learned_grasp_is_used_without_exploring(tmp_path):
     # a hybrid goal: Kamon's proposal tried first (graded, learned by kamon_learner), refined
     # by Algorithm 1; the goal's best grasp becomes ledge_5's learned grasp

@@ -4,6 +4,7 @@ supervisor takes the first observation of an image taken after the camera came t
 import csv
 import os
 
+import pytest
 import yaml
 
 from grasp_bringup.testing import ROOT, run_cell_command
@@ -35,6 +36,7 @@ def streaming_cell(tmp_path):
     return str(path)
 
 
+@pytest.mark.slow
 def test_a_streaming_hand_camera_needs_no_trigger(tmp_path):
     job = run_cell_command(
         'learn',

@@ -42,6 +42,7 @@ def postgres(link):
     server.stop()
 
 
+@pytest.mark.slow
 def test_a_cell_on_another_host_learns_the_knowledge_across_the_link(link, postgres, tmp_path):
     import psycopg
 

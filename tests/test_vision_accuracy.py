@@ -65,6 +65,7 @@ class Viewer:
         )
 
 
+@pytest.mark.slow
 def test_centre_axis_and_grasp_length_against_ground_truth():
     viewer = Viewer(seed=11)
     rows, first_errors = [], []

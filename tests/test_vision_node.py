@@ -61,6 +61,7 @@ def observe(node, observations):
     return observations[-1]
 
 
+@pytest.mark.slow
 def test_observation_and_features_of_a_ledge(cell, ros_node):
     observations = []
     ros_node.create_subscription(ObjectObservation, 'vision/observation', observations.append, 10)

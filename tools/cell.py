@@ -78,6 +78,17 @@ def cmd_run(args):
     os.execv(exe, [exe, *args.args])
 
 
+def test_workers(pytest_args):
+    """pytest-xdist's options: one worker a core (at most 4), each test file whole on one
+    worker, so that a module's cell comes up once (conftest.py gives each worker a ROS
+    domain of its own). ``-n N`` among the arguments is the user's choice; ``-n 0`` runs
+    the tests in this process, as ``--pdb`` needs."""
+    if any(a == '-n' or a.startswith(('-n', '--numprocesses')) for a in pytest_args):
+        return []
+    workers = min(4, os.cpu_count() or 1)
+    return ['-n', str(workers), '--dist', 'loadfile'] if workers > 1 else []
+
+
 def cmd_test(args):
     isolation.isolate_or_continue([sys.executable, *sys.orig_argv[1:]])
     with isolation.DomainLease() as lease:
@@ -109,6 +120,7 @@ def cmd_test(args):
             '-p',
             'no:cacheprovider',
             '--import-mode=importlib',
+            *test_workers(args.pytest_args),
             *paths,
             *args.pytest_args,
         ]

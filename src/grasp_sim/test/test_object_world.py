@@ -68,6 +68,7 @@ def test_mass_properties_equal_what_pybullet_loads(test_split, tmp_path):
         pb.disconnect(client)
 
 
+@pytest.mark.slow
 def test_one_object_of_every_family_is_lifted_by_a_scripted_grasp(test_split):
     objects, _, _ = test_split
     checker = graspability.Checker()
