@@ -22,6 +22,7 @@ from grasp_sim import catalog as catalog_module
 
 PANDA_URDF = os.path.join(pybullet_data.getDataPath(), 'franka_panda', 'panda.urdf')
 CULL_MARGIN = 0.02  # m around a link's collision box before a camera leaves it out
+PLACE_GAP = 5e-4  # m: a placed part this far above the table is lowered onto it
 
 
 class SimError(RuntimeError):
@@ -782,8 +783,18 @@ class CellSim:
             raise SimError('pose has NaN or infinite values')
         orientation = pb.getQuaternionFromEuler([0, 0, yaw])
         self._set_link_pose(obj, [x, y, 0.5], orientation)
-        low = pb.getAABB(obj.body, -1, **self._pb)[0][2]
-        self._set_link_pose(obj, [x, y, 0.5 - low + 1e-4], orientation)
+        low, high = (box[2] for box in pb.getAABB(obj.body, -1, **self._pb))
+        z = 0.5 - low + 1e-4
+        self._set_link_pose(obj, [x, y, z], orientation)
+        # a compound of meshes has a loose box (its children's boxes turned into the
+        # inertial frame): lower it by the gap the contact query measures to the table
+        reach = high - low + 0.01
+        gap = min(
+            (c[8] for c in pb.getClosestPoints(obj.body, self.table, reach, **self._pb)),
+            default=0.0,
+        )
+        if gap > PLACE_GAP:
+            self._set_link_pose(obj, [x, y, z - gap + 1e-4], orientation)
         pb.resetBaseVelocity(obj.body, [0, 0, 0], [0, 0, 0], **self._pb)
         return x, y, yaw
 
