@@ -37,14 +37,15 @@ ENV PIP_CERT=/etc/ssl/certs/ca-certificates.crt
 # numpy: 1.26 on Ubuntu 24.04); every other package is pinned, to the last releases that
 # take numpy 1.26 (pip's resolver, for cp312 against those apt versions: opencv 4.10,
 # scikit-image 0.24) and otherwise to requirements.lock. mcap: ./cell up --record;
-# psycopg: the store on PostgreSQL; hypothesis: the package tests.
+# psycopg: the store on PostgreSQL; hypothesis: the package tests; trimesh, manifold3d:
+# ./cell objects import.
 RUN python3 -m venv --system-site-packages /opt/cell-venv \
  && /opt/cell-venv/bin/pip install --no-cache-dir pybullet==3.2.7 ikpy==4.2.1 \
       sympy==1.14.0 mpmath==1.3.0 opencv-python-headless==4.10.0.84 scikit-image==0.24.0 \
       imageio==2.38.2 lazy-loader==0.6 networkx==3.6.1 tifffile==2026.3.3 \
       mcap==1.6.0 lz4==4.4.5 zstandard==0.26.0 'psycopg[binary]==3.3.10' \
       psycopg-binary==3.3.10 typing_extensions==4.16.0 tzdata==2026.6 \
-      hypothesis==6.173.2 sortedcontainers==2.4.0
+      hypothesis==6.173.2 sortedcontainers==2.4.0 trimesh==5.2.5 manifold3d==4.0.0
 ENV PATH=/opt/cell-venv/bin:$PATH
 
 FROM libraries AS algorithms

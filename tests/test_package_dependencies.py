@@ -33,6 +33,7 @@ KEYS = {
     'pytest': 'python3-pytest',
     'mcap': 'python3-mcap',
     'psycopg': 'python3-psycopg',
+    'trimesh': 'python3-trimesh',
 }
 # ROS packages imported by their own name
 ROS = {

@@ -13,7 +13,7 @@ README = os.path.join(ROOT, 'README.md')
 HELP = {
     'learn': ['learn', '--help'],
     'eval': ['eval', '--help'],
-    'objects': ['objects', 'generate', '--help'],
+    'objects': ['objects', '{}', '--help'],  # the README's own verb: generate, import
     'up': ['up', '--help'],
 }
 
@@ -67,9 +67,8 @@ def test_readme_command_exists_and_takes_its_flags(command):
     flags = {re.sub(r'[^a-z-]', '', w) for w in words if w.lstrip('[').startswith('--')}
     if not flags or sub not in HELP:
         return
-    result = subprocess.run(
-        [CELL, *HELP[sub]], capture_output=True, text=True, timeout=120, cwd=ROOT
-    )
+    asked = [w.format(words[2]) for w in HELP[sub]]
+    result = subprocess.run([CELL, *asked], capture_output=True, text=True, timeout=120, cwd=ROOT)
     assert result.returncode == 0, result.stderr
     accepted = set(re.findall(r'--[a-z-]+', result.stdout + result.stderr))
     assert flags <= accepted, f'{command}: {sorted(flags - accepted)} not accepted'

@@ -23,6 +23,7 @@
   <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>python3-pybullet</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
+  <exec_depend>python3-trimesh</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -63,6 +63,7 @@ from grasp_learner.supervisor_core import (
     TrialSettings,
     distance_from_line,
 )
+from grasp_sim import world_files
 
 DEFAULT_OBJECTS = ['ledge_3', 'ledge_5', 'ledge_bolt', 'l_shape', 'steel_bar', 'steel_bar_block']
 ROOT = os.environ.get('CELL_ROOT', os.getcwd())  # ./cell sets it to the repository
@@ -803,8 +804,6 @@ def objects_of(args, parser):
     directories and families."""
     args.families, args.object_dirs = {}, []
     if args.split:
-        from grasp_sim import world_files
-
         try:
             manifest = world_files.ensure_split(
                 args.world, args.split, log=lambda m: print(f'cell: {m}')
@@ -894,7 +893,9 @@ def main(argv=None):
 
     parser = argparse.ArgumentParser(prog='./cell eval', description=__doc__.split('\n\n')[0])
     parser.add_argument(
-        '--split', choices=['train', 'test'], help='the object world split (./cell objects)'
+        '--split',
+        choices=world_files.SPLIT_NAMES,
+        help='the object world split (./cell objects generate, or import: random_urdfs_*)',
     )
     parser.add_argument(
         '--world', default=DEFAULT_DIR, help='the object world directory (default: %(default)s)'
