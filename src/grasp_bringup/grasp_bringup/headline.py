@@ -52,13 +52,14 @@ def train_success(root):
 
 def learn_run(directory):
     """(presentations optimal, presentations, trials, wall s of learning) of a learn job's
-    learn.csv, or None when there is none."""
+    learn.csv, or None when there is none. Optimal: the cell's word checked against the
+    true centre of mass (``truly_optimal``) where the file has it."""
     path = os.path.join(directory, 'learn.csv')
     if not os.path.isfile(path):
         return None
     rows = _read_csv(path)
     return (
-        sum(r['success'] == 'True' for r in rows),
+        sum(r.get('truly_optimal', r['success']) == 'True' for r in rows),
         len(rows),
         sum(int(r['trials']) for r in rows),
         sum(float(r['wall_s']) for r in rows),

@@ -38,6 +38,9 @@ from grasp_msgs.msg import CellStatus
 from grasp_msgs.srv import GetObjectState, RemoveObject, SpawnObject
 
 DEFAULT_OBJECTS = ['ledge_3', 'ledge_5', 'ledge_bolt', 'l_shape']
+# mm: a grasp the cell calls optimal that lies farther from the true centre of mass is
+# reported not optimal (issue 43; Zhang and Roessler's Fig. 8a: 2-7 mm)
+TRULY_OPTIMAL_MM = 8.0
 
 
 def wait_for_cell(node, timeout, namespace=''):
@@ -224,6 +227,10 @@ def _present_one(node, clients, presentation, name, pose, args, store, outcome, 
         'orientation_penalties': list(result.orientation_penalties),
         'position_penalties': list(result.position_penalties),
     }
+    # the report checks the cell's own 'optimal' against the ground truth (issue 43)
+    row['truly_optimal'] = bool(
+        result.success and row['grasp_to_centre_of_mass_mm'] <= TRULY_OPTIMAL_MM
+    )
     call_service(node, remove, RemoveObject.Request(object_id=spawned.object_id))
     return row
 
@@ -534,9 +541,10 @@ def main(argv):
     )
     for r in rows:
         grade = f'{r["grade"]:5.0f}' if r['grade'] >= 0 else '    -'
+        optimal = 'False*' if r['success'] and not r['truly_optimal'] else str(r['success'])
         print(
             f'{r["object"]:13s} {r["presentation"]:2d} {r["trials"]:6d} {r["best_trial"]:4d} '
-            f'{str(r["success"]):>7s} {grade} '
+            f'{optimal:>7s} {grade} '
             f'{abs(r["hold_torque_mNm"]):8.2f} {r["grasp_to_centre_of_area_mm"]:9.1f} '
             f'{r["grasp_to_centre_of_mass_mm"]:9.1f} {r["centre_of_mass_to_line_mm"]:8.1f} '
             f'{r["wall_s"]:7.1f}  '
@@ -546,6 +554,12 @@ def main(argv):
     for r in rows:
         if not r['success']:
             print(f'  {r["object"]} #{r["presentation"]}: {r["message"]}')
+        elif not r['truly_optimal']:
+            print(
+                f'  {r["object"]} #{r["presentation"]}: False*: valued optimal by the cell, but '
+                f'{r["grasp_to_centre_of_mass_mm"]:.1f} mm from the true centre of mass '
+                f'(more than {TRULY_OPTIMAL_MM:g} mm: not optimal)'
+            )
     total = sum(r['trials'] for r in rows)
     print(f'{total} trials in {elapsed:.0f} s ({total / elapsed:.3f} trials/s of the whole loop)')
     with open(os.path.join(args.out, 'learn.csv'), 'w', newline='') as out:

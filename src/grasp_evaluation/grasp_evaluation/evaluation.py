@@ -434,6 +434,50 @@ def valuation_errors(trials, d_scale=100.0, tolerance=0.3):
     return table
 
 
+TRUE_TILT = 5.0  # deg: a part held level tilts at most this much in the hold (issue 43)
+TRUE_MOVE = 5.0  # mm, and TRUE_TILT degrees of turn: a part set back where it lay
+TRUE_LINE = 8.0  # mm: a truly good grasp line passes this close to the centre of mass
+
+
+def truly_firm(trial):
+    """The ground truth's firm grip: held clear of the table, level, set back unmoved."""
+    tilt = trial.get('tilt_truth_deg', float('nan'))
+    return bool(
+        trial['held_truth']
+        and math.isfinite(tilt)
+        and tilt <= TRUE_TILT
+        and trial['turned_truth_deg'] <= TRUE_TILT
+        and trial['moved_truth_mm'] <= TRUE_MOVE
+    )
+
+
+def truth_agreement(trials):
+    """Per family, the cell's own word against the ground truth (every strategy's trials but
+    the final ones): of the trials the wrist valued stable, how many were truly firm and
+    how many of those had their grasp line within TRUE_LINE of the true centre of mass; of
+    the trials the side camera graded a success (>= 80), how many were truly firm; and the
+    truly firm trials it graded below 80."""
+    table = {}
+    for f in sorted({t['family'] for t in trials}):
+        mine = [t for t in trials if t['family'] == f and t['kind'] != 'final']
+        if not mine:
+            continue
+        stable = [t for t in mine if t['stable']]
+        graded = [t for t in mine if t['grade'] >= SUCCESS_GRADE]
+        table[f] = dict(
+            trials=len(mine),
+            valued_stable=len(stable),
+            stable_truly_firm=sum(truly_firm(t) for t in stable),
+            stable_firm_on_line=sum(
+                truly_firm(t) and t.get('com_line_truth_mm', math.inf) <= TRUE_LINE for t in stable
+            ),
+            graded_success=len(graded),
+            graded_truly_firm=sum(truly_firm(t) for t in graded),
+            firm_graded_below=sum(truly_firm(t) and t['grade'] < SUCCESS_GRADE for t in mine),
+        )
+    return table
+
+
 def similarity_decisions(rows):
     """Per family: how often the similarity library answered case A or B with an object of
     the same family or of another, and how often C (a fresh learner), over the learning
@@ -506,7 +550,7 @@ def write_report(rows, args, strategies, seconds):
     write_csv(os.path.join(args.out, 'presentations.csv'), presentation_fields, rows)
     trial_fields = (
         'strategy seed iteration object family trial kind grade stable local held_truth '
-        'torque hang moved_truth_mm turned_truth_deg aborted'
+        'torque hang moved_truth_mm turned_truth_deg aborted tilt_truth_deg com_line_truth_mm'
     ).split()
     write_csv(os.path.join(args.out, 'trials.csv'), trial_fields, trials)
     table = summarize(rows, strategies)
@@ -514,6 +558,7 @@ def write_report(rows, args, strategies, seconds):
     by_family = by_group(rows, strategies, 'family')
     tests = pairwise(rows, strategies)
     errors = valuation_errors(trials)
+    agreement = truth_agreement(trials)
     command = (
         './cell eval'
         + (
@@ -552,6 +597,7 @@ def write_report(rows, args, strategies, seconds):
         ],
         com_line_mm_median_by_family=com_line_by_family(rows, strategies),
         valuation_errors=errors,
+        truth_agreement=agreement,
         similarity_decisions=similarity_decisions(rows),
     )
     with open(os.path.join(args.out, 'summary.json'), 'w') as f:
@@ -649,6 +695,22 @@ def write_report(rows, args, strategies, seconds):
             f'| {f} | {e["trials"]} | {e["stable_not_held"]} | {e["held_not_stable"]} | '
             f'{e["hanging_valued_stable"]} | {e["firm_valued_unstable"]} | '
             f'{e["truly_unmoved"]} | {e["unmoved_valued_moved"]} | {e["moved_valued_unmoved"]} |'
+        )
+    lines += [
+        '',
+        f"The cell's word against the ground truth: truly firm = held clear of the table, "
+        f'tilted at most {TRUE_TILT:g}°, set back within {TRUE_MOVE:g} mm and {TRUE_TILT:g}°; '
+        f'on the line = its grasp line within {TRUE_LINE:g} mm of the true centre of mass.',
+        '',
+        '| family | trials | valued stable | of those truly firm | and on the line | '
+        'graded ≥ 80 | of those truly firm | truly firm, graded < 80 |',
+        '|---|---|---|---|---|---|---|---|',
+    ]
+    for f, e in agreement.items():
+        lines.append(
+            f'| {f} | {e["trials"]} | {e["valued_stable"]} | {e["stable_truly_firm"]} | '
+            f'{e["stable_firm_on_line"]} | {e["graded_success"]} | {e["graded_truly_firm"]} | '
+            f'{e["firm_graded_below"]} |'
         )
     lines += [
         '',

@@ -282,6 +282,8 @@ class InProcessCell:
         x, y, yaw = grasp.in_table((obs.centroid.x, obs.centroid.y), obs.axis_angle)
         grasp_height = max(0.006, 0.5 * obs.centroid.z + s.grasp_offset)
         side, held = {}, {}
+        # ground truth for the trial log only: the true centre of mass before the trial
+        com = self.truth()['center_of_mass'] if self.grade_trials else None
 
         def on_hold(sim):
             if self.grade_trials:
@@ -345,6 +347,7 @@ class InProcessCell:
                     hang=float('nan') if hang is None else hang,
                     aborted=record.aborted,
                     grade=grade,
+                    com_line_truth_mm=1000 * core.distance_from_line(com, x, y, yaw),
                     **_truth_of(record),
                 )
             )
@@ -426,11 +429,21 @@ class InProcessCell:
         self.sim.close()
 
 
+def _z_axis(quaternion):
+    x, y, z, w = quaternion
+    return np.array([2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)])
+
+
 def _truth_of(record):
     """Ground truth of a trial, for the evaluation only: whether the object hung in the
-    fingers clear of the table at the end of the hold, and how far it moved and turned on
-    the table between the trial's start and end."""
+    fingers clear of the table at the end of the hold, how far it tilted there (the angle
+    of its up axis against the one it had on the table before the trial), and how far it
+    moved and turned on the table between the trial's start and end."""
     held = record.held_state
+    tilt = float('nan')
+    if held:
+        up = float(np.dot(_z_axis(record.object_orientation[0]), _z_axis(held['orientation'])))
+        tilt = math.degrees(math.acos(max(-1.0, min(1.0, up))))
     start, end = record.object_position[0], record.object_position[-1]
     turn = 2 * math.degrees(
         math.acos(
@@ -442,6 +455,7 @@ def _truth_of(record):
     )
     return dict(
         held_truth=bool(held and held['touching_gripper'] and not held['touching_table']),
+        tilt_truth_deg=tilt,
         moved_truth_mm=1000 * float(np.hypot(*(end[:2] - start[:2]))),
         turned_truth_deg=turn,
     )

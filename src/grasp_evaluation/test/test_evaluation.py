@@ -147,6 +147,39 @@ def test_valuation_errors_against_the_truth():
     )
 
 
+def test_truth_agreement_by_hand():
+    t = dict(
+        family='box',
+        kind='position',
+        stable=True,
+        held_truth=True,
+        tilt_truth_deg=1.0,
+        moved_truth_mm=0.5,
+        turned_truth_deg=0.5,
+        com_line_truth_mm=2.0,
+        grade=100.0,
+    )
+    trials = [
+        t,
+        dict(t, com_line_truth_mm=12.0),  # firm, but the line far from the centre of mass
+        dict(t, tilt_truth_deg=9.0),  # held, but it swung about the grasp line
+        dict(t, held_truth=False, tilt_truth_deg=float('nan'), grade=0.0),
+        dict(t, grade=40.0),  # firm, graded under success (a part of two heights)
+        dict(t, stable=False, moved_truth_mm=7.0),  # set back 7 mm away: not firm
+        dict(t, kind='final'),
+    ]
+    assert evaluation.truly_firm(t) and not evaluation.truly_firm(trials[2])
+    assert evaluation.truth_agreement(trials)['box'] == dict(
+        trials=6,
+        valued_stable=5,
+        stable_truly_firm=3,
+        stable_firm_on_line=2,
+        graded_success=4,
+        graded_truly_firm=2,
+        firm_graded_below=1,
+    )
+
+
 def test_a_short_evaluation_writes_its_report(tmp_path):
     code = evaluation.main(
         [
@@ -183,6 +216,11 @@ def test_a_short_evaluation_writes_its_report(tmp_path):
         trials = list(csv.DictReader(f))
     # every trial, the final re-executions included, one row each
     assert len(trials) == sum(int(r['trials']) for r in rows) + len(rows)
+    # the ground truth of each trial: the tilt in the hold, the line to the centre of mass
+    for t in trials:
+        if t['held_truth'] == 'True':
+            assert 0.0 <= float(t['tilt_truth_deg']) < 90.0
+        assert 0.0 <= float(t['com_line_truth_mm']) < 100.0
     summary = json.loads((tmp_path / 'summary.json').read_text())
     assert set(summary['strategies']) == {'zhang', 'centroid'}
     assert summary['strategies']['zhang']['presentations'] == 2
@@ -191,6 +229,7 @@ def test_a_short_evaluation_writes_its_report(tmp_path):
     assert summary['wilcoxon_final_grade'][0]['a'] == 'zhang'
     assert set(summary['first_trial_success_by_presentation']['zhang']) == {'1', '2'}
     assert summary['learning_first_to_last']['zhang']['first_trial']['pairs'] == 1
+    assert summary['truth_agreement']['catalog']['trials'] == len(trials) - len(rows)
     report = (tmp_path / 'report.md').read_text()
     assert (
         '| zhang |' in report
