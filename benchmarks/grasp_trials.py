@@ -13,14 +13,14 @@ import time
 
 import rclpy
 from ament_index_python.packages import get_package_share_directory
-from grasp_executor.arm_kinematics import ArmKinematics
-from grasp_executor.grasp_plan import CameraMount
 from rclpy.action import ActionClient
 from sensor_msgs.msg import Image
 from std_srvs.srv import Trigger
 
 from grasp_bringup import cell_description, runner
 from grasp_bringup.testing import EXECUTOR_NODE, SIM_NODE, call_service, grasp_goal, spin_until
+from grasp_executor.arm_kinematics import ArmKinematics
+from grasp_executor.grasp_plan import CameraMount
 from grasp_msgs.action import ExecuteGrasp, MoveHandCamera
 from grasp_msgs.msg import GraspPose2D
 from grasp_msgs.srv import ResetObject, SpawnObject
@@ -62,7 +62,7 @@ def ros_trials(count, real_time_factor=None, arm_command='topic'):
         executor = with_parameters(tmp, EXECUTOR_NODE, {'arm_command': arm_command})
         with open(path, 'w') as out:
             yaml.safe_dump({'nodes': [sim, executor]}, out)
-        cell = runner.Cell(cell_description.load(path), output=open(os.devnull, 'wb'))
+        cell = runner.Cell(cell_description.load(path), output=open(os.devnull, 'wb'))  # noqa: SIM115 (the cell writes its output there for its life)
         thread = threading.Thread(target=cell.run, daemon=True)
         thread.start()
         rclpy.init()

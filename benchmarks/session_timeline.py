@@ -49,7 +49,7 @@ def main():
     parser.add_argument('--to', dest='end', type=float, default=math.inf, metavar='SIM_S')
     args = parser.parse_args()
     try:
-        stream = open(args.mcap, 'rb')
+        stream = open(args.mcap, 'rb')  # noqa: SIM115 (opened apart for its error, closed by the with below)
     except OSError as error:
         print(f'session_timeline: {error}', file=sys.stderr)
         return 2

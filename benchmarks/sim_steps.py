@@ -29,8 +29,8 @@ def run(version):
     import numpy as np
     import pybullet as pb
     from ament_index_python.packages import get_package_share_directory
-    from grasp_executor.arm_kinematics import ArmKinematics
 
+    from grasp_executor.arm_kinematics import ArmKinematics
     from grasp_sim import cell_sim
     from grasp_sim.in_process_trial import InProcessTrial
 

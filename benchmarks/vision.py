@@ -17,9 +17,9 @@ import time
 
 import numpy as np
 from ament_index_python.packages import get_package_share_directory
+
 from grasp_executor.arm_kinematics import ArmKinematics
 from grasp_executor.grasp_plan import CameraMount
-
 from grasp_sim.cell_sim import PANDA_URDF, CameraConfig, CellSim, SimConfig
 from grasp_sim.in_process_trial import InProcessTrial
 from grasp_vision import medial_axis_tree, silhouette

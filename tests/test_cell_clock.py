@@ -8,6 +8,7 @@ read the clock, this test names it, so that it is given sim time again.
 import ast
 import os
 import re
+from pathlib import Path
 
 from grasp_bringup import cell_description
 
@@ -32,7 +33,7 @@ def entry_points():
             if not os.path.exists(setup):
                 continue
             pattern = r"^\s*'?(\w+) = ([\w.]+):\w+'?,?$"
-            for exe, module in re.findall(pattern, open(setup).read(), re.M):
+            for exe, module in re.findall(pattern, Path(setup).read_text(), re.M):
                 path = os.path.join(ROOT, 'src', package, *module.split('.')) + '.py'
                 found[(package, exe)] = path
     return found
@@ -41,7 +42,7 @@ def entry_points():
 def project_modules(path):
     """``path`` and the project modules it imports (one level: the nodes' helpers)."""
     paths = [path]
-    for node in ast.walk(ast.parse(open(path).read())):
+    for node in ast.walk(ast.parse(Path(path).read_text())):
         if isinstance(node, ast.ImportFrom) and node.module and node.module.startswith('grasp_'):
             package, *rest = node.module.split('.')
             base = os.path.join(ROOT, 'src', package, package, *rest)

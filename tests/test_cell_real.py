@@ -5,6 +5,7 @@ nodes really use, and parameters the nodes really declare."""
 import importlib
 import os
 import re
+from pathlib import Path
 
 import yaml
 
@@ -20,7 +21,7 @@ def entry_module(package, executable):
     """The module of PKG's console script EXE (setup.cfg, or setup.py for C extensions)."""
     for name in ('setup.cfg', 'setup.py'):
         path = os.path.join(ROOT, 'src', package, name)
-        text = open(path).read() if os.path.exists(path) else ''
+        text = Path(path).read_text() if os.path.exists(path) else ''
         found = re.search(rf"^\s*'?{executable} = ([\w.]+):main'?,?$", text, re.M)
         if found:
             return found.group(1)
@@ -34,16 +35,18 @@ def test_the_real_cell_has_every_node_but_the_simulator_on_wall_time():
     assert all(not n.use_sim_time for n in real.nodes)  # a real arm has no /clock
     optional = {'side_camera_vision'}  # a side camera is for Kamon's grade only
     assert {n.name for n in real.nodes} == {n.name for n in default.nodes} - {'sim'} - optional
-    expected = yaml.safe_load(open(PARAMS))['cell_monitor']['ros__parameters']['expected_nodes']
+    expected = yaml.safe_load(Path(PARAMS).read_text())['cell_monitor']['ros__parameters'][
+        'expected_nodes'
+    ]
     assert sorted(expected) == sorted(n.name for n in real.nodes)
 
 
 def test_remappings_name_what_the_nodes_use_and_parameters_are_declared():
     real = cell_description.load(REAL)
-    sections = yaml.safe_load(open(PARAMS))
+    sections = yaml.safe_load(Path(PARAMS).read_text())
     for node in real.nodes:
         module = importlib.import_module(entry_module(node.package, node.executable))
-        source = open(module.__file__).read()
+        source = Path(module.__file__).read_text()
         for name in node.remappings:
             assert f"'{name}'" in source, f'{node.name} uses no name {name!r}: a remap of nothing'
         declared = {p.name for p in module.PARAMETERS}
@@ -55,12 +58,12 @@ def test_remappings_name_what_the_nodes_use_and_parameters_are_declared():
 def test_no_description_remaps_an_action():
     # ROS 2 Jazzy applies no remapping rule to an action's name (ros2/ros2#1312): such a
     # remapping would silently leave the node on its default name
-    rows = open(os.path.join(ROOT, 'docs', 'interfaces.md')).read()
+    rows = Path(os.path.join(ROOT, 'docs', 'interfaces.md')).read_text()
     actions = set(re.findall(r'^\| `([^`]+)` \(action\)', rows, re.M))
     assert {'gripper_controller/gripper_cmd', 'learn_grasp'} <= actions
     for name in os.listdir(CONFIG):
         if name.endswith('.yaml') and 'nodes' in (
-            yaml.safe_load(open(os.path.join(CONFIG, name))) or {}
+            yaml.safe_load(Path(os.path.join(CONFIG, name)).read_text()) or {}
         ):
             for node in cell_description.load(os.path.join(CONFIG, name)).nodes:
                 remapped = {src.strip('/').removeprefix('~/') for src in node.remappings}

@@ -13,6 +13,7 @@ franka_gripper's), so the executor's conversion is on the path."""
 
 import os
 import threading
+from pathlib import Path
 
 import pytest
 import yaml
@@ -37,7 +38,7 @@ DRIVERS = '/robot'
 
 
 def real_cell_on_the_simulator(tmp_path):
-    cell = yaml.safe_load(open(REAL))
+    cell = yaml.safe_load(Path(REAL).read_text())
     panda = {
         'cell_monitor': {'expected_nodes': [n['name'] for n in cell['nodes']]},
         'grasp_executor': {
@@ -86,7 +87,9 @@ def drivers(tmp_path):
     """The simulator as the drivers: a streaming camera, and a gripper whose GripperCommand
     position means what the real cell's executor is told it means (franka_gripper's half
     opening in the example)."""
-    real = yaml.safe_load(open(os.path.join(os.path.dirname(REAL), 'cell_real_params.yaml')))
+    real = yaml.safe_load(
+        Path(os.path.join(os.path.dirname(REAL), 'cell_real_params.yaml')).read_text()
+    )
     meaning = real['grasp_executor']['ros__parameters'].get('gripper.command_position', 'opening')
     streaming = tmp_path / 'sim_streaming.yaml'
     streaming.write_text(

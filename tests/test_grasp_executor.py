@@ -185,7 +185,6 @@ def test_a_blocked_descent_stops_on_contact_and_backs_off(cell, ros_node):
     # closing along a 7-hole ledge: the open fingers come down on its top, 10 mm above
     # the 2 mm they are sent to; the wrist force stops the descent
     from grasp_executor.arm_kinematics import ArmKinematics
-
     from grasp_sim.cell_sim import PANDA_URDF
 
     object_id = spawn_object(ros_node, 'ledge_7', 0.45, -0.12, 0.0)

@@ -11,6 +11,7 @@ import ast
 import os
 import sys
 import xml.etree.ElementTree as ElementTree
+from pathlib import Path
 
 import pytest
 
@@ -87,7 +88,7 @@ def imports(directory):
             if not name.endswith('.py'):
                 continue
             path = os.path.join(base, name)
-            for node in ast.walk(ast.parse(open(path).read(), path)):
+            for node in ast.walk(ast.parse(Path(path).read_text(), path)):
                 if isinstance(node, ast.Import):
                     modules = [a.name for a in node.names]
                 elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:

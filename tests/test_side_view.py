@@ -7,8 +7,8 @@ import os
 
 import pytest
 from ament_index_python.packages import get_package_share_directory
-from grasp_executor.arm_kinematics import ArmKinematics
 
+from grasp_executor.arm_kinematics import ArmKinematics
 from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig
 from grasp_sim.in_process_trial import InProcessTrial
 from grasp_vision.camera_model import PinholeCamera

@@ -44,7 +44,7 @@ def test_kamon_learns_from_side_view_grades_and_keeps_its_knowledge(tmp_path):
     # a second session on the same store goes on from that knowledge
     job = learn(
         tmp_path,
-        *'--objects ledge_5 --presentations 1 --strategy kamon --keep-store'.split(),
+        *['--objects', 'ledge_5', '--presentations', '1', '--strategy', 'kamon', '--keep-store'],
     )
     assert job.returncode == 0, job.stdout[-3000:]
     store = Store(store_path)
@@ -167,7 +167,7 @@ def test_hybrid_learns_and_a_learned_grasp_is_used_without_exploring(tmp_path):
     # by Algorithm 1; the goal's best grasp becomes ledge_5's learned grasp
     job = learn(
         tmp_path,
-        *'--objects ledge_5 --presentations 1 --steps 3 --strategy hybrid'.split(),
+        *['--objects', 'ledge_5', '--presentations', '1', '--steps', '3', '--strategy', 'hybrid'],
     )
     assert job.returncode == 0, job.stdout[-3000:]
     with open(tmp_path / 'learn.csv') as f:

@@ -3,6 +3,7 @@ supervisor takes the first observation of an image taken after the camera came t
 
 import csv
 import os
+from pathlib import Path
 
 import pytest
 import yaml
@@ -15,7 +16,7 @@ DEFAULT = os.path.join(ROOT, 'src', 'grasp_bringup', 'config', 'cell.yaml')
 def streaming_cell(tmp_path):
     """The default cell, its simulator's hand camera streaming at 5 Hz of sim time, the
     supervisor told not to trigger it and given no trigger service to call."""
-    cell = yaml.safe_load(open(DEFAULT))
+    cell = yaml.safe_load(Path(DEFAULT).read_text())
     overrides = {
         'sim': {'hand_camera.rate': 5.0},
         'grasp_supervisor': {'camera_trigger': False},
@@ -44,7 +45,7 @@ def test_a_streaming_hand_camera_needs_no_trigger(tmp_path):
         streaming_cell(tmp_path),
         '--out',
         str(tmp_path),
-        *'--objects ledge_3 --presentations 1 --strategy centroid'.split(),
+        *['--objects', 'ledge_3', '--presentations', '1', '--strategy', 'centroid'],
         timeout=600,
     )
     assert job.returncode == 0, (job.stdout + job.stderr)[-3000:]

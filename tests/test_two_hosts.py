@@ -60,12 +60,12 @@ def test_a_cell_on_another_host_learns_the_knowledge_across_the_link(link, postg
         'knowledge': runner.Cell(
             fleet.part(description, 'knowledge'),
             env=dict(env, CELL_STORE=knowledge_url),
-            output=open(tmp_path / 'knowledge.log', 'wb'),
+            output=open(tmp_path / 'knowledge.log', 'wb'),  # noqa: SIM115 (the cell's log, written for the cell's life)
         ),
         'cell_0': runner.Cell(
             fleet.part(description, 'cell_0'),
             env=dict(env, CELL_STORE=cell_url),
-            output=open(tmp_path / 'cell_0.log', 'wb'),
+            output=open(tmp_path / 'cell_0.log', 'wb'),  # noqa: SIM115 (the cell's log, written for the cell's life)
             prefix=link.prefix,
         ),
     }

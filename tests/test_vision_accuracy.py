@@ -8,10 +8,10 @@ import numpy as np
 import pybullet as pb
 import pytest
 from ament_index_python.packages import get_package_share_directory
-from grasp_executor.arm_kinematics import ArmKinematics
-from grasp_executor.grasp_plan import CameraMount, solve_view
 
 from grasp_common.angles import wrap_half_turn
+from grasp_executor.arm_kinematics import ArmKinematics
+from grasp_executor.grasp_plan import CameraMount, solve_view
 from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig
 from grasp_sim.footprint import TrueSilhouette
 from grasp_sim.in_process_trial import InProcessTrial

@@ -10,6 +10,7 @@ import json
 import subprocess
 import sys
 import tempfile
+from pathlib import Path
 
 
 def main(requirements, lock):
@@ -30,7 +31,7 @@ def main(requirements, lock):
             ],
             check=True,
         )
-        resolved = json.load(open(report.name))['install']
+        resolved = json.loads(Path(report.name).read_text())['install']
     pins = sorted(
         {(item['metadata']['name'].lower(), item['metadata']['version']) for item in resolved}
     )

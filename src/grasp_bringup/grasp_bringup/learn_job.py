@@ -91,7 +91,7 @@ def wait_for_recorders(node, timeout, cells):
 def start(description, log_path):
     """Start a cell (or fleet) description's processes in a thread: ``(cell, outcome,
     thread)``, ``outcome`` holding 'result' once the cell stopped."""
-    cell = runner.Cell(description, output=open(log_path, 'wb'))
+    cell = runner.Cell(description, output=open(log_path, 'wb'))  # noqa: SIM115 (the cell's log, written for the cell's life)
     cell.commands()
     outcome = {}
     thread = threading.Thread(target=lambda: outcome.update(result=cell.run()), daemon=True)
@@ -310,10 +310,8 @@ def wait_for_recordings(node, timeout, expected):
     counts = {}
 
     def on_counts(namespace, msg):
-        try:
+        with contextlib.suppress(ValueError):  # not a recorder's counts: wait for the next
             counts[namespace] = json.loads(msg.data)
-        except ValueError:
-            pass  # not a recorder's counts: wait for the next
 
     qos = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
     for namespace in expected:

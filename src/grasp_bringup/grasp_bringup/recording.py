@@ -55,7 +55,7 @@ class Recording:
         directory = os.path.dirname(os.path.abspath(path))
         os.makedirs(directory, exist_ok=True)
         self.path = path
-        self._file = open(path, 'wb')
+        self._file = open(path, 'wb')  # noqa: SIM115 (open while recording; close() closes it)
         kind = {'zstd': CompressionType.ZSTD, 'lz4': CompressionType.LZ4}.get(compression)
         if kind is None and compression != 'none':
             raise ValueError(f"compression '{compression}' is not one of zstd, lz4, none")

@@ -5,6 +5,7 @@ import: a node's executable is found through the ament index, exactly as ros2run
 (``<prefix of PKG>/lib/PKG/EXE``).
 """
 
+import contextlib
 import os
 import signal
 import subprocess
@@ -78,10 +79,8 @@ class _Child:
 
     def signal(self, sig):
         if self.process.poll() is None:
-            try:
+            with contextlib.suppress(ProcessLookupError):
                 os.killpg(self.process.pid, sig)
-            except ProcessLookupError:
-                pass
 
     def join_output(self):
         self._pump.join(timeout=2.0)
@@ -165,10 +164,8 @@ class Cell:
                 child.signal(sig)
             deadline = time.monotonic() + wait
             for child in alive:
-                try:
+                with contextlib.suppress(subprocess.TimeoutExpired):
                     child.process.wait(max(0.0, deadline - time.monotonic()))
-                except subprocess.TimeoutExpired:
-                    pass
         for child in self.children:
             child.join_output()
 

@@ -30,8 +30,8 @@ def test_parses_nodes_parameters_and_namespace(tmp_path):
     assert first.parameters == [str(params)]
     args = first.ros_arguments(cell.namespace)
     assert args[:3] == ['--ros-args', '-r', '__node:=sim']
-    assert ['-r', '__ns:=/cell_a'] == args[3:5]
-    assert ['--enclave', '/cell_a/sim'] == args[5:7]  # its SROS2 identity
+    assert args[3:5] == ['-r', '__ns:=/cell_a']
+    assert args[5:7] == ['--enclave', '/cell_a/sim']  # its SROS2 identity
     assert ['--params-file', str(params)] == args[7:9]
     assert 'use_sim_time:=true' in args and 'a:=b' in args
     assert 'use_sim_time:=false' in second.ros_arguments('')

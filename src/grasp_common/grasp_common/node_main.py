@@ -7,6 +7,7 @@ ended, further SIGINT/SIGTERM are ignored while the executors stop, the node clo
 it owns (`close()`: stores, the simulation) and is destroyed.
 """
 
+import contextlib
 import faulthandler
 import os
 import signal
@@ -160,10 +161,9 @@ def destroy_node(node, with_actions=True):
     for waitable in list(node.waitables) if with_actions else ():
         destroy = getattr(waitable, 'destroy', None)
         if destroy is not None:
-            try:
+            # already gone with a context shut down: nothing left to free
+            with contextlib.suppress(Exception):
                 destroy()
-            except Exception:  # already gone with a context shut down: nothing left to free
-                pass
     node.destroy_node()
 
 

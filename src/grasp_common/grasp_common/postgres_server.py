@@ -16,6 +16,7 @@ import subprocess
 import tempfile
 import unittest
 import urllib.parse
+from pathlib import Path
 
 
 class PostgresUnavailable(RuntimeError):
@@ -104,7 +105,7 @@ class TemporaryPostgres:
             _as_user([pg_ctl, '-D', self.data, '-o', options, '-l', log, '-w', 'start']), **run
         )
         if started.returncode:
-            tail = open(log).read()[-800:] if os.path.exists(log) else started.stderr
+            tail = Path(log).read_text()[-800:] if os.path.exists(log) else started.stderr
             raise PostgresUnavailable(f'the PostgreSQL server did not start: {tail}')
         self._pg_ctl = pg_ctl
         return self

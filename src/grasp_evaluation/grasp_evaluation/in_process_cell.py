@@ -17,10 +17,10 @@ import types
 
 import numpy as np
 from ament_index_python.packages import get_package_share_directory
-from grasp_executor.arm_kinematics import ArmKinematics, KinematicsError
-from grasp_executor.grasp_plan import CameraMount, solve_view
 
 from grasp_common.store import Store
+from grasp_executor.arm_kinematics import ArmKinematics, KinematicsError
+from grasp_executor.grasp_plan import CameraMount, solve_view
 from grasp_learner import supervisor_core as core
 from grasp_learner import valuation as valuation_core
 from grasp_learner.learner_core import ORIENTATION, POSITION, PersistentLearner

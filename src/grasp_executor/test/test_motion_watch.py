@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+
 from grasp_executor.grasp_plan import MotionWatch
 
 START, GOAL = np.array([0.0, 0.5]), np.array([0.3, 0.2])

@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+
 from grasp_executor.trajectory import JointTrajectory, TrajectoryError, minimum_jerk
 
 

@@ -383,9 +383,12 @@ class Supervisor(Node):
             with self._cond:
                 self._hold[msg.phase] = seconds(msg.header.stamp)
                 self._cond.notify_all()
-            if msg.phase == TrialPhase.HOLD and self.camera_trigger:
-                if self.trigger.service_is_ready():
-                    self.trigger.call_async(Trigger.Request())
+            if (
+                msg.phase == TrialPhase.HOLD
+                and self.camera_trigger
+                and self.trigger.service_is_ready()
+            ):
+                self.trigger.call_async(Trigger.Request())
 
     def _on_held_part(self, msg):
         if msg.part_visible and not math.isfinite(msg.min_height):

@@ -415,10 +415,14 @@ def learn_grasp(cell, observation, learner_id, params, grasp=None, try_first=Fal
     elif params.veto_landing:
         grasp = _clear_start(cell, observation, grasp)
     out = LearningOutcome(grasp=grasp, observation=observation)
-    if try_first and params.steps_max > 0 and not cell.cancelled():
-        if first_trial(cell, out, params):
-            out.success = True
-            return _finish(out)
+    if (
+        try_first
+        and params.steps_max > 0
+        and not cell.cancelled()
+        and first_trial(cell, out, params)
+    ):
+        out.success = True
+        return _finish(out)
     while out.steps < params.steps_max and not cell.cancelled():
         out.episodes += 1
         steps_before = out.steps

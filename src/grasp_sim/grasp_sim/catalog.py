@@ -220,15 +220,9 @@ def object_urdf(obj):
         '    <inertial>',
         f'      <origin xyz="{com[0]:.6g} {com[1]:.6g} {com[2]:.6g}" rpy="0 0 0"/>',
         f'      <mass value="{mass:.6g}"/>',
-        '      <inertia ixx="{:.6g}" ixy="{:.6g}" ixz="{:.6g}" iyy="{:.6g}" iyz="{:.6g}" '
-        'izz="{:.6g}"/>'.format(
-            inertia[0, 0],
-            inertia[0, 1],
-            inertia[0, 2],
-            inertia[1, 1],
-            inertia[1, 2],
-            inertia[2, 2],
-        ),
+        f'      <inertia ixx="{inertia[0, 0]:.6g}" ixy="{inertia[0, 1]:.6g}" '
+        f'ixz="{inertia[0, 2]:.6g}" iyy="{inertia[1, 1]:.6g}" iyz="{inertia[1, 2]:.6g}" '
+        f'izz="{inertia[2, 2]:.6g}"/>',
         '    </inertial>',
     ]
     # friction in the file too, so that the URDF spawned by path behaves as by name

@@ -15,9 +15,9 @@ import tempfile
 import numpy as np
 import pybullet as pb
 import pybullet_data
+
 from grasp_executor.grasp_plan import CameraMount
 from grasp_executor.trajectory import JointTrajectory
-
 from grasp_sim import catalog as catalog_module
 
 PANDA_URDF = os.path.join(pybullet_data.getDataPath(), 'franka_panda', 'panda.urdf')

@@ -125,7 +125,6 @@ class Checker:
 
     def __init__(self, gripper_force=20.0):
         from grasp_executor.arm_kinematics import ArmKinematics
-
         from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig
         from grasp_sim.in_process_trial import InProcessTrial
 

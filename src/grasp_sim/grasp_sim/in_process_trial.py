@@ -8,9 +8,9 @@ records the wrist wrench, the phase start times and the object's ground truth.
 import dataclasses
 
 import numpy as np
-from grasp_executor.trajectory import minimum_jerk
 
 from grasp_executor import grasp_plan
+from grasp_executor.trajectory import minimum_jerk
 from grasp_sim.cell_sim import GripperWatch
 
 PHASES = ('move_above', 'descend', 'close', 'lift', 'hold', 'lower', 'open', 'retreat', 'done')

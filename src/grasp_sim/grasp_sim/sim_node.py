@@ -29,7 +29,6 @@ import rclpy
 from ament_index_python.packages import get_package_share_directory
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import WrenchStamped
-from grasp_executor.grasp_plan import quaternion_from_matrix
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.node import Node
@@ -43,6 +42,7 @@ from trajectory_msgs.msg import JointTrajectory
 from grasp_common import interfaces, node_main, parameters
 from grasp_common.parameters import Parameter
 from grasp_common.stamps import seconds
+from grasp_executor.grasp_plan import quaternion_from_matrix
 from grasp_msgs.srv import GetObjectState, ListObjects, RemoveObject, ResetObject, SpawnObject
 from grasp_sim.cell_sim import (
     CellSim,
@@ -482,7 +482,7 @@ class SimNode(Node):
         if len(self.sim.reflexes) > self._reflexes_logged:
             self._reflexes_logged = len(self.sim.reflexes)
             self.get_logger().warning(
-                'collision reflex: the arm stopped, %.0f N on the hand' % self.sim.reflexes[-1][1]
+                f'collision reflex: the arm stopped, {self.sim.reflexes[-1][1]:.0f} N on the hand'
             )
         stamp = self._publish_streams(now, published)
         self._publish_cameras(now, stamp, streaming=True)

@@ -4,6 +4,7 @@ fit, lead inserts, and the files pybullet loads (``./cell objects import``)."""
 import json
 import math
 import os
+from pathlib import Path
 
 import numpy as np
 import pybullet as pb
@@ -182,7 +183,9 @@ def test_import_writes_a_split_of_parts_that_rest_and_keeps_the_benchmark_test_s
         write_obj(source / number / f'{number}.obj', boxes)
     rows = world_files.import_split('test', str(tmp_path / 'world'), str(source))
     assert [r['name'] for r in rows] == ['ru_010', 'ru_020']  # 011 is a training object
-    manifest = json.load(open(tmp_path / 'world' / 'random_urdfs_test' / 'manifest.json'))
+    manifest = json.loads(
+        Path(tmp_path / 'world' / 'random_urdfs_test' / 'manifest.json').read_text()
+    )
     assert manifest['split'] == 'random_urdfs_test' and manifest['checked'] is True
     assert world_files.load_manifest(str(tmp_path / 'world'), 'random_urdfs_test') == rows
     for row in rows:

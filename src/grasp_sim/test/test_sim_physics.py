@@ -2,6 +2,7 @@
 the papers' reasons, the wrist sensor measures them, and a seed fixes everything.
 Ground truth is used here to check the sensors; the learning loop never sees it."""
 
+import contextlib
 import copy
 import math
 import os
@@ -9,9 +10,9 @@ import os
 import numpy as np
 import pybullet as pb
 import pytest
-from grasp_executor.arm_kinematics import ArmKinematics, KinematicsError
 
 from grasp_executor import grasp_plan
+from grasp_executor.arm_kinematics import ArmKinematics, KinematicsError
 from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig, SimError, sensor_noise
 from grasp_sim.in_process_trial import InProcessTrial
 
@@ -334,12 +335,10 @@ def test_a_camera_view_takes_the_turn_nearer_the_arm(kinematics):
     assert np.max(np.abs(q - turned)) < 1e-9  # the same choice either way round
     both = []
     for view_yaw in (0.3, 0.3 + math.pi):
-        try:
+        with contextlib.suppress(KinematicsError):
             both.append(
                 kinematics.inverse(*mount.tool_pose_for_view(0.5, 0.05, 0.40, view_yaw), seed)
             )
-        except KinematicsError:
-            pass
     assert np.max(np.abs(q - seed)) == pytest.approx(min(np.max(np.abs(b - seed)) for b in both))
 
 

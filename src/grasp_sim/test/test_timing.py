@@ -6,9 +6,9 @@ import math
 
 import numpy as np
 import pytest
+
 from grasp_executor.grasp_plan import Timing, joint_speed, motion_duration
 from grasp_executor.trajectory import minimum_jerk
-
 from grasp_sim.cell_sim import GripperWatch, next_due
 
 

@@ -4,8 +4,8 @@ joint_trajectory_controller's rule."""
 import math
 
 import numpy as np
-from grasp_executor.trajectory import JointTrajectory
 
+from grasp_executor.trajectory import JointTrajectory
 from grasp_sim.cell_sim import TrajectoryWatch
 
 NAMES = ['j1', 'j2']

@@ -107,7 +107,7 @@ def alignment(a, b):
     la, lb = a.length, b.length
     gone_a, gone_b = a.subtree_length, b.subtree_length  # a whole subtree deleted / inserted
 
-    @functools.lru_cache(maxsize=None)
+    @functools.cache
     def tree(i, j):
         """Alignment of subtree a[i] with subtree b[j] (JWZ 1995, the three cases)."""
         best = forest(i, 0, len(ka[i]), j, 0, len(kb[j])) + abs(la[i] - lb[j])
@@ -119,7 +119,7 @@ def alignment(a, b):
             best = min(best, la[i] + min(rest - gone_a[c] + tree(c, j) for c in ka[i]))
         return best
 
-    @functools.lru_cache(maxsize=None)
+    @functools.cache
     def forest(p, plo, phi, q, qlo, qhi):
         """Alignment of the forest of children plo..phi-1 of a[p] with that of children
         qlo..qhi-1 of b[q]."""

@@ -14,8 +14,8 @@ if len(sys.argv) > 1:
 
 import numpy as np  # noqa: E402
 from ament_index_python.packages import get_package_share_directory  # noqa: E402
-from grasp_executor.arm_kinematics import ArmKinematics  # noqa: E402
 
+from grasp_executor.arm_kinematics import ArmKinematics  # noqa: E402
 from grasp_sim import cell_sim  # noqa: E402
 from grasp_sim.in_process_trial import InProcessTrial  # noqa: E402
 
