@@ -155,3 +155,27 @@ def test_bad_requests_are_rejected(ros_node, learners, service, request_fields, 
     )
     assert not bad.success and 'reward must be finite' in bad.message
     assert all(code is None for code in learners.exit_codes().values())
+
+
+def test_an_impossible_clock_is_rejected_and_the_learners_keep_answering(ros_node, learners):
+    # issue 44: one /clock of sec = -1 killed a learner started alone on sim time (rclpy's
+    # TimeSource raised in its callback); node_main gives every node a checked one
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from rosgraph_msgs.msg import Clock
+
+    qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT)
+    publisher = ros_node.create_publisher(Clock, '/clock', qos)
+    # both learners run on sim time here (the cell's default): both take /clock
+    assert spin_until(ros_node, lambda: publisher.get_subscription_count() >= 2, 30.0)
+    bad, good = Clock(), Clock()
+    bad.clock.sec, good.clock.sec = -1, 5
+    for message in (bad, good, bad, bad):
+        publisher.publish(message)
+        spin_until(ros_node, lambda: False, 0.2)
+    assert all(code is None for code in learners.exit_codes().values())
+    orientation = ros_node.create_client(SelectAction, 'orientation_learner/select_action')
+    assert call_service(ros_node, orientation, SelectAction.Request(state=STATE)).success
+    position = ros_node.create_client(SelectAction, 'position_learner/select_action')
+    answer = call_service(ros_node, position, SelectAction.Request(learner_id='nobody'))
+    assert "no position learner 'nobody'" in answer.message  # it answers: it is alive
+    ros_node.destroy_publisher(publisher)

@@ -4,7 +4,8 @@ rclpy's TimeSource raises in its /clock callback on a negative time (Time.from_m
 ends the executor thread that spins it and with it the node; one bad message on /clock
 stopped every node with use_sim_time. This one logs the message (throttled) and keeps
 the clock where it was, and keeps what a stalled clock's report needs: how many messages
-came and when (steady time) the last one did.
+came and when (steady time) the last one did. :func:`guard` puts one in place of the
+time source a node was made with (``node_main.run`` does it for every node it runs).
 """
 
 import time
@@ -66,3 +67,20 @@ class CheckedTimeSource(TimeSource):
                 )
             return
         super().clock_callback(msg)
+
+
+def guard(node):
+    """Give ``node`` a :class:`CheckedTimeSource` in place of rclpy's own, on the node's
+    clock and as active as the old one was (the executor switches its own off); returns it.
+    rclpy keeps a node's time source in the private ``Node._time_source`` and offers no
+    other way to it: ``tests/test_clock.py`` pins that path."""
+    old = node._time_source
+    if isinstance(old, CheckedTimeSource):
+        return old
+    active = old.ros_time_is_active
+    old.detach_node()
+    source = CheckedTimeSource(node=node)
+    source.ros_time_is_active = active
+    source.attach_clock(node.get_clock())
+    node._time_source = source
+    return source

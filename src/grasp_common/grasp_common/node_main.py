@@ -39,6 +39,8 @@ def run(make_node, args=None, *, threads=1, loop=None, fatal=(ValueError,), side
         SingleThreadedExecutor,
     )
 
+    from grasp_common.clock import guard as guard_clock
+
     faulthandler.register(signal.SIGUSR1)  # kill -USR1 <pid>: every thread's stack
     # rclpy's handler shuts the context down and then calls the handler it replaced; a
     # Python handler that does nothing keeps KeyboardInterrupt from cutting into rclpy's
@@ -58,6 +60,7 @@ def run(make_node, args=None, *, threads=1, loop=None, fatal=(ValueError,), side
     executor = executor or SingleThreadedExecutor()
     try:
         node = make_node()
+        guard_clock(node)  # a bad /clock message is logged, not a dead node (issue 44)
     except BaseException as error:
         stopped = isinstance(error, KeyboardInterrupt) or not rclpy.ok()
         if stopped:  # a signal while starting: a stop, not a failure

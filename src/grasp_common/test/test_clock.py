@@ -35,3 +35,37 @@ def test_impossible_clock_messages_are_ignored_and_good_ones_set_the_clock():
         node.destroy_node()
     finally:
         rclpy.try_shutdown()
+
+
+def test_guard_puts_a_checked_time_source_in_rclpys_place_as_active_as_it_was():
+    from rclpy.parameter import Parameter
+    from rclpy.time_source import TimeSource
+
+    from grasp_common.clock import guard
+
+    rclpy.init()
+    try:
+        on = rclpy.create_node(
+            'clock_guard_on', parameter_overrides=[Parameter('use_sim_time', value=True)]
+        )
+        off = rclpy.create_node('clock_guard_off')
+        # the private path guard() relies on: rclpy keeps the node's time source here
+        assert isinstance(on._time_source, TimeSource)
+        for node, active in ((on, True), (off, False)):
+            source = guard(node)
+            assert node._time_source is source and isinstance(source, CheckedTimeSource)
+            assert source.ros_time_is_active is active
+            assert guard(node) is source  # a second call changes nothing
+        # only the checked source takes /clock: a negative time is ignored on the node
+        topics = {n: [s.topic_name for s in n.subscriptions] for n in (on, off)}
+        assert topics[on].count('/clock') == 1 and '/clock' not in topics[off]
+        good, bad = Clock(), Clock()
+        good.clock.sec, bad.clock.sec = 7, -1
+        on._time_source.clock_callback(good)
+        on._time_source.clock_callback(bad)
+        assert on.get_clock().now().nanoseconds == 7_000_000_000
+        assert on._time_source.rejected == 1
+        for node in (on, off):
+            node.destroy_node()
+    finally:
+        rclpy.try_shutdown()
