@@ -70,17 +70,17 @@ class CheckedTimeSource(TimeSource):
 
 
 def guard(node):
-    """Give ``node`` a :class:`CheckedTimeSource` in place of rclpy's own, on the node's
-    clock and as active as the old one was (the executor switches its own off); returns it.
+    """Give a node on sim time a :class:`CheckedTimeSource` in place of rclpy's own, on the
+    node's clock; returns the node's time source. A node whose time source is not active
+    takes no /clock and is left as it is: on wall time, or driven by another source (the
+    executor's clock runs on its intake's, and attaching a source would switch it off).
     rclpy keeps a node's time source in the private ``Node._time_source`` and offers no
-    other way to it: ``tests/test_clock.py`` pins that path."""
+    other way to it: ``test_clock.py`` pins that path."""
     old = node._time_source
-    if isinstance(old, CheckedTimeSource):
+    if isinstance(old, CheckedTimeSource) or not old.ros_time_is_active:
         return old
-    active = old.ros_time_is_active
     old.detach_node()
     source = CheckedTimeSource(node=node)
-    source.ros_time_is_active = active
     source.attach_clock(node.get_clock())
     node._time_source = source
     return source

@@ -37,7 +37,7 @@ def test_impossible_clock_messages_are_ignored_and_good_ones_set_the_clock():
         rclpy.try_shutdown()
 
 
-def test_guard_puts_a_checked_time_source_in_rclpys_place_as_active_as_it_was():
+def test_guard_puts_a_checked_time_source_in_place_of_rclpys_on_sim_time_only():
     from rclpy.parameter import Parameter
     from rclpy.time_source import TimeSource
 
@@ -51,11 +51,12 @@ def test_guard_puts_a_checked_time_source_in_rclpys_place_as_active_as_it_was():
         off = rclpy.create_node('clock_guard_off')
         # the private path guard() relies on: rclpy keeps the node's time source here
         assert isinstance(on._time_source, TimeSource)
-        for node, active in ((on, True), (off, False)):
-            source = guard(node)
-            assert node._time_source is source and isinstance(source, CheckedTimeSource)
-            assert source.ros_time_is_active is active
-            assert guard(node) is source  # a second call changes nothing
+        source = guard(on)
+        assert on._time_source is source and isinstance(source, CheckedTimeSource)
+        assert source.ros_time_is_active and guard(on) is source  # a second call: the same
+        # a node off sim time (or whose clock another source drives) is left as it is
+        own = off._time_source
+        assert guard(off) is own and not isinstance(own, CheckedTimeSource)
         # only the checked source takes /clock: a negative time is ignored on the node
         topics = {n: [s.topic_name for s in n.subscriptions] for n in (on, off)}
         assert topics[on].count('/clock') == 1 and '/clock' not in topics[off]
