@@ -17,6 +17,7 @@ from pathlib import Path
 
 import pytest
 import yaml
+from action_msgs.msg import GoalStatus
 from rclpy.action import ActionClient
 
 from grasp_bringup import cell_description, runner
@@ -139,6 +140,21 @@ def test_the_real_cell_learns_through_its_remappings_alone(tmp_path, probe):
         # (GRIPPER_TIMEOUT, TRAJECTORY_TIMEOUT) and is still a trial
         ran = [t['executor_result'] for t in Store(store).trials('ledge_3')]
         assert ExecuteGrasp.Result.SUCCEEDED in ran, ran
+        # a goal cancelled while it learns ends CANCELED with its trials committed and
+        # counted in the result (issue 44: it ended SUCCEEDED)
+        sent = client.send_goal_async(
+            LearnGrasp.Goal(object_name='ledge_3', strategy='zhang', steps_max=30)
+        )
+        assert spin_until(node, sent.done, 30.0) and sent.result().accepted
+        spin_until(node, lambda: False, 0.3)
+        cancel = sent.result().cancel_goal_async()
+        assert spin_until(node, cancel.done, 30.0) and cancel.result().goals_canceling
+        result = sent.result().get_result_async()
+        assert spin_until(node, result.done, 240.0), 'the cancelled goal did not end'
+        assert result.result().status == GoalStatus.STATUS_CANCELED
+        answer = result.result().result
+        assert answer.trials < 30 and answer.message.startswith('canceled after')
+        assert len(Store(store).trials('ledge_3')) == len(ran) + answer.trials
         assert all(c.process.poll() is None for cell in cells for c in cell.children)
     finally:
         leave_graph(node)  # before the cells' nodes leave (testing.leave_graph)

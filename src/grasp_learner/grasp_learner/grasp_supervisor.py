@@ -637,7 +637,13 @@ class Supervisor(Node):
         with self._busy:
             try:
                 self._learn(goal_handle, goal, result)
-                goal_handle.succeed()
+                if goal_handle.is_cancel_requested:
+                    # an accepted cancel ends CANCELED; the trials made so far are committed
+                    # and the result says what was done (issue 44)
+                    result.message = f'canceled after {result.trials} trials: {result.message}'
+                    goal_handle.canceled()
+                else:
+                    goal_handle.succeed()
             except Failure as failure:
                 result.success, result.message = False, str(failure)
                 self.get_logger().error(f'learn_grasp {goal.object_name}: {failure}')
