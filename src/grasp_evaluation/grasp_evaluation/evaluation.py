@@ -478,6 +478,31 @@ def truth_agreement(trials):
     return table
 
 
+def final_truth(trials, strategies):
+    """Per strategy, its final grasps by the ground truth: how many were truly firm
+    (:func:`truly_firm`), how many of those on the line (TRUE_LINE of the true centre of
+    mass), and the share truly firm by presentation number."""
+    table = {}
+    for s in strategies:
+        mine = [t for t in trials if t['strategy'] == s and t['kind'] == 'final']
+        if not mine:
+            continue
+        firm = [truly_firm(t) for t in mine]
+        by = {}
+        for t, f in zip(mine, firm, strict=True):
+            by.setdefault(str(t['iteration']), []).append(f)
+        table[s] = dict(
+            finals=len(mine),
+            truly_firm=sum(firm),
+            on_the_line=sum(
+                f and float(t.get('com_line_truth_mm', math.inf)) <= TRUE_LINE
+                for t, f in zip(mine, firm, strict=True)
+            ),
+            truly_firm_by_presentation={k: sum(v) / len(v) for k, v in sorted(by.items())},
+        )
+    return table
+
+
 def similarity_decisions(rows):
     """Per family: how often the similarity library answered case A or B with an object of
     the same family or of another, and how often C (a fresh learner), over the learning
@@ -559,6 +584,7 @@ def write_report(rows, args, strategies, seconds):
     tests = pairwise(rows, strategies)
     errors = valuation_errors(trials)
     agreement = truth_agreement(trials)
+    finals = final_truth(trials, strategies)
     command = (
         './cell eval'
         + (
@@ -598,6 +624,7 @@ def write_report(rows, args, strategies, seconds):
         com_line_mm_median_by_family=com_line_by_family(rows, strategies),
         valuation_errors=errors,
         truth_agreement=agreement,
+        final_truth=finals,
         similarity_decisions=similarity_decisions(rows),
     )
     with open(os.path.join(args.out, 'summary.json'), 'w') as f:
@@ -714,6 +741,19 @@ def write_report(rows, args, strategies, seconds):
         )
     lines += [
         '',
+        'Final grasps by the ground truth (truly firm, as above):',
+        '',
+        '| strategy | finals | truly firm | and on the line | truly firm by presentation |',
+        '|---|---|---|---|---|',
+    ]
+    for s, e in finals.items():
+        by = ', '.join(f'{v:.2f}' for v in e['truly_firm_by_presentation'].values())
+        lines.append(
+            f'| {s} | {e["finals"]} | {e["truly_firm"] / e["finals"]:.2f} | '
+            f'{e["on_the_line"] / e["finals"]:.2f} | {by} |'
+        )
+    lines += [
+        '',
         "Similarity decisions on first presentations (learning strategies): the library's nearest "
         'object of the same family or of another; final success after a hand-over from each.',
         '',
@@ -818,6 +858,26 @@ def read_presentations(path):
                 ) from None
     if not rows:
         raise ValueError(f'{path}: no presentations')
+    return rows
+
+
+TRIAL_NUMBERS = (
+    'grade torque hang moved_truth_mm turned_truth_deg tilt_truth_deg com_line_truth_mm'.split()
+)
+
+
+def read_trials(path):
+    """The rows of a trials.csv that ``./cell eval`` wrote, typed as it made them (a column
+    an older run lacks is NaN)."""
+    rows = []
+    with open(path, newline='') as f:
+        for r in csv.DictReader(f):
+            row = dict(r, iteration=int(r['iteration']))
+            for key in ('stable', 'local', 'held_truth'):
+                row[key] = r.get(key) == 'True'
+            for key in TRIAL_NUMBERS:
+                row[key] = float(r.get(key) or 'nan')
+            rows.append(row)
     return rows
 
 

@@ -180,6 +180,42 @@ def test_truth_agreement_by_hand():
     )
 
 
+def test_final_truth_by_hand_and_from_a_trials_file(tmp_path):
+    t = dict(
+        strategy='zhang',
+        iteration=1,
+        family='box',
+        kind='final',
+        stable=True,
+        held_truth=True,
+        tilt_truth_deg=1.0,
+        moved_truth_mm=0.5,
+        turned_truth_deg=0.5,
+        com_line_truth_mm=2.0,
+        grade=100.0,
+    )
+    trials = [
+        t,
+        dict(t, iteration=2, com_line_truth_mm=12.0),
+        dict(t, iteration=2, tilt_truth_deg=20.0),
+        dict(t, kind='position'),  # not a final
+        dict(t, strategy='centroid', held_truth=False),
+    ]
+    expected = {
+        'zhang': dict(
+            finals=3, truly_firm=2, on_the_line=1, truly_firm_by_presentation={'1': 1.0, '2': 0.5}
+        ),
+        'centroid': dict(
+            finals=1, truly_firm=0, on_the_line=0, truly_firm_by_presentation={'1': 0.0}
+        ),
+    }
+    assert evaluation.final_truth(trials, ['zhang', 'centroid']) == expected
+    fields = [*t, 'torque', 'hang', 'local', 'object', 'seed', 'trial', 'aborted']
+    evaluation.write_csv(str(tmp_path / 'trials.csv'), fields, trials)
+    again = evaluation.read_trials(str(tmp_path / 'trials.csv'))
+    assert evaluation.final_truth(again, ['zhang', 'centroid']) == expected
+
+
 def test_a_short_evaluation_writes_its_report(tmp_path):
     code = evaluation.main(
         [
