@@ -147,18 +147,24 @@ def test_valuation_errors_against_the_truth():
     )
 
 
+# a trial the ground truth calls firm and on the line, valued stable and graded 100
+FIRM_TRIAL = dict(
+    strategy='zhang',
+    iteration=1,
+    family='box',
+    kind='position',
+    stable=True,
+    held_truth=True,
+    tilt_truth_deg=1.0,
+    moved_truth_mm=0.5,
+    turned_truth_deg=0.5,
+    com_line_truth_mm=2.0,
+    grade=100.0,
+)
+
+
 def test_truth_agreement_by_hand():
-    t = dict(
-        family='box',
-        kind='position',
-        stable=True,
-        held_truth=True,
-        tilt_truth_deg=1.0,
-        moved_truth_mm=0.5,
-        turned_truth_deg=0.5,
-        com_line_truth_mm=2.0,
-        grade=100.0,
-    )
+    t = FIRM_TRIAL
     trials = [
         t,
         dict(t, com_line_truth_mm=12.0),  # firm, but the line far from the centre of mass
@@ -181,19 +187,7 @@ def test_truth_agreement_by_hand():
 
 
 def test_final_truth_by_hand_and_from_a_trials_file(tmp_path):
-    t = dict(
-        strategy='zhang',
-        iteration=1,
-        family='box',
-        kind='final',
-        stable=True,
-        held_truth=True,
-        tilt_truth_deg=1.0,
-        moved_truth_mm=0.5,
-        turned_truth_deg=0.5,
-        com_line_truth_mm=2.0,
-        grade=100.0,
-    )
+    t = dict(FIRM_TRIAL, kind='final')
     trials = [
         t,
         dict(t, iteration=2, com_line_truth_mm=12.0),
