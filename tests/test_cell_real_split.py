@@ -147,6 +147,9 @@ def test_the_real_cell_learns_through_its_remappings_alone(tmp_path, probe):
         )
         assert spin_until(node, sent.done, 30.0) and sent.result().accepted
         spin_until(node, lambda: False, 0.3)
+        # one goal at a time: a second one sent while the first runs is rejected at once
+        second = client.send_goal_async(LearnGrasp.Goal(object_name='ledge_3', steps_max=1))
+        assert spin_until(node, second.done, 30.0) and not second.result().accepted
         cancel = sent.result().cancel_goal_async()
         assert spin_until(node, cancel.done, 30.0) and cancel.result().goals_canceling
         result = sent.result().get_result_async()
