@@ -116,6 +116,7 @@ def main():
         cell = InProcessCell(
             os.path.join(directory, 'cell.db'), seed=args.seed, object_dirs=directories
         )
+        cell.grade_trials = True  # the side camera's grade and the truth in trial_log
         try:
             for row in trials(cell, manifest, args.poses, np.random.default_rng(args.seed)):
                 rows.append(row)
