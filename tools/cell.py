@@ -83,7 +83,7 @@ def test_workers(pytest_args):
     worker, so that a module's cell comes up once (conftest.py gives each worker a ROS
     domain of its own). ``-n N`` among the arguments is the user's choice; ``-n 0`` runs
     the tests in this process, as ``--pdb`` needs."""
-    if any(a == '-n' or a.startswith(('-n', '--numprocesses')) for a in pytest_args):
+    if any(a.startswith(('-n', '--numprocesses')) for a in pytest_args):
         return []
     workers = min(4, os.cpu_count() or 1)
     return ['-n', str(workers), '--dist', 'loadfile'] if workers > 1 else []

@@ -495,7 +495,7 @@ def final_truth(trials, strategies):
             finals=len(mine),
             truly_firm=sum(firm),
             on_the_line=sum(
-                f and float(t.get('com_line_truth_mm', math.inf)) <= TRUE_LINE
+                f and t.get('com_line_truth_mm', math.inf) <= TRUE_LINE
                 for t, f in zip(mine, firm, strict=True)
             ),
             truly_firm_by_presentation={k: sum(v) / len(v) for k, v in sorted(by.items())},
