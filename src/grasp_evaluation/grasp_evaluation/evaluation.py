@@ -575,7 +575,8 @@ def write_report(rows, args, strategies, seconds):
     write_csv(os.path.join(args.out, 'presentations.csv'), presentation_fields, rows)
     trial_fields = (
         'strategy seed iteration object family trial kind grade stable local held_truth '
-        'torque hang moved_truth_mm turned_truth_deg aborted tilt_truth_deg com_line_truth_mm'
+        'torque hang grip_shift moved_truth_mm turned_truth_deg aborted tilt_truth_deg '
+        'com_line_truth_mm'
     ).split()
     write_csv(os.path.join(args.out, 'trials.csv'), trial_fields, trials)
     table = summarize(rows, strategies)
@@ -862,8 +863,8 @@ def read_presentations(path):
 
 
 TRIAL_NUMBERS = (
-    'grade torque hang moved_truth_mm turned_truth_deg tilt_truth_deg com_line_truth_mm'.split()
-)
+    'grade torque hang grip_shift moved_truth_mm turned_truth_deg tilt_truth_deg com_line_truth_mm'
+).split()
 
 
 def read_trials(path):

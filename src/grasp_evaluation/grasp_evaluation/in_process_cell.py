@@ -27,7 +27,7 @@ from grasp_learner.learner_core import ORIENTATION, POSITION, PersistentLearner
 from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig
 from grasp_sim.in_process_trial import InProcessTrial
 from grasp_similarity.library import TreeLibrary
-from grasp_vision import hold_view, medial_axis_tree, silhouette
+from grasp_vision import grip_view, hold_view, medial_axis_tree, silhouette
 from grasp_vision.camera_model import PinholeCamera
 from grasp_vision.grasp_features import compute
 from grasp_vision.side_view import held_object_min_height, side_view_grade
@@ -281,15 +281,21 @@ class InProcessCell:
         s = self.settings
         x, y, yaw = grasp.in_table((obs.centroid.x, obs.centroid.y), obs.axis_angle)
         grasp_height = max(0.006, 0.5 * obs.centroid.z + s.grasp_offset)
-        side, held = {}, {}
+        side, held, grip = {}, {}, {}
         # ground truth for the trial log only: the true centre of mass before the trial
         com = self.truth()['center_of_mass'] if self.grade_trials else None
+
+        def on_closed(sim):
+            if self.algorithm.grip_view:
+                grip['closed'] = self.grip_grid()
 
         def on_hold(sim):
             if self.grade_trials:
                 side.update(self.side_view())
             if self.algorithm.hold_view:
                 held.update(self.hold_view())
+            if self.algorithm.grip_view:
+                grip['held'] = self.grip_grid()
 
         record = self.driver.run(
             x,
@@ -302,6 +308,7 @@ class InProcessCell:
             hold_time=s.hold_time,
             opening=s.max_opening,
             on_hold=on_hold,
+            on_closed=on_closed,
         )
         self.trials += 1
         phases = {PHASES[k]: t for k, t in record.phase_start.items() if k in PHASES}
@@ -331,6 +338,13 @@ class InProcessCell:
         )
         if self.algorithm.hold_view:
             v = valuation_core.with_hold_view(v, hang, self.algorithm.hang_tolerance)
+        shift = (
+            grip_view.grip_shift(grip['closed'], grip['held'])
+            if 'closed' in grip and 'held' in grip
+            else None
+        )
+        if self.algorithm.grip_view:
+            v = valuation_core.with_grip_view(v, shift, self.algorithm.grip_shift_tolerance)
         if self.grade_trials:
             # a trial stopped on the descent never held anything: no side view, grade 0
             self.trial_log.append(
@@ -345,6 +359,7 @@ class InProcessCell:
                     and v.orientation_penalty > -self.algorithm.orientation_tolerance,
                     min_height=side.get('min_height', float('nan')),
                     hang=float('nan') if hang is None else hang,
+                    grip_shift=float('nan') if shift is None else shift,
                     aborted=record.aborted,
                     grade=grade,
                     com_line_truth_mm=1000 * core.distance_from_line(com, x, y, yaw),
@@ -373,6 +388,12 @@ class InProcessCell:
         camera = rendered_camera(self.sim.config.hand_camera, image)
         visible, min_height = hold_view.held_part_min_height(image.depth, camera)
         return {'visible': visible, 'min_height': min_height}
+
+    def grip_grid(self):
+        """The hand camera's grid of what is above the table (``grip_view.part_depth``)."""
+        image = self.sim.render_hand_camera()
+        camera = rendered_camera(self.sim.config.hand_camera, image)
+        return grip_view.part_depth(image.depth, camera)
 
     def report(self, out, kind, penalty):
         if self.on_step is not None:

@@ -124,6 +124,13 @@ PARAMETERS = (
         's',
         0.0,
     ),
+    Parameter(
+        'still_before_lift',
+        _T.still_before_lift,
+        "of sim time with the fingers closed before the lift (the hand camera's grip view)",
+        's',
+        0.0,
+    ),
     Parameter('motion_timeout_margin', 2.0, 'beyond the planned duration', 's', 0.0),
     Parameter('gripper_timeout', 5.0, 'for a gripper goal', 's', 0.0),
     Parameter('wall_timeout', 120.0, 'of wall time a wait may take (stalled clock)', 's', 0.1),
@@ -771,7 +778,8 @@ class GraspExecutor(Node):
             phase(P.CLOSE)
             closed = self.command_gripper(0.0, goal.gripper_force, goal_handle, 'close')
             result.stalled, result.closed_position = closed.stalled, closed.position
-            phase(P.LIFT)
+            phase(P.LIFT)  # standing still_before_lift first: the grip view's window
+            self.hold(at, self.timing.still_before_lift, goal_handle, 'closed')
             self.move_joints(lifted, goal_handle, 'lift', still=self.timing.still_before_hold)
             phase(P.HOLD)
             self.hold(lifted, goal.hold_time, goal_handle, 'hold')

@@ -152,6 +152,8 @@ class Timing:
     # last tracking sway must not push the part
     still_before_hold: float = 0.3  # s after the lift before the hold: the part comes
     # to rest in the fingers (the hold's torque is its mean)
+    still_before_lift: float = 0.2  # s with the fingers closed before the lift: the
+    # hand camera's view of the grip on the table (grasp_vision/grip_view.py)
 
     def duration(self, start, goal):
         return motion_duration(

@@ -20,6 +20,7 @@ import math
 import threading
 import time
 
+import numpy as np
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.node import Node
@@ -45,7 +46,7 @@ from grasp_learner.supervisor_core import (
     position_torque,
     to_object_frame,
 )
-from grasp_learner.valuation import Valuation, with_hold_view, with_side_view
+from grasp_learner.valuation import Valuation, with_grip_view, with_hold_view, with_side_view
 from grasp_msgs.action import ExecuteGrasp, LearnGrasp, MoveHandCamera
 from grasp_msgs.msg import (
     GraspValuation,
@@ -65,6 +66,7 @@ from grasp_msgs.srv import (
     SelectAction,
     StoreObject,
 )
+from grasp_vision.grip_view import grip_shift
 from grasp_vision.hold_view import hang
 from grasp_vision.side_view import side_view_grade
 
@@ -202,6 +204,27 @@ PARAMETERS = (
         'a stable grip whose part the hand camera sees hanging low in the hold is not stable',
     ),
     Parameter('hang_tolerance', _A.hang_tolerance, 'below a firm grip, for hold_view', 'm', 0.0),
+    Parameter(
+        'grip_view',
+        _A.grip_view,
+        'a stable grip whose part the hand camera sees move in the fingers between the close '
+        'and the hold is not stable',
+    ),
+    Parameter(
+        'grip_shift_tolerance',
+        _A.grip_shift_tolerance,
+        "the part's move in the fingers, for grip_view",
+        'm',
+        0.0,
+    ),
+    Parameter(
+        'grip_view_window',
+        0.15,
+        "of sim time after the lift's phase event in which a hand-camera view shows the fingers"
+        " closed on the part still on the table (at most the executor's still_before_lift)",
+        's',
+        0.0,
+    ),
     # looking and grasping (supervisor_core.TrialSettings)
     Parameter('search_view', _T.search_view, 'x, y, height to look for the object', 'm'),
     Parameter('view_height', _T.view_height, 'above the table for observations', 'm', 0.05),
@@ -260,6 +283,31 @@ def _gate(valuation, gated):
     valuation.position_penalty = gated.position_penalty
 
 
+def _grid(view):
+    """A HeldPartView's grip-view grid as an array; None when its size does not add up."""
+    rows, columns = int(view.grid_height), int(view.grid_width)
+    if rows * columns != len(view.part_depth) or rows * columns == 0:
+        return None
+    return np.asarray(view.part_depth, dtype=np.float32).reshape(rows, columns)
+
+
+def _grip_shift(closed_views, hold_views):
+    """``grip_view.grip_shift`` of the first usable closed view against the first usable
+    hold view, or None."""
+    closed = [g for g in map(_grid, closed_views) if g is not None]
+    held = [g for g in map(_grid, hold_views) if g is not None]
+    if not closed or not held or closed[0].shape != held[0].shape:
+        return None
+    return grip_shift(closed[0], held[0])
+
+
+def _finite_or_none(x):
+    """JSON has no inf: a part gone from view is stored as 1 m (moved without doubt)."""
+    if x is None:
+        return None
+    return float(x) if math.isfinite(x) else 1.0
+
+
 class Supervisor(Node):
     def __init__(self):
         super().__init__('grasp_supervisor')
@@ -280,6 +328,7 @@ class Supervisor(Node):
         self.finger_reach = v['finger_reach']
         self.side_view_timeout = v['side_view_timeout']
         self.hold_view_timeout = v['hold_view_timeout']
+        self.grip_view_window = v['grip_view_window']
         path = v['store_url'] or default_store_url()
         self.store = Store(path)
         group = ReentrantCallbackGroup()
@@ -339,6 +388,7 @@ class Supervisor(Node):
         self._trial = 0
         self.last_grade = -1.0
         self.last_hang = None
+        self.last_grip_shift = None
         self._grade_next = False  # grade the next Algorithm 1 trial (hybrid: Kamon's proposal)
         self._strategy, self._start_grade = self.strategy, -1.0
         ActionServer(
@@ -372,22 +422,23 @@ class Supervisor(Node):
     def _on_phase(self, msg):
         """At the end of the hold of a trial to grade, one side-camera image; at the start
         of the hold (the part has come to rest in the fingers), one hand-camera image for
-        the hold view."""
+        the hold and grip views; at the lift's phase event (the fingers closed, the hand
+        standing still before it rises), one for the grip view."""
         if (
             msg.trial_id == self._graded_trial
             and msg.phase == TrialPhase.LOWER
             and self.side_trigger.service_is_ready()
         ):
             self.side_trigger.call_async(Trigger.Request())
-        if msg.trial_id == self._hold_trial and msg.phase in (TrialPhase.HOLD, TrialPhase.LOWER):
+        watched = (TrialPhase.LIFT, TrialPhase.HOLD, TrialPhase.LOWER)
+        if msg.trial_id == self._hold_trial and msg.phase in watched:
             with self._cond:
                 self._hold[msg.phase] = seconds(msg.header.stamp)
                 self._cond.notify_all()
-            if (
-                msg.phase == TrialPhase.HOLD
-                and self.camera_trigger
-                and self.trigger.service_is_ready()
-            ):
+            wanted = (TrialPhase.LIFT,) if self.algorithm.grip_view else ()
+            if self.algorithm.hold_view or self.algorithm.grip_view:
+                wanted += (TrialPhase.HOLD,)
+            if msg.phase in wanted and self.camera_trigger and self.trigger.service_is_ready():
                 self.trigger.call_async(Trigger.Request())
 
     def _on_held_part(self, msg):
@@ -406,6 +457,18 @@ class Supervisor(Node):
         if start is None:
             return []
         return [v for v in self._hold.get('views', []) if start <= seconds(v.header.stamp) <= end]
+
+    def _grip_closed(self):
+        """The views with a grid stamped within ``grip_view_window`` after the lift's phase
+        event: the fingers closed on the part still on the table."""
+        start = self._hold.get(TrialPhase.LIFT)
+        if start is None:
+            return []
+        return [
+            v
+            for v in self._hold.get('views', [])
+            if v.part_depth and start <= seconds(v.header.stamp) <= start + self.grip_view_window
+        ]
 
     def _on_side_view(self, msg):
         with self._cond:
@@ -546,7 +609,8 @@ class Supervisor(Node):
         goal.grasp.x, goal.grasp.y, goal.grasp.yaw = x, y, yaw
         with self._cond:
             self._graded_trial, self._side_views = (trial_id if graded else None), []
-            self._hold_trial = trial_id if self.algorithm.hold_view else None
+            views_wanted = self.algorithm.hold_view or self.algorithm.grip_view
+            self._hold_trial = trial_id if views_wanted else None
             self._hold = {}
         try:
             result = self._action(self.grasp, goal, 'execute_grasp')
@@ -570,6 +634,8 @@ class Supervisor(Node):
                         f'{trial_id}: no hand-camera view of the hold; valued by the wrist alone'
                     )
                 hold_views = [v for v in self._held_in_hold() if v.part_visible]
+                grids = [v for v in self._held_in_hold() if v.part_depth]
+                closed_grids = self._grip_closed()
         finally:
             with self._cond:
                 self._graded_trial, self._hold_trial = None, None
@@ -587,13 +653,27 @@ class Supervisor(Node):
                 min(v.min_height for v in views), grasp_height, valuation.stable, self.finger_reach
             )
         self.last_hang = None
-        if hold_views:  # the tool rose from grasp_height to approach_height for the hold
+        if hold_views and self.algorithm.hold_view:  # the tool rose from grasp_height to
+            # approach_height for the hold
             self.last_hang = hang(
                 min(v.min_height for v in hold_views), self.approach_height - grasp_height
             )
             _gate(
                 valuation,
                 with_hold_view(_plain(valuation), self.last_hang, self.algorithm.hang_tolerance),
+            )
+        self.last_grip_shift = _grip_shift(closed_grids, grids) if held else None
+        if self.last_grip_shift is None and held and self.algorithm.grip_view:
+            self.get_logger().warning(
+                f'{trial_id}: no hand-camera grip view (closed {len(closed_grids)}, hold '
+                f'{len(grids)}); not checked for a move in the fingers'
+            )
+        if self.algorithm.grip_view:
+            _gate(
+                valuation,
+                with_grip_view(
+                    _plain(valuation), self.last_grip_shift, self.algorithm.grip_shift_tolerance
+                ),
             )
         self.store.add_trial(
             trial_id,
@@ -622,6 +702,8 @@ class Supervisor(Node):
                 'centre_of_area': {'x': obs.centroid.x, 'y': obs.centroid.y},
                 'grade': self.last_grade,
                 'hang': self.last_hang,  # m below a firm grip in the hold view, or None
+                # m the part moved in the fingers from the close to the hold, or None
+                'grip_shift': _finite_or_none(self.last_grip_shift),
                 # the trial's span on the clock of the header stamps (sim time under /clock):
                 # from its first phase to the view its valuation was made from; in a recording
                 # its phases also carry trial_id

@@ -224,6 +224,10 @@ class AlgorithmParameters:
     # hanging lower than a firm grip by more than hang_tolerance during the hold turned in
     # the fingers: not stable (grasp_vision/hold_view.py; docs/results/hold_view)
     hang_tolerance: float = 0.008  # m: where Kamon's side-view grade falls to 80
+    grip_view: bool = True  # a grip the wrist calls stable whose part the hand camera sees
+    # move in the fingers between the close and the hold by more than grip_shift_tolerance
+    # turned or slid there: not stable (grasp_vision/grip_view.py; docs/results/grip_view)
+    grip_shift_tolerance: float = 0.002  # m, chosen on the random_urdfs train split
 
     def __post_init__(self):
         if self.hand_on not in HAND_ON:

@@ -130,6 +130,19 @@ def with_hold_view(v, hang, tolerance, params=None):
     return _hanging(v, f'held, but hanging {hang * 1000:.0f} mm low (hand camera)', params)
 
 
+def with_grip_view(v, shift, tolerance, params=None):
+    """The valuation with the hand camera's view of the grip (``grip_view.grip_shift``:
+    how far, m, the part moved in the fingers between the close and the hold): a grip the
+    wrist calls stable whose part moved more than ``tolerance`` turned or slid in the
+    fingers during the lift, which neither the wrench nor the lowest point shows of a part
+    that rolls about the grasp line; it is not stable, its penalties become the constants.
+    ``shift`` None (no comparable views) leaves the valuation as it is."""
+    if not v.stable or shift is None or shift <= tolerance:
+        return v
+    moved = 'out of view' if not np.isfinite(shift) else f'{shift * 1000:.1f} mm'
+    return _hanging(v, f'held, but moved in the fingers ({moved}, hand camera)', params)
+
+
 def _hanging(v, message, params):
     p = params or ValuationParameters()
     return dataclasses.replace(

@@ -141,9 +141,11 @@ class InProcessTrial:
         hold_time=1.0,
         opening=0.08,
         on_hold=None,
+        on_closed=None,
     ):
-        """One trial, phase by phase as ``grasp_executor`` runs it; ``on_hold(sim)`` is
-        called at the end of the hold (e.g. to render)."""
+        """One trial, phase by phase as ``grasp_executor`` runs it; ``on_closed(sim)`` is
+        called when the fingers have closed, before the lift (e.g. for the grip view), and
+        ``on_hold(sim)`` at the end of the hold (e.g. to render)."""
         self._rows = []
         executed_yaw, above, at, lifted = grasp_plan.plan_grasp(
             self.kinematics,
@@ -174,7 +176,10 @@ class InProcessTrial:
             )
         starts['close'] = self.sim.time
         closed_gap = self._gripper(0.0, gripper_force)
-        starts['lift'] = self.sim.time
+        starts['lift'] = self.sim.time  # standing still_before_lift first, as the executor
+        if on_closed is not None:
+            on_closed(self.sim)
+        self._run(self.timing.still_before_lift)
         self.move(lifted, still=self.timing.still_before_hold)
         starts['hold'] = self.sim.time
         self._run(hold_time)

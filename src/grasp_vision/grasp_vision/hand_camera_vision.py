@@ -3,13 +3,16 @@
 Subscribes hand_camera/{image_raw, camera_info, depth/image_raw} and hand_camera/pose
 (the camera pose for each image's stamp); publishes vision/observation
 (grasp_msgs/ObjectObservation) for every image and vision/held_part
-(grasp_msgs/HeldPartView: the lowest point of what hangs from the hand, hold_view.py) for
-every image with depth; serves vision/compute_grasp_features.
+(grasp_msgs/HeldPartView: the lowest point of what hangs from the hand, hold_view.py, and
+the grid of what is above the table, grip_view.py) for every image with depth; serves
+vision/compute_grasp_features.
 Bad images get an observation with a status and a logged warning; the node goes on.
 """
 
+import array
 import inspect
 
+import numpy as np
 from geometry_msgs.msg import Point, PoseStamped
 from rclpy.node import Node
 from sensor_msgs.msg import CameraInfo, Image
@@ -18,7 +21,7 @@ from grasp_common import node_main, parameters
 from grasp_common.parameters import Parameter
 from grasp_msgs.msg import HeldPartView, MedialAxisTree, ObjectObservation
 from grasp_msgs.srv import ComputeGraspFeatures
-from grasp_vision import grasp_features, hold_view, medial_axis_tree, silhouette
+from grasp_vision import grasp_features, grip_view, hold_view, medial_axis_tree, silhouette
 from grasp_vision.camera_model import PinholeCamera
 from grasp_vision.image_messages import (
     StampMatcher,
@@ -29,6 +32,7 @@ from grasp_vision.image_messages import (
 _S = silhouette.SilhouetteParameters()
 _F = grasp_features.FingerFootprint()
 _H = hold_view.HoldViewParameters()
+_G = grip_view.GripViewParameters()
 _TREE = {
     name: p.default
     for name, p in inspect.signature(medial_axis_tree.medial_axis_tree).parameters.items()
@@ -112,6 +116,14 @@ PARAMETERS = (
         0.0,
     ),
     Parameter('hold_view.min_pixels', _H.min_pixels, 'fewer: nothing held in view', 'px', 1),
+    Parameter(
+        'grip_view.min_height',
+        _G.min_height,
+        'what is higher above the table is part or fingers (held_part part_depth)',
+        'm',
+        0.0,
+    ),
+    Parameter('grip_view.step', _G.step, "the part_depth grid's pixel step", 'px', 1),
 )
 _SILHOUETTE_NAMES = {
     'method': 'segmentation.method',
@@ -146,6 +158,11 @@ class HandCameraVision(Node):
             table_height=values['table_height'],
             min_height_above_table=values['hold_view.min_height_above_table'],
             min_pixels=values['hold_view.min_pixels'],
+        )
+        self.grip_params = grip_view.GripViewParameters(
+            table_height=values['table_height'],
+            min_height=values['grip_view.min_height'],
+            step=values['grip_view.step'],
         )
         needed = {'rgb', 'info', 'pose'} | ({'depth'} if self.use_depth else set())
         self._matcher = StampMatcher(needed, self._process, self._dropped)
@@ -210,6 +227,13 @@ class HandCameraVision(Node):
         except ValueError as error:  # logged with the observation's status already
             held.part_visible, held.min_height = False, 0.0
             self.get_logger().debug(f'held part: {error}')
+        try:
+            grid = grip_view.part_depth(depth, camera, self.grip_params)
+            held.grid_step = self.grip_params.step
+            held.grid_height, held.grid_width = (int(n) for n in grid.shape)
+            held.part_depth = array.array('f', grid.astype(np.float32).tobytes())
+        except ValueError as error:
+            self.get_logger().debug(f'grip view: {error}')
         self.held_publisher.publish(held)
 
     def _fill(self, obs, result):
