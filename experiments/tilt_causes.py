@@ -4,8 +4,9 @@ object of a split, with the ground truth beside what the cell saw (issue 43).
 Per object and pose (seeded): the part's tilt in the hold, the true centre of mass's
 height above the table against the height the fingers closed at (half the seen top plus
 the grasp offset: ``InProcessCell.trial``), its distance from the grasp line, the seen top
-height, and the cell's own word (stable, grade). Then the tilt by the centre of mass's
-height over the fingers, in bins. Tuning on this is for train splits only.
+height, and the cell's own word (stable, grade, the grip view's shift). Then the tilt by
+the centre of mass's height over the fingers, in bins, and the grip view against the
+tilt. Tuning on this is for train splits only.
 
 Run: ./cell experiment tilt_causes [--split random_urdfs_train] [--limit 40] [--poses 2]
 [--seed 5] [--out FILE.csv]
@@ -36,6 +37,7 @@ COLUMNS = (
     'tilt_deg',
     'stable',
     'grade',
+    'grip_shift_mm',
 )
 BINS = (-math.inf, -5.0, 0.0, 5.0, 10.0, math.inf)  # mm of centre of mass over the fingers
 
@@ -74,6 +76,7 @@ def trials(cell, rows, poses, rng):
                 tilt_deg=round(t['tilt_truth_deg'], 2),
                 stable=bool(v.stable),
                 grade=round(t['grade'], 1),
+                grip_shift_mm=round(1000 * t['grip_shift'], 2),
             )
 
 
@@ -90,6 +93,19 @@ def summary(rows):
                 f'| {low:g} to {high:g} | {len(mine)} | {np.median(mine):.1f} | '
                 f'{np.mean(np.array(mine) > 5):.2f} |'
             )
+    return lines
+
+
+def by_shift(rows, tolerance_mm):
+    """Lines: the held trials by the grip view's word (the part moved in the fingers by more
+    than ``tolerance_mm``, or not) against the truth (tilted more than 5 degrees or not)."""
+    held = [r for r in rows if r['held'] and not math.isnan(r['grip_shift_mm'])]
+    lines = [f'| grip view (tolerance {tolerance_mm:g} mm) | held trials | tilted > 5 deg |']
+    lines.append('|---|---|---|')
+    for name, moved in (('moved in the fingers', True), ('did not move', False)):
+        mine = [r for r in held if (r['grip_shift_mm'] > tolerance_mm) == moved]
+        tilted = sum(r['tilt_deg'] > 5 for r in mine)
+        lines.append(f'| {name} | {len(mine)} | {tilted} |')
     return lines
 
 
@@ -123,7 +139,8 @@ def main():
                 print(' '.join(f'{str(row[c])[:10]:>10s}' for c in COLUMNS), flush=True)
         finally:
             cell.close()
-    print('\n'.join(['', *summary(rows)]))
+    tolerance = 1000 * cell.algorithm.grip_shift_tolerance
+    print('\n'.join(['', *summary(rows), '', *by_shift(rows, tolerance)]))
     if args.out:
         with open(args.out, 'w', newline='') as out:
             writer = csv.DictWriter(out, fieldnames=COLUMNS)

@@ -77,6 +77,11 @@ def test_learners_killed_mid_session_lose_nothing_and_learning_goes_on(tmp_path)
     seen = [t['hang'] for t in after if t['lifted'] and t.get('hang') is not None]
     assert seen, [(t['lifted'], t.get('hang')) for t in after]
     assert min(seen) < 0.004, seen
+    # and its grip view (grip_view): the part the fingers closed on stayed where they
+    # closed on it, in the hand camera's depth, in at least one of the holds
+    shifts = [t['grip_shift'] for t in after if t['lifted'] and t.get('grip_shift') is not None]
+    assert shifts, [(t['lifted'], t.get('grip_shift')) for t in after]
+    assert min(shifts) < 0.002, shifts
     steps = store.load_learner('orientation')[4]
     new_orientation = sum(t['learner'] == 'orientation' for t in new)
     assert steps == learned['orientation'] + new_orientation  # went on from the saved step

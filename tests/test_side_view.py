@@ -12,6 +12,7 @@ from grasp_executor.arm_kinematics import ArmKinematics
 from grasp_sim.cell_sim import PANDA_URDF, CellSim, SimConfig
 from grasp_sim.in_process_trial import InProcessTrial
 from grasp_vision.camera_model import PinholeCamera
+from grasp_vision.grip_view import grip_shift, part_depth
 from grasp_vision.hold_view import hang, held_part_min_height
 from grasp_vision.side_view import held_object_min_height
 
@@ -102,3 +103,53 @@ def test_the_hand_camera_sees_a_part_hang():
     # lowest corner is on the side turned away (the tilt decides how much is hidden)
     assert visible and swung['truth'] - 0.002 < low < swung['truth'] + math.hypot(0.022, 0.010)
     assert hang(low, 0.2 - 0.012) > 0.1
+
+
+def grip_views(dx, force):
+    """Grip ledge_bolt ``dx`` off x = 0.5 m with ``force``: the hand camera's grip-view
+    grids with the fingers closed on the table and at the end of the hold, and the part's
+    true tilt in the hold (deg)."""
+    sim = CellSim(SimConfig(catalog_file=CATALOG))
+    kinematics = ArmKinematics(PANDA_URDF, 'panda_link0', 'panda_grasptarget')
+    object_id = sim.spawn('ledge_bolt', (0.5, 0.0, 0.0))
+    seen = {}
+
+    def grid(s):
+        image = s.render_hand_camera()
+        c = s.config.hand_camera
+        camera = PinholeCamera(
+            *c.intrinsics(), c.width, c.height, image.camera_position, image.camera_rotation
+        )
+        return part_depth(image.depth, camera)
+
+    def closed(s):
+        seen['closed'] = grid(s)
+        seen['up'] = rotation_up(s, object_id)
+
+    def held(s):
+        seen['held'] = grid(s)
+        seen['tilt'] = math.degrees(math.acos(min(1.0, seen['up'] @ rotation_up(s, object_id))))
+
+    InProcessTrial(sim, kinematics, object_id).run(
+        0.5 + dx, 0.0, math.pi / 2, gripper_force=force, on_closed=closed, on_hold=held
+    )
+    sim.close()
+    return grip_shift(seen['closed'], seen['held']), seen['tilt']
+
+
+def rotation_up(sim, object_id):
+    """The part's up axis in the table frame (ground truth, test only)."""
+    from grasp_sim.cell_sim import rotation_matrix
+
+    return rotation_matrix(sim.object_state(object_id)['orientation'])[:, 2]
+
+
+def test_the_hand_camera_sees_a_part_turn_in_the_fingers():
+    firm_shift, firm_tilt = grip_views(0.0232, 20.0)
+    swung_shift, swung_tilt = grip_views(-0.06, 5.0)
+    print(
+        f'\ngrip view: firm {firm_shift * 1000:.2f} mm ({firm_tilt:.2f} deg), '
+        f'swung {swung_shift * 1000:.2f} mm ({swung_tilt:.1f} deg)'
+    )
+    assert firm_tilt < 1.0 and firm_shift < 0.001
+    assert swung_tilt > 10.0 and swung_shift > 0.005

@@ -455,8 +455,10 @@ def truth_agreement(trials):
     """Per family, the cell's own word against the ground truth (every strategy's trials but
     the final ones): of the trials the wrist valued stable, how many were truly firm and
     how many of those had their grasp line within TRUE_LINE of the true centre of mass; of
-    the trials the side camera graded a success (>= 80), how many were truly firm; and the
-    truly firm trials it graded below 80."""
+    those it also valued unmoved (``local``: the orientation learner's criteria, from the
+    hand camera's views before and after), how many were truly firm; of the trials the side
+    camera graded a success (>= 80), how many were truly firm; and the truly firm trials it
+    graded below 80."""
     table = {}
     for f in sorted({t['family'] for t in trials}):
         mine = [t for t in trials if t['family'] == f and t['kind'] != 'final']
@@ -471,6 +473,8 @@ def truth_agreement(trials):
             stable_firm_on_line=sum(
                 truly_firm(t) and t.get('com_line_truth_mm', math.inf) <= TRUE_LINE for t in stable
             ),
+            valued_unmoved=sum(bool(t.get('local')) for t in stable),
+            unmoved_truly_firm=sum(truly_firm(t) for t in stable if t.get('local')),
             graded_success=len(graded),
             graded_truly_firm=sum(truly_firm(t) for t in graded),
             firm_graded_below=sum(truly_firm(t) and t['grade'] < SUCCESS_GRADE for t in mine),
@@ -731,14 +735,15 @@ def write_report(rows, args, strategies, seconds):
         f'on the line = its grasp line within {TRUE_LINE:g} mm of the true centre of mass.',
         '',
         '| family | trials | valued stable | of those truly firm | and on the line | '
+        'valued stable and unmoved | of those truly firm | '
         'graded ≥ 80 | of those truly firm | truly firm, graded < 80 |',
-        '|---|---|---|---|---|---|---|---|',
+        '|---|---|---|---|---|---|---|---|---|---|',
     ]
     for f, e in agreement.items():
         lines.append(
             f'| {f} | {e["trials"]} | {e["valued_stable"]} | {e["stable_truly_firm"]} | '
-            f'{e["stable_firm_on_line"]} | {e["graded_success"]} | {e["graded_truly_firm"]} | '
-            f'{e["firm_graded_below"]} |'
+            f'{e["stable_firm_on_line"]} | {e["valued_unmoved"]} | {e["unmoved_truly_firm"]} | '
+            f'{e["graded_success"]} | {e["graded_truly_firm"]} | {e["firm_graded_below"]} |'
         )
     lines += [
         '',

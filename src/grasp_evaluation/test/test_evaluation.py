@@ -154,6 +154,7 @@ FIRM_TRIAL = dict(
     family='box',
     kind='position',
     stable=True,
+    local=True,
     held_truth=True,
     tilt_truth_deg=1.0,
     moved_truth_mm=0.5,
@@ -173,14 +174,17 @@ def test_truth_agreement_by_hand():
         dict(t, grade=40.0),  # firm, graded under success (a part of two heights)
         dict(t, stable=False, moved_truth_mm=7.0),  # set back 7 mm away: not firm
         dict(t, kind='final'),
+        dict(t, local=False, turned_truth_deg=8.0),  # stable, turned, and the camera saw it
     ]
     assert evaluation.truly_firm(t) and not evaluation.truly_firm(trials[2])
     assert evaluation.truth_agreement(trials)['box'] == dict(
-        trials=6,
-        valued_stable=5,
+        trials=7,
+        valued_stable=6,
         stable_truly_firm=3,
         stable_firm_on_line=2,
-        graded_success=4,
+        valued_unmoved=5,
+        unmoved_truly_firm=3,
+        graded_success=5,
         graded_truly_firm=2,
         firm_graded_below=1,
     )
