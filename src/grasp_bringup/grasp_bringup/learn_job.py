@@ -32,6 +32,7 @@ from grasp_bringup import cell_description, fleet, headline, runner
 from grasp_bringup.graph_calls import call_service, spin_until
 from grasp_common import node_main
 from grasp_common.store import POSTGRES_SCHEMES, Store, sqlite_path
+from grasp_common.truth import TRUE_LINE
 from grasp_learner.supervisor_core import distance_from_line
 from grasp_msgs.action import LearnGrasp
 from grasp_msgs.msg import CellStatus
@@ -39,8 +40,8 @@ from grasp_msgs.srv import GetObjectState, RemoveObject, SpawnObject
 
 DEFAULT_OBJECTS = ['ledge_3', 'ledge_5', 'ledge_bolt', 'l_shape']
 # mm: a grasp the cell calls optimal that lies farther from the true centre of mass is
-# reported not optimal (issue 43; Zhang and Roessler's Fig. 8a: 2-7 mm)
-TRULY_OPTIMAL_MM = 8.0
+# reported not optimal (grasp_common.truth, shared with ./cell eval)
+TRULY_OPTIMAL_MM = TRUE_LINE
 
 
 def wait_for_cell(node, timeout, namespace=''):

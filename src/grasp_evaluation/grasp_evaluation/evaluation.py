@@ -48,6 +48,7 @@ import time
 import numpy as np
 
 from grasp_bringup import headline
+from grasp_common.truth import TRUE_LINE, TRUE_MOVE, TRUE_TILT
 from grasp_evaluation.in_process_cell import InProcessCell
 from grasp_learner.learner_core import ORIENTATION, POSITION, merged_config
 from grasp_learner.strategies import (
@@ -432,11 +433,6 @@ def valuation_errors(trials, d_scale=100.0, tolerance=0.3):
             truly_unmoved=int(sum(truly)),
         )
     return table
-
-
-TRUE_TILT = 5.0  # deg: a part held level tilts at most this much in the hold (issue 43)
-TRUE_MOVE = 5.0  # mm, and TRUE_TILT degrees of turn: a part set back where it lay
-TRUE_LINE = 8.0  # mm: a truly good grasp line passes this close to the centre of mass
 
 
 def truly_firm(trial):
