@@ -22,11 +22,12 @@ def _learn_recorded(out, options):
 def test_a_recorded_session_holds_one_valuation_per_stored_trial(tmp_path):
     job = _learn_recorded(tmp_path, '--objects ledge_3 --presentations 1 --steps 3')
     assert 'kB a trial' in job.stdout
-    # the report's 'optimal' is the cell's word checked against the true centre of mass
+    # the report's 'optimal' is the cell's word checked against the true centre of mass:
+    # the grasp line within TRULY_OPTIMAL_MM of it
     with open(tmp_path / 'learn.csv', newline='') as f:
         rows = list(csv.DictReader(f))
     for row in rows:
-        near = float(row['grasp_to_centre_of_mass_mm']) <= learn_job.TRULY_OPTIMAL_MM
+        near = float(row['centre_of_mass_to_line_mm']) <= learn_job.TRULY_OPTIMAL_MM
         assert row['truly_optimal'] == str(row['success'] == 'True' and near)
     trials = Store(str(tmp_path / 'cell.db')).trials()
     with open(tmp_path / 'session.mcap', 'rb') as f:

@@ -228,9 +228,11 @@ def _present_one(node, clients, presentation, name, pose, args, store, outcome, 
         'orientation_penalties': list(result.orientation_penalties),
         'position_penalties': list(result.position_penalties),
     }
-    # the report checks the cell's own 'optimal' against the ground truth (issue 43)
+    # the report checks the cell's own 'optimal' against the ground truth (issue 43): the
+    # grasp line on the true centre of mass, as ./cell eval judges it (an L's centre of mass
+    # lies off the material: the fingers cannot close on it, the line can pass through it)
     row['truly_optimal'] = bool(
-        result.success and row['grasp_to_centre_of_mass_mm'] <= TRULY_OPTIMAL_MM
+        result.success and row['centre_of_mass_to_line_mm'] <= TRULY_OPTIMAL_MM
     )
     call_service(node, remove, RemoveObject.Request(object_id=spawned.object_id))
     return row
@@ -556,8 +558,8 @@ def main(argv):
         elif not r['truly_optimal']:
             print(
                 f'  {r["object"]} #{r["presentation"]}: False*: valued optimal by the cell, but '
-                f'{r["grasp_to_centre_of_mass_mm"]:.1f} mm from the true centre of mass '
-                f'(more than {TRULY_OPTIMAL_MM:g} mm: not optimal)'
+                f'its grasp line {r["centre_of_mass_to_line_mm"]:.1f} mm from the true centre '
+                f'of mass (more than {TRULY_OPTIMAL_MM:g} mm: not optimal)'
             )
     total = sum(r['trials'] for r in rows)
     print(f'{total} trials in {elapsed:.0f} s ({total / elapsed:.3f} trials/s of the whole loop)')
