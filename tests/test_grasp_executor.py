@@ -8,6 +8,7 @@ import os
 
 import numpy as np
 import pytest
+from action_msgs.msg import GoalStatus
 from geometry_msgs.msg import PoseStamped, WrenchStamped
 from rclpy.action import ActionClient
 from sensor_msgs.msg import CameraInfo, JointState
@@ -179,6 +180,11 @@ def test_cancel_stops_a_trial(cell, ros_node):
     assert spin_until(ros_node, result.done, 120.0)
     assert canceled.get('sent')
     assert result.result().result.result_code == ExecuteGrasp.Result.CANCELED
+    assert result.result().status == GoalStatus.STATUS_CANCELED
+    # the result says what the cancel left: canceled on the descent, before the close
+    message = result.result().result.message
+    assert message.startswith('canceled during descend'), message
+    assert 'left: the arm stopped where it was, fingers open (finger gap' in message, message
 
 
 def test_a_blocked_descent_stops_on_contact_and_backs_off(cell, ros_node):

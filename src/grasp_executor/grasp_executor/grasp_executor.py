@@ -805,6 +805,8 @@ class GraspExecutor(Node):
             self._phase(goal.trial_id, P.ABORTED, goal_handle, ExecuteGrasp.Feedback, stamps)
             if above is not None and code != ExecuteGrasp.Result.CANCELED:
                 result.message += '; ' + self._back_off(above, opening, goal_handle)
+            if code == ExecuteGrasp.Result.CANCELED:
+                result.message += '; ' + self._canceled_state(stamps)
             self.get_logger().warning(f'execute_grasp {goal.trial_id!r}: {result.message}')
             if abort.code == ExecuteGrasp.Result.CANCELED:
                 goal_handle.canceled()
@@ -813,6 +815,19 @@ class GraspExecutor(Node):
         zero = rclpy.time.Time().to_msg()
         result.phase_stamps = [stamps.get(k, zero) for k in range(P.ABORTED + 1)]
         return result
+
+    def _canceled_state(self, stamps):
+        """What a canceled trial leaves, for its result: the arm stopped where it was (the
+        motion under way canceled, the controller holding the position), the gripper as its
+        last command left it; closed on a part between the close and the open (it may hold
+        the part), so that the operator or the next goal knows what to expect."""
+        P = TrialPhase
+        with self._joint_lock:
+            gap = self._gap
+        fingers = 'finger gap unknown' if gap is None else f'finger gap {gap * 1000:.1f} mm'
+        closed = P.CLOSE in stamps and P.OPEN not in stamps
+        gripper = 'fingers closed: the part may be held' if closed else 'fingers open'
+        return f'left: the arm stopped where it was, {gripper} ({fingers})'
 
     def _back_off(self, above, opening, goal_handle):
         """After a motion stopped half-way (fingers on a part or on the table), open and go
