@@ -250,6 +250,28 @@ def test_the_camera_pose_comes_with_every_hand_camera_image(cell, ros_node):
     assert matched.pose.position.z == pytest.approx(0.40, abs=0.003)
 
 
+def test_a_canceled_camera_move_ends_canceled_and_says_so(cell, ros_node):
+    client = ActionClient(ros_node, MoveHandCamera, 'move_hand_camera')
+    assert client.wait_for_server(timeout_sec=60.0)
+    start = MoveHandCamera.Goal(height=0.40)
+    start.view.x, start.view.y = 0.5, 0.0
+    assert run_goal(ros_node, client, start)[1].result.success
+    goal = MoveHandCamera.Goal(height=0.30)  # a move of at least 0.5 s of sim time
+    goal.view.x, goal.view.y, goal.view.yaw = 0.4, 0.15, 1.0
+    sent = client.send_goal_async(goal)
+    assert spin_until(ros_node, sent.done, 30.0)
+    handle = sent.result()
+    assert handle.accepted
+    canceled = handle.cancel_goal_async()  # at once: the move is under way
+    result = handle.get_result_async()
+    assert spin_until(ros_node, lambda: result.done() and canceled.done(), 60.0)
+    response = result.result()
+    assert response.status == GoalStatus.STATUS_CANCELED, response.result.message
+    assert not response.result.success
+    assert response.result.message.startswith('canceled during move camera')
+    assert response.result.message.endswith('left: the arm stopped where it was')
+
+
 def test_the_gripper_action_reports_reaching_its_goal(cell, ros_node):
     client = ActionClient(ros_node, GripperCommand, 'gripper_controller/gripper_cmd')
     for position in (0.02, 0.08):

@@ -879,6 +879,7 @@ class GraspExecutor(Node):
             except Abort as abort:
                 result.success, result.message = False, str(abort)
                 if abort.code == ExecuteGrasp.Result.CANCELED:
+                    result.message += '; left: the arm stopped where it was'
                     goal_handle.canceled()
                 else:
                     goal_handle.abort()
