@@ -3,8 +3,9 @@
 rclpy's TimeSource raises in its /clock callback on a negative time (Time.from_msg), which
 ends the executor thread that spins it and with it the node; one bad message on /clock
 stopped every node with use_sim_time. This one logs the message (throttled) and keeps
-the clock where it was, and keeps what a stalled clock's report needs: how many messages
-came and when (steady time) the last one did. :func:`guard` puts one in place of the
+the clock where it was, holds back a stray jump backwards (:class:`BackwardJumps`), and
+keeps what a stalled clock's report needs: how many messages came and when (steady time)
+the last one did. :func:`guard` puts one in place of the
 time source a node was made with (``node_main.run`` does it for every node it runs).
 """
 
@@ -15,15 +16,43 @@ from rclpy.time_source import CLOCK_TOPIC, TimeSource
 from rosgraph_msgs.msg import Clock
 
 
+class BackwardJumps:
+    """Holds back a clock that jumps backwards by more than ``threshold`` (s): a stray
+    message from an old timeline (a recording played beside the cell, a second simulator)
+    would send every sim-time wait and stamp back. A new timeline is taken once ``confirm``
+    messages in a row lie behind and run forwards among themselves (the simulator was
+    restarted): a clock is never frozen for good. No rclpy."""
+
+    def __init__(self, threshold=1.0, confirm=3):
+        self.threshold, self.confirm = float(threshold), int(confirm)
+        self.last = None  # ns of the last accepted time
+        self._behind = []  # ns of the held-back messages in a row
+
+    def accept(self, ns):
+        """True when the time ``ns`` may set the clock."""
+        if self.last is None or ns >= self.last - self.threshold * 1e9:
+            self.last, self._behind = ns, []
+            return True
+        if self._behind and ns < self._behind[-1]:
+            self._behind = []
+        self._behind.append(ns)
+        if len(self._behind) >= self.confirm:
+            self.last, self._behind = ns, []
+            return True
+        return False
+
+
 class CheckedTimeSource(TimeSource):
     """``topic``: the clock's topic as the owning node resolves it (a node made without the
     process's remappings, as the executor's intake is, would otherwise take /clock itself,
-    not a fleet cell's /cell_K/clock)."""
+    not a fleet cell's /cell_K/clock). A jump backwards of more than ``jump_threshold`` s
+    is held back (:class:`BackwardJumps`)."""
 
-    def __init__(self, *, node=None, topic=CLOCK_TOPIC):
+    def __init__(self, *, node=None, topic=CLOCK_TOPIC, jump_threshold=1.0):
         self._topic = topic
         super().__init__(node=node)
         self._logger = node.get_logger() if node is not None else None
+        self._jumps = BackwardJumps(jump_threshold)
         self.rejected = 0
         self.received = 0  # /clock messages taken
         self.last_received = None  # time.monotonic() of the last one
@@ -63,6 +92,18 @@ class CheckedTimeSource(TimeSource):
             if self._logger is not None:
                 self._logger.warning(
                     f'/clock message rejected: {stamp.sec} s {stamp.nanosec} ns',
+                    throttle_duration_sec=5.0,
+                )
+            return
+        ns = stamp.sec * 1_000_000_000 + stamp.nanosec
+        if not self._jumps.accept(ns):
+            self.rejected += 1
+            if self._logger is not None:
+                self._logger.warning(
+                    f'/clock message held back: {ns / 1e9:.3f} s, more than '
+                    f'{self._jumps.threshold:g} s behind the clock '
+                    f'({self._jumps.last / 1e9:.3f} s); taken as a new timeline after '
+                    f'{self._jumps.confirm} such messages in a row',
                     throttle_duration_sec=5.0,
                 )
             return

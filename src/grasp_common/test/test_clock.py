@@ -5,7 +5,7 @@ import rclpy
 from rclpy.clock import ClockType
 from rosgraph_msgs.msg import Clock
 
-from grasp_common.clock import CheckedTimeSource
+from grasp_common.clock import BackwardJumps, CheckedTimeSource
 
 
 def test_impossible_clock_messages_are_ignored_and_good_ones_set_the_clock():
@@ -68,5 +68,42 @@ def test_guard_puts_a_checked_time_source_in_place_of_rclpys_on_sim_time_only():
         assert on._time_source.rejected == 1
         for node in (on, off):
             node.destroy_node()
+    finally:
+        rclpy.try_shutdown()
+
+
+def test_a_stray_jump_backwards_is_held_back_and_a_restarted_clock_is_taken():
+    jumps = BackwardJumps(threshold=1.0, confirm=3)
+    s = 1_000_000_000
+    assert jumps.accept(100 * s) and jumps.accept(int(100.5 * s))
+    assert jumps.accept(int(99.8 * s))  # a small step back (within the threshold) passes
+    assert not jumps.accept(5 * s)  # one stray message from an old timeline
+    assert jumps.accept(101 * s) and jumps.last == 101 * s  # the clock went on
+    # a restarted simulator: three messages in a row behind, running forwards
+    assert not jumps.accept(0) and not jumps.accept(s // 100)
+    assert jumps.accept(s // 50) and jumps.last == s // 50
+    assert jumps.accept(s // 25)
+    # behind but not running forwards among themselves: never taken
+    assert jumps.accept(200 * s)
+    assert not any(jumps.accept(t * s) for t in (9, 8, 7, 6, 5))
+    assert jumps.last == 200 * s
+
+
+def test_the_time_source_keeps_its_clock_on_a_jump_backwards():
+    rclpy.init()
+    try:
+        node = rclpy.create_node('clock_jump_test')
+        source = CheckedTimeSource(node=node)
+        source.ros_time_is_active = True
+        clock = rclpy.clock.Clock(clock_type=ClockType.ROS_TIME)
+        source.attach_clock(clock)
+        for sec in (50, 2, 51):
+            msg = Clock()
+            msg.clock.sec = sec
+            source.clock_callback(msg)
+            if sec == 2:
+                assert clock.now().nanoseconds == 50_000_000_000 and source.rejected == 1
+        assert clock.now().nanoseconds == 51_000_000_000
+        node.destroy_node()
     finally:
         rclpy.try_shutdown()
