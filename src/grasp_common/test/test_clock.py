@@ -1,6 +1,8 @@
 """CheckedTimeSource: a negative /clock is ignored, a good one sets the clock; it counts
 what came and when, for a stalled clock's report."""
 
+import contextlib
+
 import rclpy
 from rclpy.clock import ClockType
 from rosgraph_msgs.msg import Clock
@@ -8,14 +10,24 @@ from rosgraph_msgs.msg import Clock
 from grasp_common.clock import BackwardJumps, CheckedTimeSource
 
 
-def test_impossible_clock_messages_are_ignored_and_good_ones_set_the_clock():
+@contextlib.contextmanager
+def checked_source(name):
+    """A node's CheckedTimeSource, active, attached to a ROS-time clock: (source, clock)."""
     rclpy.init()
     try:
-        node = rclpy.create_node('clock_test')
+        node = rclpy.create_node(name)
         source = CheckedTimeSource(node=node)
         source.ros_time_is_active = True
         clock = rclpy.clock.Clock(clock_type=ClockType.ROS_TIME)
         source.attach_clock(clock)
+        yield source, clock
+        node.destroy_node()
+    finally:
+        rclpy.try_shutdown()
+
+
+def test_impossible_clock_messages_are_ignored_and_good_ones_set_the_clock():
+    with checked_source('clock_test') as (source, clock):
         assert 'no /clock message' in source.stall_report() and not source.ticking(within=10.0)
         good = Clock()
         good.clock.sec, good.clock.nanosec = 12, 500
@@ -32,9 +44,6 @@ def test_impossible_clock_messages_are_ignored_and_good_ones_set_the_clock():
                 continue
             source.clock_callback(bad)  # rclpy's TimeSource raised ValueError here
         assert clock.now().nanoseconds == 12_000_000_500 and source.rejected >= 1
-        node.destroy_node()
-    finally:
-        rclpy.try_shutdown()
 
 
 def test_guard_puts_a_checked_time_source_in_place_of_rclpys_on_sim_time_only():
@@ -90,13 +99,7 @@ def test_a_stray_jump_backwards_is_held_back_and_a_restarted_clock_is_taken():
 
 
 def test_the_time_source_keeps_its_clock_on_a_jump_backwards():
-    rclpy.init()
-    try:
-        node = rclpy.create_node('clock_jump_test')
-        source = CheckedTimeSource(node=node)
-        source.ros_time_is_active = True
-        clock = rclpy.clock.Clock(clock_type=ClockType.ROS_TIME)
-        source.attach_clock(clock)
+    with checked_source('clock_jump_test') as (source, clock):
         for sec in (50, 2, 51):
             msg = Clock()
             msg.clock.sec = sec
@@ -104,6 +107,3 @@ def test_the_time_source_keeps_its_clock_on_a_jump_backwards():
             if sec == 2:
                 assert clock.now().nanoseconds == 50_000_000_000 and source.rejected == 1
         assert clock.now().nanoseconds == 51_000_000_000
-        node.destroy_node()
-    finally:
-        rclpy.try_shutdown()

@@ -66,6 +66,20 @@ class PinholeCamera:
         v, u = np.mgrid[0 : self.height, 0 : self.width]
         return self.position + self.rays(u, v) * depth[..., None]
 
+    def valid_heights(self, depth):
+        """``(depth, valid, heights)`` of a depth image from this camera (m along optical z):
+        the image as float32, where it is usable (finite and positive), and the table-frame
+        height of every pixel (those not valid as if at depth 0). ValueError on an image
+        of another size than the camera's."""
+        depth = np.asarray(depth, dtype=np.float32)
+        if depth.shape != (self.height, self.width):
+            raise ValueError(
+                f'depth image {depth.shape} does not match the camera '
+                f'({self.height}, {self.width})'
+            )
+        valid = np.isfinite(depth) & (depth > 0)
+        return depth, valid, self.heights_from_depth(np.where(valid, depth, 0.0))
+
     def heights_from_depth(self, depth):
         """The table-frame height z of every pixel of a depth image (m along optical z):
         the z of :meth:`points_from_depth`, without building the 3D points."""

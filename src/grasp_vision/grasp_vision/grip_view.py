@@ -36,16 +36,9 @@ def part_depth(depth, camera, params=None):
     from ``camera`` (:class:`camera_model.PinholeCamera` at the image's pose): the depth of
     every ``step``-th pixel higher than ``min_height`` above the table, NaN elsewhere."""
     p = params or GripViewParameters()
-    depth = np.asarray(depth, dtype=np.float32)
-    if depth.shape != (camera.height, camera.width):
-        raise ValueError(
-            f'depth image {depth.shape} does not match the camera '
-            f'({camera.height}, {camera.width})'
-        )
     if p.step < 1:
         raise ValueError(f'grid step must be at least 1, not {p.step}')
-    valid = np.isfinite(depth) & (depth > 0)
-    heights = camera.heights_from_depth(np.where(valid, depth, 0.0))
+    depth, valid, heights = camera.valid_heights(depth)
     part = valid & (heights > p.table_height + p.min_height)
     grid = np.where(part, depth, np.nan).astype(np.float32)
     return grid[:: p.step, :: p.step]

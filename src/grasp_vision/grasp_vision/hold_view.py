@@ -35,14 +35,7 @@ def held_part_min_height(depth, camera, params=None):
     from ``camera`` (:class:`camera_model.PinholeCamera` at the image's pose); ``visible``
     is false (and ``min_height`` 0) when fewer than ``min_pixels`` pixels are."""
     p = params or HoldViewParameters()
-    depth = np.asarray(depth, dtype=np.float32)
-    if depth.shape != (camera.height, camera.width):
-        raise ValueError(
-            f'depth image {depth.shape} does not match the camera '
-            f'({camera.height}, {camera.width})'
-        )
-    valid = np.isfinite(depth) & (depth > 0)
-    heights = camera.heights_from_depth(np.where(valid, depth, 0.0))
+    depth, valid, heights = camera.valid_heights(depth)
     part = valid & (heights > p.table_height + p.min_height_above_table)
     lowest = robust_lowest(heights, part, p.low_percentile, p.min_pixels)
     if lowest is None:
