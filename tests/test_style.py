@@ -21,3 +21,20 @@ def test_ruff_check_is_clean():
 def test_ruff_format_leaves_every_file_unchanged():
     result = ruff('format', '--no-cache', '--check', '.')
     assert result.returncode == 0, result.stdout + result.stderr
+
+
+def test_the_pre_commit_hooks_run_the_same_checks_clean():
+    import shlex
+
+    import yaml
+
+    with open(os.path.join(ROOT, '.pre-commit-config.yaml')) as f:
+        config = yaml.safe_load(f)
+    hooks = [h for repo in config['repos'] for h in repo['hooks']]
+    assert {h['id'] for h in hooks} == {'ruff-check', 'ruff-format'}
+    for hook in hooks:
+        command = shlex.split(hook['entry'])
+        # the venv's pinned ruff, as ./cell setup installs it; here the running one
+        assert command[0] == '.venv/bin/ruff' and hook['language'] == 'system'
+        result = ruff(*command[1:], '--no-cache', '.')
+        assert result.returncode == 0, (hook['id'], result.stdout + result.stderr)
