@@ -38,3 +38,13 @@ def test_the_pre_commit_hooks_run_the_same_checks_clean():
         assert command[0] == '.venv/bin/ruff' and hook['language'] == 'system'
         result = ruff(*command[1:], '--no-cache', '.')
         assert result.returncode == 0, (hook['id'], result.stdout + result.stderr)
+
+
+def test_the_hosted_ci_workflow_runs_the_container_ci():
+    import yaml
+
+    with open(os.path.join(ROOT, '.github', 'workflows', 'docker-ci.yml')) as f:
+        workflow = yaml.safe_load(f)
+    steps = workflow['jobs']['docker-ci']['steps']
+    assert [s['run'] for s in steps if 'run' in s] == ['docker/ci.sh']
+    assert os.access(os.path.join(ROOT, 'docker', 'ci.sh'), os.X_OK)
