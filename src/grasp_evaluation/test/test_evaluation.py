@@ -5,7 +5,7 @@ import json
 
 import pytest
 
-from grasp_evaluation import evaluation
+from grasp_evaluation import evaluation, figures, report
 
 
 def row(
@@ -36,7 +36,7 @@ def test_summary_by_hand():
         row('zhang', 1, 'b', 0, 5, 0, com=float('nan')),
         row('zhang', 2, 'b', 100, 5, 4, com=4.0),
     ]
-    t = evaluation.summarize(rows, ['zhang'])['zhang']
+    t = figures.summarize(rows, ['zhang'])['zhang']
     assert t['presentations'] == 4 and t['success_within_5'] == 0.75 and t['final_success'] == 0.75
     assert t['final_grade_mean'] == 75.0 and t['trials_per_presentation'] == 3.5
     assert (
@@ -44,7 +44,7 @@ def test_summary_by_hand():
         and t['never_successful'] == 1
     )
     assert t['com_line_mm_median'] == 2.0  # NaN (no final look) left out
-    by = evaluation.by_group(rows, ['zhang'], 'iteration')
+    by = figures.by_group(rows, ['zhang'], 'iteration')
     assert by == {'zhang': {'1': 0.5, '2': 1.0}}
 
 
@@ -55,7 +55,7 @@ def test_pairwise_on_the_same_presentations_by_hand():
         for i in (1, 2)
         for n in 'abc'
     ]
-    ((a, b, n, mean, better, worse, p),) = evaluation.pairwise(rows, ['kamon', 'centroid'])
+    ((a, b, n, mean, better, worse, p),) = figures.pairwise(rows, ['kamon', 'centroid'])
     assert (a, b, n, better, worse) == ('kamon', 'centroid', 12, 8, 0)
     assert mean == pytest.approx(100 * 8 / 12) and 0 < p < 0.01
 
@@ -69,9 +69,9 @@ def test_learning_over_presentations_by_hand():
     rows += [row('zhang', 3, n, 100, 1, 1) for n in 'abcd']
     rows += [row('centroid', 1, 'a', 100, 1, 1), row('centroid', 3, 'a', 0, 1, 0)]
     rows += [row('centroid', 1, 'b', 0, 1, 0), row('centroid', 3, 'b', 100, 1, 1)]
-    first = evaluation.first_trial_by_presentation(rows, ['zhang', 'centroid'])
+    first = figures.first_trial_by_presentation(rows, ['zhang', 'centroid'])
     assert first == {'zhang': {'1': 0.0, '2': 1.0, '3': 1.0}, 'centroid': {'1': 0.5, '3': 0.5}}
-    test = evaluation.learning_test(rows, ['zhang', 'centroid'])
+    test = figures.learning_test(rows, ['zhang', 'centroid'])
     z = test['zhang']['first_trial']
     assert (z['pairs'], z['better'], z['worse']) == (4, 4, 0) and z['p'] == 0.5**4
     assert test['zhang']['final'] == dict(pairs=4, better=0, worse=0, p=1.0)
@@ -134,7 +134,7 @@ def test_valuation_errors_against_the_truth():
         dict(t, grade=40.0, stable=False),  # the same, valued not stable
         dict(t, stable=False),  # held firm, valued not stable
     ]
-    e = evaluation.valuation_errors(trials)['box']
+    e = figures.valuation_errors(trials)['box']
     assert e == dict(
         trials=7,
         stable_not_held=1,
@@ -176,8 +176,8 @@ def test_truth_agreement_by_hand():
         dict(t, kind='final'),
         dict(t, local=False, turned_truth_deg=8.0),  # stable, turned, and the camera saw it
     ]
-    assert evaluation.truly_firm(t) and not evaluation.truly_firm(trials[2])
-    assert evaluation.truth_agreement(trials)['box'] == dict(
+    assert figures.truly_firm(t) and not figures.truly_firm(trials[2])
+    assert figures.truth_agreement(trials)['box'] == dict(
         trials=7,
         valued_stable=6,
         stable_truly_firm=3,
@@ -207,11 +207,11 @@ def test_final_truth_by_hand_and_from_a_trials_file(tmp_path):
             finals=1, truly_firm=0, on_the_line=0, truly_firm_by_presentation={'1': 0.0}
         ),
     }
-    assert evaluation.final_truth(trials, ['zhang', 'centroid']) == expected
+    assert figures.final_truth(trials, ['zhang', 'centroid']) == expected
     fields = [*t, 'torque', 'hang', 'local', 'object', 'seed', 'trial', 'aborted']
-    evaluation.write_csv(str(tmp_path / 'trials.csv'), fields, trials)
-    again = evaluation.read_trials(str(tmp_path / 'trials.csv'))
-    assert evaluation.final_truth(again, ['zhang', 'centroid']) == expected
+    report.write_csv(str(tmp_path / 'trials.csv'), fields, trials)
+    again = figures.read_trials(str(tmp_path / 'trials.csv'))
+    assert figures.final_truth(again, ['zhang', 'centroid']) == expected
 
 
 def test_a_short_evaluation_writes_its_report(tmp_path):
@@ -264,10 +264,10 @@ def test_a_short_evaluation_writes_its_report(tmp_path):
     assert set(summary['first_trial_success_by_presentation']['zhang']) == {'1', '2'}
     assert summary['learning_first_to_last']['zhang']['first_trial']['pairs'] == 1
     assert summary['truth_agreement']['catalog']['trials'] == len(trials) - len(rows)
-    report = (tmp_path / 'report.md').read_text()
+    text = (tmp_path / 'report.md').read_text()
     assert (
-        '| zhang |' in report
-        and '| centroid |' in report
+        '| zhang |' in text
+        and '| centroid |' in text
         and (tmp_path / 'success.png').stat().st_size > 0
     )
 
@@ -356,7 +356,7 @@ def test_similarity_decisions_per_family_by_hand():
         ),
         dict(row('kamon', 1, 'a', 100), similarity='A', similar_family='box'),
     ]
-    e = evaluation.similarity_decisions(rows)['straight']
+    e = figures.similarity_decisions(rows)['straight']
     assert (e['A_same'], e['A_other'], e['B_same'], e['B_other'], e['C']) == (1, 1, 0, 1, 1)
     assert e['final_success_same'] == 1.0 and e['final_success_other'] == 0.5
 
@@ -368,6 +368,4 @@ def test_centre_of_mass_to_line_by_family_by_hand():
         row('zhang', 1, 'b', 100, com=6.0),
         row('zhang', 2, 'b', 0, com=float('nan')),
     ]
-    assert evaluation.com_line_by_family(rows, ['zhang']) == {
-        'zhang': {'box': 4.0, 'straight': 4.0}
-    }
+    assert figures.com_line_by_family(rows, ['zhang']) == {'zhang': {'box': 4.0, 'straight': 4.0}}
