@@ -22,26 +22,26 @@ import threading
 import time
 
 import rclpy
-from action_msgs.msg import GoalStatus
 from ament_index_python.packages import get_package_share_directory
-from rclpy.action import ActionClient
 from rclpy.qos import DurabilityPolicy, QoSProfile
 from std_msgs.msg import String
 
 from grasp_bringup import cell_description, fleet, headline, runner
-from grasp_bringup.graph_calls import call_service, spin_until
+from grasp_bringup.graph_calls import spin_until
+from grasp_bringup.presentations import (  # noqa: F401 (learn_object: the job's API too)
+    TRULY_OPTIMAL_MM,
+    CellStopped,
+    GoalAborted,
+    learn_object,
+    object_dirs_file,
+    present,
+    resolved,
+)
 from grasp_common import node_main
-from grasp_common.store import POSTGRES_SCHEMES, Store, sqlite_path
-from grasp_common.truth import TRUE_LINE
-from grasp_learner.supervisor_core import distance_from_line
-from grasp_msgs.action import LearnGrasp
+from grasp_common.store import POSTGRES_SCHEMES, sqlite_path
 from grasp_msgs.msg import CellStatus
-from grasp_msgs.srv import GetObjectState, RemoveObject, SpawnObject
 
 DEFAULT_OBJECTS = ['ledge_3', 'ledge_5', 'ledge_bolt', 'l_shape']
-# mm: a grasp the cell calls optimal that lies farther from the true centre of mass is
-# reported not optimal (grasp_common.truth, shared with ./cell eval)
-TRULY_OPTIMAL_MM = TRUE_LINE
 
 
 def wait_for_cell(node, timeout, namespace=''):
@@ -98,144 +98,6 @@ def start(description, log_path):
     thread = threading.Thread(target=lambda: outcome.update(result=cell.run()), daemon=True)
     thread.start()
     return cell, outcome, thread
-
-
-def progress(name, feedback, steps_max):
-    width = 24
-    done = min(width, int(width * feedback.step / max(steps_max, 1)))
-    bar = '#' * done + '.' * (width - done)
-    sys.stdout.write(
-        f'\r  {name:12s} [{bar}] step {feedback.step:3d}/{steps_max} '
-        f'{feedback.learner:11s} last penalty {feedback.last_penalty:7.3f}'
-    )
-    sys.stdout.flush()
-
-
-class CellStopped(Exception):
-    """The cell stopped (a node died) while the job waited on it."""
-
-
-class GoalAborted(RuntimeError):
-    """The supervisor aborted a learn_grasp goal: the cell runs, but could not do it."""
-
-
-def learn_object(node, client, name, steps_max, outcome, strategy='', use_learned=False, bar=True):
-    goal = LearnGrasp.Goal(
-        object_name=name, steps_max=steps_max, strategy=strategy, use_learned=use_learned
-    )
-    sent = client.send_goal_async(
-        goal, feedback_callback=(lambda f: progress(name, f.feedback, steps_max)) if bar else None
-    )
-    if not spin_until(node, lambda: sent.done() or 'result' in outcome, 60.0):
-        raise RuntimeError('learn_grasp goal not answered')
-    if 'result' in outcome:
-        raise CellStopped(outcome['result'][1])
-    if not sent.result().accepted:
-        raise RuntimeError('learn_grasp goal not accepted')
-    result = sent.result().get_result_async()
-    spin_until(node, lambda: result.done() or 'result' in outcome, 3600.0)
-    if bar:
-        sys.stdout.write('\n')
-    if 'result' in outcome and not result.done():
-        raise CellStopped(outcome['result'][1])
-    if not result.done():
-        raise RuntimeError('learn_grasp timed out')
-    if result.result().status == GoalStatus.STATUS_ABORTED:
-        # the cell could not run the goal (a service or an image missing): the session
-        # stops with the reason instead of reporting a presentation without trials
-        raise GoalAborted(f'learn_grasp on {name} aborted: {result.result().result.message}')
-    return result.result().result
-
-
-def present(node, namespace, plan, args, store, outcome, log=None):
-    """Present ``plan`` (``[(presentation, object name)]``, in order) to the cell in
-    ``namespace`` ('' for a lone cell): spawn at a random pose (or at ``(x, y, yaw)``, m and
-    rad in the table frame, as a third item of the entry), one learn_grasp goal, the
-    report's row from the result and the simulator's ground truth, remove. Returns the rows."""
-    prefix = f'{namespace}/' if namespace else ''
-    spawn = node.create_client(SpawnObject, f'{prefix}sim/spawn_object')
-    remove = node.create_client(RemoveObject, f'{prefix}sim/remove_object')
-    truth = node.create_client(GetObjectState, f'{prefix}sim/get_object_state')
-    client = ActionClient(node, LearnGrasp, f'{prefix}learn_grasp')
-    # this process's own discovery of the cell's servers, as long as the cell's bring-up
-    # may take (``--timeout``): on a loaded machine a new participant finds 20-odd nodes
-    # slowly, and a cell that is up is worth the wait
-    for waiting in (spawn, remove, truth):
-        if not waiting.wait_for_service(timeout_sec=args.timeout):
-            raise RuntimeError(f'{waiting.srv_name} not available after {args.timeout:g} s')
-    if not client.wait_for_server(timeout_sec=args.timeout):
-        raise RuntimeError(f'{prefix}learn_grasp not available after {args.timeout:g} s')
-    rows = []
-    clients = spawn, remove, truth, client
-    with contextlib.closing(Store(store)) as stored:
-        for presentation, name, *pose in plan:
-            pose = pose[0] if pose else None
-            rows.append(
-                _present_one(node, clients, presentation, name, pose, args, stored, outcome, log)
-            )
-            if namespace:
-                rows[-1]['cell'] = namespace
-            if log is not None:
-                row = rows[-1]
-                log(
-                    f'[{namespace.strip("/")}] {name} #{presentation}: {row["trials"]} trials, '
-                    f'{"optimal" if row["success"] else "not optimal"}'
-                )
-    return rows
-
-
-def _present_one(node, clients, presentation, name, pose, args, store, outcome, log):
-    """One presentation of ``present`` (``pose``: None, a random one): its report row."""
-    spawn, remove, truth, client = clients
-    request = SpawnObject.Request(name=name, random_pose=pose is None)
-    if pose is not None:
-        request.pose.x, request.pose.y, request.pose.yaw = (float(v) for v in pose)
-    spawned = call_service(node, spawn, request)
-    if not spawned.success:
-        raise RuntimeError(spawned.message)
-    t0 = time.monotonic()
-    result = learn_object(
-        node, client, name, args.steps, outcome, args.strategy, args.use_learned, not log
-    )
-    state = call_service(node, truth, GetObjectState.Request(object_id=spawned.object_id))
-    com = state.center_of_mass
-    trials = store.trials(name)
-    centre = trials[-1]['centre_of_area'] if trials else {'x': math.nan, 'y': math.nan}
-    g = result.grasp
-    case = 'ABC'[result.similarity_decision] if result.similarity_decision <= 2 else '?'
-    similar = (
-        f'{case} ({result.similar_object} at {result.tree_distance * 1000:.0f} mm)'
-        if result.similar_object
-        else 'C (library empty)'
-    )
-    row = {
-        'object': name,
-        'presentation': presentation,
-        'trials': result.trials,
-        'best_trial': result.best_trial,
-        'known': result.known_object,
-        'similarity': similar,
-        'position_learner': result.position_learner_id,
-        'success': result.success,
-        'grade': result.grade,
-        'hold_torque_mNm': result.hold_torque * 1000,
-        'grasp_to_centre_of_area_mm': math.hypot(g.x - centre['x'], g.y - centre['y']) * 1000,
-        'grasp_to_centre_of_mass_mm': math.hypot(g.x - com.x, g.y - com.y) * 1000,
-        # the hold torque depends on the centre of mass's distance from the line
-        'centre_of_mass_to_line_mm': 1000 * distance_from_line((com.x, com.y), g.x, g.y, g.yaw),
-        'wall_s': time.monotonic() - t0,
-        'message': result.message,
-        'orientation_penalties': list(result.orientation_penalties),
-        'position_penalties': list(result.position_penalties),
-    }
-    # the report checks the cell's own 'optimal' against the ground truth (issue 43): the
-    # grasp line on the true centre of mass, as ./cell eval judges it (an L's centre of mass
-    # lies off the material: the fingers cannot close on it, the line can pass through it)
-    row['truly_optimal'] = bool(
-        result.success and row['centre_of_mass_to_line_mm'] <= TRULY_OPTIMAL_MM
-    )
-    call_service(node, remove, RemoveObject.Request(object_id=spawned.object_id))
-    return row
 
 
 class _FleetStopped:
@@ -380,12 +242,67 @@ def plot_curves(rows, path):
     fig.savefig(path, dpi=100)
 
 
+def read_plan(path):
+    """``[(presentation, object, (x, y, yaw))]`` from a plan CSV (``--plan``), URDF paths
+    made absolute; a ValueError names the first bad row."""
+    plan = []
+    with open(path, newline='') as rows:
+        for n, row in enumerate(csv.DictReader(rows), start=2):
+            try:
+                pose = tuple(float(row[k]) for k in ('x', 'y', 'yaw'))
+                entry = (int(row['presentation']), resolved([row['object']])[0], pose)
+            except (KeyError, TypeError, ValueError) as error:
+                raise ValueError(
+                    f'line {n}: needs presentation, object, x, y, yaw ({error})'
+                ) from None
+            if not all(map(math.isfinite, pose)) or not entry[1]:
+                raise ValueError(f'line {n}: a pose must be finite and an object named')
+            plan.append(entry)
+    if not plan:
+        raise ValueError('no presentations')
+    return plan
+
+
+def final_summary(rows):
+    """The final trials' success (graded 80 or more), in all and by presentation number."""
+    by = {}
+    for r in rows:
+        by.setdefault(r['presentation'], []).append(bool(r['final_success']))
+    each = ', '.join(f'#{p} {sum(v)}/{len(v)}' for p, v in sorted(by.items()))
+    done = sum(bool(r['final_success']) for r in rows)
+    return (
+        f'final success (the learned grasp once more, graded 80 or more): {done}/{len(rows)} '
+        f'({each})'
+    )
+
+
+def with_object_dirs(description, objects, out):
+    """Let every simulator of ``description`` load the URDF files among ``objects``:
+    a parameter file in ``out`` adds their directories to its ``object_dirs`` (after
+    pybullet_data's and grasp_sim's own, the node's defaults)."""
+    import pybullet_data
+
+    defaults = [
+        pybullet_data.getDataPath(),
+        os.path.join(get_package_share_directory('grasp_sim'), 'objects'),
+    ]
+    path = object_dirs_file(objects, os.path.join(out, 'object_dirs.yaml'), defaults)
+    if path is not None:
+        for spec in description.nodes:
+            if (spec.package, spec.executable) == ('grasp_sim', 'sim_node'):
+                spec.parameters.append(path)
+
+
 def main(argv):
     parser = argparse.ArgumentParser(prog='./cell learn')
     share = get_package_share_directory('grasp_bringup')
     parser.add_argument('--cell', default=os.path.join(share, 'config', 'cell.yaml'))
     parser.add_argument(
-        '--objects', nargs='+', default=DEFAULT_OBJECTS, help='catalog objects to train on'
+        '--objects',
+        nargs='+',
+        default=DEFAULT_OBJECTS,
+        help='catalog names or URDF files to train on (a file is learned under its name '
+        'without .urdf)',
     )
     parser.add_argument(
         '--presentations', type=int, default=2, help='times each object is presented'
@@ -399,6 +316,20 @@ def main(argv):
         default='',
         choices=['', 'zhang', 'hybrid', 'kamon', 'heuristic', 'centroid'],
         help="the supervisor's strategy for these goals (default: its parameter, zhang)",
+    )
+    parser.add_argument(
+        '--plan',
+        metavar='CSV',
+        help='present in this order at these poses, in place of --objects and '
+        '--presentations: a CSV with columns presentation, object, x, y, yaw (m, m, rad in '
+        'the table frame)',
+    )
+    parser.add_argument(
+        '--final',
+        action='store_true',
+        help='zhang, hybrid: end each presentation as ./cell eval does: the object back at '
+        "the presentation's pose and the learned grasp once more, graded (final_grade, "
+        'final_success in learn.csv)',
     )
     parser.add_argument(
         '--use-learned',
@@ -436,6 +367,15 @@ def main(argv):
     args = parser.parse_args(argv)
     if args.cells < 1:
         parser.error('--cells must be at least 1')
+    plan = None
+    if args.plan:
+        if args.cells > 1:
+            parser.error('--plan presents to one cell: leave out --cells')
+        try:
+            plan = read_plan(args.plan)
+        except (OSError, ValueError) as error:
+            parser.error(f'--plan {args.plan}: {error}')
+        args.objects = list(dict.fromkeys(name for _, name, _ in plan))
     os.makedirs(args.out, exist_ok=True)
     store = args.store or os.path.join(args.out, 'cell.db')
     if store.startswith(POSTGRES_SCHEMES):
@@ -448,8 +388,10 @@ def main(argv):
                 if os.path.exists(store + suffix):
                     os.remove(store + suffix)
     os.environ['CELL_STORE'] = store
+    args.objects = resolved(args.objects)
     try:
         description = cell_description.load(args.cell)
+        with_object_dirs(description, args.objects, args.out)
         if args.cells > 1:
             description = fleet.expand(description, args.cells)
         recording = os.path.join(args.out, 'session.mcap')
@@ -458,7 +400,7 @@ def main(argv):
         elif args.record:
             description.nodes.append(cell_description.recorder_node(recording))
         cell, outcome, thread = start(description, os.path.join(args.out, 'cell.log'))
-    except (cell_description.CellDescriptionError, runner.RunnerError) as error:
+    except (cell_description.CellDescriptionError, runner.RunnerError, ValueError) as error:
         print(f'cell: {error}', file=sys.stderr)
         return 2
 
@@ -484,12 +426,12 @@ def main(argv):
         if silent:
             print(f'cell: the recorder of {", ".join(silent)} did not start', file=sys.stderr)
             return 1
+        times = f'{len(plan)} presentations' if plan else f'{args.presentations} presentation(s)'
         print(
             f'cell: up with {len(status.nodes)} nodes; learning on {", ".join(args.objects)} '
-            f'({args.presentations} presentation(s), at most {args.steps} steps each); logs in '
-            f'{args.out}'
+            f'({times}, at most {args.steps} steps each); logs in {args.out}'
         )
-        plan = fleet_plans(args.objects, args.presentations, args.cells)
+        plan = [plan] if plan else fleet_plans(args.objects, args.presentations, args.cells)
         started = time.monotonic()
         if args.cells == 1:
             rows = present(node, '', plan[0], args, store, outcome)
@@ -561,6 +503,8 @@ def main(argv):
                 f'its grasp line {r["centre_of_mass_to_line_mm"]:.1f} mm from the true centre '
                 f'of mass (more than {TRULY_OPTIMAL_MM:g} mm: not optimal)'
             )
+    if args.final and rows:
+        print(final_summary(rows))
     total = sum(r['trials'] for r in rows)
     print(f'{total} trials in {elapsed:.0f} s ({total / elapsed:.3f} trials/s of the whole loop)')
     with open(os.path.join(args.out, 'learn.csv'), 'w', newline='') as out:

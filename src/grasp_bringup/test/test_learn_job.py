@@ -1,12 +1,14 @@
 """The learn job's handling of a goal's end, with stand-ins for the action client."""
 
+import os
 import types
 
 import pytest
+import yaml
 from action_msgs.msg import GoalStatus
 from rclpy.task import Future
 
-from grasp_bringup import learn_job
+from grasp_bringup import learn_job, presentations
 from grasp_msgs.action import LearnGrasp
 
 
@@ -51,3 +53,46 @@ def test_each_cells_trials_are_counted_where_its_objects_went():
     plans = learn_job.fleet_plans(objects, 2, 2)
     assert learn_job.trials_per_cell(rows, plans) == {'/cell_0': 7, '/cell_1': 3}
     assert learn_job.trials_per_cell(rows, learn_job.fleet_plans(objects, 2, 1)) == {'': 10}
+
+
+def test_a_plan_names_its_bad_row_and_urdf_paths_become_absolute(tmp_path):
+    plan = tmp_path / 'plan.csv'
+    plan.write_text(
+        'presentation,object,x,y,yaw\n1,ledge_3,0.5,0.0,1.0\n2,objects/ru_010.urdf,0.55,-0.05,-3\n'
+    )
+    rows = learn_job.read_plan(plan)
+    assert rows[0] == (1, 'ledge_3', (0.5, 0.0, 1.0))
+    assert rows[1][1] == os.path.abspath('objects/ru_010.urdf') and rows[1][2][2] == -3.0
+    plan.write_text('presentation,object,x,y,yaw\n1,ledge_3,0.5,0.0,1.0\n1,ledge_5,0.5,nan,0\n')
+    with pytest.raises(ValueError, match='line 3: a pose must be finite'):
+        learn_job.read_plan(plan)
+    plan.write_text('presentation,object,x,y\n1,ledge_3,0.5,0.0\n')
+    with pytest.raises(ValueError, match='line 2: needs presentation, object, x, y, yaw'):
+        learn_job.read_plan(plan)
+
+
+def test_urdf_objects_are_learned_by_name_and_their_directories_allowed(tmp_path):
+    (tmp_path / 'a').mkdir()
+    (tmp_path / 'b').mkdir()
+    for path in ('a/ru_010.urdf', 'a/ru_020.urdf', 'b/ru_010.urdf'):
+        (tmp_path / path).write_text('<robot/>')
+    objects = [str(tmp_path / 'a/ru_010.urdf'), str(tmp_path / 'a/ru_020.urdf'), 'ledge_3']
+    assert [presentations.label_of(n) for n in objects] == ['ru_010', 'ru_020', 'ledge_3']
+    out = tmp_path / 'dirs.yaml'
+    assert presentations.object_dirs_file(objects, out, ['/data']) == out
+    written = yaml.safe_load(out.read_text())['/**']['ros__parameters']['object_dirs']
+    assert written == ['/data', str(tmp_path / 'a')]
+    assert presentations.object_dirs_file(['ledge_3'], out, ['/data']) is None
+    with pytest.raises(ValueError, match='objects named twice: ru_010'):
+        presentations.object_dirs_file([objects[0], str(tmp_path / 'b/ru_010.urdf')], out, [])
+    with pytest.raises(ValueError, match='URDF file not found'):
+        presentations.object_dirs_file([str(tmp_path / 'a/none.urdf')], out, [])
+
+
+def test_the_final_summary_counts_by_presentation():
+    rows = [
+        {'presentation': 1, 'final_success': True},
+        {'presentation': 1, 'final_success': False},
+        {'presentation': 2, 'final_success': True},
+    ]
+    assert learn_job.final_summary(rows).endswith(': 2/3 (#1 1/2, #2 1/1)')
