@@ -5,7 +5,8 @@
 # FollowJointTrajectory (gripper_action_type, trajectory_action_type: auto), as real
 # drivers do.
 #   docker build -f docker/Dockerfile -t grasp-cell .
-#   docker run -it --rm grasp-cell ros2 launch grasp_bringup cell.launch.py
+#   docker run -it --rm --shm-size 1g grasp-cell ros2 launch grasp_bringup cell.launch.py
+#   (--shm-size: each node maps a 32 MB shared-memory segment; the default 64 MB holds one)
 #
 # Three stages, each on the one before: `libraries` (the distribution's Python and the
 # PyPI pins; no ROS apt repository needed), `algorithms` (the package tests that need no

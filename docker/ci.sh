@@ -8,4 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 DOCKER=${DOCKER:-docker}
 eval "$DOCKER build --network host ${DOCKER_BUILD_ARGS:-} -f docker/Dockerfile.ci -t grasp-cell-ci ."
-exec "$DOCKER" run --rm --network none grasp-cell-ci
+# --shm-size: every DDS participant maps a 32 MB shared-memory segment (config/fastdds.xml),
+# and docker's default 64 MB /dev/shm holds one: the others log "Failed to create segment"
+# and fall back to UDP. Two test workers' cells hold about 40 participants at once.
+exec "$DOCKER" run --rm --network none --shm-size "${CELL_SHM_SIZE:-2g}" grasp-cell-ci

@@ -48,3 +48,15 @@ def test_the_hosted_ci_workflow_runs_the_container_ci():
     steps = workflow['jobs']['docker-ci']['steps']
     assert [s['run'] for s in steps if 'run' in s] == ['docker/ci.sh']
     assert os.access(os.path.join(ROOT, 'docker', 'ci.sh'), os.X_OK)
+
+
+def test_the_container_has_room_for_every_participants_shared_memory():
+    import re
+
+    with open(os.path.join(ROOT, 'src', 'grasp_bringup', 'config', 'fastdds.xml')) as f:
+        segment = int(re.search(r'<segment_size>(\d+)</segment_size>', f.read()).group(1))
+    with open(os.path.join(ROOT, 'docker', 'ci.sh')) as f:
+        size = re.search(r'--shm-size "\$\{CELL_SHM_SIZE:-(\d+)g\}"', f.read())
+    # two test workers' cells (15 nodes each) and their probes, with room for what killed
+    # nodes leave: 40 segments at least (docker's default /dev/shm holds one)
+    assert size and int(size.group(1)) * 2**30 >= 40 * segment
