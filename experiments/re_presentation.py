@@ -29,6 +29,7 @@ import sys
 import tempfile
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from grasp_evaluation.evaluation import is_success
 from grasp_evaluation.in_process_cell import InProcessCell
@@ -37,9 +38,15 @@ from grasp_sim import world_files
 from grasp_sim.world_files import DEFAULT_DIR
 
 
-def yaw_of(quaternion):
-    x, y, z, w = quaternion
-    return math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+def motion(qa, qb):
+    """The body's rotation from orientation ``qa`` to ``qb`` (quaternions x, y, z, w):
+    ``(turn about the vertical, rad; tilt between its up axes, deg)``. A part that came to
+    rest on another face (tilt) is not the same part turned about the vertical."""
+    ra, rb = Rotation.from_quat(qa), Rotation.from_quat(qb)
+    turn = float((rb * ra.inv()).as_euler('zyx')[0])
+    up_a, up_b = ra.apply([0.0, 0.0, 1.0]), rb.apply([0.0, 0.0, 1.0])
+    tilt = math.degrees(math.acos(float(np.clip(up_a @ up_b, -1.0, 1.0))))
+    return turn, tilt
 
 
 def wrap(angle, period=2 * math.pi):
@@ -77,19 +84,20 @@ def run_object(job):
             cell.present(name, pose_a)
             obs = cell.first_look()
             out = cell.learn_grasp(label, args.budget, similarity=True, obs=obs)
-            truth_a = cell.truth()
             grasp = out.grasp
-            x, y, yaw = grasp.in_table((obs.centroid.x, obs.centroid.y), obs.axis_angle)
             offset = math.hypot(grasp.u, grasp.v)
+            # the trials moved it: A's grasp and truth once it is back at A, settled
             cell.place_at(pose_a)
+            truth_a = cell.truth()
             obs_a = cell.first_look()
+            x, y, yaw = grasp.in_table((obs_a.centroid.x, obs_a.centroid.y), obs_a.axis_angle)
             success_a, grade_a = one_trial(cell, grasp, obs_a)
             learned_at_a = bool(out.success)
             for turn in args.turns:
                 pose_b = (pose_a[0], pose_a[1], wrap(pose_a[2] + math.radians(turn)))
                 cell.place_at(pose_b)
                 truth_b = cell.truth()
-                turned = wrap(yaw_of(truth_b['orientation']) - yaw_of(truth_a['orientation']))
+                turned, tilt = motion(truth_a['orientation'], truth_b['orientation'])
                 ca, cb = truth_a['center_of_mass'][:2], truth_b['center_of_mass'][:2]
                 cos, sin = math.cos(turned), math.sin(turned)
                 dx, dy = x - ca[0], y - ca[1]
@@ -100,6 +108,7 @@ def run_object(job):
                 )
                 row = dict(
                     object=label,
+                    tilt_change_deg=tilt,
                     seed=seed,
                     turn_deg=turn,
                     learned_optimal_at_a=learned_at_a,
