@@ -50,8 +50,11 @@ FAMILIES = (
     'box',
     'cylinder',
     'cone',
+    'heavy_end',
+    'u_shape',
 )
-HELD_OUT = ('cross', 'offset', 'cone')  # in the test split only
+# in the test split only: the last two are issue 43's heavy ends and concave parts
+HELD_OUT = ('cross', 'offset', 'cone', 'heavy_end', 'u_shape')
 
 
 @dataclasses.dataclass(frozen=True)
@@ -64,7 +67,7 @@ class Split:
 
 SPLITS = {
     'train': Split('train', 1000, tuple(f for f in FAMILIES if f not in HELD_OUT), 24),
-    'test': Split('test', 2000, FAMILIES, 45),
+    'test': Split('test', 2000, FAMILIES, 55),
 }
 MAX_MASS = 0.45  # kg: held by 2 x 20 N of grip with friction 0.4 with room for torque
 MAX_EXTENT = 0.20  # m: the longest side, to stay in the hand camera's view
@@ -186,6 +189,34 @@ def dense_insert(rng):
     return f'ledge of {holes} holes with {count} {metal} plug(s) at one end', parts
 
 
+def heavy_end(rng):
+    """A short ledge with a steel bolt, its head and a steel nut on an end hole: most of the
+    weight at one tip and the tallest part there, where a descent meets it first."""
+    holes = int(rng.integers(3, 6))
+    x, top = _hole_x(holes, holes - 1) * float(rng.choice([-1.0, 1.0])), LEDGE['thickness']
+    shank = float(rng.uniform(0.025, 0.040))
+    parts = [
+        _ledge(holes, rng.choice(WOODS)),
+        _box((0.020, 0.020, 0.012), (x, 0, top + 0.006), 'steel'),
+        _cylinder(0.0035, shank, (x, 0, top + shank / 2), 'steel'),
+        _cylinder(0.010, 0.008, (x, 0, top + shank + 0.004), 'steel'),
+    ]
+    return f'ledge of {holes} holes with a steel bolt of {shank * 1000:.0f} mm at one end', parts
+
+
+def u_shape(rng):
+    """A U of ledges: a base along x and two arms along y at its ends, on one side. The
+    shape is concave (the fingers can close on one arm, a thin part of a wide object) and
+    its centre of mass lies off the material, between the arms."""
+    a, b = int(rng.integers(4, 8)), int(rng.integers(2, 4))
+    wood = rng.choice(WOODS)
+    side = float(rng.choice([-1.0, 1.0]))
+    y = side * (LEDGE['width'] / 2 + b * LEDGE['pitch'] / 2)
+    end = _hole_x(a, a - 1)
+    parts = [_ledge(a, wood)] + [_ledge(b, wood, (x, y, 0.0), math.pi / 2) for x in (-end, end)]
+    return f'U of a {a}-hole ledge and two {b}-hole arms', parts
+
+
 def _random_material(rng, name):
     density = float(np.exp(rng.uniform(math.log(300.0), math.log(3000.0))))
     friction = float(rng.uniform(0.35, 0.6))
@@ -238,6 +269,8 @@ MAKERS = {
     'box': box,
     'cylinder': cylinder,
     'cone': cone,
+    'heavy_end': heavy_end,
+    'u_shape': u_shape,
 }
 
 

@@ -25,15 +25,20 @@ def test_splits_are_seeded_and_the_test_split_holds_families_train_lacks(test_sp
     assert len({o.name for o in objects}) == len(objects)
 
 
-def test_dense_inserts_and_cones_put_the_centre_of_mass_off_the_centre_of_area(test_split):
+def test_inserts_cones_and_heavy_ends_put_the_centre_of_mass_off_the_centre_of_area(test_split):
     objects, _, _ = test_split
     for obj in objects:
-        if obj.family in ('dense_insert', 'cone'):
+        if obj.family in ('dense_insert', 'cone', 'heavy_end', 'u_shape'):
             mask, x0, y0 = object_world.occupancy(obj.entry)
             ys, xs = np.nonzero(mask)
             centre_of_area = np.array([x0 + xs.mean() * 0.001, y0 + ys.mean() * 0.001])
             _, com, _ = obj.entry.mass_properties()
-            assert np.hypot(*(com[:2] - centre_of_area)) > 0.003, obj.name
+            off = np.hypot(*(com[:2] - centre_of_area))
+            if obj.family == 'u_shape':  # concave: the centre of mass lies between the arms
+                i, j = round((com[1] - y0) / 0.001), round((com[0] - x0) / 0.001)
+                assert not mask[i, j], obj.name
+            else:  # a heavy end: most of the weight at a tip, 15 mm or more from the centre
+                assert off > (0.015 if obj.family == 'heavy_end' else 0.003), obj.name
 
 
 def test_every_object_fits_the_hand_and_the_view(test_split):
@@ -49,7 +54,7 @@ def test_mass_properties_equal_what_pybullet_loads(test_split, tmp_path):
     objects, _, _ = test_split
     client = pb.connect(pb.DIRECT)
     try:
-        for obj in objects[:18]:  # two of every family
+        for obj in objects[: 2 * len(object_world.FAMILIES)]:  # two of every family
             mass, com, inertia = obj.entry.mass_properties()
             path = tmp_path / f'{obj.name}.urdf'
             path.write_text(catalog.object_urdf(obj.entry))
