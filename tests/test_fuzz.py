@@ -8,16 +8,13 @@ default 8); `./cell bench fuzz` runs a longer one and writes its figures.
 
 import math
 import os
-import threading
 
 import pytest
-import rclpy
 
-from grasp_bringup import cell_description, fuzz_campaign, runner
-from grasp_bringup.testing import ROOT
+from grasp_bringup import fuzz_campaign
+from grasp_bringup.testing import fuzzed_cell
 from grasp_msgs.srv import SelectAction
 
-CELL = os.path.join(ROOT, 'src', 'grasp_bringup', 'config', 'cell.yaml')
 EXAMPLES = int(os.environ.get('CELL_FUZZ_EXAMPLES', '8'))
 # interfaces every default cell has (the campaign fuzzes whatever the graph offers)
 EXPECTED = {
@@ -35,19 +32,8 @@ EXPECTED = {
 @pytest.fixture(scope='module')
 def cell(tmp_path_factory):
     store = str(tmp_path_factory.mktemp('fuzz') / 'cell.db')
-    rclpy.init()
-    cell = runner.Cell(cell_description.load(CELL), env=dict(os.environ, CELL_STORE=store))
-    outcome = {}
-    thread = threading.Thread(target=lambda: outcome.update(result=cell.run()), daemon=True)
-    thread.start()
-    campaign = fuzz_campaign.Campaign(cell)
-    try:
-        yield cell, campaign, store, outcome
-    finally:
-        campaign.close()
-        cell.request_stop('fuzz over')
-        thread.join(60.0)
-        rclpy.try_shutdown()
+    for the_cell, campaign, outcome in fuzzed_cell(store):
+        yield the_cell, campaign, store, outcome
 
 
 @pytest.mark.slow

@@ -6,18 +6,15 @@ ids. The goal must still end, every trial it counted must be in the store, each 
 call must get the answer the ROS 2 action design gives it, and no node may die or hang.
 """
 
-import os
-import threading
 import uuid
 
 import pytest
-import rclpy
 from action_msgs.msg import GoalInfo, GoalStatus, GoalStatusArray
 from action_msgs.srv import CancelGoal
 from unique_identifier_msgs.msg import UUID
 
-from grasp_bringup import cell_description, fuzz_campaign, runner
-from grasp_bringup.testing import ROOT
+from grasp_bringup import fuzz_campaign
+from grasp_bringup.testing import fuzzed_cell
 from grasp_common.action_client import SafeActionClient
 from grasp_common.store import Store
 from grasp_msgs.action import LearnGrasp
@@ -25,7 +22,6 @@ from grasp_msgs.srv import SpawnObject
 
 SendGoal, GetResult = LearnGrasp.Impl.SendGoalService, LearnGrasp.Impl.GetResultService
 
-CELL = os.path.join(ROOT, 'src', 'grasp_bringup', 'config', 'cell.yaml')
 EXAMPLES = 3
 # what would change the world or the arm under the running goal: not this test's inputs
 # (test_fuzz feeds them to an idle cell)
@@ -36,19 +32,8 @@ ACTION = '/learn_grasp/_action/'
 @pytest.fixture
 def busy_cell(tmp_path):
     store = str(tmp_path / 'cell.db')
-    rclpy.init()
-    cell = runner.Cell(cell_description.load(CELL), env=dict(os.environ, CELL_STORE=store))
-    outcome = {}
-    thread = threading.Thread(target=lambda: outcome.update(result=cell.run()), daemon=True)
-    thread.start()
-    campaign = fuzz_campaign.Campaign(cell)
-    try:
+    for _cell, campaign, outcome in fuzzed_cell(store):
         yield campaign, store, outcome
-    finally:
-        campaign.close()
-        cell.request_stop('fuzz over')
-        thread.join(60.0)
-        rclpy.try_shutdown()
 
 
 def goal_id():

@@ -258,3 +258,29 @@ VISION_NODE = node_entry('hand_camera_vision', 'grasp_vision', 'hand_camera_visi
 ORIENTATION_NODE = node_entry('orientation_learner', 'grasp_learner', 'learners.yaml')
 POSITION_NODE = node_entry('position_learner', 'grasp_learner', 'learners.yaml')
 SIDE_VISION_NODE = node_entry('side_camera_vision', 'grasp_vision', 'side_camera_vision.yaml')
+
+
+def fuzzed_cell(store):
+    """Generator for fixtures: the default cell on ``store`` with a fuzz campaign
+    (grasp_bringup.fuzz_campaign) beside it; yields ``(cell, campaign, outcome)``,
+    ``outcome`` holding 'result' once the cell stopped. rclpy is initialized for it."""
+    import threading
+
+    import rclpy
+
+    from grasp_bringup import cell_description, fuzz_campaign, runner
+
+    description = os.path.join(ROOT, 'src', 'grasp_bringup', 'config', 'cell.yaml')
+    rclpy.init()
+    cell = runner.Cell(cell_description.load(description), env=dict(os.environ, CELL_STORE=store))
+    outcome = {}
+    thread = threading.Thread(target=lambda: outcome.update(result=cell.run()), daemon=True)
+    thread.start()
+    campaign = fuzz_campaign.Campaign(cell)
+    try:
+        yield cell, campaign, outcome
+    finally:
+        campaign.close()
+        cell.request_stop('fuzz over')
+        thread.join(60.0)
+        rclpy.try_shutdown()
