@@ -125,7 +125,8 @@ def test_a_commanded_grasp_lifts_the_ledge_and_the_wrench_steps_by_its_weight(ce
     [
         ({'x': math.nan}, ExecuteGrasp.Result.INVALID_GOAL),
         ({'grasp_height': 0.2}, ExecuteGrasp.Result.INVALID_GOAL),
-        ({'x': 1.5}, ExecuteGrasp.Result.UNREACHABLE),
+        ({'x': 1.5}, ExecuteGrasp.Result.INVALID_GOAL),  # outside the workspace box
+        ({'x': 0.84, 'y': 0.44}, ExecuteGrasp.Result.UNREACHABLE),  # in it, beyond the reach
     ],
 )
 def test_bad_and_unreachable_goals_abort_with_a_reason(cell, ros_node, fields, code):

@@ -27,6 +27,13 @@ grasp_executor:
     # where the camera's optical frame sits in the tool frame (measure or calibrate it)
     hand_camera.xyz: [0.05, 0.0, -0.09]
     hand_camera.rpy: [0.0, 0.0, 0.0]
+    # the safety envelope: a quarter of the simulated speeds until the cell is known, and a
+    # box over your table (measure it in the base frame) that every grasp and view lies in
+    speed_scale: 0.25
+    workspace.x: [0.30, 0.70]
+    workspace.y: [-0.25, 0.25]
+    workspace.z_max: 0.60
+    workspace.keep_out: 0.003           # fingertips never lower than 3 mm above the table
 grasp_supervisor:
   ros__parameters:
     camera_trigger: false               # the driver streams; it has no trigger service

@@ -52,6 +52,7 @@ class Abort(Exception):
 
 
 _T = grasp_plan.Timing()
+_E = grasp_plan.Envelope()
 _MOUNT = grasp_plan.CameraMount()
 
 PARAMETERS = (
@@ -131,6 +132,22 @@ PARAMETERS = (
         's',
         0.0,
     ),
+    Parameter(
+        'speed_scale',
+        _T.speed_scale,
+        'joint speeds of planned motions times this, accelerations times its square '
+        '(a real arm: 0.25 first)',
+        '',
+        1e-3,
+        1.0,
+    ),
+    # the safety envelope (grasp_plan.Envelope): a goal outside is refused before any motion
+    Parameter('workspace.x', _E.x, 'x range of grasps and camera views', 'm'),
+    Parameter('workspace.y', _E.y, 'y range of grasps and camera views', 'm'),
+    Parameter('workspace.z_max', _E.z_max, 'highest tool or camera height of a goal', 'm'),
+    Parameter(
+        'workspace.keep_out', _E.keep_out, 'fingertips never below this above the table', 'm'
+    ),
     Parameter('motion_timeout_margin', 2.0, 'beyond the planned duration', 's', 0.0),
     Parameter('gripper_timeout', 5.0, 'for a gripper goal', 's', 0.0),
     Parameter('wall_timeout', 120.0, 'of wall time a wait may take (stalled clock)', 's', 0.1),
@@ -150,7 +167,8 @@ PARAMETERS = (
     Parameter(
         'contact_force',
         10.0,
-        "a descent stops when the wrist force moves this far from the free hand's; 0: no guard",
+        "a descent stops when the wrist force moves this far from the free hand's; 0: no guard "
+        '(else a descent without a wrench in the last second is refused: NO_WRENCH)',
         'N',
         0.0,
     ),
@@ -213,6 +231,7 @@ class GraspExecutor(Node):
         self.kinematics = ArmKinematics(urdf, v['base_link'], v['tip_link'])
         self.table_frame = v['table_frame']
         self.timing = parameters.build(grasp_plan.Timing, v)
+        self.envelope = parameters.build(grasp_plan.Envelope, v, prefix='workspace.')
         self.timeout_margin = v['motion_timeout_margin']
         self.gripper_timeout = v['gripper_timeout']
         self.wall_timeout = v['wall_timeout']
@@ -342,18 +361,19 @@ class GraspExecutor(Node):
         check is ``contact_force`` away from the free hand's (its mean over the last
         ``contact_window``), or once the arm stands still in the middle of the motion or,
         after the plan has ended, short of its goal (its driver stopped it: a Panda's
-        collision reflex; the force peak may fall between two samples). None (with a
-        warning) when no wrench arrives."""
+        collision reflex; the force peak may fall between two samples). None when the
+        guard is off; Abort(NO_WRENCH) when no wrench arrives."""
         if self.contact_force <= 0:
             return None
         with self._joint_lock:
             history = list(self._wrench_history)
         # the newest samples, by their own stamps: on a busy machine they arrive late
         if not history or history[-1][0] < self.now() - 1.0:
-            self.get_logger().warning(
-                'no wrench in the last second: descending without the contact guard'
+            raise Abort(
+                ExecuteGrasp.Result.NO_WRENCH,
+                'no wrench in the last second: no descent without the contact guard '
+                '(contact_force 0 turns the guard off)',
             )
-            return None
         free = np.mean(
             [f for t, f in history if t >= history[-1][0] - self.contact_window], axis=0
         )
@@ -681,8 +701,7 @@ class GraspExecutor(Node):
         feedback.phase = phase
         goal_handle.publish_feedback(feedback)
 
-    @staticmethod
-    def _check_goal(goal):
+    def _check_goal(self, goal):
         values = [
             goal.grasp.x,
             goal.grasp.y,
@@ -702,7 +721,12 @@ class GraspExecutor(Node):
             return 'need 0 <= grasp_height < approach_height'
         if goal.lift_height <= goal.grasp_height or goal.hold_time < 0 or goal.gripper_force < 0:
             return 'need lift_height > grasp_height, hold_time >= 0, gripper_force >= 0'
-        return ''
+        return self.envelope.refusal(
+            goal.grasp.x,
+            goal.grasp.y,
+            goal.grasp_height,
+            max(goal.approach_height, goal.lift_height),
+        )
 
     def _execute_grasp(self, goal_handle):
         """A goal equal to one already run under the same non-empty trial_id is answered
@@ -767,13 +791,10 @@ class GraspExecutor(Node):
             self.move_joints(
                 above, goal_handle, 'move above', still=self.timing.still_before_descent
             )
+            guard = self.contact_guard()  # NO_WRENCH before the descent starts
             phase(P.DESCEND)
             self.move_joints(
-                at,
-                goal_handle,
-                'descend',
-                guard=self.contact_guard(),
-                still=self.timing.still_before_close,
+                at, goal_handle, 'descend', guard=guard, still=self.timing.still_before_close
             )
             phase(P.CLOSE)
             closed = self.command_gripper(0.0, goal.gripper_force, goal_handle, 'close')
@@ -849,6 +870,9 @@ class GraspExecutor(Node):
                     raise Abort(
                         ExecuteGrasp.Result.INVALID_GOAL, 'view needs finite values and height > 0'
                     )
+                outside = self.envelope.refusal(goal.view.x, goal.view.y, goal.height, goal.height)
+                if outside:
+                    raise Abort(ExecuteGrasp.Result.INVALID_GOAL, f'view: {outside}')
                 if not self.wait_for_joints():
                     raise Abort(ExecuteGrasp.Result.TRAJECTORY_TIMEOUT, 'no joint_states received')
                 try:

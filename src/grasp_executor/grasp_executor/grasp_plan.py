@@ -135,6 +135,36 @@ def motion_duration(start, goal, max_speed, min_time, max_acceleration=0.0):
 
 
 @dataclasses.dataclass
+class Envelope:
+    """Where a goal may take the tool (the tool frame between the finger pads, and the hand
+    camera for a view), in the table frame: a box over the table and a keep-out height
+    above it. Checked before any motion; a goal outside is refused with the reason."""
+
+    x: tuple = (0.20, 0.85)  # m
+    y: tuple = (-0.45, 0.45)  # m
+    z_max: float = 0.70  # m, the highest a goal may take the tool or the camera
+    keep_out: float = 0.0  # m above the table the fingertips never go below
+
+    def __post_init__(self):
+        if not (self.x[0] < self.x[1] and self.y[0] < self.y[1] and self.z_max > self.keep_out):
+            raise ValueError(f'workspace: an empty box {self}')
+
+    def refusal(self, x, y, lowest, highest):
+        """Why a goal at ``(x, y)`` whose tool goes from ``lowest`` to ``highest`` (m above
+        the table) lies outside, or ''."""
+        if not (self.x[0] <= x <= self.x[1] and self.y[0] <= y <= self.y[1]):
+            return (
+                f'({x:.3f}, {y:.3f}) m is outside the workspace x {self.x[0]:g}..{self.x[1]:g}, '
+                f'y {self.y[0]:g}..{self.y[1]:g} m'
+            )
+        if lowest < self.keep_out:
+            return f'{lowest:.3f} m is below the keep-out height {self.keep_out:g} m'
+        if highest > self.z_max:
+            return f'{highest:.3f} m is above the workspace top {self.z_max:g} m'
+        return ''
+
+
+@dataclasses.dataclass
 class Timing:
     """How long a trial's motions take and when the arm counts as settled after one; the
     executor and the in-process trial share it. SI units, radians."""
@@ -154,10 +184,22 @@ class Timing:
     # to rest in the fingers (the hold's torque is its mean)
     still_before_lift: float = 0.2  # s with the fingers closed before the lift: the
     # hand camera's view of the grip on the table (grasp_vision/grip_view.py)
+    speed_scale: float = 1.0  # (0, 1]: joint speeds scaled by it, accelerations by its
+    # square (a real arm's first runs: 0.25); every motion takes 1/speed_scale as long, and
+    # so do its timeouts, which run from the planned duration
+
+    def __post_init__(self):
+        if not 0.0 < self.speed_scale <= 1.0:
+            raise ValueError(f'speed_scale must lie in (0, 1], not {self.speed_scale}')
 
     def duration(self, start, goal):
+        s = self.speed_scale  # 1.0 changes no float
         return motion_duration(
-            start, goal, self.max_joint_speed, self.min_motion_time, self.max_joint_acceleration
+            start,
+            goal,
+            self.max_joint_speed * s,
+            self.min_motion_time,
+            self.max_joint_acceleration * s * s,
         )
 
     def arrived(self, q, goal):

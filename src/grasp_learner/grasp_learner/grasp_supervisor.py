@@ -614,6 +614,9 @@ class Supervisor(Node):
             self._hold = {}
         try:
             result = self._action(self.grasp, goal, 'execute_grasp')
+            if result.result_code == ExecuteGrasp.Result.NO_WRENCH:
+                # the wrist sensor is silent: no trial can be valued, none is stored
+                raise Failure(f'execute_grasp {trial_id}: {result.message}')
             # a descent stopped by contact holds nothing: no side view to wait for, grade 0
             held = result.result_code != ExecuteGrasp.Result.CONTACT
             with self._cond:

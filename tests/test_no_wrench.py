@@ -1,0 +1,81 @@
+"""No descent without the wrist's wrench (issue 46): the executor of the default cell is
+remapped to a wrench topic nobody publishes. A grasp goal ends NO_WRENCH before the
+descent, the arm back above the grasp, and a learn_grasp goal aborts with the reason and
+stores no trial: a trial the cell could not value is not learned from."""
+
+import os
+import threading
+from pathlib import Path
+
+import pytest
+import yaml
+from action_msgs.msg import GoalStatus
+from rclpy.action import ActionClient
+
+from grasp_bringup import cell_description, runner
+from grasp_bringup.testing import (
+    ROOT,
+    grasp_goal,
+    leave_graph,
+    run_goal,
+    spawn_object,
+    spin_until,
+    write_cell,
+)
+from grasp_common.store import Store
+from grasp_msgs.action import ExecuteGrasp, LearnGrasp
+from grasp_msgs.msg import TrialPhase
+
+CELL = os.path.join(ROOT, 'src', 'grasp_bringup', 'config', 'cell.yaml')
+
+
+def deaf_cell(tmp_path):
+    cell = yaml.safe_load(Path(CELL).read_text())
+    base = os.path.dirname(CELL)
+    for node in cell['nodes']:
+        node['parameters'] = [
+            p if p.startswith('package://') else os.path.join(base, p)
+            for p in node.get('parameters', [])
+        ]
+        if node['name'] == 'grasp_executor':
+            node['remappings'] = {'force_torque_sensor_broadcaster/wrench': '/nowhere/wrench'}
+    return write_cell(tmp_path, cell['nodes'])
+
+
+@pytest.mark.slow
+def test_a_silent_wrist_sensor_stops_the_descent_and_the_learning_goal(tmp_path, probe):
+    store = str(tmp_path / 'cell.db')
+    cell = runner.Cell(
+        cell_description.load(deaf_cell(tmp_path)), env=dict(os.environ, CELL_STORE=store)
+    )
+    outcome = {}
+    thread = threading.Thread(target=lambda: outcome.update(result=cell.run()), daemon=True)
+    thread.start()
+    try:
+        spawn_object(probe, 'ledge_3')
+        phases = []
+        probe.create_subscription(
+            TrialPhase, 'grasp_executor/phase', lambda m: phases.append(m.phase), 20
+        )
+        grasp = ActionClient(probe, ExecuteGrasp, 'execute_grasp')
+        _, response = run_goal(probe, grasp, grasp_goal(trial_id='deaf'))
+        assert response.status == GoalStatus.STATUS_ABORTED
+        result = response.result
+        assert result.result_code == ExecuteGrasp.Result.NO_WRENCH, result.message
+        assert 'no wrench in the last second' in result.message
+        assert 'backed off' in result.message
+        assert spin_until(probe, lambda: TrialPhase.ABORTED in phases, 10.0)
+        assert TrialPhase.DESCEND not in phases and TrialPhase.MOVE_ABOVE in phases
+
+        learn = ActionClient(probe, LearnGrasp, 'learn_grasp')
+        _, response = run_goal(
+            probe, learn, LearnGrasp.Goal(object_name='ledge_3', steps_max=3), timeout=240.0
+        )
+        assert response.status == GoalStatus.STATUS_ABORTED, response.result.message
+        assert 'no wrench' in response.result.message
+        assert Store(store).trials('ledge_3') == []  # nothing learned from it
+        assert 'result' not in outcome, outcome  # no node died of it
+    finally:
+        leave_graph(probe)
+        cell.request_stop('test over')
+        thread.join(60.0)
