@@ -277,16 +277,9 @@ def final_summary(rows):
 
 
 def with_object_dirs(description, objects, out):
-    """Let every simulator of ``description`` load the URDF files among ``objects``:
-    a parameter file in ``out`` adds their directories to its ``object_dirs`` (after
-    pybullet_data's and grasp_sim's own, the node's defaults)."""
-    import pybullet_data
-
-    defaults = [
-        pybullet_data.getDataPath(),
-        os.path.join(get_package_share_directory('grasp_sim'), 'objects'),
-    ]
-    path = object_dirs_file(objects, os.path.join(out, 'object_dirs.yaml'), defaults)
+    """Let every simulator of ``description`` load the URDF files among ``objects``: a
+    parameter file in ``out`` gives their directories as its ``extra_object_dirs``."""
+    path = object_dirs_file(objects, os.path.join(out, 'object_dirs.yaml'))
     if path is not None:
         for spec in description.nodes:
             if (spec.package, spec.executable) == ('grasp_sim', 'sim_node'):

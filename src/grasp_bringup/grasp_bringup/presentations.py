@@ -43,11 +43,11 @@ def resolved(objects):
     return [os.path.abspath(n) if n.endswith('.urdf') else n for n in objects]
 
 
-def object_dirs_file(objects, path, defaults):
+def object_dirs_file(objects, path):
     """Write a parameter file that lets the simulator load the URDF ``objects`` (its
-    ``object_dirs``: ``defaults``, then each file's directory) and return its path; None
-    when every object is a catalog name. Duplicate labels are refused: two files of one
-    name would share what is learned."""
+    ``extra_object_dirs``: each file's directory) and return its path; None when every
+    object is a catalog name. Duplicate labels are refused: two files of one name would
+    share what is learned."""
     files = [n for n in objects if n.endswith('.urdf')]
     if not files:
         return None
@@ -58,13 +58,13 @@ def object_dirs_file(objects, path, defaults):
     missing = [n for n in files if not os.path.isfile(n)]
     if missing:
         raise ValueError(f'URDF file not found: {", ".join(missing)}')
-    dirs = list(defaults)
+    dirs = []
     for n in files:
         d = os.path.dirname(os.path.realpath(n))
         if d not in dirs:
             dirs.append(d)
     with open(path, 'w') as out:
-        yaml.safe_dump({'/**': {'ros__parameters': {'object_dirs': dirs}}}, out)
+        yaml.safe_dump({'/**': {'ros__parameters': {'extra_object_dirs': dirs}}}, out)
     return path
 
 

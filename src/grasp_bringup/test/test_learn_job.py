@@ -79,14 +79,14 @@ def test_urdf_objects_are_learned_by_name_and_their_directories_allowed(tmp_path
     objects = [str(tmp_path / 'a/ru_010.urdf'), str(tmp_path / 'a/ru_020.urdf'), 'ledge_3']
     assert [presentations.label_of(n) for n in objects] == ['ru_010', 'ru_020', 'ledge_3']
     out = tmp_path / 'dirs.yaml'
-    assert presentations.object_dirs_file(objects, out, ['/data']) == out
-    written = yaml.safe_load(out.read_text())['/**']['ros__parameters']['object_dirs']
-    assert written == ['/data', str(tmp_path / 'a')]
-    assert presentations.object_dirs_file(['ledge_3'], out, ['/data']) is None
+    assert presentations.object_dirs_file(objects, out) == out
+    written = yaml.safe_load(out.read_text())['/**']['ros__parameters']['extra_object_dirs']
+    assert written == [str(tmp_path / 'a')]
+    assert presentations.object_dirs_file(['ledge_3'], out) is None
     with pytest.raises(ValueError, match='objects named twice: ru_010'):
-        presentations.object_dirs_file([objects[0], str(tmp_path / 'b/ru_010.urdf')], out, [])
+        presentations.object_dirs_file([objects[0], str(tmp_path / 'b/ru_010.urdf')], out)
     with pytest.raises(ValueError, match='URDF file not found'):
-        presentations.object_dirs_file([str(tmp_path / 'a/none.urdf')], out, [])
+        presentations.object_dirs_file([str(tmp_path / 'a/none.urdf')], out)
 
 
 def test_the_final_summary_counts_by_presentation():

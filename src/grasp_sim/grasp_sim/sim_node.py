@@ -247,6 +247,13 @@ PARAMETERS = (
         "package's objects",
         element=str,
     ),
+    Parameter(
+        'extra_object_dirs',
+        [],
+        'directories URDF objects may be loaded from besides object_dirs (./cell learn adds '
+        "its URDF objects' here)",
+        element=str,
+    ),
     Parameter('spawn_x', _D.spawn_x, 'range of random x', 'm'),
     Parameter('spawn_y', _D.spawn_y, 'range of random y', 'm'),
     Parameter('hand_camera.xyz', _D.hand_camera_xyz, 'optical frame in the tool frame', 'm'),
@@ -393,7 +400,7 @@ class SimNode(Node):
         c.catalog_file = values['catalog_file'] or os.path.join(share, 'objects', 'catalog.yaml')
         c.object_dirs = tuple(
             values['object_dirs'] or (pybullet_data.getDataPath(), os.path.join(share, 'objects'))
-        )
+        ) + tuple(values['extra_object_dirs'])
         for name, camera in (('hand_camera', c.hand_camera), ('side_camera', c.side_camera)):
             for field in ('width', 'height', 'vertical_fov', 'noise_std', 'rate'):
                 setattr(camera, field, values[f'{name}.{field}'])
