@@ -1,7 +1,9 @@
-"""No descent without the wrist's wrench (issue 46): the executor of the default cell is
-remapped to a wrench topic nobody publishes. A grasp goal ends NO_WRENCH before the
-descent, the arm back above the grasp, and a learn_grasp goal aborts with the reason and
-stores no trial: a trial the cell could not value is not learned from."""
+"""The wrist's wrench, or no trial (issue 46). The executor of the default cell remapped
+to a wrench topic nobody publishes: a grasp goal ends NO_WRENCH before the descent, the
+arm back above the grasp, and a learn_grasp goal aborts with the reason. The simulator's
+sensor four times as noisy as self_valuation's lift threshold allows: the learning goal
+aborts with the noise's figures. Neither stores a trial: one the cell could not value is
+not learned from."""
 
 import os
 import threading
@@ -29,28 +31,40 @@ from grasp_msgs.msg import TrialPhase
 CELL = os.path.join(ROOT, 'src', 'grasp_bringup', 'config', 'cell.yaml')
 
 
-def deaf_cell(tmp_path):
+def default_cell(tmp_path, remappings=None, parameters=None):
+    """The default cell with ``remappings`` and parameter files (``parameters``) added to
+    the nodes they name."""
     cell = yaml.safe_load(Path(CELL).read_text())
     base = os.path.dirname(CELL)
     for node in cell['nodes']:
         node['parameters'] = [
             p if p.startswith('package://') else os.path.join(base, p)
             for p in node.get('parameters', [])
-        ]
-        if node['name'] == 'grasp_executor':
-            node['remappings'] = {'force_torque_sensor_broadcaster/wrench': '/nowhere/wrench'}
+        ] + (parameters or {}).get(node['name'], [])
+        node['remappings'] = dict(
+            node.get('remappings', {}), **(remappings or {}).get(node['name'], {})
+        )
     return write_cell(tmp_path, cell['nodes'])
+
+
+def deaf_cell(tmp_path):
+    return default_cell(
+        tmp_path, {'grasp_executor': {'force_torque_sensor_broadcaster/wrench': '/nowhere/wrench'}}
+    )
+
+
+def start(path, store):
+    cell = runner.Cell(cell_description.load(path), env=dict(os.environ, CELL_STORE=store))
+    outcome = {}
+    thread = threading.Thread(target=lambda: outcome.update(result=cell.run()), daemon=True)
+    thread.start()
+    return cell, thread, outcome
 
 
 @pytest.mark.slow
 def test_a_silent_wrist_sensor_stops_the_descent_and_the_learning_goal(tmp_path, probe):
     store = str(tmp_path / 'cell.db')
-    cell = runner.Cell(
-        cell_description.load(deaf_cell(tmp_path)), env=dict(os.environ, CELL_STORE=store)
-    )
-    outcome = {}
-    thread = threading.Thread(target=lambda: outcome.update(result=cell.run()), daemon=True)
-    thread.start()
+    cell, thread, outcome = start(deaf_cell(tmp_path), store)
     try:
         spawn_object(probe, 'ledge_3')
         phases = []
@@ -75,6 +89,29 @@ def test_a_silent_wrist_sensor_stops_the_descent_and_the_learning_goal(tmp_path,
         assert 'no wrench' in response.result.message
         assert Store(store).trials('ledge_3') == []  # nothing learned from it
         assert 'result' not in outcome, outcome  # no node died of it
+    finally:
+        leave_graph(probe)
+        cell.request_stop('test over')
+        thread.join(60.0)
+
+
+@pytest.mark.slow
+def test_a_noisy_wrist_sensor_is_refused_with_its_figures(tmp_path, probe):
+    noisy = tmp_path / 'noisy_sensor.yaml'
+    noisy.write_text(yaml.safe_dump({'/**': {'ros__parameters': {'ft.noise_force': 0.04}}}))
+    store = str(tmp_path / 'cell.db')
+    cell, thread, outcome = start(default_cell(tmp_path, parameters={'sim': [str(noisy)]}), store)
+    try:
+        spawn_object(probe, 'ledge_3')
+        learn = ActionClient(probe, LearnGrasp, 'learn_grasp')
+        _, response = run_goal(
+            probe, learn, LearnGrasp.Goal(object_name='ledge_3', steps_max=3), timeout=240.0
+        )
+        assert response.status == GoalStatus.STATUS_ABORTED, response.result.message
+        message = response.result.message
+        assert 'too noisy at rest (force std 0.0' in message, message
+        assert Store(store).trials('ledge_3') == []
+        assert 'result' not in outcome, outcome
     finally:
         leave_graph(probe)
         cell.request_stop('test over')

@@ -647,6 +647,12 @@ class Supervisor(Node):
             if not self._cond.wait_for(lambda: trial_id in self._valuations, self.timeout):
                 raise Failure(f'no valuation of {trial_id}')
             valuation = self._valuations.pop(trial_id)
+        if not valuation.sensor_ok:  # nothing the cell could value: no trial is stored
+            raise Failure(
+                f'{trial_id}: the wrist wrench is too noisy at rest (force std '
+                f'{valuation.force_noise:.4f} N, torque std {valuation.torque_noise:.5f} N m) '
+                'for self_valuation.lift_threshold; see its noise_margin'
+            )
         torque = position_torque(
             valuation.hold_torque, result.executed_yaw, obs.axis_angle + grasp.direction
         )
@@ -696,6 +702,8 @@ class Supervisor(Node):
                 'lifted': valuation.lifted,
                 'stable': valuation.stable,
                 'hold_torque': valuation.hold_torque,
+                'force_noise': valuation.force_noise,
+                'torque_noise': valuation.torque_noise,
                 'position_torque': torque,
                 'executed_yaw': result.executed_yaw,
                 'theta_diff': valuation.theta_diff,

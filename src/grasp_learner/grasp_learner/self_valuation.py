@@ -44,6 +44,26 @@ PARAMETERS = (
         0.0,
         1.0,
     ),
+    Parameter(
+        'noise_margin',
+        _D.noise_margin,
+        'the lift step in standard deviations of the force at rest: a noisier wrench is not '
+        'valued',
+        '',
+        1.0,
+    ),
+    Parameter(
+        'wrench_frame',
+        '',
+        "the wrench's frame_id; another is rejected (empty: any)",
+    ),
+    Parameter(
+        'wrench_rpy',
+        [0.0, 0.0, 0.0],
+        "the sensor frame's orientation in the valuation's (z along the approach, y along the "
+        'closing direction): roll, pitch, yaw',
+        'rad',
+    ),
     Parameter('buffer_seconds', 120.0, 'of wrench kept', 's', 1.0),
 )
 
@@ -53,6 +73,11 @@ class SelfValuation(Node):
         super().__init__('self_valuation')
         values = parameters.declare(self, PARAMETERS)
         self.params = parameters.build(valuation.ValuationParameters, values)
+        self.wrench_frame = values['wrench_frame']
+        if len(values['wrench_rpy']) != 3:
+            raise ValueError(f'wrench_rpy: three angles, not {values["wrench_rpy"]}')
+        self.rotation = valuation.rotation_from_rpy(values['wrench_rpy'])
+        self.rejected = collections.Counter()  # frame_id -> wrenches refused
         self.wrench = collections.deque(maxlen=int(values['buffer_seconds'] * WRENCH_RATE_BOUND))
         self._wrench_lock = threading.Lock()  # the intake's thread appends, this one reads
         self.pending = valuation.PendingTrials(views=50)
@@ -71,8 +96,19 @@ class SelfValuation(Node):
         self.publisher = self.create_publisher(GraspValuation, 'self_valuation/valuation', 10)
 
     def _on_wrench(self, msg):
+        if self.wrench_frame and msg.header.frame_id != self.wrench_frame:
+            self.rejected[msg.header.frame_id] += 1
+            self.get_logger().warning(
+                f"wrench in frame '{msg.header.frame_id}', not '{self.wrench_frame}': rejected "
+                f'({self.rejected[msg.header.frame_id]} so far)',
+                throttle_duration_sec=10.0,
+            )
+            return
         f, t = msg.wrench.force, msg.wrench.torque
-        values = (seconds(msg.header.stamp), f.x, f.y, f.z, t.x, t.y, t.z)
+        force, torque = valuation.in_valuation_frame(
+            (f.x, f.y, f.z), (t.x, t.y, t.z), self.rotation
+        )
+        values = (seconds(msg.header.stamp), *force, *torque)
         if all(np.isfinite(values)):
             with self._wrench_lock:
                 self.wrench.append(values)

@@ -18,6 +18,7 @@ bias; means over windows cancel noise.
 
 import collections
 import dataclasses
+import math
 
 import numpy as np
 
@@ -40,6 +41,9 @@ class ValuationParameters:
     isotropic_ratio: float = (
         0.85  # minor / major extent above which the least-inertia axis is undefined
     )
+    # the lift step must stand this many standard deviations of the force at rest above
+    # the noise: a wrench noisier than lift_threshold / noise_margin cannot be valued
+    noise_margin: float = 3.0
 
 
 @dataclasses.dataclass
@@ -53,6 +57,9 @@ class Valuation:
     d_diff: float = 0.0
     orientation_penalty: float = 0.0
     position_penalty: float = 0.0
+    force_noise: float = 0.0  # N, the largest axis's standard deviation at rest (the tare)
+    torque_noise: float = 0.0  # N m, the same of the torque
+    sensor_ok: bool = True  # False: the wrench is too noisy for the thresholds
     message: str = ''
 
 
@@ -84,6 +91,17 @@ def valuate(times, forces, torques, phases, before=None, after=None, params=None
         v.message = f'too few wrench samples (tare {tare.sum()}, hold {hold.sum()})'
         v.orientation_penalty, v.position_penalty = -p.p_const, -p.position_const
         return v
+    v.force_noise = float(forces[tare].std(axis=0).max())
+    v.torque_noise = float(torques[tare].std(axis=0).max())
+    if v.force_noise * p.noise_margin > p.lift_threshold:
+        v.sensor_ok = False
+        v.message = (
+            f'wrench too noisy at rest: force std {v.force_noise:.4f} N, torque std '
+            f'{v.torque_noise:.5f} N m; lift_threshold {p.lift_threshold:g} N needs a std '
+            f'under {p.lift_threshold / p.noise_margin:.4f} N'
+        )
+        v.orientation_penalty, v.position_penalty = -p.p_const, -p.position_const
+        return v
     free_force, free_torque = forces[tare].mean(axis=0), torques[tare].mean(axis=0)
     held_force = forces[hold, 2] - free_force[2]
     v.lift_force_step = float(held_force.mean())
@@ -106,6 +124,33 @@ def valuate(times, forces, torques, phases, before=None, after=None, params=None
     v.position_penalty = max(v.position_penalty, -p.position_const)
     v.message = 'stable' if v.stable else ('slipped' if v.slipped else 'not lifted')
     return v
+
+
+def rotation_from_rpy(rpy):
+    """The rotation matrix of roll, pitch, yaw (rad; about x, then y, then z, fixed axes)."""
+    roll, pitch, yaw = rpy
+    cr, sr, cp, sp, cy, sy = (
+        math.cos(roll),
+        math.sin(roll),
+        math.cos(pitch),
+        math.sin(pitch),
+        math.cos(yaw),
+        math.sin(yaw),
+    )
+    return np.array(
+        [
+            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+            [-sp, cp * sr, cp * cr],
+        ]
+    )
+
+
+def in_valuation_frame(force, torque, rotation):
+    """A wrench measured in the sensor's frame, in the valuation's (z along the approach,
+    y along the closing direction): ``rotation`` takes sensor-frame vectors to it. The
+    sensor's origin is taken to be the valuation frame's (a mount turned, not shifted)."""
+    return rotation @ np.asarray(force, float), rotation @ np.asarray(torque, float)
 
 
 def with_side_view(v, grade, success_grade=80.0, params=None):

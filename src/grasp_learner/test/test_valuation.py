@@ -1,9 +1,20 @@
 """Self-valuation on synthetic wrench streams with noise and bias injected."""
 
+import math
+
 import numpy as np
 import pytest
 
-from grasp_learner.valuation import DESCEND, HOLD, LOWER, MOVE_ABOVE, ValuationParameters, valuate
+from grasp_learner.valuation import (
+    DESCEND,
+    HOLD,
+    LOWER,
+    MOVE_ABOVE,
+    ValuationParameters,
+    in_valuation_frame,
+    rotation_from_rpy,
+    valuate,
+)
 
 PHASES = {MOVE_ABOVE: 0.0, DESCEND: 2.0, HOLD: 5.0, LOWER: 6.0}
 
@@ -115,3 +126,25 @@ def test_the_view_after_a_trial_counts_whichever_topic_comes_first():
         assert pending.trials == {} and pending.view(11.0, True, 'later') == []
     ((trial_id, trial, after),) = pending.phase('t2', ABORTED, 12.0)
     assert trial_id == 't2' and after is None and trial['before'] is None
+
+
+def test_a_wrench_too_noisy_for_the_lift_threshold_is_not_valued():
+    # a UR-like sensor: 0.02 N of noise against a 0.03 N lift step threshold (3 std)
+    t, f, tq = stream(noise=0.02)
+    v = valuate(t, f, tq, PHASES)
+    assert not v.sensor_ok and not v.lifted and v.orientation_penalty == -3.0
+    assert v.force_noise == pytest.approx(0.02, rel=0.3)
+    assert 'wrench too noisy at rest: force std' in v.message and 'under 0.0100 N' in v.message
+    quiet = valuate(*stream(noise=0.005), PHASES)  # the simulator's
+    assert quiet.sensor_ok and quiet.lifted and quiet.force_noise < 0.01
+
+
+def test_a_rotated_sensor_mount_is_turned_into_the_valuation_frame():
+    # a sensor mounted turned by 90 deg about the approach axis: its x is the closing y
+    rotation = rotation_from_rpy((0.0, 0.0, math.pi / 2))
+    force, torque = in_valuation_frame((1.0, 0.0, 2.0), (0.0, -0.5, 0.0), rotation)
+    assert force == pytest.approx([0.0, 1.0, 2.0]) and torque == pytest.approx([0.5, 0.0, 0.0])
+    flipped = rotation_from_rpy((math.pi, 0.0, 0.0))  # z pointing the other way
+    assert flipped @ np.array([0.0, 0.0, 1.0]) == pytest.approx([0.0, 0.0, -1.0])
+    turned = rotation_from_rpy((0.1, -0.2, 0.3))
+    assert turned @ turned.T == pytest.approx(np.eye(3))

@@ -10,4 +10,7 @@ float64 theta_diff            # rad, change of the least-inertia axis angle by t
 float64 d_diff                # m, displacement of the centre of area by the grip
 float64 orientation_penalty   # -(theta_diff + d_diff) or -P_const
 float64 position_penalty      # -|T| or the constant penalty
+float64 force_noise           # N, std of the force at rest before the descent (largest axis)
+float64 torque_noise          # N m, the same of the torque
+bool sensor_ok                # false: the wrench is too noisy for the thresholds (not valued)
 float64 grade                 # 0..100, Kamon's grade from the side camera (-1 if unused)
