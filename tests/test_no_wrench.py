@@ -1,9 +1,9 @@
 """The wrist's wrench, or no trial (issue 46). The executor of the default cell remapped
 to a wrench topic nobody publishes: a grasp goal ends NO_WRENCH before the descent, the
-arm back above the grasp, and a learn_grasp goal aborts with the reason. The simulator's
-sensor four times as noisy as self_valuation's lift threshold allows: the learning goal
-aborts with the noise's figures. Neither stores a trial: one the cell could not value is
-not learned from."""
+arm back above the grasp, and a learn_grasp goal aborts with the reason, storing no
+trial (one the cell could not value is not learned from). The simulator's
+sensor far noisier than self_valuation's lift threshold allows: the learning goal aborts
+with the noise's figures after three such trials running, the third unstored."""
 
 import os
 import threading
@@ -98,19 +98,23 @@ def test_a_silent_wrist_sensor_stops_the_descent_and_the_learning_goal(tmp_path,
 @pytest.mark.slow
 def test_a_noisy_wrist_sensor_is_refused_with_its_figures(tmp_path, probe):
     noisy = tmp_path / 'noisy_sensor.yaml'
-    noisy.write_text(yaml.safe_dump({'/**': {'ros__parameters': {'ft.noise_force': 0.04}}}))
+    # a UR5e-like sensor (about 2 N of noise) against the default 0.03 N lift threshold;
+    # ledge_bolt: its centre of mass 20 mm off the centre of area, no first grasp is optimal
+    noisy.write_text(yaml.safe_dump({'/**': {'ros__parameters': {'ft.noise_force': 2.0}}}))
     store = str(tmp_path / 'cell.db')
     cell, thread, outcome = start(default_cell(tmp_path, parameters={'sim': [str(noisy)]}), store)
     try:
-        spawn_object(probe, 'ledge_3')
+        spawn_object(probe, 'ledge_bolt')
         learn = ActionClient(probe, LearnGrasp, 'learn_grasp')
         _, response = run_goal(
-            probe, learn, LearnGrasp.Goal(object_name='ledge_3', steps_max=3), timeout=240.0
+            probe, learn, LearnGrasp.Goal(object_name='ledge_bolt', steps_max=6), timeout=240.0
         )
         assert response.status == GoalStatus.STATUS_ABORTED, response.result.message
         message = response.result.message
-        assert 'too noisy at rest (force std 0.0' in message, message
-        assert Store(store).trials('ledge_3') == []
+        assert 'too noisy at rest in 3 trials running (force std ' in message, message
+        trials = Store(store).trials('ledge_bolt')
+        assert len(trials) == 2, trials  # the third, which stopped it, is not stored
+        assert all(1.0 < t['force_noise'] < 4.0 for t in trials), trials
         assert 'result' not in outcome, outcome
     finally:
         leave_graph(probe)

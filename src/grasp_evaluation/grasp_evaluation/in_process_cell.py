@@ -327,8 +327,6 @@ class InProcessCell:
             obs.pose(),
             None if after is None else after.pose(),
         )
-        if not v.sensor_ok:  # as the supervisor: a trial the cell cannot value is not one
-            raise RuntimeError(v.message)
         torque = core.position_torque(
             v.hold_torque, record.executed_yaw, obs.axis_angle + grasp.direction
         )

@@ -104,6 +104,11 @@ def trial_span(phase_stamps, valuation_stamp):
     }
 
 
+# trials running whose wrench was too noisy at rest (GraspValuation.sensor_ok false) after
+# which a goal aborts: one disturbed tare is no broken sensor, three are
+NOISY_TRIALS = 3
+
+
 class Failure(Exception):
     pass
 
@@ -386,6 +391,7 @@ class Supervisor(Node):
         self.grasp = SafeActionClient(self, ExecuteGrasp, 'execute_grasp', callback_group=group)
         self._busy = threading.Lock()
         self._trial = 0
+        self._noisy = 0  # trials running with a wrench too noisy at rest
         self.last_grade = -1.0
         self.last_hang = None
         self.last_grip_shift = None
@@ -647,11 +653,16 @@ class Supervisor(Node):
             if not self._cond.wait_for(lambda: trial_id in self._valuations, self.timeout):
                 raise Failure(f'no valuation of {trial_id}')
             valuation = self._valuations.pop(trial_id)
-        if not valuation.sensor_ok:  # nothing the cell could value: no trial is stored
+        # a wrist sensor too noisy for the valuation's lift threshold, trial after trial,
+        # is a sensor the cell cannot learn from: the goal stops, this trial unstored
+        self._noisy = 0 if valuation.sensor_ok else self._noisy + 1
+        if self._noisy >= NOISY_TRIALS:
+            self._noisy = 0
             raise Failure(
-                f'{trial_id}: the wrist wrench is too noisy at rest (force std '
-                f'{valuation.force_noise:.4f} N, torque std {valuation.torque_noise:.5f} N m) '
-                'for self_valuation.lift_threshold; see its noise_margin'
+                f'{trial_id}: the wrist wrench was too noisy at rest in {NOISY_TRIALS} trials '
+                f'running (force std {valuation.force_noise:.4f} N, torque std '
+                f'{valuation.torque_noise:.5f} N m) for self_valuation.lift_threshold; see its '
+                'noise_margin'
             )
         torque = position_torque(
             valuation.hold_torque, result.executed_yaw, obs.axis_angle + grasp.direction

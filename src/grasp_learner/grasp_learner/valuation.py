@@ -41,9 +41,10 @@ class ValuationParameters:
     isotropic_ratio: float = (
         0.85  # minor / major extent above which the least-inertia axis is undefined
     )
-    # the lift step must stand this many standard deviations of the force at rest above
-    # the noise: a wrench noisier than lift_threshold / noise_margin cannot be valued
-    noise_margin: float = 3.0
+    # the lift step must stand this many standard deviations of the force's noise at rest
+    # (the tare window): a wrench noisier than lift_threshold / noise_margin is not valued
+    # (the simulator's 0.005 N is a third of that bound; a UR5e's 3.5 N, 230 times it)
+    noise_margin: float = 2.0
 
 
 @dataclasses.dataclass
@@ -57,9 +58,10 @@ class Valuation:
     d_diff: float = 0.0
     orientation_penalty: float = 0.0
     position_penalty: float = 0.0
-    force_noise: float = 0.0  # N, the largest axis's standard deviation at rest (the tare)
+    force_noise: float = 0.0  # N, the sample-to-sample noise's std at rest (the tare), the
+    # largest axis (white_noise)
     torque_noise: float = 0.0  # N m, the same of the torque
-    sensor_ok: bool = True  # False: the wrench is too noisy for the thresholds
+    sensor_ok: bool = True  # False: the wrench was too noisy at rest for lift_threshold
     message: str = ''
 
 
@@ -91,17 +93,10 @@ def valuate(times, forces, torques, phases, before=None, after=None, params=None
         v.message = f'too few wrench samples (tare {tare.sum()}, hold {hold.sum()})'
         v.orientation_penalty, v.position_penalty = -p.p_const, -p.position_const
         return v
-    v.force_noise = float(forces[tare].std(axis=0).max())
-    v.torque_noise = float(torques[tare].std(axis=0).max())
-    if v.force_noise * p.noise_margin > p.lift_threshold:
-        v.sensor_ok = False
-        v.message = (
-            f'wrench too noisy at rest: force std {v.force_noise:.4f} N, torque std '
-            f'{v.torque_noise:.5f} N m; lift_threshold {p.lift_threshold:g} N needs a std '
-            f'under {p.lift_threshold / p.noise_margin:.4f} N'
-        )
-        v.orientation_penalty, v.position_penalty = -p.p_const, -p.position_const
-        return v
+    # the sensor's word on itself: valued all the same (one disturbed tare is no broken
+    # sensor; the supervisor stops a goal whose trials are noisy several times running)
+    v.force_noise, v.torque_noise = white_noise(forces[tare]), white_noise(torques[tare])
+    v.sensor_ok = v.force_noise * p.noise_margin <= p.lift_threshold
     free_force, free_torque = forces[tare].mean(axis=0), torques[tare].mean(axis=0)
     held_force = forces[hold, 2] - free_force[2]
     v.lift_force_step = float(held_force.mean())
@@ -123,7 +118,30 @@ def valuate(times, forces, torques, phases, before=None, after=None, params=None
     v.position_penalty = -abs(v.hold_torque) / p.torque_scale if v.stable else -p.position_const
     v.position_penalty = max(v.position_penalty, -p.position_const)
     v.message = 'stable' if v.stable else ('slipped' if v.slipped else 'not lifted')
+    if not v.sensor_ok:
+        v.message += '; ' + noise_message(v, p)
     return v
+
+
+def noise_message(v, params=None):
+    """What a valuation's noise figures say against the lift threshold."""
+    p = params or ValuationParameters()
+    return (
+        f'wrench too noisy at rest: force std {v.force_noise:.4f} N, torque std '
+        f'{v.torque_noise:.5f} N m; lift_threshold {p.lift_threshold:g} N needs a force std '
+        f'under {p.lift_threshold / p.noise_margin:.4f} N (noise_margin {p.noise_margin:g})'
+    )
+
+
+def white_noise(samples):
+    """The standard deviation of a stream's sample-to-sample noise, on its largest axis:
+    from successive differences (a white noise of std s differs by s * sqrt(2)), so that a
+    slow sway of the arm or a settling part, which the tare window may still hold, does not
+    count as the sensor's noise."""
+    steps = np.diff(np.asarray(samples, float), axis=0)
+    if len(steps) < 2:
+        return 0.0
+    return float((steps.std(axis=0) / math.sqrt(2.0)).max())
 
 
 def rotation_from_rpy(rpy):

@@ -129,14 +129,18 @@ def test_the_view_after_a_trial_counts_whichever_topic_comes_first():
 
 
 def test_a_wrench_too_noisy_for_the_lift_threshold_is_not_valued():
-    # a UR-like sensor: 0.02 N of noise against a 0.03 N lift step threshold (3 std)
+    # 0.02 N of noise against a 0.03 N lift step threshold (2 std of the noise: 0.015 N)
     t, f, tq = stream(noise=0.02)
     v = valuate(t, f, tq, PHASES)
-    assert not v.sensor_ok and not v.lifted and v.orientation_penalty == -3.0
-    assert v.force_noise == pytest.approx(0.02, rel=0.3)
-    assert 'wrench too noisy at rest: force std' in v.message and 'under 0.0100 N' in v.message
+    assert not v.sensor_ok and v.force_noise == pytest.approx(0.02, rel=0.3)
+    assert 'wrench too noisy at rest: force std' in v.message and 'under 0.0150 N' in v.message
+    assert v.lifted  # valued all the same: the supervisor decides on several trials
     quiet = valuate(*stream(noise=0.005), PHASES)  # the simulator's
-    assert quiet.sensor_ok and quiet.lifted and quiet.force_noise < 0.01
+    assert quiet.sensor_ok and quiet.lifted and quiet.force_noise < 0.0075
+    # a slow sway in the tare window is not the sensor's noise
+    t, f, tq = stream(noise=0.005)
+    f[:, 2] += 0.05 * np.sin(2 * np.pi * 1.0 * t)
+    assert valuate(t, f, tq, PHASES).force_noise < 0.0075
 
 
 def test_a_rotated_sensor_mount_is_turned_into_the_valuation_frame():
