@@ -1,6 +1,7 @@
 """A soak: the default cell learning for a wall-clock while, a low-rate fuzz stream beside it.
 Run: ./cell bench soak [--minutes 30] [--fuzz-period 2.0] [--objects A B ..] [--steps 8]
                        [--out DIR]
+     ./cell bench soak --report DIR      (an earlier soak's growth table and plot)
 
 The default cell (grasp_bringup.runner, one store) is presented the objects again and
 again in turn (grasp_bringup.presentations, one learn_grasp goal each) until the time is
@@ -10,7 +11,9 @@ picks them). Every 30 s it samples each node process (and its children): RSS and
 file descriptors from /proc, and the store's size on disk. At the end it prints per node
 the first and last RSS and descriptors, the store's growth, the trials the goals counted
 against those committed to the store, the goals that did not end as they should, and the
-fuzz tally. DIR/soak.csv holds the samples (default DIR: /tmp/soak).
+fuzz tally, and each node's RSS growth per hour after a 5-minute warm-up (a least-squares
+line, in % of its RSS then). DIR/soak.csv holds the samples, DIR/soak.png draws them
+(default DIR: /tmp/soak).
 """
 
 import argparse
@@ -79,14 +82,62 @@ def fuzz_stream(campaign, period, stop, errors):
         stop.wait(period)
 
 
+def growth(samples, warm_up=300.0):
+    """Per node: ``(first RSS MB, last RSS MB, growth in % of the first per hour)``, the
+    growth a least-squares line through the samples after ``warm_up`` s (imports, first
+    goals and caches come first)."""
+    import numpy as np
+
+    out = {}
+    for name in sorted({r['node'] for r in samples} - {'store'}):
+        mine = [r for r in samples if r['node'] == name and float(r['t_s']) >= warm_up]
+        if len(mine) < 3:
+            continue
+        t = np.array([float(r['t_s']) for r in mine]) / 3600.0
+        rss = np.array([float(r['rss_mb']) for r in mine])
+        slope = float(np.polyfit(t, rss, 1)[0])
+        out[name] = (rss[0], rss[-1], 100.0 * slope / rss[0])
+    return out
+
+
+def report(directory):
+    """Print the growth per node of a soak's DIR/soak.csv and draw DIR/soak.png."""
+    import matplotlib
+
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+
+    with open(os.path.join(directory, 'soak.csv'), newline='') as f:
+        samples = list(csv.DictReader(f))
+    print(f'  {"node":22s} {"RSS MB after 5 min":>18s} {"last":>8s} {"growth %/h":>10s}')
+    for name, (first, last, rate) in growth(samples).items():
+        print(f'  {name:22s} {first:18.1f} {last:8.1f} {rate:10.1f}')
+    fig, ax = plt.subplots(figsize=(9, 5))
+    for name in sorted({r['node'] for r in samples} - {'store'}):
+        mine = [r for r in samples if r['node'] == name]
+        ax.plot(
+            [float(r['t_s']) / 60 for r in mine], [float(r['rss_mb']) for r in mine], label=name
+        )
+    ax.set(xlabel='wall time (min)', ylabel='RSS (MB, the node and its children)')
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    fig.savefig(os.path.join(directory, 'soak.png'), dpi=100)
+    print(f'wrote {os.path.join(directory, "soak.png")}')
+
+
 def main():
     parser = argparse.ArgumentParser(prog='./cell bench soak')
+    parser.add_argument('--report', metavar='DIR', help="an earlier soak's figures; run nothing")
     parser.add_argument('--minutes', type=float, default=30.0)
     parser.add_argument('--fuzz-period', type=float, default=2.0)
     parser.add_argument('--objects', nargs='+', default=['ledge_3', 'ledge_5', 'l_shape'])
     parser.add_argument('--steps', type=int, default=8)
     parser.add_argument('--out', default='/tmp/soak')
     args = parser.parse_args()
+    if args.report:
+        report(args.report)
+        return 0
     os.makedirs(args.out, exist_ok=True)
     store = os.path.join(args.out, 'cell.db')
     for suffix in ('', '-wal', '-shm'):
@@ -173,6 +224,7 @@ def main():
             f'  {name:22s} {mine[0]["rss_mb"]:12.1f} {mine[-1]["rss_mb"]:8.1f} '
             f'{mine[0]["fds"]:9d} {mine[-1]["fds"]:5d}'
         )
+    report(args.out)
     return 0 if committed == counted and not bad and not died else 1
 
 
