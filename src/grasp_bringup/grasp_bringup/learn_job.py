@@ -26,7 +26,7 @@ from ament_index_python.packages import get_package_share_directory
 from rclpy.qos import DurabilityPolicy, QoSProfile
 from std_msgs.msg import String
 
-from grasp_bringup import cell_description, fleet, headline, runner
+from grasp_bringup import cell_description, fleet, headline, presentations, runner
 from grasp_bringup.graph_calls import spin_until
 from grasp_bringup.presentations import (  # noqa: F401 (learn_object: the job's API too)
     TRULY_OPTIMAL_MM,
@@ -466,36 +466,7 @@ def main(argv):
         rclpy.try_shutdown()
         cell.request_stop('learn job finished')
         thread.join()
-    print(
-        '\nThe grasp of each row is the goal\'s best by the cell\'s own valuation (trial "best").'
-    )
-    print(
-        f'{"object":13s} {"#":>2s} {"trials":>6s} {"best":>4s} {"optimal":>7s} {"grade":>5s} '
-        f'{"|T| mNm":>8s} '
-        f'{"to CoA mm":>9s} {"to CoM mm":>9s} {"CoM-line":>8s} {"wall s":>7s}  similarity case '
-        '-> position learner'
-    )
-    for r in rows:
-        grade = f'{r["grade"]:5.0f}' if r['grade'] >= 0 else '    -'
-        optimal = 'False*' if r['success'] and not r['truly_optimal'] else str(r['success'])
-        print(
-            f'{r["object"]:13s} {r["presentation"]:2d} {r["trials"]:6d} {r["best_trial"]:4d} '
-            f'{optimal:>7s} {grade} '
-            f'{abs(r["hold_torque_mNm"]):8.2f} {r["grasp_to_centre_of_area_mm"]:9.1f} '
-            f'{r["grasp_to_centre_of_mass_mm"]:9.1f} {r["centre_of_mass_to_line_mm"]:8.1f} '
-            f'{r["wall_s"]:7.1f}  '
-            f'{r["similarity"]} -> '
-            f'{r["position_learner"]}'
-        )
-    for r in rows:
-        if not r['success']:
-            print(f'  {r["object"]} #{r["presentation"]}: {r["message"]}')
-        elif not r['truly_optimal']:
-            print(
-                f'  {r["object"]} #{r["presentation"]}: False*: valued optimal by the cell, but '
-                f'its grasp line {r["centre_of_mass_to_line_mm"]:.1f} mm from the true centre '
-                f'of mass (more than {TRULY_OPTIMAL_MM:g} mm: not optimal)'
-            )
+    print(presentations.report(rows))
     if args.final and rows:
         print(final_summary(rows))
     total = sum(r['trials'] for r in rows)

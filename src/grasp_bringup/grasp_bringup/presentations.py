@@ -233,3 +233,39 @@ def _final(node, reset, client, object_id, label, pose, outcome):
         raise RuntimeError(placed.message)
     result = learn_object(node, client, label, 1, outcome, use_learned=True, bar=False)
     return {'final_grade': result.grade, 'final_success': bool(result.success)}
+
+
+def report(rows):
+    """The learn job's table of ``rows`` (``present``'s), and why a row is not optimal."""
+    lines = []
+    lines.append(
+        '\nThe grasp of each row is the goal\'s best by the cell\'s own valuation (trial "best").'
+    )
+    lines.append(
+        f'{"object":13s} {"#":>2s} {"trials":>6s} {"best":>4s} {"optimal":>7s} {"grade":>5s} '
+        f'{"|T| mNm":>8s} '
+        f'{"to CoA mm":>9s} {"to CoM mm":>9s} {"CoM-line":>8s} {"wall s":>7s}  similarity case '
+        '-> position learner'
+    )
+    for r in rows:
+        grade = f'{r["grade"]:5.0f}' if r['grade'] >= 0 else '    -'
+        optimal = 'False*' if r['success'] and not r['truly_optimal'] else str(r['success'])
+        lines.append(
+            f'{r["object"]:13s} {r["presentation"]:2d} {r["trials"]:6d} {r["best_trial"]:4d} '
+            f'{optimal:>7s} {grade} '
+            f'{abs(r["hold_torque_mNm"]):8.2f} {r["grasp_to_centre_of_area_mm"]:9.1f} '
+            f'{r["grasp_to_centre_of_mass_mm"]:9.1f} {r["centre_of_mass_to_line_mm"]:8.1f} '
+            f'{r["wall_s"]:7.1f}  '
+            f'{r["similarity"]} -> '
+            f'{r["position_learner"]}'
+        )
+    for r in rows:
+        if not r['success']:
+            lines.append(f'  {r["object"]} #{r["presentation"]}: {r["message"]}')
+        elif not r['truly_optimal']:
+            lines.append(
+                f'  {r["object"]} #{r["presentation"]}: False*: valued optimal by the cell, but '
+                f'its grasp line {r["centre_of_mass_to_line_mm"]:.1f} mm from the true centre '
+                f'of mass (more than {TRULY_OPTIMAL_MM:g} mm: not optimal)'
+            )
+    return '\n'.join(lines)

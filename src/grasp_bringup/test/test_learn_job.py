@@ -96,3 +96,28 @@ def test_the_final_summary_counts_by_presentation():
         {'presentation': 2, 'final_success': True},
     ]
     assert learn_job.final_summary(rows).endswith(': 2/3 (#1 1/2, #2 1/1)')
+
+
+def test_the_report_calls_a_grasp_off_the_centre_of_mass_not_optimal():
+    row = dict(
+        object='ledge_bolt',
+        presentation=1,
+        trials=3,
+        best_trial=2,
+        success=True,
+        truly_optimal=False,
+        grade=-1.0,
+        hold_torque_mNm=0.5,
+        grasp_to_centre_of_area_mm=21.0,
+        grasp_to_centre_of_mass_mm=9.5,
+        centre_of_mass_to_line_mm=9.0,
+        wall_s=3.0,
+        similarity='C (library empty)',
+        position_learner='ledge_bolt',
+        message='optimal grasp found',
+    )
+    missed = dict(row, presentation=2, success=False, message='no optimal grasp in 3 steps')
+    text = presentations.report([row, missed])
+    assert 'ledge_bolt     1      3    2  False*' in text
+    assert 'ledge_bolt #1: False*: valued optimal by the cell, but its grasp line 9.0 mm' in text
+    assert 'ledge_bolt #2: no optimal grasp in 3 steps' in text
