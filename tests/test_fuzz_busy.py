@@ -4,6 +4,7 @@ similarity library's, the vision's, the supervisor's own) with hypothesis's inpu
 more goals, and calls the action protocol's own services of learn_grasp with unknown goal
 ids. The goal must still end, every trial it counted must be in the store, each protocol
 call must get the answer the ROS 2 action design gives it, and no node may die or hang.
+Then a goal cancelled as its first step's feedback arrives ends CANCELED with its trials.
 """
 
 import uuid
@@ -18,7 +19,7 @@ from grasp_bringup.testing import fuzzed_cell
 from grasp_common.action_client import SafeActionClient
 from grasp_common.store import Store
 from grasp_msgs.action import LearnGrasp
-from grasp_msgs.srv import SpawnObject
+from grasp_msgs.srv import RemoveObject, SpawnObject
 
 SendGoal, GetResult = LearnGrasp.Impl.SendGoalService, LearnGrasp.Impl.GetResultService
 
@@ -29,9 +30,9 @@ WORLD = ('/sim/', '/execute_grasp', '/move_hand_camera', '_controller/', '/kamon
 ACTION = '/learn_grasp/_action/'
 
 
-@pytest.fixture
-def busy_cell(tmp_path):
-    store = str(tmp_path / 'cell.db')
+@pytest.fixture(scope='module')
+def busy_cell(tmp_path_factory):
+    store = str(tmp_path_factory.mktemp('busy') / 'cell.db')
     for _cell, campaign, outcome in fuzzed_cell(store):
         yield campaign, store, outcome
 
@@ -113,3 +114,42 @@ def test_a_learning_goal_ends_and_commits_while_its_cell_is_fuzzed(busy_cell):
     assert late.status == GoalStatus.STATUS_SUCCEEDED and late.result.trials == ended.result.trials
     assert not campaign.dead() and 'result' not in outcome, outcome
     assert fuzz_campaign.check_store(store) == []
+    remove = node.create_client(RemoveObject, 'sim/remove_object')
+    assert call(campaign, remove, RemoveObject.Request(object_id=spawned.object_id)).success
+
+
+@pytest.mark.slow
+def test_a_goal_cancelled_at_a_steps_feedback_ends_canceled_with_its_trials(busy_cell):
+    # the supervisor takes a cancel between trials: one sent as a step's feedback arrives
+    # (the trial just valued and learned) ends the goal CANCELED at the next trial's end
+    # at the latest, with every trial it made committed and counted. ledge_bolt: its centre
+    # of mass 20 mm off the centre of area, the first grasps of a fresh cell are not optimal
+    campaign, store, outcome = busy_cell
+    node = campaign.node
+    spawn = node.create_client(SpawnObject, 'sim/spawn_object')
+    spawned = call(campaign, spawn, SpawnObject.Request(name='ledge_bolt', random_pose=True))
+    assert spawned.success, spawned.message
+    client = SafeActionClient(node, LearnGrasp, 'learn_grasp')
+    assert client.wait_for_server(timeout_sec=60.0)
+    handle, steps, cancels = {}, [], []
+
+    def on_feedback(message):
+        steps.append(message.feedback.step)
+        if len(steps) == 1 and 'goal' in handle:
+            cancels.append(handle['goal'].cancel_goal_async())
+
+    sent = client.send_goal_async(
+        LearnGrasp.Goal(object_name='ledge_bolt', steps_max=30), feedback_callback=on_feedback
+    )
+    assert campaign._wait(sent, 30.0) and sent.result().accepted
+    handle['goal'] = sent.result()
+    result = sent.result().get_result_async()
+    assert campaign._wait(result, 600.0), 'the cancelled goal did not end'
+    assert cancels and campaign._wait(cancels[0], 30.0)
+    assert cancels[0].result().return_code == CancelGoal.Response.ERROR_NONE
+    ended = result.result()
+    assert ended.status == GoalStatus.STATUS_CANCELED, ended.result.message
+    answer = ended.result
+    assert answer.message.startswith('canceled after') and 1 <= answer.trials <= 2, answer
+    assert len(Store(store).trials('ledge_bolt')) == answer.trials
+    assert not campaign.dead() and 'result' not in outcome, outcome
