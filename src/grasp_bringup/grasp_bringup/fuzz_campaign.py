@@ -80,6 +80,7 @@ class Campaign:
         self._spinner = threading.Thread(target=self._executor.spin, daemon=True)
         self._spinner.start()
         self._entities = []  # kept to the end: destroying and creating again can deadlock
+        self._acts = {}  # (kind, name) -> the input's sender, made once
 
     def close(self):
         self._executor.shutdown(timeout_sec=5.0)
@@ -162,9 +163,16 @@ class Campaign:
             kind, lambda c: c
         )(cls)
         strategy = fuzz.message(target, max_length=self.max_length, hints=self.hints.get(name))
-        act = {'service': self._service, 'action': self._action, 'topic': self._topic}[kind](
-            name, cls
-        )
+        # one client, action client or publisher per interface for the campaign's life: a
+        # new one per call would be a new DDS endpoint that every node of the graph
+        # discovers and keeps (a soak saw every node's RSS grow 15-36 % an hour so)
+        if (kind, name) not in self._acts:
+            self._acts[(kind, name)] = {
+                'service': self._service,
+                'action': self._action,
+                'topic': self._topic,
+            }[kind](name, cls)
+        act = self._acts[(kind, name)]
 
         @settings(
             max_examples=examples,
