@@ -170,22 +170,21 @@ def main():
         job = types.SimpleNamespace(
             steps=args.steps, strategy='', use_learned=False, timeout=120.0, final=False
         )
-        k = 0
-        while time.monotonic() - started < args.minutes * 60 and 'result' not in outcome:
-            name = args.objects[k % len(args.objects)]
-            k += 1
-            try:
-                (row,) = presentations.present(
-                    node, '', [(k, name)], job, store, outcome, lambda _line: None
-                )
-                goals.append((name, row['trials'], 'ok'))
-            except (RuntimeError, presentations.CellStopped) as error:
-                goals.append((name, 0, f'{type(error).__name__}: {error}'[:160]))
-            print(
-                f'  {time.monotonic() - started:7.0f} s: {name} #{k}: {goals[-1][1]} trials, '
-                f'{goals[-1][2]}',
-                flush=True,
-            )
+
+        def plan():  # one present() for the whole soak: its clients are made once
+            k = 0
+            while time.monotonic() - started < args.minutes * 60 and 'result' not in outcome:
+                k += 1
+                yield k, args.objects[(k - 1) % len(args.objects)]
+
+        def log(line):
+            print(f'  {time.monotonic() - started:7.0f} s: {line}', flush=True)
+
+        try:
+            for row in presentations.present(node, '', plan(), job, store, outcome, log):
+                goals.append((row['object'], row['trials'], 'ok'))
+        except (RuntimeError, presentations.CellStopped) as error:
+            goals.append(('', 0, f'{type(error).__name__}: {error}'[:160]))
         elapsed = time.monotonic() - started
         died = outcome.get('result')  # before the stop below ends the cell
     finally:
