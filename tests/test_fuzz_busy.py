@@ -41,6 +41,16 @@ def goal_id():
     return UUID(uuid=list(uuid.uuid4().bytes))
 
 
+def object_and_learner(campaign, name):
+    """``name`` spawned at a random pose, and a learn_grasp client that sees its server."""
+    spawn = campaign.node.create_client(SpawnObject, 'sim/spawn_object')
+    spawned = call(campaign, spawn, SpawnObject.Request(name=name, random_pose=True))
+    assert spawned.success, spawned.message
+    client = SafeActionClient(campaign.node, LearnGrasp, 'learn_grasp')
+    assert client.wait_for_server(timeout_sec=60.0)
+    return spawned, client
+
+
 def call(campaign, client, request, timeout=20.0):
     future = client.call_async(request)
     assert campaign._wait(future, timeout), f'{client.srv_name} did not answer'
@@ -52,11 +62,7 @@ def test_a_learning_goal_ends_and_commits_while_its_cell_is_fuzzed(busy_cell):
     campaign, store, outcome = busy_cell
     assert fuzz_campaign.prepare(campaign, {'/learn_grasp', '/orientation_learner/learn'})
     node = campaign.node
-    spawn = node.create_client(SpawnObject, 'sim/spawn_object')
-    spawned = call(campaign, spawn, SpawnObject.Request(name='ledge_3', random_pose=True))
-    assert spawned.success, spawned.message
-    client = SafeActionClient(node, LearnGrasp, 'learn_grasp')
-    assert client.wait_for_server(timeout_sec=60.0)
+    spawned, client = object_and_learner(campaign, 'ledge_3')
     sent = client.send_goal_async(LearnGrasp.Goal(object_name='ledge_3', steps_max=4))
     assert campaign._wait(sent, 30.0) and sent.result().accepted
     result = sent.result().get_result_async()
@@ -125,12 +131,7 @@ def test_a_goal_cancelled_at_a_steps_feedback_ends_canceled_with_its_trials(busy
     # at the latest, with every trial it made committed and counted. ledge_bolt: its centre
     # of mass 20 mm off the centre of area, the first grasps of a fresh cell are not optimal
     campaign, store, outcome = busy_cell
-    node = campaign.node
-    spawn = node.create_client(SpawnObject, 'sim/spawn_object')
-    spawned = call(campaign, spawn, SpawnObject.Request(name='ledge_bolt', random_pose=True))
-    assert spawned.success, spawned.message
-    client = SafeActionClient(node, LearnGrasp, 'learn_grasp')
-    assert client.wait_for_server(timeout_sec=60.0)
+    spawned, client = object_and_learner(campaign, 'ledge_bolt')
     handle, steps, cancels = {}, [], []
 
     def on_feedback(message):

@@ -22,6 +22,7 @@ import math
 
 import numpy as np
 
+from grasp_common.angles import rpy_matrix
 from grasp_vision.visual_valuation import d_diff, theta_diff
 
 MOVE_ABOVE, DESCEND, CLOSE, LIFT, HOLD, LOWER = 1, 2, 3, 4, 5, 6
@@ -144,24 +145,7 @@ def white_noise(samples):
     return float((steps.std(axis=0) / math.sqrt(2.0)).max())
 
 
-def rotation_from_rpy(rpy):
-    """The rotation matrix of roll, pitch, yaw (rad; about x, then y, then z, fixed axes)."""
-    roll, pitch, yaw = rpy
-    cr, sr, cp, sp, cy, sy = (
-        math.cos(roll),
-        math.sin(roll),
-        math.cos(pitch),
-        math.sin(pitch),
-        math.cos(yaw),
-        math.sin(yaw),
-    )
-    return np.array(
-        [
-            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-            [-sp, cp * sr, cp * cr],
-        ]
-    )
+rotation_from_rpy = rpy_matrix  # grasp_common.angles: about x, then y, then z
 
 
 def in_valuation_frame(force, torque, rotation):

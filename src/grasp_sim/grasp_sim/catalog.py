@@ -13,6 +13,8 @@ import math
 import numpy as np
 import yaml
 
+from grasp_common.angles import rpy_matrix
+
 
 class CatalogError(ValueError):
     """The catalog file or an object in it is malformed."""
@@ -77,23 +79,7 @@ class CatalogObject:
         )
 
 
-def _rotation(rpy):
-    roll, pitch, yaw = rpy
-    cr, sr, cp, sp, cy, sy = (
-        math.cos(roll),
-        math.sin(roll),
-        math.cos(pitch),
-        math.sin(pitch),
-        math.cos(yaw),
-        math.sin(yaw),
-    )
-    return np.array(
-        [
-            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-            [-sp, cp * sr, cp * cr],
-        ]
-    )
+_rotation = rpy_matrix  # URDF's rpy (grasp_common.angles)
 
 
 def _vector(value, where, length=3):
